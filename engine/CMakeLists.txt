@@ -1,0 +1,12 @@
+# The library, one static target per pipeline stage (see DESIGN.md):
+#   core -> io -> body -> features -> segment -> pattern -> index -> query -> store
+# Each stage folder has its own CMakeLists.txt calling motiondb_stage().
+motiondb_stage(motiondb_core
+  SOURCES core/status.cc core/motion.cc
+  DEPS)
+
+foreach(stage io body features segment pattern index query store)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
+    add_subdirectory(${stage})
+  endif()
+endforeach()

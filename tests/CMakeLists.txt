@@ -1,0 +1,13 @@
+# Tests mirror engine/ and format/: tests/<stage>/CMakeLists.txt calls motiondb_test().
+# Real-data tests read MOTIONDB_DATA (default: ../shared/data beside the project).
+set(MOTIONDB_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "The shared data folder")
+
+add_library(motiondb_testing STATIC testing/test_env.cc)
+target_include_directories(motiondb_testing PUBLIC ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR})
+target_link_libraries(motiondb_testing PUBLIC motiondb_core GTest::gtest)
+
+foreach(dir core format io body features segment pattern index query store tools)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,64 @@
+#include "testing/test_env.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <system_error>
+
+namespace motiondb::testing {
+
+namespace fs = std::filesystem;
+
+namespace {
+fs::path FromEnv(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? fs::path(v) : fs::path();
+}
+}  // namespace
+
+fs::path DataDir() {
+  fs::path p = FromEnv("MOTIONDB_DATA");
+  std::error_code ec;
+  if (p.empty() || !fs::is_directory(p, ec)) return {};
+  return fs::canonical(p, ec);
+}
+
+fs::path SourceDir() { return FromEnv("MOTIONDB_SOURCE_DIR"); }
+fs::path BinaryDir() { return FromEnv("MOTIONDB_BINARY_DIR"); }
+
+bool InCi() {
+  const char* v = std::getenv("CI");
+  return v && std::string(v) == "true";
+}
+
+std::vector<fs::path> FilesUnder(const fs::path& dir, const std::vector<std::string>& exts) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::end(it);
+       it.increment(ec)) {
+    if (!it->is_regular_file()) continue;
+    std::string ext = it->path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    if (std::find(exts.begin(), exts.end(), ext) != exts.end()) out.push_back(it->path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TempDir::TempDir() {
+  static std::atomic<int> counter{0};
+  fs::path base = fs::temp_directory_path();
+  path_ = base / ("motiondb-test-" + std::to_string(::getpid()) + "-" +
+                  std::to_string(counter.fetch_add(1)));
+  fs::remove_all(path_);
+  fs::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+}  // namespace motiondb::testing
