@@ -2,8 +2,8 @@
 #   core -> io -> body -> features -> segment -> pattern -> index -> query -> store
 # Each stage folder has its own CMakeLists.txt calling motiondb_stage().
 motiondb_stage(motiondb_core
-  SOURCES core/status.cc core/motion.cc
-  DEPS)
+  SOURCES core/status.cc core/motion.cc core/rotation.cc
+  DEPS Eigen3::Eigen)
 
 foreach(stage io body features segment pattern index query store)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)

@@ -1,0 +1,50 @@
+// Rotation math shared by the importers, the body model and the features:
+// composing a joint's Euler channels into a rotation, and forward kinematics.
+//
+// Conventions: column vectors, right-handed, angles in degrees unless a
+// skeleton says radians. A joint with rotation channels "Z X Y" has the local
+// rotation Rz * Rx * Ry (BVH). An ASF/AMC joint with axis frame C has the local
+// rotation C * R(channels) * C^-1.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <span>
+#include <vector>
+
+#include "motiondb/motion.h"
+
+namespace motiondb {
+
+// Rotation about axis 0/1/2 (X/Y/Z) by `radians`.
+Eigen::Quaterniond AxisRotation(int axis, double radians);
+
+// Rotation of Euler angles applied in `order` (a permutation of "XYZ"):
+// for "ZXY", Rz(a[2]) * Rx(a[0]) * Ry(a[1]); angles indexed by axis, in radians.
+Eigen::Quaterniond EulerRotation(const std::array<double, 3>& radians_by_axis,
+                                 std::string_view order);
+
+// The joint's local rotation for one frame: its rotation channels composed in
+// channel order (and conjugated by its axis frame for ASF/AMC).
+// `channels` are the joint's values in the frame (joint.channels.size() of them).
+Eigen::Quaterniond LocalRotation(const Skeleton& skeleton, const Joint& joint,
+                                 const float* channels);
+
+// The joint's local translation for one frame: its rest offset, with position
+// channels (when present) replacing the corresponding offset coordinates — the
+// BVH convention, also used for the root of ASF/AMC. Length units as in the file.
+Eigen::Vector3d LocalTranslation(const Joint& joint, const float* channels);
+
+// World transforms of every joint of one frame.
+struct Pose {
+  std::vector<Eigen::Quaterniond> rotation;  // world rotation of each joint
+  std::vector<Eigen::Vector3d> position;     // world position of each joint
+};
+
+// Forward kinematics of one frame (frame.size() == skeleton.channel_count()).
+void ForwardKinematics(const Skeleton& skeleton, std::span<const float> frame, Pose* out);
+
+// The world position of a joint's end site (or, for a joint without one, its
+// position) in `pose`.
+Eigen::Vector3d EndSitePosition(const Skeleton& skeleton, const Pose& pose, int joint);
+
+}  // namespace motiondb

@@ -1,0 +1,19 @@
+# libFuzzer targets, one per decoder: fuzz/<name>_fuzz.cc defines
+# LLVMFuzzerTestOneInput. Built only with -DMOTIONDB_FUZZ=ON and clang++-14
+# (see fuzz/README.md). Every target links the whole library.
+file(GLOB MOTIONDB_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cc)
+set(MOTIONDB_FUZZ_LIBS)
+foreach(lib motiondb_store motiondb_query motiondb_index motiondb_pattern motiondb_segment
+            motiondb_features motiondb_body motiondb_io motiondb_format motiondb_core motiondb_synth)
+  if(TARGET ${lib})
+    list(APPEND MOTIONDB_FUZZ_LIBS ${lib})
+  endif()
+endforeach()
+foreach(src ${MOTIONDB_FUZZ_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${name} PRIVATE ${MOTIONDB_FUZZ_LIBS})
+endforeach()
