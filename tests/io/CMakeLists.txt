@@ -1,0 +1,3 @@
+motiondb_test(io_test
+  SOURCES bvh_reader_test.cc bvh_roundtrip_data_test.cc
+  DEPS motiondb_io)
