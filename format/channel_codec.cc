@@ -1,0 +1,215 @@
+#include "format/channel_codec.h"
+
+#include <algorithm>
+#include <bit>
+
+#include "format/decimal_model.h"
+#include "format/decimal_plan.h"
+#include "format/varint.h"
+
+namespace motiondb::format {
+namespace {
+
+// Raw mode's estimated cost per value, to compare with a decimal plan: of the
+// 4 XOR-delta bytes, the sign/exponent byte of a smooth signal is nearly
+// always 0 and zstd removes it, the three mantissa bytes are noise it cannot.
+constexpr uint64_t kRawCostPerValue = 3;
+
+uint32_t Bits(float v) { return std::bit_cast<uint32_t>(v); }
+
+bool IsConstant(std::span<const float> column) {
+  return std::all_of(column.begin(), column.end(),
+                     [&](float v) { return Bits(v) == Bits(column.front()); });
+}
+
+void AppendDecimal(const DecimalPlan& plan, ChannelStreams* s) {
+  s->descriptors.push_back(static_cast<char>(ChannelMode::kDecimal));
+  s->descriptors.push_back(static_cast<char>(plan.order));
+  DecimalPredictor predictor(plan.order);
+  int previous_d = 0;
+  for (const DecimalValue& v : plan.values) {
+    if (v.escaped) {
+      s->exponents.push_back(static_cast<char>(kEscapeSymbol));
+      continue;
+    }
+    s->exponents.push_back(static_cast<char>(static_cast<int8_t>(v.d - previous_d)));
+    previous_d = v.d;
+    // Wrapping subtraction: the decoder's wrapping addition inverts it exactly.
+    const uint64_t residual =
+        static_cast<uint64_t>(v.k) - static_cast<uint64_t>(predictor.Predict(v.d));
+    PutVarint64(&s->residuals, ZigZagEncode(static_cast<int64_t>(residual)));
+    predictor.Push(v.k, v.d);
+  }
+}
+
+void AppendEscapes(const DecimalPlan& plan, std::span<const float> column, ChannelStreams* s) {
+  for (size_t f = 0; f < column.size(); ++f) {
+    if (plan.values[f].escaped) PutFixed32(&s->escapes, Bits(column[f]));
+  }
+}
+
+// Byte plane j holds byte j of bits[f] ^ bits[f-1] for every frame: the
+// high planes of a slowly varying signal are runs of zeros.
+void AppendRaw(std::span<const float> column, ChannelStreams* s) {
+  s->descriptors.push_back(static_cast<char>(ChannelMode::kRaw));
+  for (int plane = 0; plane < 4; ++plane) {
+    uint32_t previous = 0;
+    for (float v : column) {
+      s->raw.push_back(static_cast<char>((Bits(v) ^ previous) >> (8 * plane)));
+      previous = Bits(v);
+    }
+  }
+}
+
+}  // namespace
+
+void EncodeChannel(std::span<const float> column, ChannelStreams* streams,
+                   FrameChunkStats* stats) {
+  if (!column.empty() && IsConstant(column)) {
+    streams->descriptors.push_back(static_cast<char>(ChannelMode::kConstant));
+    PutFixed32(&streams->descriptors, Bits(column.front()));
+    ++stats->constant_channels;
+    return;
+  }
+  std::optional<DecimalPlan> plan = PlanDecimalChannel(column);
+  if (plan && plan->cost_bytes <= kRawCostPerValue * column.size()) {
+    AppendDecimal(*plan, streams);
+    AppendEscapes(*plan, column, streams);
+    ++stats->decimal_channels;
+    stats->escaped_values += plan->escapes;
+    return;
+  }
+  AppendRaw(column, streams);
+  ++stats->raw_channels;
+}
+
+Status SplitDescriptors(std::string_view payload, uint32_t channel_count,
+                        std::string_view* descriptors, std::string_view* rest) {
+  size_t pos = 0;
+  for (uint32_t c = 0; c < channel_count; ++c) {
+    if (pos >= payload.size()) return Status::Corruption("frame chunk: descriptors truncated");
+    switch (static_cast<ChannelMode>(payload[pos])) {
+      case ChannelMode::kConstant: pos += 1 + 4; break;
+      case ChannelMode::kDecimal: pos += 1 + 1; break;
+      case ChannelMode::kRaw: pos += 1; break;
+      default:
+        return Status::Corruption("frame chunk: channel " + std::to_string(c) +
+                                  " has unknown mode " +
+                                  std::to_string(static_cast<uint8_t>(payload[pos])));
+    }
+  }
+  if (pos > payload.size()) return Status::Corruption("frame chunk: descriptors truncated");
+  *descriptors = payload.substr(0, pos);
+  *rest = payload.substr(pos);
+  return Status::OK();
+}
+
+Status ChannelStreamReader::Open(std::string_view descriptors, std::string_view payload,
+                                 uint32_t frame_count, uint32_t channel_count,
+                                 ChannelStreamReader* reader) {
+  // Count the channels that own exponent bytes and raw planes (already
+  // validated by SplitDescriptors).
+  uint64_t decimal = 0, raw = 0;
+  for (size_t pos = 0, c = 0; c < channel_count; ++c) {
+    const auto mode = static_cast<ChannelMode>(descriptors[pos]);
+    decimal += mode == ChannelMode::kDecimal;
+    raw += mode == ChannelMode::kRaw;
+    pos += mode == ChannelMode::kConstant ? 5 : mode == ChannelMode::kDecimal ? 2 : 1;
+  }
+  uint64_t residual_bytes = 0;
+  if (!GetVarint64(&payload, &residual_bytes)) {
+    return Status::Corruption("frame chunk: bad residual stream size");
+  }
+  const uint64_t exponent_bytes = decimal * frame_count;
+  const uint64_t raw_bytes = raw * frame_count * 4;
+  if (exponent_bytes > payload.size() || residual_bytes > payload.size() - exponent_bytes ||
+      raw_bytes > payload.size() - exponent_bytes - residual_bytes) {
+    return Status::Corruption("frame chunk: streams exceed the payload");
+  }
+  reader->frame_count_ = frame_count;
+  reader->descriptors_ = descriptors;
+  reader->exponents_ = payload.substr(0, exponent_bytes);
+  payload.remove_prefix(exponent_bytes);
+  reader->residuals_ = payload.substr(0, residual_bytes);
+  payload.remove_prefix(residual_bytes);
+  reader->raw_ = payload.substr(0, raw_bytes);
+  reader->escapes_ = payload.substr(raw_bytes);
+  return Status::OK();
+}
+
+Status ChannelStreamReader::DecodeChannel(float* out, size_t stride) {
+  const auto mode = static_cast<ChannelMode>(descriptors_[0]);
+  descriptors_.remove_prefix(1);
+  if (mode == ChannelMode::kConstant) {
+    uint32_t bits = 0;
+    GetFixed32(&descriptors_, &bits);  // length checked by SplitDescriptors
+    const float v = std::bit_cast<float>(bits);
+    for (uint32_t f = 0; f < frame_count_; ++f) out[f * stride] = v;
+    return Status::OK();
+  }
+  if (mode == ChannelMode::kDecimal) {
+    const int order = static_cast<uint8_t>(descriptors_[0]);
+    descriptors_.remove_prefix(1);
+    if (order > DecimalPredictor::kMaxOrder) {
+      return Status::Corruption("frame chunk: predictor order " + std::to_string(order));
+    }
+    return DecodeDecimal(order, out, stride);
+  }
+  return DecodeRaw(out, stride);
+}
+
+Status ChannelStreamReader::DecodeDecimal(int order, float* out, size_t stride) {
+  DecimalPredictor predictor(order);
+  int d = 0;
+  for (uint32_t f = 0; f < frame_count_; ++f) {
+    const auto symbol = static_cast<uint8_t>(exponents_[f]);
+    if (symbol == kEscapeSymbol) {
+      uint32_t bits = 0;
+      if (!GetFixed32(&escapes_, &bits)) return Status::Corruption("frame chunk: escapes truncated");
+      out[f * stride] = std::bit_cast<float>(bits);
+      continue;
+    }
+    d += static_cast<int8_t>(symbol);
+    uint64_t zigzag = 0;
+    if (!GetVarint64(&residuals_, &zigzag)) {
+      return Status::Corruption("frame chunk: residuals truncated");
+    }
+    if (d > kMaxDecimalExponent || d < -kMaxDecimalExponent) {
+      return Status::Corruption("frame chunk: decimal exponent " + std::to_string(d));
+    }
+    const int64_t k = static_cast<int64_t>(
+        static_cast<uint64_t>(predictor.Predict(d)) + static_cast<uint64_t>(ZigZagDecode(zigzag)));
+    if (!DecimalToFloat(k, d, &out[f * stride])) {
+      return Status::Corruption("frame chunk: decimal value out of float range");
+    }
+    predictor.Push(k, d);
+  }
+  exponents_.remove_prefix(frame_count_);
+  return Status::OK();
+}
+
+Status ChannelStreamReader::DecodeRaw(float* out, size_t stride) {
+  // Open() sized the raw stream to 4 planes per raw channel.
+  const auto* planes = reinterpret_cast<const uint8_t*>(raw_.data());
+  uint32_t previous = 0;
+  for (uint32_t f = 0; f < frame_count_; ++f) {
+    uint32_t delta = 0;
+    for (int plane = 0; plane < 4; ++plane) {
+      delta |= uint32_t{planes[plane * size_t{frame_count_} + f]} << (8 * plane);
+    }
+    previous ^= delta;
+    out[f * stride] = std::bit_cast<float>(previous);
+  }
+  raw_.remove_prefix(size_t{frame_count_} * 4);
+  return Status::OK();
+}
+
+Status ChannelStreamReader::Finish() const {
+  if (!descriptors_.empty() || !exponents_.empty() || !residuals_.empty() || !raw_.empty() ||
+      !escapes_.empty()) {
+    return Status::Corruption("frame chunk: trailing bytes in the payload");
+  }
+  return Status::OK();
+}
+
+}  // namespace motiondb::format

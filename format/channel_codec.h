@@ -1,0 +1,81 @@
+// Per-channel coding inside a frame chunk (internal to the frame codec; see
+// format/frame_codec.h for the contract and format/FORMAT.md for the bytes).
+//
+// A chunk's payload is a set of streams shared by all channels, each holding
+// one kind of data so that zstd sees homogeneous bytes:
+//   descriptors  one mode byte per channel (+ constant bits / predictor order)
+//   exponents    one byte per value of a decimal channel: exponent delta or escape
+//   residuals    zigzag varints of k - prediction, decimal channels
+//   raw          byte planes of XOR-delta float bits, raw channels
+//   escapes      float bits of decimal-channel values the model cannot express
+// The encoder appends to them channel by channel; the decoder reads them back
+// in the same order through ChannelStreamReader, which checks every read.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "format/frame_codec.h"
+#include "motiondb/status.h"
+
+namespace motiondb::format {
+
+// Persisted in the descriptors stream: DO NOT CHANGE THESE VALUES.
+enum class ChannelMode : uint8_t {
+  kConstant = 0,  // every value has the same bits: stored once
+  kDecimal = 1,   // k * 10^-d, k predicted (format/decimal_model.h)
+  kRaw = 2,       // float bits, XOR with the previous value, split in byte planes
+};
+
+// The exponent byte that marks an escaped value (its bits are in `escapes`).
+// Real exponent deltas are within +-2 * kMaxDecimalExponent, far from it.
+inline constexpr uint8_t kEscapeSymbol = 0x80;
+
+struct ChannelStreams {
+  std::string descriptors;
+  std::string exponents;
+  std::string residuals;
+  std::string raw;
+  std::string escapes;
+};
+
+// Chooses the cheapest mode for one channel's values (column[f] = frame f) and
+// appends its data to *streams. Counts what it chose into *stats.
+void EncodeChannel(std::span<const float> column, ChannelStreams* streams,
+                   FrameChunkStats* stats);
+
+// Reads channels back, in the order they were encoded. Every method returns
+// Corruption when a stream ends early or holds an impossible value.
+class ChannelStreamReader {
+ public:
+  // Splits `payload` (everything after the descriptors) into its streams.
+  // `descriptors` is the descriptors stream alone.
+  static Status Open(std::string_view descriptors, std::string_view payload,
+                     uint32_t frame_count, uint32_t channel_count, ChannelStreamReader* reader);
+
+  // Decodes the next channel into out[0], out[stride], ... out[(frames-1)*stride].
+  Status DecodeChannel(float* out, size_t stride);
+
+  // Corruption unless every stream has been read to its end.
+  Status Finish() const;
+
+ private:
+  Status DecodeDecimal(int order, float* out, size_t stride);
+  Status DecodeRaw(float* out, size_t stride);
+
+  uint32_t frame_count_ = 0;
+  std::string_view descriptors_;
+  std::string_view exponents_;
+  std::string_view residuals_;
+  std::string_view raw_;
+  std::string_view escapes_;
+};
+
+// Splits the descriptors stream off the front of a payload: the exact bytes
+// `channel_count` descriptors occupy, or Corruption.
+Status SplitDescriptors(std::string_view payload, uint32_t channel_count,
+                        std::string_view* descriptors, std::string_view* rest);
+
+}  // namespace motiondb::format

@@ -1,0 +1,167 @@
+#include "format/decimal_plan.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "format/decimal_model.h"
+#include "format/varint.h"
+
+namespace motiondb::format {
+namespace {
+
+// |k| <= 10^15 < 2^53: double(k) is exact, so DecimalToFloat rounds once (to
+// double) before the float conversion; float32 values need at most 9
+// significant digits, so real channels never come near this.
+constexpr int64_t kMaxK = 1'000'000'000'000'000;
+
+// How many of the largest digit counts a channel shows are tried per rule
+// kind. The largest expresses every value; the next ones trade a few escapes
+// (a stray long value) for shorter k everywhere else. Beyond 3 the saving per
+// extra trial is nil on text captures, whose digit counts differ by at most a
+// couple (trailing zeros dropped by the shortest form).
+constexpr size_t kCandidatesPerRule = 3;
+
+// Cost estimate of an escape: its exponent byte plus 4 bytes of float bits;
+// of an exponent change: one byte zstd cannot remove (unchanged exponents
+// form runs it compresses to nearly nothing).
+constexpr uint64_t kEscapeCost = 5;
+constexpr uint64_t kExponentChangeCost = 1;
+
+enum class RuleKind { kFixedDecimals, kSignificantDigits };
+struct Rule {
+  RuleKind kind;
+  int digits;
+};
+
+struct Analyzed {
+  float v;
+  std::optional<ShortestDecimal> dec;  // nullopt: NaN or infinity
+};
+
+bool Pow10Times(int64_t m, int shift, int64_t* out) {
+  if (shift < 0 || shift > 15) return false;
+  int64_t scale = 1;
+  for (int i = 0; i < shift; ++i) scale *= 10;
+  if (m > kMaxK / scale || m < -kMaxK / scale) return false;
+  *out = m * scale;
+  return true;
+}
+
+// v as (k, d) under `rule`; escaped when the rule cannot express it exactly.
+DecimalValue Express(const Analyzed& a, Rule rule, int previous_d) {
+  DecimalValue escaped{0, 0, true};
+  if (!a.dec) return escaped;
+  const ShortestDecimal& s = *a.dec;
+  DecimalValue out;
+  if (s.significant == 0) {
+    if (std::signbit(a.v)) return escaped;  // -0.0 has no integer form
+    out.d = static_cast<int8_t>(previous_d);  // zero fits any exponent: keep the run
+    return out;
+  }
+  int d = 0;
+  int shift = 0;
+  if (rule.kind == RuleKind::kFixedDecimals) {
+    d = rule.digits;
+    shift = d - s.decimals;
+  } else {
+    d = rule.digits - 1 - s.exponent10;
+    shift = rule.digits - s.significant;
+  }
+  if (d > kMaxDecimalExponent || d < -kMaxDecimalExponent) return escaped;
+  if (!Pow10Times(s.mantissa, shift, &out.k)) return escaped;
+  float back = 0;
+  if (!DecimalToFloat(out.k, d, &back) ||
+      std::bit_cast<uint32_t>(back) != std::bit_cast<uint32_t>(a.v)) {
+    return escaped;
+  }
+  out.d = static_cast<int8_t>(d);
+  return out;
+}
+
+std::vector<DecimalValue> ApplyRule(const std::vector<Analyzed>& column, Rule rule) {
+  std::vector<DecimalValue> out;
+  out.reserve(column.size());
+  int previous_d = rule.kind == RuleKind::kFixedDecimals ? rule.digits : 0;
+  for (const Analyzed& a : column) {
+    out.push_back(Express(a, rule, previous_d));
+    if (!out.back().escaped) previous_d = out.back().d;
+  }
+  return out;
+}
+
+// Estimated bytes of `values` with predictor `order` (same walk as the writer).
+uint64_t Cost(const std::vector<DecimalValue>& values, int order) {
+  DecimalPredictor predictor(order);
+  uint64_t cost = 0;
+  int previous_d = 0;
+  for (const DecimalValue& v : values) {
+    if (v.escaped) {
+      cost += kEscapeCost;
+      continue;
+    }
+    const uint64_t residual =
+        static_cast<uint64_t>(v.k) - static_cast<uint64_t>(predictor.Predict(v.d));
+    cost += VarintLength(ZigZagEncode(static_cast<int64_t>(residual)));
+    if (v.d != previous_d) cost += kExponentChangeCost;
+    previous_d = v.d;
+    predictor.Push(v.k, v.d);
+  }
+  return cost;
+}
+
+// The kCandidatesPerRule largest distinct values of field(dec) in the column.
+template <typename Field>
+std::vector<int> TopDigitCounts(const std::vector<Analyzed>& column, Field field) {
+  std::vector<int> counts;
+  for (const Analyzed& a : column) {
+    if (a.dec && a.dec->significant > 0) counts.push_back(field(*a.dec));
+  }
+  std::sort(counts.begin(), counts.end(), std::greater<>());
+  counts.erase(std::unique(counts.begin(), counts.end()), counts.end());
+  if (counts.size() > kCandidatesPerRule) counts.resize(kCandidatesPerRule);
+  return counts;
+}
+
+std::vector<Rule> CandidateRules(const std::vector<Analyzed>& column) {
+  std::vector<Rule> rules;
+  for (int d : TopDigitCounts(column, [](const ShortestDecimal& s) { return s.decimals; })) {
+    if (d >= -kMaxDecimalExponent && d <= kMaxDecimalExponent) {
+      rules.push_back({RuleKind::kFixedDecimals, d});
+    }
+  }
+  for (int n : TopDigitCounts(column, [](const ShortestDecimal& s) { return s.significant; })) {
+    rules.push_back({RuleKind::kSignificantDigits, n});
+  }
+  // A column of zeros only: any rule works.
+  if (rules.empty()) rules.push_back({RuleKind::kFixedDecimals, 0});
+  return rules;
+}
+
+}  // namespace
+
+std::optional<DecimalPlan> PlanDecimalChannel(std::span<const float> column) {
+  std::vector<Analyzed> analyzed;
+  analyzed.reserve(column.size());
+  for (float v : column) analyzed.push_back({v, ToShortestDecimal(v)});
+
+  std::optional<DecimalPlan> best;
+  for (const Rule& rule : CandidateRules(analyzed)) {
+    std::vector<DecimalValue> values = ApplyRule(analyzed, rule);
+    const auto escapes = static_cast<uint64_t>(
+        std::count_if(values.begin(), values.end(), [](const DecimalValue& v) { return v.escaped; }));
+    if (escapes == values.size()) continue;
+    for (int order = 0; order <= DecimalPredictor::kMaxOrder; ++order) {
+      const uint64_t cost = Cost(values, order);
+      if (best && cost >= best->cost_bytes) continue;
+      if (!best) best.emplace();
+      best->order = order;
+      best->cost_bytes = cost;
+      best->escapes = escapes;
+      best->values = values;
+    }
+  }
+  return best;
+}
+
+}  // namespace motiondb::format

@@ -1,0 +1,16 @@
+# Benchmarks: stand-alone programs, not run by ctest. Each prints a table of
+# measured numbers for the data folder it is given. One add_executable per
+# benchmark; add yours below.
+
+add_executable(codec_bench codec_bench.cc)
+target_include_directories(codec_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(codec_bench PRIVATE MOTIONDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(codec_bench PRIVATE motiondb_format motiondb_io CLI11::CLI11 zstd::libzstd_shared)
+
+# QT clustering speed (qt_bench) and clustering accuracy against k-means (qt_accuracy).
+add_executable(qt_bench qt_bench.cc)
+target_include_directories(qt_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(qt_bench PRIVATE motiondb_pattern)
+add_executable(qt_accuracy qt_accuracy.cc)
+target_include_directories(qt_accuracy PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(qt_accuracy PRIVATE motiondb_pattern)
