@@ -1,0 +1,135 @@
+#include "engine/features/features.h"
+
+#include <cmath>
+#include <string>
+
+#include "engine/features/body_points.h"
+#include "engine/features/frame_features.h"
+#include "engine/features/resample.h"
+
+namespace motiondb::features {
+
+namespace {
+
+// Directions per leaf (frame_features.cc's table, in leaf order).
+constexpr std::array<int, kLeafCount> kLeafDirections = {2, 2, 2, 2, 2, 2, 1, 2, 1, 2};
+
+size_t LeafIndex(Node leaf) { return static_cast<size_t>(static_cast<int>(leaf) - kFirstLeaf); }
+
+Status ValidateMotion(const Motion& motion) {
+  if (!std::isfinite(motion.frame_time) || !(motion.frame_time > 0))
+    return Status::InvalidArgument("features: frame time must be positive, got " +
+                                   std::to_string(motion.frame_time));
+  const size_t expected = static_cast<size_t>(motion.frame_count) * motion.channel_count();
+  if (motion.values.size() != expected)
+    return Status::InvalidArgument("features: motion has " + std::to_string(motion.values.size()) +
+                                   " values, its skeleton needs " + std::to_string(expected));
+  return Status::OK();
+}
+
+// The torso's root-travel terms of analysis frame k: velocity and turn rate by
+// central differences of the resampled pelvis and heading (one-sided at the
+// ends), per kStepSeconds and leg length, and the height.
+void RootTravel(const RowMatrix& rows, const BodyMeasure& m, Eigen::Index k, float weight,
+                Eigen::MatrixXf* torso) {
+  const Eigen::Index n = rows.rows();
+  const Eigen::Index prev = k > 0 ? k - 1 : k;
+  const Eigen::Index next = k + 1 < n ? k + 1 : k;
+  const double span = static_cast<double>(next - prev) / kAnalysisFps;  // seconds
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  double turn = 0.0;
+  if (span > 0) {
+    velocity = (rows.block<1, 3>(next, kRowPelvisCol) - rows.block<1, 3>(prev, kRowPelvisCol))
+                   .transpose() / span;
+    turn = (rows(next, kRowHeadingCol) - rows(prev, kRowHeadingCol)) / span;
+  }
+  const double heading = rows(k, kRowHeadingCol);
+  const double scale = kStepSeconds / m.leg_length;
+  (*torso)(k, kTorsoVelocityCol) =
+      weight * static_cast<float>(velocity.dot(HeadingForward(m, heading)) * scale);
+  (*torso)(k, kTorsoVelocityCol + 1) =
+      weight * static_cast<float>(velocity.dot(HeadingLeft(m, heading)) * scale);
+  (*torso)(k, kTorsoVelocityCol + 2) = weight * static_cast<float>(velocity.dot(m.up) * scale);
+  (*torso)(k, kTorsoTurnCol) = weight * static_cast<float>(turn * kStepSeconds);
+  (*torso)(k, kTorsoHeightCol) = weight * static_cast<float>(rows(k, kRowHeightCol));
+}
+
+void AssembleLeaves(const RowMatrix& rows, const BodyMeasure& m, SequenceFeatures* out) {
+  int direction = 0;
+  for (int l = 0; l < kLeafCount; ++l) {
+    const Node leaf = static_cast<Node>(kFirstLeaf + l);
+    const float w = TermWeight(leaf);
+    Eigen::MatrixXf& x = out->leaf[static_cast<size_t>(l)];
+    x.setZero(out->frames, kLeafDims[static_cast<size_t>(l)]);
+    for (Eigen::Index k = 0; k < rows.rows(); ++k) {
+      for (int d = 0; d < kLeafDirections[static_cast<size_t>(l)]; ++d) {
+        // Averaging unit vectors shortens them; put them back on the sphere.
+        Eigen::Vector3d v = rows.block<1, 3>(k, 3 * (direction + d)).transpose();
+        if (v.norm() > 0) v.normalize();
+        x.block<1, 3>(k, 3 * d) = w * v.transpose().cast<float>();
+      }
+      if (leaf == Node::kTorso) RootTravel(rows, m, k, w, &x);
+    }
+    direction += kLeafDirections[static_cast<size_t>(l)];
+  }
+}
+
+}  // namespace
+
+int NodeDim(Node n) {
+  int dim = 0;
+  for (Node leaf : NodeLeaves(n)) dim += kLeafDims[LeafIndex(leaf)];
+  return dim;
+}
+
+float TermWeight(Node leaf) {
+  return 1.0f / std::sqrt(static_cast<float>(kLeafTerms[LeafIndex(leaf)]));
+}
+
+uint32_t SequenceFeatures::SourceFrame(uint32_t analysis_frame) const {
+  return NearestSourceFrame(analysis_frame, source_frames, source_fps, fps);
+}
+
+uint32_t SequenceFeatures::AnalysisFrame(uint32_t source_frame) const {
+  return NearestSourceFrame(source_frame, frames, fps, source_fps);
+}
+
+Eigen::MatrixXf SequenceFeatures::Node(motiondb::Node n) const {
+  const std::span<const motiondb::Node> leaves = NodeLeaves(n);
+  if (leaves.size() == 1) return Leaf(leaves[0]);
+  Eigen::MatrixXf out(frames, NodeDim(n));
+  Eigen::Index col = 0;
+  for (motiondb::Node l : leaves) {
+    const Eigen::MatrixXf& x = Leaf(l);
+    out.middleCols(col, x.cols()) = x;
+    col += x.cols();
+  }
+  // Divided by sqrt(#leaves) so every node's vectors have norm ~1 (features.h).
+  out /= std::sqrt(static_cast<float>(leaves.size()));
+  return out;
+}
+
+Status ComputeFeatures(const Motion& motion, const body::BodyMap& map, SequenceFeatures* out) {
+  MOTIONDB_RETURN_IF_ERROR(ValidateMotion(motion));
+  BodyPoints points;
+  MOTIONDB_RETURN_IF_ERROR(points.Resolve(motion, map));
+
+  SequenceFeatures f;
+  f.source_fps = SnapFrameRate(motion.fps());
+  f.source_frames = motion.frame_count;
+  f.frames = AnalysisFrameCount(motion.frame_count, f.source_fps, kAnalysisFps);
+  if (f.frames == 0) {
+    for (int l = 0; l < kLeafCount; ++l)
+      f.leaf[static_cast<size_t>(l)].resize(0, kLeafDims[static_cast<size_t>(l)]);
+    *out = std::move(f);
+    return Status::OK();
+  }
+  const BodyMeasure measure = MeasureBody(points);
+  const RowMatrix rows =
+      ResampleRows(FrameRows(points, measure), f.source_fps, kAnalysisFps, f.frames);
+  AssembleLeaves(rows, measure, &f);
+  *out = std::move(f);
+  return Status::OK();
+}
+
+}  // namespace motiondb::features

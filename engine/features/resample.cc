@@ -1,0 +1,68 @@
+#include "engine/features/resample.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace motiondb::features {
+
+namespace {
+constexpr double kRateSnapTolerance = 2e-4;  // relative; see SnapFrameRate
+// Slack for times that should land exactly on a source frame (k * 4 at
+// 120 -> 30 fps) but carry rounding error.
+constexpr double kTimeSlack = 1e-9;
+// Row i of `source` extended past both ends by point reflection
+// (x[-i] = 2 x[0] - x[i]): a truncated kernel would pull the end frames towards
+// the interior, biasing them and the velocities differenced from them; the
+// reflection keeps any linear trend exact up to the last frame.
+Eigen::Matrix<double, 1, Eigen::Dynamic> ExtendedRow(const RowMatrix& source, Eigen::Index i) {
+  const Eigen::Index last = source.rows() - 1;
+  if (i >= 0 && i <= last) return source.row(i);
+  const Eigen::Index edge = i < 0 ? 0 : last;
+  const Eigen::Index mirror = std::clamp<Eigen::Index>(2 * edge - i, 0, last);
+  return 2.0 * source.row(edge) - source.row(mirror);
+}
+
+}  // namespace
+
+double SnapFrameRate(double fps) {
+  const double nearest = std::round(fps);
+  if (nearest >= 1.0 && std::abs(fps - nearest) <= kRateSnapTolerance * nearest) return nearest;
+  return fps;
+}
+
+uint32_t AnalysisFrameCount(uint32_t source_frames, double source_fps, double analysis_fps) {
+  if (source_frames == 0) return 0;
+  const double last_time = static_cast<double>(source_frames - 1) / source_fps;
+  return static_cast<uint32_t>(std::floor(last_time * analysis_fps + kTimeSlack)) + 1;
+}
+
+uint32_t NearestSourceFrame(uint32_t k, uint32_t source_frames, double source_fps,
+                            double analysis_fps) {
+  if (source_frames == 0) return 0;
+  const double s = std::round(static_cast<double>(k) * source_fps / analysis_fps);
+  return static_cast<uint32_t>(std::clamp(s, 0.0, static_cast<double>(source_frames - 1)));
+}
+
+RowMatrix ResampleRows(const RowMatrix& source, double source_fps, double analysis_fps,
+                       uint32_t frames) {
+  RowMatrix out = RowMatrix::Zero(frames, source.cols());
+  // Everything in units of source frames.
+  const double step = source_fps / analysis_fps;
+  const double half_width = std::max(1.0, step);
+  for (uint32_t k = 0; k < frames; ++k) {
+    const double center = static_cast<double>(k) * step;
+    const auto first = static_cast<Eigen::Index>(std::floor(center - half_width + kTimeSlack)) + 1;
+    const auto last = static_cast<Eigen::Index>(std::ceil(center + half_width - kTimeSlack)) - 1;
+    double total = 0.0;
+    for (Eigen::Index i = first; i <= last; ++i) {
+      const double w = 1.0 - std::abs(static_cast<double>(i) - center) / half_width;
+      if (w <= 0.0) continue;
+      out.row(k) += w * ExtendedRow(source, i);
+      total += w;
+    }
+    out.row(k) /= total;  // total >= 1: the kernel's centre weight is within a frame
+  }
+  return out;
+}
+
+}  // namespace motiondb::features
