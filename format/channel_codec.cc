@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 
+#include "format/bit_stream.h"
 #include "format/decimal_model.h"
 #include "format/decimal_plan.h"
 #include "format/varint.h"
@@ -10,10 +11,10 @@
 namespace motiondb::format {
 namespace {
 
-// Raw mode's estimated cost per value, to compare with a decimal plan: of the
+// Raw mode's estimated bits per value, to compare with a decimal plan: of the
 // 4 XOR-delta bytes, the sign/exponent byte of a smooth signal is nearly
 // always 0 and zstd removes it, the three mantissa bytes are noise it cannot.
-constexpr uint64_t kRawCostPerValue = 3;
+constexpr uint64_t kRawBitsPerValue = 24;
 
 uint32_t Bits(float v) { return std::bit_cast<uint32_t>(v); }
 
@@ -26,10 +27,12 @@ void AppendDecimal(const DecimalPlan& plan, ChannelStreams* s) {
   s->descriptors.push_back(static_cast<char>(ChannelMode::kDecimal));
   s->descriptors.push_back(static_cast<char>(plan.order));
   DecimalPredictor predictor(plan.order);
+  BitWriter bits(&s->bits);
   int previous_d = 0;
   for (const DecimalValue& v : plan.values) {
     if (v.escaped) {
-      s->exponents.push_back(static_cast<char>(kEscapeSymbol));
+      s->exponents.push_back(0);
+      s->lengths.push_back(static_cast<char>(kEscapeSymbol));
       continue;
     }
     s->exponents.push_back(static_cast<char>(static_cast<int8_t>(v.d - previous_d)));
@@ -37,9 +40,13 @@ void AppendDecimal(const DecimalPlan& plan, ChannelStreams* s) {
     // Wrapping subtraction: the decoder's wrapping addition inverts it exactly.
     const uint64_t residual =
         static_cast<uint64_t>(v.k) - static_cast<uint64_t>(predictor.Predict(v.d));
-    PutVarint64(&s->residuals, ZigZagEncode(static_cast<int64_t>(residual)));
+    const uint64_t z = ZigZagEncode(static_cast<int64_t>(residual));
+    const int length = std::bit_width(z);
+    s->lengths.push_back(static_cast<char>(length));
+    if (length > 1) bits.Write(z, length - 1);  // the leading 1 is implied by the length
     predictor.Push(v.k, v.d);
   }
+  bits.Finish();  // each channel's bits start on a byte boundary
 }
 
 void AppendEscapes(const DecimalPlan& plan, std::span<const float> column, ChannelStreams* s) {
@@ -72,7 +79,7 @@ void EncodeChannel(std::span<const float> column, ChannelStreams* streams,
     return;
   }
   std::optional<DecimalPlan> plan = PlanDecimalChannel(column);
-  if (plan && plan->cost_bytes <= kRawCostPerValue * column.size()) {
+  if (plan && plan->cost_bits <= kRawBitsPerValue * column.size()) {
     AppendDecimal(*plan, streams);
     AppendEscapes(*plan, column, streams);
     ++stats->decimal_channels;
@@ -107,8 +114,8 @@ Status SplitDescriptors(std::string_view payload, uint32_t channel_count,
 Status ChannelStreamReader::Open(std::string_view descriptors, std::string_view payload,
                                  uint32_t frame_count, uint32_t channel_count,
                                  ChannelStreamReader* reader) {
-  // Count the channels that own exponent bytes and raw planes (already
-  // validated by SplitDescriptors).
+  // Count the channels that own exponent/length bytes and raw planes (the
+  // descriptors were validated by SplitDescriptors).
   uint64_t decimal = 0, raw = 0;
   for (size_t pos = 0, c = 0; c < channel_count; ++c) {
     const auto mode = static_cast<ChannelMode>(descriptors[pos]);
@@ -116,24 +123,29 @@ Status ChannelStreamReader::Open(std::string_view descriptors, std::string_view 
     raw += mode == ChannelMode::kRaw;
     pos += mode == ChannelMode::kConstant ? 5 : mode == ChannelMode::kDecimal ? 2 : 1;
   }
-  uint64_t residual_bytes = 0;
-  if (!GetVarint64(&payload, &residual_bytes)) {
+  uint64_t bit_bytes = 0;
+  if (!GetVarint64(&payload, &bit_bytes)) {
     return Status::Corruption("frame chunk: bad residual stream size");
   }
-  const uint64_t exponent_bytes = decimal * frame_count;
+  const uint64_t per_value_bytes = decimal * frame_count;  // exponents, and lengths
   const uint64_t raw_bytes = raw * frame_count * 4;
-  if (exponent_bytes > payload.size() || residual_bytes > payload.size() - exponent_bytes ||
-      raw_bytes > payload.size() - exponent_bytes - residual_bytes) {
-    return Status::Corruption("frame chunk: streams exceed the payload");
+  uint64_t left = payload.size();
+  for (uint64_t need : {per_value_bytes, per_value_bytes, bit_bytes, raw_bytes}) {
+    if (need > left) return Status::Corruption("frame chunk: streams exceed the payload");
+    left -= need;
   }
   reader->frame_count_ = frame_count;
   reader->descriptors_ = descriptors;
-  reader->exponents_ = payload.substr(0, exponent_bytes);
-  payload.remove_prefix(exponent_bytes);
-  reader->residuals_ = payload.substr(0, residual_bytes);
-  payload.remove_prefix(residual_bytes);
-  reader->raw_ = payload.substr(0, raw_bytes);
-  reader->escapes_ = payload.substr(raw_bytes);
+  auto take = [&payload](uint64_t n) {
+    std::string_view part = payload.substr(0, n);
+    payload.remove_prefix(n);
+    return part;
+  };
+  reader->exponents_ = take(per_value_bytes);
+  reader->lengths_ = take(per_value_bytes);
+  reader->bits_ = take(bit_bytes);
+  reader->raw_ = take(raw_bytes);
+  reader->escapes_ = payload;
   return Status::OK();
 }
 
@@ -160,31 +172,42 @@ Status ChannelStreamReader::DecodeChannel(float* out, size_t stride) {
 
 Status ChannelStreamReader::DecodeDecimal(int order, float* out, size_t stride) {
   DecimalPredictor predictor(order);
+  BitReader bits(bits_);
   int d = 0;
   for (uint32_t f = 0; f < frame_count_; ++f) {
-    const auto symbol = static_cast<uint8_t>(exponents_[f]);
-    if (symbol == kEscapeSymbol) {
-      uint32_t bits = 0;
-      if (!GetFixed32(&escapes_, &bits)) return Status::Corruption("frame chunk: escapes truncated");
-      out[f * stride] = std::bit_cast<float>(bits);
+    const auto length = static_cast<uint8_t>(lengths_[f]);
+    if (length == kEscapeSymbol) {
+      uint32_t raw_bits = 0;
+      if (!GetFixed32(&escapes_, &raw_bits)) {
+        return Status::Corruption("frame chunk: escapes truncated");
+      }
+      out[f * stride] = std::bit_cast<float>(raw_bits);
       continue;
     }
-    d += static_cast<int8_t>(symbol);
-    uint64_t zigzag = 0;
-    if (!GetVarint64(&residuals_, &zigzag)) {
-      return Status::Corruption("frame chunk: residuals truncated");
+    if (length > kMaxResidualBits) {
+      return Status::Corruption("frame chunk: residual length " + std::to_string(length));
     }
+    d += static_cast<int8_t>(exponents_[f]);
     if (d > kMaxDecimalExponent || d < -kMaxDecimalExponent) {
       return Status::Corruption("frame chunk: decimal exponent " + std::to_string(d));
     }
-    const int64_t k = static_cast<int64_t>(
-        static_cast<uint64_t>(predictor.Predict(d)) + static_cast<uint64_t>(ZigZagDecode(zigzag)));
+    uint64_t z = length > 0 ? 1 : 0;
+    if (length > 1) {
+      uint64_t low = 0;
+      if (!bits.Read(length - 1, &low)) return Status::Corruption("frame chunk: bits truncated");
+      z = (z << (length - 1)) | low;
+    }
+    const int64_t k = static_cast<int64_t>(static_cast<uint64_t>(predictor.Predict(d)) +
+                                           static_cast<uint64_t>(ZigZagDecode(z)));
     if (!DecimalToFloat(k, d, &out[f * stride])) {
       return Status::Corruption("frame chunk: decimal value out of float range");
     }
     predictor.Push(k, d);
   }
+  // The channel's bits end on a byte boundary; the next channel's follow.
+  bits_.remove_prefix(bits.consumed_bytes());
   exponents_.remove_prefix(frame_count_);
+  lengths_.remove_prefix(frame_count_);
   return Status::OK();
 }
 
@@ -205,8 +228,8 @@ Status ChannelStreamReader::DecodeRaw(float* out, size_t stride) {
 }
 
 Status ChannelStreamReader::Finish() const {
-  if (!descriptors_.empty() || !exponents_.empty() || !residuals_.empty() || !raw_.empty() ||
-      !escapes_.empty()) {
+  if (!descriptors_.empty() || !exponents_.empty() || !lengths_.empty() || !bits_.empty() ||
+      !raw_.empty() || !escapes_.empty()) {
     return Status::Corruption("frame chunk: trailing bytes in the payload");
   }
   return Status::OK();

@@ -4,10 +4,16 @@
 // A chunk's payload is a set of streams shared by all channels, each holding
 // one kind of data so that zstd sees homogeneous bytes:
 //   descriptors  one mode byte per channel (+ constant bits / predictor order)
-//   exponents    one byte per value of a decimal channel: exponent delta or escape
-//   residuals    zigzag varints of k - prediction, decimal channels
+//   exponents    one byte per value of a decimal channel: the exponent delta
+//   lengths      one byte per value of a decimal channel: the bit length of the
+//                zigzagged residual z = zigzag(k - prediction), or an escape
+//   bits         z without its leading 1 bit, packed (format/bit_stream.h)
 //   raw          byte planes of XOR-delta float bits, raw channels
 //   escapes      float bits of decimal-channel values the model cannot express
+// Splitting each residual into a length (a small alphabet zstd's Huffman stage
+// codes in ~3 bits) and its remaining bits (close to uniform noise, stored
+// as is) costs about log2|residual| + 4 bits, where a varint costs 8 bits per
+// 7 and zstd finds little to remove from it.
 // The encoder appends to them channel by channel; the decoder reads them back
 // in the same order through ChannelStreamReader, which checks every read.
 #pragma once
@@ -17,6 +23,7 @@
 #include <string>
 #include <string_view>
 
+#include "format/bit_stream.h"
 #include "format/frame_codec.h"
 #include "motiondb/status.h"
 
@@ -29,14 +36,16 @@ enum class ChannelMode : uint8_t {
   kRaw = 2,       // float bits, XOR with the previous value, split in byte planes
 };
 
-// The exponent byte that marks an escaped value (its bits are in `escapes`).
-// Real exponent deltas are within +-2 * kMaxDecimalExponent, far from it.
-inline constexpr uint8_t kEscapeSymbol = 0x80;
+// The length byte that marks an escaped value (its bits are in `escapes`);
+// real lengths are 0..64.
+inline constexpr uint8_t kEscapeSymbol = 0xFF;
+inline constexpr uint8_t kMaxResidualBits = 64;
 
 struct ChannelStreams {
   std::string descriptors;
   std::string exponents;
-  std::string residuals;
+  std::string lengths;
+  std::string bits;
   std::string raw;
   std::string escapes;
 };
@@ -68,7 +77,8 @@ class ChannelStreamReader {
   uint32_t frame_count_ = 0;
   std::string_view descriptors_;
   std::string_view exponents_;
-  std::string_view residuals_;
+  std::string_view lengths_;
+  std::string_view bits_;
   std::string_view raw_;
   std::string_view escapes_;
 };

@@ -98,14 +98,16 @@ int64_t DecimalPredictor::Predict(int d) const {
   const int64_t a = RescaleDecimal(last_, d_, d);
   if (order_ == 1 || count_ == 1) return a;
   const int64_t b = RescaleDecimal(before_last_, d_, d);
-  return Saturate(2 * a - b);
+  if (order_ == 2) return Saturate(2 * a - b);
+  const int64_t velocity = a - b;  // |a - b| <= 2^62: no overflow below
+  return Saturate(a + (velocity - (velocity >> 2)));
 }
 
 void DecimalPredictor::Push(int64_t k, int d) {
   before_last_ = RescaleDecimal(last_, d_, d);
   last_ = Saturate(k);
   d_ = d;
-  if (count_ < kMaxOrder) ++count_;
+  if (count_ < kHistory) ++count_;
 }
 
 }  // namespace motiondb::format

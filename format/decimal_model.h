@@ -49,11 +49,16 @@ int64_t RescaleDecimal(int64_t k, int from, int to);
 //   order 0: 0 (k itself is stored; for noise-like channels)
 //   order 1: the previous k (steps; slow channels)
 //   order 2: 2*k[-1] - k[-2], linear extrapolation (smooth motion at 30-120 fps)
+//   order 3: k[-1] + 3/4 * (k[-1] - k[-2]), damped extrapolation: between 1
+//            and 2 for channels whose velocity changes within a few frames
+//            (captures sampled at 30 fps); 3/4 is exact in integer arithmetic
+// The encoder tries every order per channel and chunk and keeps the cheapest.
 // History is kept at the exponent of the latest value and rescaled when the
 // exponent changes (a "%g" channel crossing a power of ten).
 class DecimalPredictor {
  public:
-  static constexpr int kMaxOrder = 2;
+  static constexpr int kMaxOrder = 3;
+  static constexpr int kHistory = 2;  // values the predictors look back
   explicit DecimalPredictor(int order) : order_(order) {}
 
   int64_t Predict(int d) const;
@@ -61,7 +66,7 @@ class DecimalPredictor {
 
  private:
   int order_;
-  int count_ = 0;  // values in the history, up to kMaxOrder
+  int count_ = 0;  // values in the history, up to kHistory
   int d_ = 0;      // exponent of last_ and before_last_
   int64_t last_ = 0;
   int64_t before_last_ = 0;

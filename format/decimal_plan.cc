@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "format/decimal_model.h"
-#include "format/varint.h"
+#include "format/varint.h"  // ZigZagEncode
 
 namespace motiondb::format {
 namespace {
@@ -22,11 +22,15 @@ constexpr int64_t kMaxK = 1'000'000'000'000'000;
 // couple (trailing zeros dropped by the shortest form).
 constexpr size_t kCandidatesPerRule = 3;
 
-// Cost estimate of an escape: its exponent byte plus 4 bytes of float bits;
-// of an exponent change: one byte zstd cannot remove (unchanged exponents
-// form runs it compresses to nearly nothing).
-constexpr uint64_t kEscapeCost = 5;
-constexpr uint64_t kExponentChangeCost = 1;
+// Cost estimates, in bits. A residual costs its bit length (the bits stored
+// plus the implied leading 1 standing in for its length symbol, which zstd's
+// Huffman stage codes in a few bits) plus kLengthSymbolBits for the rest of
+// that symbol; an escape its length symbol and 32 bits of float; an exponent
+// change one byte zstd cannot remove (unchanged exponents form runs it
+// compresses to nearly nothing).
+constexpr uint64_t kLengthSymbolBits = 2;
+constexpr uint64_t kEscapeBits = 8 + 32;
+constexpr uint64_t kExponentChangeBits = 8;
 
 enum class RuleKind { kFixedDecimals, kSignificantDigits };
 struct Rule {
@@ -90,20 +94,20 @@ std::vector<DecimalValue> ApplyRule(const std::vector<Analyzed>& column, Rule ru
   return out;
 }
 
-// Estimated bytes of `values` with predictor `order` (same walk as the writer).
+// Estimated bits of `values` with predictor `order` (same walk as the writer).
 uint64_t Cost(const std::vector<DecimalValue>& values, int order) {
   DecimalPredictor predictor(order);
   uint64_t cost = 0;
   int previous_d = 0;
   for (const DecimalValue& v : values) {
     if (v.escaped) {
-      cost += kEscapeCost;
+      cost += kEscapeBits;
       continue;
     }
     const uint64_t residual =
         static_cast<uint64_t>(v.k) - static_cast<uint64_t>(predictor.Predict(v.d));
-    cost += VarintLength(ZigZagEncode(static_cast<int64_t>(residual)));
-    if (v.d != previous_d) cost += kExponentChangeCost;
+    cost += std::bit_width(ZigZagEncode(static_cast<int64_t>(residual))) + kLengthSymbolBits;
+    if (v.d != previous_d) cost += kExponentChangeBits;
     previous_d = v.d;
     predictor.Push(v.k, v.d);
   }
@@ -153,10 +157,10 @@ std::optional<DecimalPlan> PlanDecimalChannel(std::span<const float> column) {
     if (escapes == values.size()) continue;
     for (int order = 0; order <= DecimalPredictor::kMaxOrder; ++order) {
       const uint64_t cost = Cost(values, order);
-      if (best && cost >= best->cost_bytes) continue;
+      if (best && cost >= best->cost_bits) continue;
       if (!best) best.emplace();
       best->order = order;
-      best->cost_bytes = cost;
+      best->cost_bits = cost;
       best->escapes = escapes;
       best->values = values;
     }

@@ -27,7 +27,7 @@ struct DecimalValue {
 struct DecimalPlan {
   std::vector<DecimalValue> values;  // one per frame
   int order = 2;                     // DecimalPredictor order
-  uint64_t cost_bytes = 0;           // estimated stored bytes before zstd
+  uint64_t cost_bits = 0;            // estimated stored size after zstd
   uint64_t escapes = 0;
 };
 

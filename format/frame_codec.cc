@@ -11,12 +11,13 @@ namespace motiondb::format {
 namespace {
 
 // The largest payload `values` values in `channels` channels can need: per
-// value at most an exponent byte and a 10-byte varint (decimal) or 4 raw bytes,
-// and an escape never comes with a varint (1 + 4); per channel at most a
-// 5-byte descriptor; plus the residual-size varint. A declared size above this
-// is corrupt, and it bounds the allocation before decompression.
+// decimal value an exponent byte, a length byte and at most 63 residual bits
+// (or 4 escape bytes instead of the bits), per raw value 4 bytes; per channel
+// a 5-byte descriptor and a partial byte of bits; plus the bits-size varint.
+// A declared size above this is corrupt, and it bounds the allocation before
+// decompression.
 uint64_t MaxPayloadBytes(uint64_t values, uint64_t channels) {
-  return values * (1 + kMaxVarint64Bytes) + channels * 5 + kMaxVarint64Bytes;
+  return values * (2 + 8) + channels * (5 + 1) + kMaxVarint64Bytes;
 }
 
 // The chunk's own checksum: the low 32 bits of XXH3-64 of every byte before
@@ -50,9 +51,10 @@ std::string AssemblePayload(std::span<const float> values, uint32_t frame_count,
     EncodeChannel(column, &streams, stats);
   }
   std::string payload = std::move(streams.descriptors);
-  PutVarint64(&payload, streams.residuals.size());
+  PutVarint64(&payload, streams.bits.size());
   payload += streams.exponents;
-  payload += streams.residuals;
+  payload += streams.lengths;
+  payload += streams.bits;
   payload += streams.raw;
   payload += streams.escapes;
   return payload;
