@@ -1,0 +1,109 @@
+// Database: one motiondb database — a directory holding one LMDB environment.
+//
+//   std::unique_ptr<motiondb::Database> db;
+//   motiondb::OpenOptions open;  open.create_if_missing = true;
+//   motiondb::Status s = motiondb::Database::Open("captures.mdb", open, &db);
+//   motiondb::Motion m;  ...  (motiondb reads BVH and ASF/AMC: see ImportFile)
+//   motiondb::IngestResult r;
+//   s = db->Ingest(m, {.name = "walk_01.bvh"}, &r);
+//
+// Every write (ingest, remove) is one LMDB transaction: it commits whole or not
+// at all, even if the process is killed mid-way. The map grows by itself.
+//
+// Thread safety: a Database may be shared by any number of threads; reads run
+// in parallel, writes are serialized (also across processes: many processes may
+// open the same database, one writes at a time).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "motiondb/motion.h"
+#include "motiondb/options.h"
+#include "motiondb/status.h"
+#include "motiondb/transaction.h"
+
+namespace motiondb {
+
+struct IngestResult {
+  uint64_t id = 0;            // the new sequence, or the one it duplicates
+  bool duplicate = false;     // identical content was already stored: nothing written
+  std::string duplicate_name; // the stored sequence's name when duplicate
+};
+
+struct TableStats {
+  std::string name;
+  uint64_t entries = 0;
+  uint64_t bytes = 0;  // pages in use * page size
+};
+
+struct DatabaseStats {
+  uint32_t format_version = 0;
+  uint64_t sequences = 0;
+  uint64_t skeletons = 0;
+  uint64_t frames = 0;
+  uint64_t raw_frame_bytes = 0;     // frames as float32
+  uint64_t stored_frame_bytes = 0;  // their frame chunk records
+  uint64_t file_bytes = 0;          // data.mdb on disk
+  uint64_t map_bytes = 0;           // current LMDB map size
+  std::vector<TableStats> tables;
+};
+
+struct VerifyReport {
+  uint64_t records = 0;
+  std::vector<std::string> problems;  // one line each; empty when clean
+  bool ok() const { return problems.empty(); }
+};
+
+class Database {
+ public:
+  // Opens the database in directory `path`. NotFound when there is none (and
+  // !create_if_missing); NotSupported for a newer format or a directory that is
+  // not a motiondb database; Corruption when its metadata fails verification.
+  static Status Open(const std::filesystem::path& path, const OpenOptions& options,
+                     std::unique_ptr<Database>* out);
+  ~Database();
+  Database(const Database&) = delete;
+  Database& operator=(const Database&) = delete;
+
+  // A read transaction (see transaction.h).
+  Status BeginSnapshot(std::unique_ptr<Snapshot>* out) const;
+
+  // Stores `motion` under options.name in one transaction. When an identical
+  // capture (same skeleton, frame time and values) is already stored, writes
+  // nothing and reports it in *result. AlreadyExists when the name is taken by
+  // different content; InvalidArgument for an inconsistent Motion.
+  Status Ingest(const Motion& motion, const IngestOptions& options, IngestResult* result);
+
+  // Deletes a sequence (by decimal id or name) and everything derived from it.
+  Status Remove(std::string_view id_or_name);
+
+  // Convenience wrappers, each in its own snapshot.
+  Status List(std::vector<SequenceInfo>* out) const;
+  Status Find(std::string_view id_or_name, SequenceInfo* out) const;
+  Status ReadMotion(uint64_t id, uint32_t begin, uint32_t end, Motion* out) const;
+
+  // Counts and sizes (`motiondb stat`).
+  Status Stat(DatabaseStats* out) const;
+  // Checks every record: envelopes, checksums, schemas, references and counts
+  // (`motiondb verify`). Returns OK when it could run; findings are in *report.
+  Status Verify(VerifyReport* report) const;
+  // Calls `line` with every record as one JSON object per line (`motiondb dump`).
+  Status Dump(const std::function<void(const std::string&)>& line) const;
+
+  const std::filesystem::path& path() const;
+
+  struct Impl;
+  Impl& impl() const { return *impl_; }
+
+ private:
+  explicit Database(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace motiondb

@@ -1,0 +1,97 @@
+#include "engine/ingest/bulk_ingest.h"
+
+#include <glob.h>
+
+#include <algorithm>
+#include <chrono>
+#include <system_error>
+
+namespace motiondb::ingest {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void PlanDirectory(const fs::path& dir, std::vector<PlannedFile>* out) {
+  std::vector<PlannedFile> found;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
+       !ec && it != fs::end(it); it.increment(ec)) {
+    if (!it->is_regular_file(ec) || !io::IsCaptureFile(it->path())) continue;
+    found.push_back({it->path(), it->path().lexically_relative(dir).generic_string()});
+  }
+  std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+  out->insert(out->end(), found.begin(), found.end());
+}
+
+Status PlanGlob(const std::string& pattern, std::vector<PlannedFile>* out) {
+  glob_t g{};
+  int rc = glob(pattern.c_str(), 0, nullptr, &g);
+  if (rc != 0) {
+    globfree(&g);
+    return Status::NotFound(pattern + ": no such file or directory");
+  }
+  for (size_t i = 0; i < g.gl_pathc; ++i) {
+    fs::path p(g.gl_pathv[i]);
+    if (fs::is_directory(p)) PlanDirectory(p, out);
+    else if (io::IsCaptureFile(p)) out->push_back({p, p.filename().string()});
+  }
+  globfree(&g);
+  return Status::OK();
+}
+
+}  // namespace
+
+Status PlanPaths(const std::vector<std::string>& paths, std::vector<PlannedFile>* out) {
+  out->clear();
+  for (const std::string& arg : paths) {
+    std::error_code ec;
+    fs::path p(arg);
+    if (fs::is_directory(p, ec)) PlanDirectory(p, out);
+    else if (fs::is_regular_file(p, ec)) out->push_back({p, p.filename().string()});
+    else MOTIONDB_RETURN_IF_ERROR(PlanGlob(arg, out));
+  }
+  return Status::OK();
+}
+
+Status IngestFiles(Database& db, const std::vector<PlannedFile>& files, const BulkOptions& options,
+                   const ProgressFn& progress, BulkSummary* summary) {
+  *summary = BulkSummary();
+  const auto start = std::chrono::steady_clock::now();
+  Status first_failure;
+  for (size_t i = 0; i < files.size(); ++i) {
+    FileOutcome outcome;
+    outcome.file = &files[i];
+    std::error_code ec;
+    outcome.bytes = fs::file_size(files[i].path, ec);
+    Motion motion;
+    outcome.status = io::ImportFile(files[i].path, options.import, &motion);
+    if (outcome.status.ok()) {
+      IngestOptions ingest;
+      ingest.name = files[i].name;
+      ingest.source_path = files[i].path.string();
+      if (options.labels)
+        if (const Tags* t = options.labels->find(files[i].name)) ingest.tags = *t;
+      ingest.tags.insert(ingest.tags.end(), options.tags.begin(), options.tags.end());
+      outcome.frames = motion.frame_count;
+      // Database::Ingest names the sequence in its errors; name the file too.
+      outcome.status = db.Ingest(motion, ingest, &outcome.result);
+      if (!outcome.status.ok()) outcome.status = outcome.status.WithContext(files[i].path.string());
+    }
+    if (!outcome.status.ok()) {
+      ++summary->failed;
+      if (first_failure.ok()) first_failure = outcome.status;
+    } else if (outcome.result.duplicate) {
+      ++summary->duplicates;
+    } else {
+      ++summary->ingested;
+      summary->frames += outcome.frames;
+      summary->bytes += outcome.bytes;
+    }
+    if (progress) progress(outcome, i + 1, files.size());
+  }
+  summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return first_failure;
+}
+
+}  // namespace motiondb::ingest

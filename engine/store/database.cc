@@ -1,0 +1,144 @@
+// Database and Snapshot: opening, snapshots and the read-side wrappers.
+#include "motiondb/database.h"
+
+#include <chrono>
+#include <filesystem>
+
+#include "engine/store/catalog.h"
+#include "engine/store/database_impl.h"
+#include "engine/store/frame_store.h"
+#include "format/keys.h"
+
+namespace motiondb {
+
+namespace {
+
+int64_t NowUnixMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// Writes the metadata record of a new database (in the same transaction that
+// finds it missing, so two processes creating one database agree).
+Status InitializeIfEmpty(store::Env& env, bool* created) {
+  return env.Write([&](store::WriteTxn& txn) {
+    std::string_view existing;
+    Status s = txn.Get(store::Table::kMeta, format::kMetaKey, &existing);
+    *created = s.IsNotFound();
+    if (!*created) return s;
+    store::Meta meta;
+    meta.library_version = MOTIONDB_VERSION_STRING;
+    meta.created_unix_ms = NowUnixMs();
+    meta.chunk_frames = store::kDefaultChunkFrames;
+    return txn.Put(store::Table::kMeta, format::kMetaKey, store::EncodeMeta(meta));
+  });
+}
+
+}  // namespace
+
+std::string_view SequenceInfo::tag(std::string_view key) const {
+  for (const auto& [k, v] : tags)
+    if (k == key) return v;
+  return {};
+}
+
+Database::Database(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Database::~Database() = default;
+
+const std::filesystem::path& Database::path() const { return impl_->path; }
+
+Status Database::Open(const std::filesystem::path& path, const OpenOptions& options,
+                      std::unique_ptr<Database>* out) {
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  std::error_code ec;
+  const bool existed = std::filesystem::exists(path / "data.mdb", ec);
+  if (existed && options.error_if_exists) return Status::AlreadyExists(path.string() + ": database exists");
+  if (!existed && !options.create_if_missing) {
+    if (std::filesystem::is_directory(path, ec))
+      return Status::NotSupported(path.string() + ": not a motiondb database (no data.mdb)");
+    return Status::NotFound(path.string() + ": no such database");
+  }
+  store::EnvOptions env_options;
+  env_options.create_if_missing = options.create_if_missing;
+  env_options.read_only = options.read_only;
+  MOTIONDB_RETURN_IF_ERROR(store::Env::Open(path.string(), env_options, &impl->env).WithContext(path.string()));
+  if (!options.read_only && options.create_if_missing) {
+    bool created = false;
+    MOTIONDB_RETURN_IF_ERROR(InitializeIfEmpty(*impl->env, &created).WithContext(path.string()));
+  }
+  std::unique_ptr<store::ReadTxn> txn;
+  MOTIONDB_RETURN_IF_ERROR(impl->env->BeginRead(&txn));
+  MOTIONDB_RETURN_IF_ERROR(store::LoadMeta(*txn, &impl->meta).WithContext(path.string()));
+  txn.reset();
+  if (impl->meta.format_version > store::kFormatVersion)
+    return Status::NotSupported(path.string() + ": database format version " +
+                                std::to_string(impl->meta.format_version) +
+                                " is newer than this motiondb supports (" +
+                                std::to_string(store::kFormatVersion) + ")");
+  if (impl->meta.format_version < 1)
+    return Status::NotSupported(path.string() + ": unknown database format version " +
+                                std::to_string(impl->meta.format_version));
+  out->reset(new Database(std::move(impl)));
+  return Status::OK();
+}
+
+Status Database::BeginSnapshot(std::unique_ptr<Snapshot>* out) const {
+  std::unique_ptr<store::ReadTxn> txn;
+  MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
+  out->reset(new Snapshot(this, std::move(txn)));
+  return Status::OK();
+}
+
+Status Database::List(std::vector<SequenceInfo>* out) const {
+  std::unique_ptr<Snapshot> snap;
+  MOTIONDB_RETURN_IF_ERROR(BeginSnapshot(&snap));
+  return snap->List(out);
+}
+
+Status Database::Find(std::string_view id_or_name, SequenceInfo* out) const {
+  std::unique_ptr<Snapshot> snap;
+  MOTIONDB_RETURN_IF_ERROR(BeginSnapshot(&snap));
+  return snap->Find(id_or_name, out);
+}
+
+Status Database::ReadMotion(uint64_t id, uint32_t begin, uint32_t end, Motion* out) const {
+  std::unique_ptr<Snapshot> snap;
+  MOTIONDB_RETURN_IF_ERROR(BeginSnapshot(&snap));
+  return snap->ReadMotion(id, begin, end, out);
+}
+
+// ---- Snapshot ----
+
+Snapshot::Snapshot(const Database* db, std::unique_ptr<store::ReadTxn> txn)
+    : db_(db), txn_(std::move(txn)) {}
+Snapshot::~Snapshot() = default;
+
+Status Snapshot::List(std::vector<SequenceInfo>* out) const {
+  std::vector<store::SequenceRow> rows;
+  MOTIONDB_RETURN_IF_ERROR(store::ListSequences(*txn_, &rows));
+  out->clear();
+  for (auto& r : rows) out->push_back(std::move(r.info));
+  return Status::OK();
+}
+
+Status Snapshot::Find(std::string_view id_or_name, SequenceInfo* out) const {
+  store::SequenceRow row;
+  MOTIONDB_RETURN_IF_ERROR(store::FindSequence(*txn_, id_or_name, &row));
+  *out = std::move(row.info);
+  return Status::OK();
+}
+
+Status Snapshot::ReadMotion(uint64_t id, uint32_t begin, uint32_t end, Motion* out) const {
+  store::SequenceRow row;
+  MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(*txn_, id, &row));
+  end = std::min(end, row.info.frame_count);
+  if (begin > end || (begin == end && begin != 0 && begin >= row.info.frame_count))
+    return Status::InvalidArgument("frames " + std::to_string(begin) + ":" + std::to_string(end) +
+                                   " are outside sequence " + std::to_string(id) + " (" +
+                                   std::to_string(row.info.frame_count) + " frames)");
+  return store::LoadMotion(*txn_, row, begin, end, out);
+}
+
+}  // namespace motiondb

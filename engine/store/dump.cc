@@ -1,0 +1,168 @@
+// Database::Dump: every record as one JSON object per line (`motiondb dump`).
+// The first line is a header naming the dump version; a record that fails to
+// decode is dumped as {"table", "key_hex", "error"} and the dump goes on.
+#include <charconv>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+
+#include "engine/store/catalog.h"
+#include "engine/store/database_impl.h"
+#include "engine/store/frame_store.h"
+#include "format/keys.h"
+#include "motiondb/database.h"
+
+namespace motiondb {
+
+namespace {
+
+using format::RecordType;
+using json = nlohmann::json;
+using store::Table;
+
+// The double whose shortest decimal form is the float's shortest form, so the
+// JSON shows "93.984", not "93.98400115966797", and reads back as the same float.
+double ShortestAsDouble(float v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  *r.ptr = '\0';
+  return std::strtod(buf, nullptr);
+}
+
+std::string Hex(std::string_view bytes) {
+  static const char* kHex = "0123456789abcdef";
+  std::string out;
+  for (unsigned char c : bytes) {
+    out.push_back(kHex[c >> 4]);
+    out.push_back(kHex[c & 15]);
+  }
+  return out;
+}
+
+json TagsJson(const Tags& tags) {
+  json out = json::object();
+  for (const auto& [k, v] : tags) out[k] = v;
+  return out;
+}
+
+json SkeletonJson(uint64_t id, const Skeleton& s) {
+  json joints = json::array();
+  for (const Joint& j : s.joints) {
+    json jj = {{"name", j.name}, {"parent", j.parent}, {"offset", j.offset}};
+    json channels = json::array();
+    for (Channel c : j.channels) channels.push_back(ChannelName(c));
+    jj["channels"] = channels;
+    if (j.axis != std::array<double, 3>{}) jj["axis"] = {{"angles", j.axis}, {"order", j.axis_order}};
+    if (j.end_site) jj["end_site"] = *j.end_site;
+    joints.push_back(jj);
+  }
+  return {{"table", "skeletons"}, {"id", id}, {"name", s.name}, {"angles_in_radians", s.angles_in_radians},
+          {"length_unit", s.length_unit}, {"joints", joints}};
+}
+
+json SequenceJson(const store::SequenceRow& r) {
+  const SequenceInfo& i = r.info;
+  return {{"table", "sequences"}, {"id", i.id}, {"name", i.name}, {"skeleton", i.skeleton_id},
+          {"source_format", static_cast<int>(i.source)}, {"frame_time", i.frame_time},
+          {"frames", i.frame_count}, {"channels", i.channel_count}, {"chunk_frames", r.chunk_frames},
+          {"chunks", r.chunk_count}, {"content_hash", Hex(format::IdKey(i.content_hash))},
+          {"tags", TagsJson(i.tags)}, {"source_path", i.source_path},
+          {"ingested_unix_ms", i.ingested_unix_ms}, {"stored_bytes", i.stored_bytes}};
+}
+
+class Dumper {
+ public:
+  Dumper(const store::Txn& txn, const std::function<void(const std::string&)>& line)
+      : txn_(txn), line_(line) {}
+
+  Status Run() {
+    store::Meta meta;
+    Status s = store::LoadMeta(txn_, &meta);
+    line_(json{{"motiondb_dump", 1}, {"format_version", s.ok() ? meta.format_version : 0}}.dump());
+    if (!s.ok()) return Error(Table::kMeta, format::kMetaKey, s), Status::OK();
+    line_(json{{"table", "meta"}, {"magic", store::kMagic}, {"format_version", meta.format_version},
+               {"library_version", meta.library_version}, {"created_unix_ms", meta.created_unix_ms},
+               {"next_sequence_id", meta.next_sequence_id}, {"next_skeleton_id", meta.next_skeleton_id},
+               {"chunk_frames", meta.chunk_frames}, {"params", TagsJson(meta.params)}}
+              .dump());
+    MOTIONDB_RETURN_IF_ERROR(Each(Table::kSkeletons, [&](std::string_view k, std::string_view v) {
+      uint64_t id;
+      Skeleton sk;
+      Status st = store::DecodeSkeleton(k, v, &id, &sk);
+      return st.ok() ? (line_(SkeletonJson(id, sk).dump()), st) : st;
+    }));
+    MOTIONDB_RETURN_IF_ERROR(Refs(Table::kSkeletonHashes, RecordType::kSkeletonHashRef));
+    MOTIONDB_RETURN_IF_ERROR(Each(Table::kSequences, [&](std::string_view k, std::string_view v) {
+      store::SequenceRow row;
+      Status st = store::DecodeSequence(k, v, &row);
+      if (st.ok()) {
+        line_(SequenceJson(row).dump());
+        sequences_[row.info.id] = row;
+      }
+      return st;
+    }));
+    MOTIONDB_RETURN_IF_ERROR(Refs(Table::kNames, RecordType::kNameRef));
+    MOTIONDB_RETURN_IF_ERROR(Refs(Table::kHashes, RecordType::kHashRef));
+    return Each(Table::kFrames, [&](std::string_view k, std::string_view v) { return Chunk(k, v); });
+  }
+
+ private:
+  void Error(Table t, std::string_view key, const Status& s) {
+    line_(json{{"table", store::TableName(t)}, {"key_hex", Hex(key)}, {"error", s.message()}}.dump());
+  }
+
+  Status Each(Table t, const std::function<Status(std::string_view, std::string_view)>& fn) {
+    return txn_.Scan(t, "", [&](std::string_view k, std::string_view v) {
+      Status s = fn(k, v);
+      if (!s.ok()) Error(t, k, s);
+      return true;
+    });
+  }
+
+  Status Refs(Table t, RecordType type) {
+    return Each(t, [&](std::string_view k, std::string_view v) {
+      uint64_t id;
+      Status s = store::DecodeIdRef(type, k, v, &id);
+      if (s.ok()) {
+        json j = {{"table", store::TableName(t)}, {"id", id}};
+        if (t == Table::kNames) j["name"] = std::string(k); else j["key_hex"] = Hex(k);
+        line_(j.dump());
+      }
+      return s;
+    });
+  }
+
+  Status Chunk(std::string_view k, std::string_view v) {
+    store::FrameChunk chunk;
+    MOTIONDB_RETURN_IF_ERROR(store::DecodeFrameChunk(k, v, &scratch_, &chunk));
+    auto it = sequences_.find(chunk.sequence_id);
+    if (it == sequences_.end()) return Status::Corruption("frame chunk of a missing sequence");
+    std::vector<float> values;
+    MOTIONDB_RETURN_IF_ERROR(store::DecodeChunk(chunk, it->second, chunk.chunk_index, &values));
+    json frames = json::array();
+    for (uint32_t f = 0; f < chunk.frame_count; ++f) {
+      json row = json::array();
+      for (uint32_t c = 0; c < chunk.channel_count; ++c)
+        row.push_back(ShortestAsDouble(values[static_cast<size_t>(f) * chunk.channel_count + c]));
+      frames.push_back(std::move(row));
+    }
+    line_(json{{"table", "frames"}, {"sequence", chunk.sequence_id}, {"chunk", chunk.chunk_index},
+               {"first_frame", chunk.first_frame}, {"values", frames}}
+              .dump());
+    return Status::OK();
+  }
+
+  const store::Txn& txn_;
+  const std::function<void(const std::string&)>& line_;
+  std::map<uint64_t, store::SequenceRow> sequences_;
+  std::string scratch_;
+};
+
+}  // namespace
+
+Status Database::Dump(const std::function<void(const std::string&)>& line) const {
+  std::unique_ptr<store::ReadTxn> txn;
+  MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
+  return Dumper(*txn, line).Run();
+}
+
+}  // namespace motiondb

@@ -1,0 +1,146 @@
+// Database::Ingest and Database::Remove: each is one write transaction.
+//
+// Ingest does its CPU work (validation, content hash, frame encoding) before it
+// opens the write transaction, so the writer lock is held only for the puts.
+#include <chrono>
+#include <cmath>
+
+#include "engine/store/catalog.h"
+#include "engine/store/database_impl.h"
+#include "engine/store/frame_store.h"
+#include "format/keys.h"
+#include "motiondb/database.h"
+
+namespace motiondb {
+
+namespace {
+
+using format::RecordType;
+using store::Table;
+
+Status ValidateMotion(const Motion& m) {
+  if (m.skeleton.joints.empty()) return Status::InvalidArgument("motion has no joints");
+  for (size_t j = 0; j < m.skeleton.joints.size(); ++j) {
+    const int32_t parent = m.skeleton.joints[j].parent;
+    if ((j == 0) != (parent < 0) || parent >= static_cast<int32_t>(j))
+      return Status::InvalidArgument("joint '" + m.skeleton.joints[j].name + "' has a bad parent");
+  }
+  if (!(m.frame_time > 0) || !std::isfinite(m.frame_time))
+    return Status::InvalidArgument("frame time must be positive");
+  if (m.values.size() != static_cast<size_t>(m.frame_count) * m.channel_count())
+    return Status::InvalidArgument("motion holds " + std::to_string(m.values.size()) + " values, expected " +
+                                   std::to_string(static_cast<size_t>(m.frame_count) * m.channel_count()));
+  for (float v : m.values)
+    if (!std::isfinite(v)) return Status::InvalidArgument("motion holds a non-finite value");
+  return Status::OK();
+}
+
+// Finds the stored skeleton equal to `skeleton`, or stores it under a new id.
+Status InternSkeleton(store::WriteTxn& txn, store::Meta& meta, const Skeleton& skeleton, uint64_t* id) {
+  const std::string hash_key = format::IdKey(store::SkeletonHash(skeleton));
+  std::string_view value;
+  Status s = txn.Get(Table::kSkeletonHashes, hash_key, &value);
+  if (s.ok()) return store::DecodeIdRef(RecordType::kSkeletonHashRef, hash_key, value, id);
+  if (!s.IsNotFound()) return s;
+  *id = meta.next_skeleton_id++;
+  const std::string key = format::IdKey(*id);
+  MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kSkeletons, key, store::EncodeSkeleton(*id, skeleton, key)));
+  return txn.Put(Table::kSkeletonHashes, hash_key,
+                 store::EncodeIdRef(RecordType::kSkeletonHashRef, *id, hash_key));
+}
+
+}  // namespace
+
+Status Database::Ingest(const Motion& motion, const IngestOptions& options, IngestResult* result) {
+  if (options.name.empty()) return Status::InvalidArgument("a sequence needs a name");
+  if (options.name.size() > 400) return Status::InvalidArgument("sequence name longer than 400 bytes");
+  MOTIONDB_RETURN_IF_ERROR(ValidateMotion(motion).WithContext(options.name));
+
+  const uint64_t content_hash = store::ContentHash(motion);
+  const uint32_t chunk_frames = impl_->meta.chunk_frames;
+  std::vector<std::string> chunks;
+  MOTIONDB_RETURN_IF_ERROR(store::EncodeChunks(motion.values, motion.frame_count,
+                                               static_cast<uint32_t>(motion.channel_count()), chunk_frames,
+                                               &chunks));
+  const int64_t now_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                             std::chrono::system_clock::now().time_since_epoch())
+                             .count();
+
+  return impl_->env->Write([&](store::WriteTxn& txn) -> Status {
+    *result = IngestResult();
+    const std::string hash_key = format::IdKey(content_hash);
+    std::string_view value;
+    Status s = txn.Get(Table::kHashes, hash_key, &value);
+    if (s.ok()) {
+      // Identical content: report the stored sequence, write nothing.
+      uint64_t id = 0;
+      MOTIONDB_RETURN_IF_ERROR(store::DecodeIdRef(RecordType::kHashRef, hash_key, value, &id));
+      store::SequenceRow existing;
+      MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, id, &existing));
+      result->id = id;
+      result->duplicate = true;
+      result->duplicate_name = existing.info.name;
+      return Status::OK();
+    }
+    if (!s.IsNotFound()) return s;
+    s = txn.Get(Table::kNames, options.name, &value);
+    if (s.ok()) return Status::AlreadyExists(options.name + ": a different capture is stored under this name");
+    if (!s.IsNotFound()) return s;
+
+    store::Meta meta;
+    MOTIONDB_RETURN_IF_ERROR(store::LoadMeta(txn, &meta));
+    store::SequenceRow row;
+    SequenceInfo& info = row.info;
+    MOTIONDB_RETURN_IF_ERROR(InternSkeleton(txn, meta, motion.skeleton, &info.skeleton_id));
+    info.id = meta.next_sequence_id++;
+    info.name = options.name;
+    info.frame_count = motion.frame_count;
+    info.frame_time = motion.frame_time;
+    info.joint_count = static_cast<uint32_t>(motion.skeleton.joints.size());
+    info.channel_count = static_cast<uint32_t>(motion.channel_count());
+    info.source = motion.source;
+    info.tags = options.tags;
+    info.content_hash = content_hash;
+    info.source_path = options.source_path;
+    info.ingested_unix_ms = now_ms;
+    row.chunk_frames = chunk_frames;
+    row.chunk_count = static_cast<uint32_t>(chunks.size());
+
+    for (uint32_t c = 0; c < chunks.size(); ++c) {
+      store::FrameChunk chunk;
+      chunk.sequence_id = info.id;
+      chunk.chunk_index = c;
+      chunk.first_frame = c * chunk_frames;
+      chunk.frame_count = std::min(chunk_frames, motion.frame_count - chunk.first_frame);
+      chunk.channel_count = info.channel_count;
+      chunk.data = chunks[c];
+      const std::string key = format::ChunkKey(info.id, c);
+      const std::string sealed = store::EncodeFrameChunk(chunk, key);
+      info.stored_bytes += sealed.size();
+      MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kFrames, key, sealed));
+    }
+    const std::string key = format::IdKey(info.id);
+    MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kSequences, key, store::EncodeSequence(row, key)));
+    MOTIONDB_RETURN_IF_ERROR(
+        txn.Put(Table::kNames, info.name, store::EncodeIdRef(RecordType::kNameRef, info.id, info.name)));
+    MOTIONDB_RETURN_IF_ERROR(
+        txn.Put(Table::kHashes, hash_key, store::EncodeIdRef(RecordType::kHashRef, info.id, hash_key)));
+    MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kMeta, format::kMetaKey, store::EncodeMeta(meta)));
+    result->id = info.id;
+    return Status::OK();
+  });
+}
+
+Status Database::Remove(std::string_view id_or_name) {
+  return impl_->env->Write([&](store::WriteTxn& txn) -> Status {
+    store::SequenceRow row;
+    MOTIONDB_RETURN_IF_ERROR(store::FindSequence(txn, id_or_name, &row));
+    const uint64_t id = row.info.id;
+    MOTIONDB_RETURN_IF_ERROR(txn.DeletePrefix(Table::kFrames, format::IdKey(id)));
+    MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kSequences, format::IdKey(id)));
+    MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kNames, row.info.name));
+    return txn.Delete(Table::kHashes, format::IdKey(row.info.content_hash));
+  });
+}
+
+}  // namespace motiondb

@@ -1,0 +1,54 @@
+// LMDB key encoding (format/FORMAT.md, "Keys"). Integers in keys are big-endian
+// so LMDB's byte-wise key order is numeric order: a cursor walks sequences by
+// id and a sequence's chunks in frame order.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace motiondb::format {
+
+inline void PutBigEndian64(std::string* out, uint64_t v) {
+  for (int shift = 56; shift >= 0; shift -= 8) out->push_back(static_cast<char>((v >> shift) & 0xff));
+}
+inline void PutBigEndian32(std::string* out, uint32_t v) {
+  for (int shift = 24; shift >= 0; shift -= 8) out->push_back(static_cast<char>((v >> shift) & 0xff));
+}
+inline uint64_t GetBigEndian(std::string_view bytes, size_t pos, size_t width) {
+  uint64_t v = 0;
+  for (size_t i = 0; i < width; ++i) v = (v << 8) | static_cast<uint8_t>(bytes[pos + i]);
+  return v;
+}
+
+// sequences/, skeletons/, hashes/: one 8-byte id or hash.
+inline std::string IdKey(uint64_t id) {
+  std::string k;
+  PutBigEndian64(&k, id);
+  return k;
+}
+inline std::optional<uint64_t> ParseIdKey(std::string_view key) {
+  if (key.size() != 8) return std::nullopt;
+  return GetBigEndian(key, 0, 8);
+}
+
+// frames/: sequence id then chunk index.
+inline std::string ChunkKey(uint64_t sequence_id, uint32_t chunk) {
+  std::string k = IdKey(sequence_id);
+  PutBigEndian32(&k, chunk);
+  return k;
+}
+struct ChunkKeyParts {
+  uint64_t sequence_id;
+  uint32_t chunk;
+};
+inline std::optional<ChunkKeyParts> ParseChunkKey(std::string_view key) {
+  if (key.size() != 12) return std::nullopt;
+  return ChunkKeyParts{GetBigEndian(key, 0, 8), static_cast<uint32_t>(GetBigEndian(key, 8, 4))};
+}
+
+// The one key of meta/.
+inline constexpr std::string_view kMetaKey = "db";
+
+}  // namespace motiondb::format

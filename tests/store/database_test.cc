@@ -1,0 +1,183 @@
+#include "motiondb/database.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "engine/store/database_impl.h"
+#include "engine/store/lmdb_env.h"
+#include "format/keys.h"
+#include "store/test_motion.h"
+#include "testing/test_env.h"
+
+namespace motiondb {
+namespace {
+
+using testing::MakeTestMotion;
+using testing::TempDir;
+
+std::unique_ptr<Database> CreateDb(const TempDir& dir) {
+  OpenOptions o;
+  o.create_if_missing = true;
+  std::unique_ptr<Database> db;
+  Status s = Database::Open(dir.path() / "db", o, &db);
+  EXPECT_TRUE(s.ok()) << s.ToString();
+  return db;
+}
+
+IngestResult MustIngest(Database& db, const Motion& m, const std::string& name) {
+  IngestResult r;
+  Status s = db.Ingest(m, testing::Named(name, {{"content", "walk"}}), &r);
+  EXPECT_TRUE(s.ok()) << s.ToString();
+  return r;
+}
+
+bool SameBits(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+TEST(Database, OpenMissingFailsUnlessCreating) {
+  TempDir dir;
+  std::unique_ptr<Database> db;
+  EXPECT_TRUE(Database::Open(dir.path() / "nope", {}, &db).IsNotFound());
+  EXPECT_TRUE(Database::Open(dir.path(), {}, &db).IsNotSupported());  // a directory, not a database
+  ASSERT_NE(CreateDb(dir), nullptr);
+  OpenOptions exclusive;
+  exclusive.create_if_missing = true;
+  exclusive.error_if_exists = true;
+  EXPECT_TRUE(Database::Open(dir.path() / "db", exclusive, &db).IsAlreadyExists());
+}
+
+TEST(Database, IngestThenReadGivesBackTheSameBits) {
+  TempDir dir;
+  auto db = CreateDb(dir);
+  // Longer than one chunk, so reads cross chunk boundaries.
+  Motion m = MakeTestMotion(2500, 7);
+  IngestResult r = MustIngest(*db, m, "walk_01.bvh");
+  EXPECT_FALSE(r.duplicate);
+
+  Motion back;
+  ASSERT_TRUE(db->ReadMotion(r.id, 0, UINT32_MAX, &back).ok());
+  EXPECT_EQ(back.frame_count, m.frame_count);
+  EXPECT_EQ(back.frame_time, m.frame_time);
+  EXPECT_TRUE(SameBits(back.values, m.values));
+  ASSERT_EQ(back.skeleton.joints.size(), 3u);
+  EXPECT_EQ(back.skeleton.joints[2].offset, m.skeleton.joints[2].offset);
+  EXPECT_EQ(back.skeleton.joints[2].end_site, m.skeleton.joints[2].end_site);
+
+  Motion part;
+  ASSERT_TRUE(db->ReadMotion(r.id, 1000, 1030, &part).ok());
+  ASSERT_EQ(part.frame_count, 30u);
+  const size_t c = m.channel_count();
+  EXPECT_EQ(std::memcmp(part.values.data(), m.values.data() + 1000 * c, 30 * c * sizeof(float)), 0);
+  EXPECT_TRUE(db->ReadMotion(r.id, 3000, 3010, &part).IsInvalidArgument());
+}
+
+TEST(Database, FindsByIdOrNameAndKeepsTags) {
+  TempDir dir;
+  auto db = CreateDb(dir);
+  IngestResult r = MustIngest(*db, MakeTestMotion(10), "a/b.bvh");
+  SequenceInfo info;
+  ASSERT_TRUE(db->Find("a/b.bvh", &info).ok());
+  EXPECT_EQ(info.id, r.id);
+  EXPECT_EQ(info.tag("content"), "walk");
+  ASSERT_TRUE(db->Find(std::to_string(r.id), &info).ok());
+  EXPECT_EQ(info.name, "a/b.bvh");
+  EXPECT_TRUE(db->Find("c.bvh", &info).IsNotFound());
+}
+
+TEST(Database, DetectsDuplicatesByContentAndRefusesTakenNames) {
+  TempDir dir;
+  auto db = CreateDb(dir);
+  IngestResult first = MustIngest(*db, MakeTestMotion(50, 1), "one.bvh");
+  IngestResult again;
+  ASSERT_TRUE(db->Ingest(MakeTestMotion(50, 1), testing::Named("copy.bvh"), &again).ok());
+  EXPECT_TRUE(again.duplicate);
+  EXPECT_EQ(again.id, first.id);
+  EXPECT_EQ(again.duplicate_name, "one.bvh");
+  EXPECT_TRUE(db->Ingest(MakeTestMotion(50, 2), testing::Named("one.bvh"), &again).IsAlreadyExists());
+  std::vector<SequenceInfo> list;
+  ASSERT_TRUE(db->List(&list).ok());
+  EXPECT_EQ(list.size(), 1u);
+}
+
+TEST(Database, SharesOneSkeletonRecordAcrossSequences) {
+  TempDir dir;
+  auto db = CreateDb(dir);
+  MustIngest(*db, MakeTestMotion(20, 1), "a.bvh");
+  MustIngest(*db, MakeTestMotion(20, 2), "b.bvh");
+  DatabaseStats st;
+  ASSERT_TRUE(db->Stat(&st).ok());
+  EXPECT_EQ(st.sequences, 2u);
+  EXPECT_EQ(st.skeletons, 1u);
+  EXPECT_EQ(st.frames, 40u);
+  EXPECT_GT(st.stored_frame_bytes, 0u);
+}
+
+TEST(Database, RefusesInconsistentMotions) {
+  TempDir dir;
+  auto db = CreateDb(dir);
+  IngestResult r;
+  Motion m = MakeTestMotion(10);
+  m.values.pop_back();
+  EXPECT_TRUE(db->Ingest(m, testing::Named("short.bvh"), &r).IsInvalidArgument());
+  m = MakeTestMotion(10);
+  m.values[3] = std::nanf("");
+  EXPECT_TRUE(db->Ingest(m, testing::Named("nan.bvh"), &r).IsInvalidArgument());
+  EXPECT_TRUE(db->Ingest(MakeTestMotion(10), testing::Named(""), &r).IsInvalidArgument());
+  DatabaseStats st;
+  ASSERT_TRUE(db->Stat(&st).ok());
+  EXPECT_EQ(st.sequences, 0u);
+}
+
+TEST(Database, RemoveDeletesEverythingAndVerifyStaysClean) {
+  TempDir dir;
+  auto db = CreateDb(dir);
+  MustIngest(*db, MakeTestMotion(1500, 1), "a.bvh");
+  IngestResult b = MustIngest(*db, MakeTestMotion(20, 2), "b.bvh");
+  ASSERT_TRUE(db->Remove("a.bvh").ok());
+  EXPECT_TRUE(db->Remove("a.bvh").IsNotFound());
+  std::vector<SequenceInfo> list;
+  ASSERT_TRUE(db->List(&list).ok());
+  ASSERT_EQ(list.size(), 1u);
+  EXPECT_EQ(list[0].id, b.id);
+  VerifyReport report;
+  ASSERT_TRUE(db->Verify(&report).ok());
+  EXPECT_TRUE(report.ok()) << report.problems[0];
+  // The removed capture can come back, under a new id.
+  IngestResult again = MustIngest(*db, MakeTestMotion(1500, 1), "a.bvh");
+  EXPECT_GT(again.id, b.id);
+}
+
+TEST(Database, ReopensWithItsData) {
+  TempDir dir;
+  uint64_t id;
+  {
+    auto db = CreateDb(dir);
+    id = MustIngest(*db, MakeTestMotion(40), "a.bvh").id;
+  }
+  std::unique_ptr<Database> db;
+  OpenOptions ro;
+  ro.read_only = true;
+  ASSERT_TRUE(Database::Open(dir.path() / "db", ro, &db).ok());
+  Motion m;
+  ASSERT_TRUE(db->ReadMotion(id, 0, UINT32_MAX, &m).ok());
+  EXPECT_TRUE(SameBits(m.values, MakeTestMotion(40).values));
+  IngestResult r;
+  EXPECT_FALSE(db->Ingest(MakeTestMotion(5, 9), testing::Named("b.bvh"), &r).ok());
+}
+
+TEST(Database, DumpWritesOneJsonObjectPerRecord) {
+  TempDir dir;
+  auto db = CreateDb(dir);
+  MustIngest(*db, MakeTestMotion(3), "a.bvh");
+  std::vector<std::string> lines;
+  ASSERT_TRUE(db->Dump([&](const std::string& l) { lines.push_back(l); }).ok());
+  // header, meta, skeleton, skeleton hash, sequence, name, hash, one chunk
+  ASSERT_EQ(lines.size(), 8u);
+  EXPECT_NE(lines[0].find("\"motiondb_dump\":1"), std::string::npos);
+  EXPECT_NE(lines.back().find("\"table\":\"frames\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace motiondb

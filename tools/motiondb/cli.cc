@@ -1,0 +1,80 @@
+#include "tools/motiondb/cli.h"
+
+#include <unistd.h>
+
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+namespace motiondb::cli {
+
+int Report(std::string_view command, const Status& status) {
+  if (status.ok()) return kExitOk;
+  std::cerr << "motiondb " << command << ": " << status.message() << "\n";
+  return kExitFailed;
+}
+
+Status OpenDatabase(const std::string& path, bool read_only, std::unique_ptr<Database>* db) {
+  OpenOptions options;
+  options.read_only = read_only;
+  return Database::Open(path, options, db);
+}
+
+Status ParseFrameRange(const std::string& text, uint32_t* begin, uint32_t* end) {
+  const size_t colon = text.find(':');
+  if (colon == std::string::npos) return Status::InvalidArgument("--frames wants A:B, got '" + text + "'");
+  auto parse = [](std::string_view s, uint32_t fallback, uint32_t* v) {
+    if (s.empty()) return (*v = fallback), true;
+    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), *v);
+    return ec == std::errc() && p == s.data() + s.size();
+  };
+  if (!parse(std::string_view(text).substr(0, colon), 0, begin) ||
+      !parse(std::string_view(text).substr(colon + 1), UINT32_MAX, end) || *begin > *end)
+    return Status::InvalidArgument("--frames wants A:B with 0 <= A <= B, got '" + text + "'");
+  return Status::OK();
+}
+
+ProgressBar::ProgressBar(std::string label) : label_(std::move(label)), enabled_(isatty(STDERR_FILENO)) {}
+ProgressBar::~ProgressBar() { Finish(); }
+
+void ProgressBar::Update(size_t done, size_t total, std::string_view detail) {
+  if (!enabled_ || total == 0) return;
+  const int64_t now = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          std::chrono::steady_clock::now().time_since_epoch())
+                          .count();
+  if (done < total && now - last_draw_ms_ < 100) return;  // 10 redraws a second is plenty
+  last_draw_ms_ = now;
+  constexpr int kWidth = 30;
+  const int filled = static_cast<int>(kWidth * done / total);
+  std::string bar(static_cast<size_t>(filled), '#');
+  bar.resize(kWidth, '.');
+  std::string tail(detail.substr(0, 40));
+  std::fprintf(stderr, "\r%s [%s] %zu/%zu %-40s", label_.c_str(), bar.c_str(), done, total, tail.c_str());
+  std::fflush(stderr);
+  drawn_ = true;
+}
+
+void ProgressBar::Finish() {
+  if (drawn_) std::fprintf(stderr, "\r\033[K");
+  drawn_ = false;
+}
+
+nlohmann::json SequenceJson(const SequenceInfo& info) {
+  nlohmann::json tags = nlohmann::json::object();
+  for (const auto& [k, v] : info.tags) tags[k] = v;
+  return {{"id", info.id},
+          {"name", info.name},
+          {"frames", info.frame_count},
+          {"fps", info.fps()},
+          {"frame_time", info.frame_time},
+          {"skeleton", info.skeleton_id},
+          {"joints", info.joint_count},
+          {"channels", info.channel_count},
+          {"format", info.source == SourceFormat::kBvh ? "bvh" : "asf/amc"},
+          {"tags", tags},
+          {"stored_bytes", info.stored_bytes},
+          {"source_path", info.source_path}};
+}
+
+}  // namespace motiondb::cli

@@ -1,0 +1,69 @@
+// Shared pieces of the `motiondb` subcommands: exit statuses, error output,
+// opening a database, a progress bar, JSON output.
+//
+// Exit status: 0 success, 1 a failed operation, 2 bad usage. Errors go to
+// stderr as one line "motiondb <command>: <message>".
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "motiondb/database.h"
+#include "motiondb/status.h"
+
+namespace motiondb::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailed = 1;
+inline constexpr int kExitUsage = 2;
+
+// What every subcommand's callback sets.
+struct Outcome {
+  int exit_code = kExitOk;
+};
+
+// Prints "motiondb <command>: <status message>" to stderr; returns the exit code
+// (2 for InvalidArgument raised by the command line itself is the caller's call).
+int Report(std::string_view command, const Status& status);
+
+// Opens an existing database (read-only when `read_only`).
+Status OpenDatabase(const std::string& path, bool read_only, std::unique_ptr<Database>* db);
+
+// Parses "A:B" (either side optional) into [begin, end).
+Status ParseFrameRange(const std::string& text, uint32_t* begin, uint32_t* end);
+
+// A one-line progress bar on stderr, drawn only when stderr is a terminal.
+class ProgressBar {
+ public:
+  explicit ProgressBar(std::string label);
+  ~ProgressBar();
+  void Update(size_t done, size_t total, std::string_view detail = {});
+  void Finish();
+
+ private:
+  std::string label_;
+  bool enabled_;
+  bool drawn_ = false;
+  int64_t last_draw_ms_ = 0;
+};
+
+// Registration of each subcommand (one file each).
+void AddInit(CLI::App& app, Outcome& out);
+void AddIngest(CLI::App& app, Outcome& out);
+void AddList(CLI::App& app, Outcome& out);
+void AddShow(CLI::App& app, Outcome& out);
+void AddExport(CLI::App& app, Outcome& out);
+void AddRemove(CLI::App& app, Outcome& out);
+void AddStat(CLI::App& app, Outcome& out);
+void AddDump(CLI::App& app, Outcome& out);
+void AddVerify(CLI::App& app, Outcome& out);
+void AddSynth(CLI::App& app, Outcome& out);
+void AddSkeleton(CLI::App& app, Outcome& out);
+
+// JSON of a sequence, shared by ls/show.
+nlohmann::json SequenceJson(const SequenceInfo& info);
+
+}  // namespace motiondb::cli

@@ -1,0 +1,32 @@
+// motiondb: the command-line tool. Each subcommand is a thin layer over library
+// calls (see tools/motiondb/cmd_*.cc); this file only wires them up.
+#include <iostream>
+
+#include "tools/motiondb/cli.h"
+
+int main(int argc, char** argv) {
+  using namespace motiondb::cli;
+  CLI::App app{"motiondb: an embedded database of human motion capture"};
+  app.set_version_flag("-V,--version", MOTIONDB_VERSION_STRING);
+  app.require_subcommand(1);
+  Outcome outcome;
+  AddInit(app, outcome);
+  AddIngest(app, outcome);
+  AddList(app, outcome);
+  AddShow(app, outcome);
+  AddExport(app, outcome);
+  AddRemove(app, outcome);
+  AddStat(app, outcome);
+  AddDump(app, outcome);
+  AddVerify(app, outcome);
+  AddSynth(app, outcome);
+  AddSkeleton(app, outcome);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version are "errors" with exit code 0.
+    int rc = app.exit(e);
+    return rc == 0 ? kExitOk : kExitUsage;
+  }
+  return outcome.exit_code;
+}
