@@ -14,3 +14,8 @@ target_link_libraries(qt_bench PRIVATE motiondb_pattern)
 add_executable(qt_accuracy qt_accuracy.cc)
 target_include_directories(qt_accuracy PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qt_accuracy PRIVATE motiondb_pattern)
+
+# ISOMAP segmentation time per node by sequence length (synthetic input).
+add_executable(segment_bench segment_bench.cc)
+target_include_directories(segment_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(segment_bench PRIVATE motiondb_segment)

@@ -1,0 +1,215 @@
+#include "engine/segment/curve_analysis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace motiondb::segment {
+
+namespace {
+
+// The median of `values` (the upper one for an even count); 0 when empty.
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  auto mid = values.begin() + values.size() / 2;
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
+// The highest speed met walking from `from` in direction `step` before the
+// speed drops below `floor`, at most `reach` frames away.
+double PeakTowards(const std::vector<double>& speed, int64_t from, int step, double floor,
+                   uint32_t reach) {
+  double peak = floor;
+  const int64_t n = static_cast<int64_t>(speed.size());
+  for (int64_t j = from + step, taken = 1; j >= 0 && j < n && taken <= reach; j += step, ++taken) {
+    if (speed[j] < floor) break;
+    peak = std::max(peak, speed[j]);
+  }
+  return peak;
+}
+
+// For a maximum of x at t (sign = +1; -1 for a minimum): the frame of the
+// nearest real opposite extreme in direction `step` — the running minimum once
+// x has climbed back by half of the excursion so far (smaller wiggles are noise
+// on the way down) — or where x passes x[t] again, at most `reach` frames away.
+int64_t OppositeExtreme(const Eigen::VectorXd& x, int64_t t, int step, double sign, uint32_t reach) {
+  int64_t best = t;
+  const int64_t n = x.size();
+  for (int64_t j = t + step, taken = 1; j >= 0 && j < n && taken <= reach; j += step, ++taken) {
+    const double depth = sign * (x[t] - x[j]);       // how far below x[t], for a maximum
+    const double deepest = sign * (x[t] - x[best]);
+    if (depth < 0 || depth < 0.5 * deepest) break;  // passed x[t], or climbed back halfway
+    if (depth > deepest) best = j;
+  }
+  return best;
+}
+
+// The extent of one axis over frames [first, last].
+double AxisRange(const Eigen::MatrixXd& curve, Eigen::Index axis, int64_t first, int64_t last) {
+  const auto span = curve.col(axis).segment(first, last - first + 1);
+  return span.maxCoeff() - span.minCoeff();
+}
+
+// Axes come in decreasing order of variance. When a lower (larger) axis moves
+// at least half as far over the same span, the extreme belongs to that larger
+// mode and is left to it: a round loop (a sine with its velocity, which is a
+// circle in feature space) then gets its cuts at the extremes of one fixed axis
+// in every cycle, instead of at whichever of two equal axes noise favours.
+bool LowerAxisDominates(const Eigen::MatrixXd& curve, Eigen::Index axis, int64_t first, int64_t last) {
+  const double own = AxisRange(curve, axis, first, last);
+  for (Eigen::Index lower = 0; lower < axis; ++lower) {
+    if (AxisRange(curve, lower, first, last) >= 0.5 * own) return true;
+  }
+  return false;
+}
+
+// Length of the curve from frame `first` to `last`, measured with chords of
+// `stride` frames (and a shorter last one).
+double PathLength(const Eigen::MatrixXd& curve, int64_t first, int64_t last, uint32_t stride) {
+  double length = 0;
+  const int64_t step = std::max<uint32_t>(stride, 1);
+  for (int64_t j = first; j < last; j += step) {
+    length += (curve.row(std::min(j + step, last)) - curve.row(j)).norm();
+  }
+  return length;
+}
+
+}  // namespace
+
+Eigen::MatrixXd SmoothAlongTime(const Eigen::MatrixXd& curve, double sigma_frames) {
+  const Eigen::Index n = curve.rows();
+  if (sigma_frames <= 0 || n < 2) return curve;
+  // Three sigmas hold 99.7% of the kernel's weight.
+  const Eigen::Index radius = static_cast<Eigen::Index>(std::ceil(3.0 * sigma_frames));
+  Eigen::VectorXd kernel(2 * radius + 1);
+  for (Eigen::Index o = -radius; o <= radius; ++o) {
+    kernel(o + radius) = std::exp(-0.5 * (o / sigma_frames) * (o / sigma_frames));
+  }
+  kernel /= kernel.sum();
+  Eigen::MatrixXd smooth = Eigen::MatrixXd::Zero(n, curve.cols());
+  for (Eigen::Index t = 0; t < n; ++t) {
+    for (Eigen::Index o = -radius; o <= radius; ++o) {
+      const Eigen::Index src = std::clamp<Eigen::Index>(t + o, 0, n - 1);
+      smooth.row(t) += kernel(o + radius) * curve.row(src);
+    }
+  }
+  return smooth;
+}
+
+std::vector<double> CurveSpeed(const Eigen::MatrixXd& curve) {
+  const Eigen::Index n = curve.rows();
+  std::vector<double> speed(n, 0.0);
+  if (n < 2) return speed;
+  for (Eigen::Index t = 0; t < n; ++t) {
+    const Eigen::Index before = std::max<Eigen::Index>(t - 1, 0);
+    const Eigen::Index after = std::min<Eigen::Index>(t + 1, n - 1);
+    speed[t] = (curve.row(after) - curve.row(before)).norm() / static_cast<double>(after - before);
+  }
+  return speed;
+}
+
+std::vector<KeyPoint> SpeedMinima(const std::vector<double>& speed, uint32_t reach) {
+  std::vector<KeyPoint> minima;
+  const int64_t n = static_cast<int64_t>(speed.size());
+  for (int64_t t = 1; t + 1 < n; ++t) {
+    // Strict on the left, loose on the right: a flat-bottomed dip counts once,
+    // at its first frame; an entirely flat stretch never starts with a drop.
+    if (!(speed[t] < speed[t - 1] && speed[t] <= speed[t + 1])) continue;
+    const double left = PeakTowards(speed, t, -1, speed[t], reach);
+    const double right = PeakTowards(speed, t, +1, speed[t], reach);
+    const double lower_peak = std::min(left, right);
+    const double salience = lower_peak > 0 ? (lower_peak - speed[t]) / lower_peak : 0.0;
+    minima.push_back({static_cast<uint32_t>(t), salience});
+  }
+  return minima;
+}
+
+std::vector<KeyPoint> AxisExtrema(const Eigen::MatrixXd& curve, uint32_t reach, double floor_path,
+                                  uint32_t stride) {
+  std::vector<KeyPoint> extrema;
+  const int64_t n = curve.rows();
+  if (n < 3) return extrema;
+  for (Eigen::Index axis = 0; axis < curve.cols(); ++axis) {
+    const Eigen::VectorXd x = curve.col(axis);
+    for (int64_t t = 1; t + 1 < n; ++t) {
+      const bool is_max = x[t] > x[t - 1] && x[t] >= x[t + 1];
+      const bool is_min = x[t] < x[t - 1] && x[t] <= x[t + 1];
+      if (!is_max && !is_min) continue;
+      const double sign = is_max ? 1.0 : -1.0;
+      const int64_t left = OppositeExtreme(x, t, -1, sign, reach);
+      const int64_t right = OppositeExtreme(x, t, +1, sign, reach);
+      if (LowerAxisDominates(curve, axis, left, right)) continue;
+      const double swing = sign * (x[t] - sign * std::max(sign * x[left], sign * x[right]));
+      const double path = std::max(PathLength(curve, left, right, stride), floor_path);
+      if (!(path > 0)) continue;
+      extrema.push_back({static_cast<uint32_t>(t), std::clamp(2.0 * swing / path, 0.0, 1.0)});
+    }
+  }
+  return extrema;
+}
+
+std::vector<double> NoveltyScores(const Eigen::MatrixXd& curve, uint32_t window,
+                                  uint32_t min_side) {
+  const int64_t n = curve.rows();
+  std::vector<double> novelty(n, 0.0);
+  const int64_t w = window;
+  if (n < 2 || w < 1) return novelty;
+  // band[j * span + (o - 1)] = squared distance between frames j and j - o.
+  const int64_t span = 2 * w;
+  std::vector<double> band(static_cast<size_t>(n * span), 0.0);
+  for (int64_t j = 0; j < n; ++j) {
+    for (int64_t o = 1; o <= span && o <= j; ++o) {
+      band[j * span + o - 1] = (curve.row(j) - curve.row(j - o)).squaredNorm();
+    }
+  }
+  std::vector<double> nearest_after, nearest_before;
+  for (int64_t t = 1; t < n; ++t) {
+    const int64_t begin = std::max<int64_t>(t - w, 0), end = std::min<int64_t>(t + w, n);
+    if (std::min(t - begin, end - t) < static_cast<int64_t>(std::max<uint32_t>(min_side, 1))) {
+      continue;
+    }
+    nearest_after.assign(end - t, std::numeric_limits<double>::infinity());
+    nearest_before.assign(t - begin, std::numeric_limits<double>::infinity());
+    for (int64_t j = t; j < end; ++j) {
+      for (int64_t i = begin; i < t; ++i) {
+        const double d2 = band[j * span + (j - i) - 1];
+        nearest_after[j - t] = std::min(nearest_after[j - t], d2);
+        nearest_before[i - begin] = std::min(nearest_before[i - begin], d2);
+      }
+    }
+    double forward = 0, backward = 0;
+    for (double d2 : nearest_after) forward += std::sqrt(d2);
+    for (double d2 : nearest_before) backward += std::sqrt(d2);
+    novelty[t] = 0.5 * (forward / nearest_after.size() + backward / nearest_before.size());
+  }
+  return novelty;
+}
+
+std::vector<uint32_t> DetectTransitions(const std::vector<double>& novelty,
+                                        const std::vector<double>& speed, uint32_t separation,
+                                        double ratio) {
+  std::vector<double> scored;
+  for (double v : novelty) {
+    if (v > 0) scored.push_back(v);
+  }
+  const double typical = std::max(Median(scored), Median(speed));
+  if (!(typical > 0)) return {};  // nothing moves: no motion type to change
+  const int64_t n = static_cast<int64_t>(novelty.size());
+  const int64_t reach = separation;
+  std::vector<uint32_t> peaks;
+  for (int64_t t = 0; t < n; ++t) {
+    if (novelty[t] < ratio * typical) continue;
+    bool is_peak = true;
+    for (int64_t o = std::max<int64_t>(t - reach, 0); o <= std::min(t + reach, n - 1) && is_peak; ++o) {
+      // Ties go to the earlier frame, so a flat-topped peak is reported once.
+      is_peak = novelty[o] < novelty[t] || (novelty[o] == novelty[t] && o >= t);
+    }
+    if (is_peak) peaks.push_back(static_cast<uint32_t>(t));
+  }
+  std::stable_sort(peaks.begin(), peaks.end(),
+                   [&](uint32_t a, uint32_t b) { return novelty[a] > novelty[b]; });
+  return peaks;
+}
+
+}  // namespace motiondb::segment

@@ -1,0 +1,204 @@
+// The Eigen/Spectra-heavy part of the segmenter lives in this one translation
+// unit (Spectra alone costs ~25 s of compile time).
+#include "engine/segment/isomap.h"
+
+#include <Eigen/Dense>
+#include <Spectra/MatOp/DenseSymMatProd.h>
+#include <Spectra/SymEigsSolver.h>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "engine/segment/neighbor_graph.h"
+
+namespace motiondb::segment {
+
+namespace {
+
+// Up to this size a dense eigendecomposition (O(n^3), exact, no convergence
+// question) is cheaper than setting up Lanczos iterations.
+constexpr Eigen::Index kDenseEigenLimit = 64;
+// Eigenvalues below this fraction of the largest are rounding noise of a
+// rank-deficient Gram matrix (double precision has ~1e-16 relative error, and
+// the matrix products here amplify it by at most ~1e4): their axes are zero.
+constexpr double kRelativeEigenFloor = 1e-12;
+
+Status CheckArguments(const Eigen::MatrixXf& frames, int neighbors, int dims, int landmarks) {
+  if (neighbors < 1) return Status::InvalidArgument("isomap: neighbors must be >= 1");
+  if (dims < 1) return Status::InvalidArgument("isomap: dims must be >= 1");
+  if (landmarks < 1) return Status::InvalidArgument("isomap: landmarks must be >= 1");
+  for (Eigen::Index f = 0; f < frames.rows(); ++f) {
+    for (Eigen::Index c = 0; c < frames.cols(); ++c) {
+      if (!std::isfinite(frames(f, c))) {
+        return Status::InvalidArgument("isomap: frame " + std::to_string(f) + ", value " +
+                                       std::to_string(c) + " is not finite");
+      }
+    }
+  }
+  return Status::OK();
+}
+
+// -1/2 H S H for a symmetric matrix of squared distances S (H = I - 11^T/n):
+// the Gram matrix of the centred configuration (classical MDS).
+Eigen::MatrixXd DoubleCentre(const Eigen::MatrixXd& squared) {
+  const Eigen::VectorXd row_mean = squared.rowwise().mean();
+  const double total_mean = row_mean.mean();
+  Eigen::MatrixXd gram = squared;
+  gram.colwise() -= row_mean;
+  gram.rowwise() -= row_mean.transpose();
+  gram.array() += total_mean;
+  return -0.5 * gram;
+}
+
+void DenseTopEigenpairs(const Eigen::MatrixXd& sym, int count, Eigen::VectorXd* values,
+                        Eigen::MatrixXd* vectors) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(sym);
+  // Eigen sorts ascending: the largest are the last columns, reversed.
+  *values = solver.eigenvalues().tail(count).reverse();
+  *vectors = solver.eigenvectors().rightCols(count).rowwise().reverse();
+}
+
+// The `count` algebraically largest eigenpairs of a symmetric matrix, values in
+// decreasing order. REQUIRES: count <= rows.
+void TopEigenpairs(const Eigen::MatrixXd& sym, int count, Eigen::VectorXd* values,
+                   Eigen::MatrixXd* vectors) {
+  const Eigen::Index n = sym.rows();
+  // Spectra needs count < ncv <= n; 2*count+1 Lanczos vectors (at least 20) is
+  // its documented rule of thumb for fast convergence.
+  if (n <= kDenseEigenLimit || count + 1 >= n) {
+    DenseTopEigenpairs(sym, count, values, vectors);
+    return;
+  }
+  Spectra::DenseSymMatProd<double> op(sym);
+  const Eigen::Index ncv = std::min<Eigen::Index>(n, std::max(2 * count + 1, 20));
+  Spectra::SymEigsSolver<Spectra::DenseSymMatProd<double>> solver(op, count, ncv);
+  solver.init();
+  solver.compute(Spectra::SortRule::LargestAlge, /*maxit=*/1000, /*tol=*/1e-10);
+  if (solver.info() != Spectra::CompInfo::Successful) {
+    DenseTopEigenpairs(sym, count, values, vectors);  // rare: clustered spectra
+    return;
+  }
+  *values = solver.eigenvalues();
+  *vectors = solver.eigenvectors();
+}
+
+// Each column's sign is fixed so that its entry of largest magnitude (the first
+// such entry on ties) is positive: eigenvectors have no sign of their own.
+void CanonicalizeSigns(Eigen::MatrixXd* coords) {
+  for (Eigen::Index c = 0; c < coords->cols(); ++c) {
+    Eigen::Index at = 0;
+    coords->col(c).cwiseAbs().maxCoeff(&at);
+    if ((*coords)(at, c) < 0) coords->col(c) *= -1.0;
+  }
+}
+
+// Classical MDS of a symmetric squared-distance matrix: n x dims coordinates.
+Eigen::MatrixXd ClassicalMds(const Eigen::MatrixXd& squared, int dims) {
+  const Eigen::Index n = squared.rows();
+  Eigen::MatrixXd coords = Eigen::MatrixXd::Zero(n, dims);
+  const Eigen::MatrixXd gram = DoubleCentre(squared);
+  if (n < 2 || gram.cwiseAbs().maxCoeff() == 0.0) return coords;  // nothing moves
+  const int count = static_cast<int>(std::min<Eigen::Index>(dims, n));
+  Eigen::VectorXd values;
+  Eigen::MatrixXd vectors;
+  TopEigenpairs(gram, count, &values, &vectors);
+  const double floor = std::max(values(0), 0.0) * kRelativeEigenFloor;
+  for (int c = 0; c < count; ++c) {
+    if (values(c) > floor) coords.col(c) = vectors.col(c) * std::sqrt(values(c));
+  }
+  return coords;
+}
+
+Eigen::MatrixXd FramesAsColumns(const Eigen::MatrixXf& frames) {
+  return frames.transpose().cast<double>();
+}
+
+// Centres the configuration and rotates it onto its principal axes, so a
+// landmark embedding is laid out like a full one (largest variance first).
+void AlignPrincipalAxes(Eigen::MatrixXd* coords) {
+  coords->rowwise() -= coords->colwise().mean();
+  const Eigen::MatrixXd scatter = coords->transpose() * (*coords);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(scatter);
+  *coords = (*coords) * solver.eigenvectors().rowwise().reverse();
+}
+
+}  // namespace
+
+Status Isomap(const Eigen::MatrixXf& frames, int neighbors, int dims, Eigen::MatrixXf* embedding) {
+  MOTIONDB_RETURN_IF_ERROR(CheckArguments(frames, neighbors, dims, 1));
+  const Eigen::Index n = frames.rows();
+  if (n == 0) {
+    embedding->resize(0, dims);
+    return Status::OK();
+  }
+  NeighborGraph graph;
+  BuildNeighborGraph(FramesAsColumns(frames), neighbors, &graph);
+  Eigen::MatrixXd geodesic(n, n);
+  std::vector<double> distances;
+  for (Eigen::Index s = 0; s < n; ++s) {
+    ShortestPaths(graph, static_cast<uint32_t>(s), &distances);
+    geodesic.col(s) = Eigen::Map<const Eigen::VectorXd>(distances.data(), n);
+  }
+  // Paths summed in different orders differ in the last bits; the eigensolver
+  // wants an exactly symmetric matrix.
+  Eigen::MatrixXd squared = geodesic.cwiseAbs2();
+  squared = 0.5 * (squared + squared.transpose()).eval();
+  Eigen::MatrixXd coords = ClassicalMds(squared, dims);
+  CanonicalizeSigns(&coords);
+  *embedding = coords.cast<float>();
+  return Status::OK();
+}
+
+Status LandmarkIsomap(const Eigen::MatrixXf& frames, int neighbors, int dims, int landmarks,
+                      Eigen::MatrixXf* embedding) {
+  MOTIONDB_RETURN_IF_ERROR(CheckArguments(frames, neighbors, dims, landmarks));
+  const Eigen::Index n = frames.rows();
+  if (n == 0) {
+    embedding->resize(0, dims);
+    return Status::OK();
+  }
+  NeighborGraph graph;
+  BuildNeighborGraph(FramesAsColumns(frames), neighbors, &graph);
+
+  // Farthest-point landmarks; their Dijkstra rows are the triangulation input.
+  const Eigen::Index wanted = std::min<Eigen::Index>(landmarks, n);
+  Eigen::MatrixXd to_landmark(wanted, n);  // geodesic distance, landmark x frame
+  std::vector<uint32_t> chosen;
+  std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
+  std::vector<double> distances;
+  uint32_t next = 0;
+  while (static_cast<Eigen::Index>(chosen.size()) < wanted) {
+    chosen.push_back(next);
+    ShortestPaths(graph, next, &distances);
+    to_landmark.row(chosen.size() - 1) = Eigen::Map<const Eigen::RowVectorXd>(distances.data(), n);
+    for (Eigen::Index f = 0; f < n; ++f) nearest[f] = std::min(nearest[f], distances[f]);
+    next = static_cast<uint32_t>(std::max_element(nearest.begin(), nearest.end()) - nearest.begin());
+    // Every frame coincides with a landmark: more landmarks add no information.
+    if (nearest[next] == 0.0) break;
+  }
+  const Eigen::Index m = static_cast<Eigen::Index>(chosen.size());
+  const Eigen::MatrixXd squared = to_landmark.topRows(m).cwiseAbs2();
+  Eigen::MatrixXd landmark_squared(m, m);
+  for (Eigen::Index j = 0; j < m; ++j) landmark_squared.col(j) = squared.col(chosen[j]);
+  landmark_squared = 0.5 * (landmark_squared + landmark_squared.transpose()).eval();
+
+  // Landmark MDS, then triangulation (de Silva & Tenenbaum 2004, eq. 3):
+  // y = -1/2 L# (delta - mean delta), where row c of L# is v_c / sqrt(lambda_c).
+  const Eigen::MatrixXd landmark_coords = ClassicalMds(landmark_squared, dims);
+  Eigen::MatrixXd pseudo_inverse = Eigen::MatrixXd::Zero(dims, m);
+  for (int c = 0; c < dims; ++c) {
+    const double scale_squared = landmark_coords.col(c).squaredNorm();  // = lambda_c
+    if (scale_squared > 0.0) pseudo_inverse.row(c) = landmark_coords.col(c).transpose() / scale_squared;
+  }
+  const Eigen::VectorXd mean_squared = landmark_squared.rowwise().mean();
+  Eigen::MatrixXd coords =
+      (-0.5 * pseudo_inverse * (squared.colwise() - mean_squared)).transpose();
+  AlignPrincipalAxes(&coords);
+  CanonicalizeSigns(&coords);
+  *embedding = coords.cast<float>();
+  return Status::OK();
+}
+
+}  // namespace motiondb::segment

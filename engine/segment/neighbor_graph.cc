@@ -1,0 +1,201 @@
+#include "engine/segment/neighbor_graph.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <utility>
+
+namespace motiondb::segment {
+
+namespace {
+
+struct Edge {
+  uint32_t u, v;  // u < v
+  double weight;
+};
+
+// Exact Euclidean distance between two columns, always in (lower, higher)
+// order so both directions of an edge get bit-identical weights.
+double ColumnDistance(const Eigen::MatrixXd& points, uint32_t a, uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return (points.col(a) - points.col(b)).norm();
+}
+
+// Calls visit(first, d2) for consecutive blocks of columns, where d2(i, c) is the
+// squared distance between point i and point first + c. The Gram-matrix form
+// (|x|^2 + |y|^2 - 2 x.y) turns the quadratic search into a matrix product; it
+// loses precision for near-equal points, so it only *ranks* candidates and the
+// edge weights are recomputed exactly. Blocks hold at most 2^21 doubles (16 MiB,
+// one buffer reused) so memory stays bounded for long sequences.
+template <class Visit>
+void ForEachDistanceBlock(const Eigen::MatrixXd& points, Visit visit) {
+  const Eigen::Index n = points.cols();
+  const Eigen::VectorXd norms = points.colwise().squaredNorm().transpose();
+  const Eigen::Index block = std::clamp<Eigen::Index>((Eigen::Index{1} << 21) / n, 1, 512);
+  Eigen::MatrixXd d2(n, std::min(block, n));
+  for (Eigen::Index first = 0; first < n; first += block) {
+    const Eigen::Index width = std::min(block, n - first);
+    auto view = d2.leftCols(width);
+    view.noalias() = -2.0 * points.transpose() * points.middleCols(first, width);
+    view.colwise() += norms;
+    view.rowwise() += norms.segment(first, width).transpose();
+    view = view.cwiseMax(0.0);
+    visit(first, view);
+  }
+}
+
+// The k nearest neighbours of every point, as edges (u < v), ties to the lower index.
+std::vector<Edge> NearestNeighborEdges(const Eigen::MatrixXd& points, int k) {
+  const uint32_t n = static_cast<uint32_t>(points.cols());
+  std::vector<Edge> edges;
+  edges.reserve(static_cast<size_t>(n) * k);
+  // The k best so far, kept sorted by (distance, index); scanning candidates in
+  // index order and inserting only strictly better ones breaks ties to the
+  // lower index. Most candidates cost one comparison with the current k-th.
+  std::vector<std::pair<double, uint32_t>> best;
+  best.reserve(k + 1);
+  ForEachDistanceBlock(points, [&](Eigen::Index first, const auto& d2) {
+    for (Eigen::Index c = 0; c < d2.cols(); ++c) {
+      const uint32_t self = static_cast<uint32_t>(first + c);
+      const double* column = &d2.coeffRef(0, c);
+      best.clear();
+      for (uint32_t i = 0; i < n; ++i) {
+        if (i == self) continue;
+        if (static_cast<int>(best.size()) == k && !(column[i] < best.back().first)) continue;
+        auto at = std::upper_bound(best.begin(), best.end(), column[i],
+                                   [](double d, const auto& entry) { return d < entry.first; });
+        best.insert(at, {column[i], i});
+        if (static_cast<int>(best.size()) > k) best.pop_back();
+      }
+      for (const auto& [d, other] : best) {
+        edges.push_back({std::min(self, other), std::max(self, other),
+                         ColumnDistance(points, self, other)});
+      }
+    }
+  });
+  return edges;
+}
+
+// Sorts and deduplicates `edges` and stores them in both directions.
+void BuildCsr(uint32_t n, std::vector<Edge> edges, NeighborGraph* graph) {
+  std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) {
+    return a.u != b.u ? a.u < b.u : a.v < b.v;
+  });
+  edges.erase(std::unique(edges.begin(), edges.end(),
+                          [](const Edge& a, const Edge& b) { return a.u == b.u && a.v == b.v; }),
+              edges.end());
+  std::vector<uint32_t> degree(n, 0);
+  for (const Edge& e : edges) ++degree[e.u], ++degree[e.v];
+  graph->offsets.assign(n + 1, 0);
+  for (uint32_t v = 0; v < n; ++v) graph->offsets[v + 1] = graph->offsets[v] + degree[v];
+  graph->targets.resize(graph->offsets[n]);
+  graph->weights.resize(graph->offsets[n]);
+  std::vector<uint32_t> fill(graph->offsets.begin(), graph->offsets.end() - 1);
+  // Edges are sorted by (u, v), so each adjacency list comes out sorted too:
+  // first the lower neighbours (added while they were u), then the higher ones.
+  for (const Edge& e : edges) {
+    graph->targets[fill[e.v]] = e.u, graph->weights[fill[e.v]++] = e.weight;
+  }
+  for (const Edge& e : edges) {
+    graph->targets[fill[e.u]] = e.v, graph->weights[fill[e.u]++] = e.weight;
+  }
+}
+
+// Labels connected components 0, 1, ... in order of their lowest node.
+int LabelComponents(const NeighborGraph& graph, std::vector<int>* labels) {
+  const uint32_t n = graph.node_count();
+  labels->assign(n, -1);
+  int count = 0;
+  std::vector<uint32_t> stack;
+  for (uint32_t start = 0; start < n; ++start) {
+    if ((*labels)[start] >= 0) continue;
+    (*labels)[start] = count;
+    stack.push_back(start);
+    while (!stack.empty()) {
+      const uint32_t v = stack.back();
+      stack.pop_back();
+      for (uint32_t e = graph.offsets[v]; e < graph.offsets[v + 1]; ++e) {
+        if ((*labels)[graph.targets[e]] < 0) {
+          (*labels)[graph.targets[e]] = count;
+          stack.push_back(graph.targets[e]);
+        }
+      }
+    }
+    ++count;
+  }
+  return count;
+}
+
+// The shortest edge between every pair of components (scikit-learn's
+// _fix_connected_components): one extra pass of the distance blocks.
+std::vector<Edge> BridgeEdges(const Eigen::MatrixXd& points, const std::vector<int>& labels,
+                              int components) {
+  struct Best {
+    double d2 = std::numeric_limits<double>::infinity();
+    uint32_t u = 0, v = 0;
+  };
+  std::vector<Best> best(static_cast<size_t>(components) * components);
+  ForEachDistanceBlock(points, [&](Eigen::Index first, const auto& d2) {
+    for (Eigen::Index c = 0; c < d2.cols(); ++c) {
+      const uint32_t v = static_cast<uint32_t>(first + c);
+      for (uint32_t u = 0; u < v; ++u) {
+        if (labels[u] == labels[v]) continue;
+        const int lo = std::min(labels[u], labels[v]), hi = std::max(labels[u], labels[v]);
+        Best& b = best[static_cast<size_t>(lo) * components + hi];
+        // Strictly smaller only: the first pair in (v, u) scan order wins ties.
+        if (d2(u, c) < b.d2) b = {d2(u, c), u, v};
+      }
+    }
+  });
+  std::vector<Edge> bridges;
+  for (int lo = 0; lo < components; ++lo) {
+    for (int hi = lo + 1; hi < components; ++hi) {
+      const Best& b = best[static_cast<size_t>(lo) * components + hi];
+      bridges.push_back({b.u, b.v, ColumnDistance(points, b.u, b.v)});
+    }
+  }
+  return bridges;
+}
+
+}  // namespace
+
+int BuildNeighborGraph(const Eigen::MatrixXd& points, int neighbors, NeighborGraph* graph) {
+  const uint32_t n = static_cast<uint32_t>(points.cols());
+  const int k = static_cast<int>(std::min<int64_t>(neighbors, int64_t{n} - 1));
+  std::vector<Edge> edges;
+  if (k > 0) edges = NearestNeighborEdges(points, k);
+  BuildCsr(n, edges, graph);
+  std::vector<int> labels;
+  const int components = LabelComponents(*graph, &labels);
+  if (components > 1) {
+    std::vector<Edge> bridges = BridgeEdges(points, labels, components);
+    edges.insert(edges.end(), bridges.begin(), bridges.end());
+    BuildCsr(n, std::move(edges), graph);
+  }
+  return components;
+}
+
+void ShortestPaths(const NeighborGraph& graph, uint32_t source, std::vector<double>* distances) {
+  const uint32_t n = graph.node_count();
+  distances->assign(n, std::numeric_limits<double>::infinity());
+  using Entry = std::pair<double, uint32_t>;  // (distance, node): ties pop the lower node
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+  (*distances)[source] = 0.0;
+  queue.push({0.0, source});
+  while (!queue.empty()) {
+    const auto [d, v] = queue.top();
+    queue.pop();
+    if (d > (*distances)[v]) continue;  // a stale entry: v was settled closer
+    for (uint32_t e = graph.offsets[v]; e < graph.offsets[v + 1]; ++e) {
+      const double candidate = d + graph.weights[e];
+      if (candidate < (*distances)[graph.targets[e]]) {
+        (*distances)[graph.targets[e]] = candidate;
+        queue.push({candidate, graph.targets[e]});
+      }
+    }
+  }
+}
+
+}  // namespace motiondb::segment

@@ -1,0 +1,55 @@
+// NeighborGraph: the symmetric k-nearest-neighbour graph that ISOMAP walks on,
+// and single-source shortest paths (Dijkstra) over it.
+//
+// The graph has one node per frame. Frames i and j are joined when either is
+// among the other's k nearest frames (Euclidean; a frame is not its own
+// neighbour), with the Euclidean distance as the edge weight. These are the
+// semantics of scikit-learn's Isomap (kneighbors_graph + an undirected
+// shortest_path), so the two can be compared number for number.
+//
+// A k-NN graph can fall apart into several components (a held pose whose frames
+// are each other's nearest neighbours, two motions that never come close). The
+// builder then joins every pair of components by the shortest edge between them
+// (again what scikit-learn does), so every geodesic distance is finite and the
+// embedding never sees an infinity.
+//
+// Neighbour ties are broken by the lower frame index, so the graph (and
+// everything built on it) is a deterministic function of the input.
+//
+// Cost: the neighbour search is brute force, O(n^2 * dim) time in blocks of
+// bounded memory (a few MiB); Dijkstra is O(E log n) per source.
+//
+// Thread safety: plain values and pure functions.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace motiondb::segment {
+
+// An undirected weighted graph in compressed sparse row form: the neighbours of
+// node v are targets[offsets[v] .. offsets[v+1]), in increasing index order,
+// each edge stored once per direction.
+struct NeighborGraph {
+  std::vector<uint32_t> offsets;  // node_count() + 1 entries
+  std::vector<uint32_t> targets;
+  std::vector<double> weights;    // Euclidean length of each edge
+
+  uint32_t node_count() const {
+    return offsets.empty() ? 0 : static_cast<uint32_t>(offsets.size() - 1);
+  }
+};
+
+// Builds the graph over the columns of `points` (dim x n: one frame per column).
+// The effective k is min(neighbors, n - 1). Returns the number of connected
+// components the k-NN graph had before they were joined (1 when connected).
+// REQUIRES: neighbors >= 1; every value finite.
+int BuildNeighborGraph(const Eigen::MatrixXd& points, int neighbors, NeighborGraph* graph);
+
+// Shortest-path lengths from `source` to every node, into *distances (resized
+// to node_count()). Unreachable nodes would get +infinity, but graphs from
+// BuildNeighborGraph are connected.
+void ShortestPaths(const NeighborGraph& graph, uint32_t source, std::vector<double>* distances);
+
+}  // namespace motiondb::segment

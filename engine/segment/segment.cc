@@ -1,0 +1,149 @@
+#include "engine/segment/segment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "engine/segment/curve_analysis.h"
+#include "engine/segment/cut_rule.h"
+#include "engine/segment/isomap.h"
+
+namespace motiondb::segment {
+
+namespace {
+
+// A key point worth a cut without being forced: the curve's speed drops to at
+// most half of the surrounding peaks, or the curve swings back along an axis by
+// at least half of the path it travels to and from the extreme (a circle scores
+// 0.64, a straight back-and-forth 1). Both are the relative form of
+// zero-velocity-crossing segmentation (Fod, Mataric & Jenkins 2002): scale-free,
+// so they hold for any skeleton, unit or studio. Weaker key points (ripples of a
+// steady movement) only serve to split clips that would exceed the maximum.
+constexpr double kKeyPointSalience = 0.5;
+// A change of motion type: the frames after t are on average at least 3 times
+// farther from the preceding window than a cycle of one motion is from the
+// previous cycle. Within a regime that ratio is ~1 (its median defines 1), and
+// 3 keeps a margin of the natural cycle-to-cycle variability (about +-50% in
+// gait and gesture repetitions) on both sides.
+constexpr double kTransitionRatio = 3.0;
+// A second changepoint needs at least half a novelty window of each regime to
+// be resolved, so peaks closer than that are one transition.
+constexpr uint32_t kTransitionSeparationDivisor = 2;
+// Sequence limits: clip lengths beyond an hour are not primitives.
+constexpr double kMaxClipSecondsLimit = 3600.0;
+constexpr double kMaxFps = 10000.0;
+
+struct FrameLimits {
+  uint32_t min_frames;
+  uint32_t max_frames;
+};
+
+FrameLimits ClipFrames(const SegmentOptions& options) {
+  const uint32_t min_frames =
+      std::max<uint32_t>(1, static_cast<uint32_t>(std::lround(options.min_clip_seconds * options.fps)));
+  const uint32_t max_frames = std::max<uint32_t>(
+      2 * min_frames, static_cast<uint32_t>(std::lround(options.max_clip_seconds * options.fps)));
+  return {min_frames, max_frames};
+}
+
+// The smoothing keeps what the cut rule must see — a clip of min_clip_seconds
+// is half a cycle, and its speed dips at twice the cycle rate, so content up to
+// f = 1 / min_clip_seconds — and attenuates the faster jitter of capture noise
+// and of graph geodesics. A Gaussian's gain is 1/sqrt(2) at f when
+// sigma = sqrt(ln 2) / (2 pi f).
+double SmoothingSigmaFrames(const SegmentOptions& options) {
+  const double cutoff_hz = 1.0 / options.min_clip_seconds;
+  return std::sqrt(std::numbers::ln2) / (2.0 * std::numbers::pi * cutoff_hz) * options.fps;
+}
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  auto mid = values.begin() + values.size() / 2;
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
+// Samples at twice the smoothing cutoff (Nyquist) resolve everything the
+// smoothed curve still holds: stride = fps / (2 f) = fps * min_clip_seconds / 2.
+uint32_t NyquistStrideFrames(const SegmentOptions& options) {
+  return std::max<uint32_t>(1, static_cast<uint32_t>(options.fps * options.min_clip_seconds / 2));
+}
+
+Status Embed(const Eigen::MatrixXf& frames, const SegmentOptions& options,
+             Eigen::MatrixXf* embedding) {
+  if (frames.rows() <= static_cast<Eigen::Index>(options.landmark_threshold)) {
+    return Isomap(frames, options.neighbors, options.dims, embedding);
+  }
+  return LandmarkIsomap(frames, options.neighbors, options.dims,
+                        static_cast<int>(options.landmarks), embedding);
+}
+
+}  // namespace
+
+Status ValidateOptions(const SegmentOptions& o) {
+  if (!(o.fps > 0 && o.fps <= kMaxFps)) {
+    return Status::InvalidArgument("segment: fps must be in (0, 10000]");
+  }
+  if (o.neighbors < 1) return Status::InvalidArgument("segment: neighbors must be >= 1");
+  if (o.dims < 1) return Status::InvalidArgument("segment: dims must be >= 1");
+  if (!(o.min_clip_seconds > 0)) {
+    return Status::InvalidArgument("segment: min_clip_seconds must be > 0");
+  }
+  if (!(o.max_clip_seconds >= 2 * o.min_clip_seconds && o.max_clip_seconds <= kMaxClipSecondsLimit)) {
+    return Status::InvalidArgument(
+        "segment: max_clip_seconds must be in [2 * min_clip_seconds, 3600]");
+  }
+  if (o.landmarks <= static_cast<uint32_t>(o.dims)) {
+    return Status::InvalidArgument("segment: landmarks must be > dims");
+  }
+  return Status::OK();
+}
+
+Status AnalyzeSequence(const Eigen::MatrixXf& frames, const SegmentOptions& options,
+                       SegmentAnalysis* analysis) {
+  MOTIONDB_RETURN_IF_ERROR(ValidateOptions(options));
+  const FrameLimits limits = ClipFrames(options);
+  const uint32_t n = static_cast<uint32_t>(frames.rows());
+  SegmentAnalysis result;
+  if (n < 2 * limits.min_frames) {
+    // No interior cut could leave two legal clips (and n < max_frames).
+    if (!frames.allFinite()) return Status::InvalidArgument("segment: a frame value is not finite");
+    result.cuts = n == 0 ? std::vector<uint32_t>{0} : std::vector<uint32_t>{0, n};
+    *analysis = std::move(result);
+    return Status::OK();
+  }
+  MOTIONDB_RETURN_IF_ERROR(Embed(frames, options, &result.embedding));
+  const Eigen::MatrixXd curve =
+      SmoothAlongTime(result.embedding.cast<double>(), SmoothingSigmaFrames(options));
+  result.speed = CurveSpeed(curve);
+  const uint32_t window = limits.max_frames;
+  result.novelty = NoveltyScores(curve, window, window / 2);
+  result.transitions = DetectTransitions(result.novelty, result.speed,
+                                         window / kTransitionSeparationDivisor, kTransitionRatio);
+  std::vector<KeyPoint> key_points = SpeedMinima(result.speed, limits.max_frames);
+  // A swing shorter than the curve's typical travel in one shortest primitive
+  // is jitter, not an extreme pose.
+  const double floor_path = Median(result.speed) * limits.min_frames;
+  const std::vector<KeyPoint> extremes =
+      AxisExtrema(curve, limits.max_frames, floor_path, NyquistStrideFrames(options));
+  key_points.insert(key_points.end(), extremes.begin(), extremes.end());
+  result.cuts = AssembleCuts(n, result.transitions, key_points,
+                             {limits.min_frames, limits.max_frames, kKeyPointSalience});
+  // Report the transitions that became cuts, in frame order.
+  std::erase_if(result.transitions, [&](uint32_t t) {
+    return !std::binary_search(result.cuts.begin(), result.cuts.end(), t);
+  });
+  std::sort(result.transitions.begin(), result.transitions.end());
+  *analysis = std::move(result);
+  return Status::OK();
+}
+
+Status SegmentSequence(const Eigen::MatrixXf& frames, const SegmentOptions& options,
+                       std::vector<uint32_t>* cuts) {
+  SegmentAnalysis analysis;
+  MOTIONDB_RETURN_IF_ERROR(AnalyzeSequence(frames, options, &analysis));
+  *cuts = std::move(analysis.cuts);
+  return Status::OK();
+}
+
+}  // namespace motiondb::segment

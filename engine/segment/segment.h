@@ -1,0 +1,86 @@
+// SegmentSequence: cuts one body node's feature sequence into primitive clips
+// (DESIGN.md step 3) — ISOMAP embedding, then an automatic, deterministic cut
+// rule on the embedded curve.
+//
+// The rule (details in curve_analysis.h and cut_rule.h):
+//   * embed the frames with ISOMAP (the landmark variant above
+//     landmark_threshold frames, so the cost stays ~O(n m log n));
+//   * smooth the curve lightly and take its speed;
+//   * transitions between motion types (novelty peaks) are forced cuts;
+//   * salient speed minima (pauses, reversals, extreme poses) are cut greedily,
+//     most salient first, no two closer than min_clip_seconds;
+//   * clips longer than max_clip_seconds are split at their most salient
+//     interior minimum, or evenly when there is none (a node that holds still).
+//
+// Output: cuts[0] = 0 < cuts[1] < ... < cuts.back() = frames; clip i is
+// [cuts[i], cuts[i+1]). Zero frames give {0} (no clip); fewer than two minimum
+// clip lengths give one clip. Every clip is at most max_clip_seconds long and,
+// unless the whole sequence is shorter, at least min_clip_seconds.
+//
+// Errors (InvalidArgument, outputs untouched): options out of range (see
+// ValidateOptions), a non-finite frame value.
+//
+// Deterministic: the same frames and options give the same cuts.
+// Thread safety: pure functions; distinct calls may run concurrently.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "motiondb/status.h"
+
+namespace motiondb::segment {
+
+struct SegmentOptions {
+  // Frame rate of `frames` (the analysis rate), frames per second.
+  double fps = 30;
+  // k of the k-NN graph. At 20-30 fps the 10 nearest frames of a pass span about
+  // +-0.2 s of it, shorter than the shortest primitive, so the graph also links
+  // the same pose in other cycles (the loop ISOMAP needs); scikit-learn's default
+  // of 5 leaves slow passes as disconnected strands.
+  int neighbors = 10;
+  // Embedding dimensions: a periodic motion is a loop (2), a change of motion
+  // type another loop beside it; 6 holds a few such regimes without folding
+  // them onto each other.
+  int dims = 6;
+  // Human movement primitives last ~0.25-2 s: 0.25 s is half a cycle of a 2 Hz
+  // movement (a fast step or wave), about the fastest whole-limb repetition;
+  // 2 s covers slow primitives (a bow, a stand-up, a walking cycle of ~1.1 s).
+  double min_clip_seconds = 0.25;
+  double max_clip_seconds = 2.0;
+  // Full ISOMAP up to this many frames, landmark ISOMAP above. All-pairs
+  // Dijkstra costs O(n^2 k log n), landmarks O(m n k log n): measured (CPU time,
+  // tools/bench/segment_bench), full ISOMAP takes ~14 ms at 200 frames, ~54 ms at
+  // 400 and ~126 ms at 600, while the landmark variant stays under ~20 ms up to
+  // 1000 frames. 300 keeps every length up to 1000 frames within the same budget
+  // and uses the exact method where it is cheap.
+  uint32_t landmark_threshold = 300;
+  // Landmarks for long sequences: de Silva & Tenenbaum need > dims + 1; a few
+  // times dims makes the triangulation stable; each one costs a Dijkstra.
+  uint32_t landmarks = 40;
+};
+
+// The intermediate results, for tests, tools and tuning by eye.
+struct SegmentAnalysis {
+  Eigen::MatrixXf embedding;          // frames x dims (empty for trivial sequences)
+  std::vector<double> speed;          // per frame, on the smoothed curve
+  std::vector<double> novelty;        // per frame, see NoveltyScores
+  std::vector<uint32_t> transitions;  // changes of motion type that became cuts, by frame
+  std::vector<uint32_t> cuts;
+};
+
+// OK, or InvalidArgument naming the bad field: fps must be in (0, 10000];
+// neighbors >= 1; dims >= 1; min_clip_seconds > 0; max_clip_seconds >=
+// 2 * min_clip_seconds (so a long clip can always be split into legal clips);
+// landmarks > dims; the clip lengths at most 1 hour.
+Status ValidateOptions(const SegmentOptions& options);
+
+Status SegmentSequence(const Eigen::MatrixXf& frames, const SegmentOptions& options,
+                       std::vector<uint32_t>* cuts);
+
+// As SegmentSequence, keeping the intermediate results.
+Status AnalyzeSequence(const Eigen::MatrixXf& frames, const SegmentOptions& options,
+                       SegmentAnalysis* analysis);
+
+}  // namespace motiondb::segment
