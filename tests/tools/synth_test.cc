@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "engine/body/body_map.h"
 #include "engine/core/rotation.h"
 #include "engine/io/import.h"
 #include "testing/test_env.h"
@@ -233,8 +234,23 @@ TEST(SynthTest, BodyIsUprightFeetBelowHeadAboveHips) {
       EXPECT_LT(std::min(left, right), hips - 20) << s.name;
       EXPECT_LT(std::max(left, right), pose.position[kHead].y()) << s.name;
       EXPECT_GT(std::min(left, right), 1.0) << s.name;
+      // Toes rest on the ground, never in it (blending two such poses in a
+      // chain's transition may dip a few millimetres).
+      for (int toe : {kLeftToe, kRightToe})
+        EXPECT_GT(EndSitePosition(s.motion.skeleton, pose, toe).y(), -1.0) << s.name;
     }
   }
+}
+
+TEST(SynthTest, SkeletonMapsOntoTheBodyByName) {
+  const SynthSequence s = Generate(0, Small());
+  body::BodyMap map;
+  const Status st = body::MapSkeleton(s.motion.skeleton, nullptr, &map);
+  ASSERT_TRUE(st.ok()) << st.ToString();
+  EXPECT_NE(map.method, "topology");
+  EXPECT_EQ(map.landmark(body::Landmark::kLeftForearm), kLeftForeArm);
+  EXPECT_EQ(map.landmark(body::Landmark::kRightShin), kRightLeg);
+  EXPECT_EQ(map.landmark(body::Landmark::kLeftToe), kLeftToe);
 }
 
 // Fraction of frames where the hand is above its shoulder.

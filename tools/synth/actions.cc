@@ -87,6 +87,9 @@ BodyPose JumpPose(const BodyDims& body, const ClassParams& p, double t) {
     pose.ankle[s][1] = rolled[0] + lift;
     pose.ankle[s][2] = rolled[1];
     pose.foot_pitch[s] = pitch;
+    // On the ground the toes stay flat while the heel rises; they straighten
+    // over the first 5 % of a leg length of lift.
+    pose.angles[ThighOf(s) + 3][0] = -pitch * (1 - Clamp01(lift / (0.05 * body.leg())));
   }
   // Arms swing back in the countermovement and drive up through take-off;
   // the trunk folds forward in the crouch. Peak angles scale with effort.

@@ -1,5 +1,6 @@
 #include "tools/synth/body.h"
 
+#include <cmath>
 #include <string>
 
 namespace motiondb::synth {
@@ -120,6 +121,14 @@ Skeleton BuildSkeleton(const BodyDims& d) {
   AddArm(&s, d, kRight, chest_height);
   AddLeg(&s, d, kLeft);
   AddLeg(&s, d, kRight);
+  // Exporters write offsets with a few decimals; 1e-4 cm is far below any
+  // measurement of a bone.
+  auto round = [](double v) { return std::nearbyint(v * 1e4) / 1e4; };
+  for (Joint& j : s.joints) {
+    for (double& v : j.offset) v = round(v);
+    if (j.end_site)
+      for (double& v : *j.end_site) v = round(v);
+  }
   return s;
 }
 

@@ -20,7 +20,8 @@ constexpr double kDeg = 180 / std::numbers::pi;
 
 struct FootState {
   Eigen::Vector3d ankle;
-  double pitch;  // degrees, + heel up
+  double pitch;         // degrees, + heel up
+  double toe = 0;       // toe joint flexion: - bends the toes back
 };
 
 // Where one foot is at `u` cycles after its heel contact.
@@ -28,19 +29,21 @@ FootState FootAt(const BodyDims& body, const ClassParams& p, double u, double cl
                  double max_pitch) {
   const double stride = p.stride;
   const double duty = p.duty;
-  // The last quarter of stance rolls over the ball (heel-off precedes toe-off
-  // by about 15 % of the gait cycle in walking, less in running).
-  const double roll = 0.25 * duty;
+  // The last third of stance rolls over the ball (heel-off precedes toe-off
+  // by about 20 % of the gait cycle in walking). The roll lifts and advances
+  // the ankle, which is how a leg reaches a stride longer than itself.
+  const double roll = 0.35 * duty;
   const double flat = duty - roll;
-  // Contact half a stance length ahead centres the stance under the hips.
-  const double contact_z = 0.5 * stride * duty;
+  // Contact a little under half a stance length ahead: the roll extends the
+  // reach behind, so this centres the leg's excursion under the hips.
+  const double contact_z = 0.45 * stride * duty;
   const double roll_z = contact_z - stride * flat;  // ankle when the heel lifts
   if (u < flat) return {{0, body.ankle_height, contact_z - stride * u}, 0};
   if (u < duty) {
     const double ball_z = roll_z + body.ball_forward - stride * (u - flat);
     const double pitch = max_pitch * SmoothStep((u - flat) / roll);
     const Eigen::Vector2d a = RolledAnkle(body, ball_z, pitch);
-    return {{0, a[0], a[1]}, pitch};
+    return {{0, a[0], a[1]}, pitch, -pitch};  // the toes stay flat on the ground
   }
   // Swing: leave from the toe-off pose, arrive at the next contact with the
   // ground's speed in the body frame (-stride per cycle), so the foot neither
@@ -53,7 +56,8 @@ FootState FootAt(const BodyDims& body, const ClassParams& p, double u, double cl
                    clearance * std::sin(std::numbers::pi * s);
   // The toes point down at lift-off and come up to clear the ground mid-swing.
   const double pitch = max_pitch * (1 - SmoothStep(s / 0.6)) - 8 * std::sin(std::numbers::pi * s);
-  return {{0, y, z}, pitch};
+  // The toes straighten as they leave the ground.
+  return {{0, y, z}, pitch, -max_pitch * (1 - SmoothStep(s / 0.3))};
 }
 
 }  // namespace
@@ -81,7 +85,7 @@ BodyPose GaitPose(const BodyDims& body, const ClassParams& p, double phase) {
   // hips are about 5 cm walking and 8 cm running for an adult (0.03 and 0.05
   // of leg length either side), more for bigger strides.
   const double bob = (run ? -0.05 : 0.03) * leg * p.amplitude * std::cos(2 * a);
-  const double base_drop = (run ? 0.07 : 0.035) * leg;
+  const double base_drop = (run ? 0.09 : 0.05) * leg;
   pose.pelvis[1] += bob - base_drop;
   pose.pelvis[0] = (run ? 0.008 : 0.02) * body.stature * std::cos(a);  // over the stance foot
   pose.pelvis_tilt[0] += run ? 6 + 0.5 * p.lean : 2;
@@ -94,10 +98,12 @@ BodyPose GaitPose(const BodyDims& body, const ClassParams& p, double phase) {
     const double side_gain = 1 + 0.3 * p.asymmetry * SideSign(s);
     const double u = Wrap01(phase + 0.5 * s);
     const double clearance = (run ? 0.22 : 0.07) * leg * p.amplitude * side_gain;
-    const FootState f = FootAt(body, p, u, clearance, run ? 35 : 25);
+    // The foot leaves the ground at about 45 degrees walking, 50 running.
+    const FootState f = FootAt(body, p, u, clearance, run ? 50 : 45);
     pose.ankle[s] = f.ankle;
     pose.ankle[s][0] = SideSign(s) * body.hip_half_width * (run ? 0.8 : 1.0);
     pose.foot_pitch[s] = f.pitch;
+    pose.angles[ThighOf(s) + 3][0] = f.toe;
     // Each arm swings with the opposite leg: back when its own leg is forward.
     const double swing = (run ? 35 : 18) * p.arm_swing * side_gain * std::cos(kTau * u);
     pose.angles[UpperArmOf(s)][0] = swing;
