@@ -27,11 +27,18 @@ Status ValidateMotion(const Motion& motion) {
   return Status::OK();
 }
 
+// The hips swing about the vertical by +-5-10 degrees in every stride; that
+// yaw is pose (the legs and torso directions keep it), not travel. The heading
+// that root travel is measured against is therefore averaged over one stride
+// (~1 s at a natural walk, 0.7 s running), which cancels the swing at the
+// stride frequency and its harmonics.
+constexpr double kStrideSeconds = 1.0;
+
 // The torso's root-travel terms of analysis frame k: velocity and turn rate by
-// central differences of the resampled pelvis and heading (one-sided at the
-// ends), per kStepSeconds and leg length, and the height.
-void RootTravel(const RowMatrix& rows, const BodyMeasure& m, Eigen::Index k, float weight,
-                Eigen::MatrixXf* torso) {
+// central differences of the resampled pelvis and the travel heading (one-sided
+// at the ends), per kStepSeconds and leg length, and the height.
+void RootTravel(const RowMatrix& rows, const Eigen::VectorXd& travel_heading,
+                const BodyMeasure& m, Eigen::Index k, float weight, Eigen::MatrixXf* torso) {
   const Eigen::Index n = rows.rows();
   const Eigen::Index prev = k > 0 ? k - 1 : k;
   const Eigen::Index next = k + 1 < n ? k + 1 : k;
@@ -41,9 +48,9 @@ void RootTravel(const RowMatrix& rows, const BodyMeasure& m, Eigen::Index k, flo
   if (span > 0) {
     velocity = (rows.block<1, 3>(next, kRowPelvisCol) - rows.block<1, 3>(prev, kRowPelvisCol))
                    .transpose() / span;
-    turn = (rows(next, kRowHeadingCol) - rows(prev, kRowHeadingCol)) / span;
+    turn = (travel_heading[next] - travel_heading[prev]) / span;
   }
-  const double heading = rows(k, kRowHeadingCol);
+  const double heading = travel_heading[k];
   const double scale = kStepSeconds / m.leg_length;
   (*torso)(k, kTorsoVelocityCol) =
       weight * static_cast<float>(velocity.dot(HeadingForward(m, heading)) * scale);
@@ -55,6 +62,8 @@ void RootTravel(const RowMatrix& rows, const BodyMeasure& m, Eigen::Index k, flo
 }
 
 void AssembleLeaves(const RowMatrix& rows, const BodyMeasure& m, SequenceFeatures* out) {
+  const int half_stride = static_cast<int>(std::lround(0.5 * kStrideSeconds * kAnalysisFps));
+  const Eigen::VectorXd travel_heading = MovingAverage(rows.col(kRowHeadingCol), half_stride);
   int direction = 0;
   for (int l = 0; l < kLeafCount; ++l) {
     const Node leaf = static_cast<Node>(kFirstLeaf + l);
@@ -68,7 +77,7 @@ void AssembleLeaves(const RowMatrix& rows, const BodyMeasure& m, SequenceFeature
         if (v.norm() > 0) v.normalize();
         x.block<1, 3>(k, 3 * d) = w * v.transpose().cast<float>();
       }
-      if (leaf == Node::kTorso) RootTravel(rows, m, k, w, &x);
+      if (leaf == Node::kTorso) RootTravel(rows, travel_heading, m, k, w, &x);
     }
     direction += kLeafDirections[static_cast<size_t>(l)];
   }

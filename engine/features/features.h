@@ -30,11 +30,13 @@
 // and facing cancel because every frame is body-relative. What it drops is the
 // twist of a limb about its own long axis, which joint positions cannot see.
 //
-// Root travel (torso columns 6-10): velocity of the pelvis in the heading frame
-// (forward, left, up) and the turn rate of the heading, both over one
-// kStepSeconds, divided by the leg length: "leg lengths per step", about 0.8-1
-// for a walk, whatever the body's size; then the pelvis height above the
-// sequence's floor (its 5th-percentile lowest foot point) in leg lengths.
+// Root travel (torso columns 6-10): velocity of the pelvis in the travel
+// heading frame (forward, left, up) over one kStepSeconds, divided by the leg
+// length: "leg lengths per step", about 0.8-1 for a walk, whatever the body's
+// size; the turn rate of the travel heading in radians per step; then the
+// pelvis height above the sequence's floor (its 5th-percentile lowest foot
+// point) in leg lengths. The travel heading is the hips' heading averaged over
+// one stride, so the hips' yaw swing within a stride does not read as turning.
 // Positive turn = turning left (counter-clockwise seen from above).
 //
 // Scale. Every term (one direction, the velocity 3-vector, the turn rate, the

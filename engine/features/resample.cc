@@ -10,16 +10,20 @@ constexpr double kRateSnapTolerance = 2e-4;  // relative; see SnapFrameRate
 // Slack for times that should land exactly on a source frame (k * 4 at
 // 120 -> 30 fps) but carry rounding error.
 constexpr double kTimeSlack = 1e-9;
-// Row i of `source` extended past both ends by point reflection
-// (x[-i] = 2 x[0] - x[i]): a truncated kernel would pull the end frames towards
-// the interior, biasing them and the velocities differenced from them; the
-// reflection keeps any linear trend exact up to the last frame.
-Eigen::Matrix<double, 1, Eigen::Dynamic> ExtendedRow(const RowMatrix& source, Eigen::Index i) {
+// Adds w * row i of `source` to `out`, the rows extended past both ends by
+// point reflection (x[-i] = 2 x[0] - x[i]): a truncated kernel would pull the
+// end frames towards the interior, biasing them and the velocities differenced
+// from them; the reflection keeps any linear trend exact up to the last frame.
+template <typename Row>
+void AddExtendedRow(const RowMatrix& source, Eigen::Index i, double w, Row&& out) {
   const Eigen::Index last = source.rows() - 1;
-  if (i >= 0 && i <= last) return source.row(i);
+  if (i >= 0 && i <= last) {
+    out += w * source.row(i);
+    return;
+  }
   const Eigen::Index edge = i < 0 ? 0 : last;
   const Eigen::Index mirror = std::clamp<Eigen::Index>(2 * edge - i, 0, last);
-  return 2.0 * source.row(edge) - source.row(mirror);
+  out += w * (2.0 * source.row(edge) - source.row(mirror));
 }
 
 }  // namespace
@@ -57,10 +61,23 @@ RowMatrix ResampleRows(const RowMatrix& source, double source_fps, double analys
     for (Eigen::Index i = first; i <= last; ++i) {
       const double w = 1.0 - std::abs(static_cast<double>(i) - center) / half_width;
       if (w <= 0.0) continue;
-      out.row(k) += w * ExtendedRow(source, i);
+      AddExtendedRow(source, i, w, out.row(k));
       total += w;
     }
     out.row(k) /= total;  // total >= 1: the kernel's centre weight is within a frame
+  }
+  return out;
+}
+
+Eigen::VectorXd MovingAverage(const Eigen::VectorXd& x, int half) {
+  const Eigen::Index n = x.size();
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(n);
+  if (n == 0) return out;
+  const RowMatrix column = x;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    for (Eigen::Index i = k - half; i <= k + half; ++i)
+      AddExtendedRow(column, i, 1.0, out.segment<1>(k));
+    out[k] /= static_cast<double>(2 * half + 1);
   }
   return out;
 }

@@ -39,4 +39,8 @@ uint32_t NearestSourceFrame(uint32_t k, uint32_t source_frames, double source_fp
 RowMatrix ResampleRows(const RowMatrix& source, double source_fps, double analysis_fps,
                        uint32_t frames);
 
+// Centred moving average of `x` over 2 * half + 1 samples, extended past the
+// ends by point reflection like ResampleRows (a linear trend passes unchanged).
+Eigen::VectorXd MovingAverage(const Eigen::VectorXd& x, int half);
+
 }  // namespace motiondb::features
