@@ -5,5 +5,10 @@ motiondb_stage(motiondb_io
     text_scanner.cc
     bvh_reader.cc
     bvh_writer.cc
+    acclaim.cc
+    asf_reader.cc
+    amc_reader.cc
+    amc_writer.cc
     asf_to_bvh.cc
+    import_file.cc
   DEPS motiondb_core)

@@ -99,9 +99,9 @@ class HierarchyParser {
     if (name.empty()) return in_.ErrorAt(line, "joint without a name");
     if (HasBinaryByte(name)) return in_.ErrorAt(line, "binary data " + Quote(name) + " in a text file");
     if (skeleton_.joints.size() >= limits_.max_joints)
-      return in_.LimitError("more than " + std::to_string(limits_.max_joints) + " joints");
+      return in_.LimitErrorAt(line, "more than " + std::to_string(limits_.max_joints) + " joints");
     if (stack_.size() >= limits_.max_depth)
-      return in_.LimitError("joints nested deeper than " + std::to_string(limits_.max_depth));
+      return in_.LimitErrorAt(line, "joints nested deeper than " + std::to_string(limits_.max_depth));
     if (!names_.insert(std::string(name)).second)
       return in_.ErrorAt(line, "duplicate joint name " + Quote(name));
     Joint joint;
@@ -249,6 +249,9 @@ Status ParseFrameLine(TextScanner* in, size_t n, float* out) {
       in->AdvanceTo(p);
       std::string_view token(p, static_cast<size_t>(token_end - p));
       if (HasBinaryByte(token)) return in->Unexpected(token, "");
+      float ignored;
+      if (ParseFloat(token, &ignored) == NumberError::kNonFinite)
+        return in->Error("non-finite channel value " + Quote(token));
       return in->Error("bad channel value " + Quote(token));
     }
     p = next;

@@ -10,6 +10,7 @@
 // and composes Euler angles the other way round. They are first converted by
 // ConvertAsfToBvhConvention (asf_to_bvh.h), which changes the values; WriteAmc
 // and WriteAsf are the lossless export.
+#include <algorithm>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -55,7 +56,13 @@ WriteOrder DepthFirstOrder(const Skeleton& skeleton) {
   return order;
 }
 
-void Indent(std::string* out, int depth) { out->append(static_cast<size_t>(depth), '\t'); }
+// Indentation is for people; past human-scale depth it would make the text
+// quadratic in the depth (10^5 nested joints = 10^10 tabs), so it stops growing.
+constexpr int kMaxIndent = 32;
+
+void Indent(std::string* out, int depth) {
+  out->append(static_cast<size_t>(std::min(depth, kMaxIndent)), '\t');
+}
 
 void AppendTriple(std::string* out, const std::array<double, 3>& v) {
   for (double x : v) {

@@ -14,10 +14,13 @@ bool HasBinaryByte(std::string_view s) {
 std::string Quote(std::string_view s) {
   // Long enough to recognise a token, short enough to keep the message one line.
   constexpr size_t kMaxQuoted = 40;
+  // Bytes >= 0x80 are kept for UTF-8 names, but escaped in binary junk, where
+  // they would make the message invalid text.
+  const bool binary = HasBinaryByte(s);
   std::string out = "'";
   for (size_t i = 0; i < s.size() && i < kMaxQuoted; ++i) {
     unsigned char c = static_cast<unsigned char>(s[i]);
-    if (c < 0x20 || c == 0x7f) {
+    if (c < 0x20 || c == 0x7f || (binary && c >= 0x80)) {
       static constexpr char kHex[] = "0123456789abcdef";
       out += "\\x";
       out += kHex[c >> 4];

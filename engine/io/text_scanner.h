@@ -25,7 +25,8 @@ inline bool IsSpace(char c) { return c == '\n' || IsInlineSpace(c); }
 // the sign of a binary file rather than a malformed text one.
 bool HasBinaryByte(std::string_view s);
 
-// `s` quoted for an error message: at most 40 bytes, control bytes as \xNN.
+// `s` quoted for an error message: at most 40 bytes, control bytes as \xNN
+// (and, in a string holding any, bytes >= 0x80 too).
 std::string Quote(std::string_view s);
 
 // ASCII case-insensitive equality (keywords; channel and unit names).
