@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -48,6 +49,11 @@ enum class Landmark : uint8_t {
 inline constexpr int kLandmarkCount = 21;
 bool IsOptional(Landmark l);
 std::string_view LandmarkName(Landmark l);  // "pelvis", "left_upper_arm", ...
+// Parses a landmark name; nullopt when unknown.
+std::optional<Landmark> ParseLandmark(std::string_view name);
+// The leaf a landmark's joint belongs to (pelvis/spine/chest -> torso,
+// left_upper_arm -> left_arm, left_forearm -> left_hand, left_shin -> left_foot...).
+Node LandmarkLeaf(Landmark l);
 
 struct BodyMap {
   // Joint indices of each leaf, indexed by static_cast<int>(leaf) - kFirstLeaf.
@@ -73,12 +79,16 @@ struct MappingOverride {
   std::vector<std::string> ignored;
 };
 
-// Parses a mapping file (format in engine/body/README.md or the .cc header).
-// Errors name `source` and the line.
+// Parses a mapping file (format in engine/body/README.md). Errors are
+// InvalidArgument("<source>:<line>: <reason>"); on error *out is unspecified.
 Status ReadMappingFile(std::string_view text, std::string_view source, MappingOverride* out);
 
-// Maps `skeleton` onto the body. `override` may be null. On failure returns
-// InvalidArgument naming the unmapped leaves/landmarks.
+// Maps `skeleton` onto the body. `override` may be null; its joint names that
+// the skeleton lacks are skipped (one file may serve several rigs). On failure
+// returns InvalidArgument naming the unmapped leaves/landmarks, and *out is
+// unspecified. Every required landmark of a successful map is set, and a
+// present landmark never sits at its predecessor's rest position (zero-length
+// helpers are skipped). O(joints) time.
 Status MapSkeleton(const Skeleton& skeleton, const MappingOverride* override, BodyMap* out);
 
 // A human-readable table of the mapping (for `motiondb skeleton FILE`).

@@ -1,0 +1,14 @@
+# Body-model tests: skeletons built in code, plus the shared captures when
+# the importers are there.
+add_library(body_test_rigs STATIC human_rigs.cc)
+target_include_directories(body_test_rigs PUBLIC ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR})
+target_link_libraries(body_test_rigs PUBLIC motiondb_core)
+
+motiondb_test(body_test
+  SOURCES joint_names_test.cc name_tables_test.cc topology_test.cc refuse_test.cc mapping_file_test.cc
+          scale_test.cc
+  DEPS motiondb_body body_test_rigs)
+
+if(TARGET motiondb_io)
+  motiondb_test(body_data_test SOURCES real_data_test.cc DEPS motiondb_body motiondb_io)
+endif()
