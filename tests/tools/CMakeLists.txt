@@ -1,2 +1,10 @@
-# Tests of the tools (one motiondb_test per tool library).
+# Tests of the tools (one motiondb_test per tool library, and the CLI end to end).
 motiondb_test(synth_test SOURCES synth_test.cc DEPS motiondb_synth motiondb_body motiondb_io motiondb_core)
+
+add_library(motiondb_cli_runner STATIC cli_runner.cc)
+target_link_libraries(motiondb_cli_runner PUBLIC motiondb_testing)
+motiondb_test(cli_test SOURCES cli_test.cc DEPS motiondb_cli_runner motiondb_io nlohmann_json::nlohmann_json)
+motiondb_test(crash_test SOURCES crash_test.cc DEPS motiondb_cli_runner motiondb_store)
+# The CLI tests run the motiondb binary: build it first.
+add_dependencies(cli_test motiondb)
+add_dependencies(crash_test motiondb)

@@ -16,6 +16,7 @@ struct IngestArgs {
   std::vector<std::string> tags;
   std::string asf;
   bool quiet = false;
+  bool verbose = false;
 };
 
 Status ParseTags(const std::vector<std::string>& raw, Tags* out) {
@@ -52,6 +53,11 @@ int Run(const IngestArgs& args) {
                         if (!o.status.ok()) {
                           bar.Finish();
                           std::cerr << "motiondb ingest: skipped " << o.status.message() << "\n";
+                        } else if (args.verbose && !o.result.duplicate) {
+                          // Printed after the commit: a line here means the capture is durable.
+                          std::printf("ingested %s as %llu\n", o.file->name.c_str(),
+                                      (unsigned long long)o.result.id);
+                          std::fflush(stdout);
                         } else if (o.result.duplicate && !args.quiet) {
                           bar.Finish();
                           std::cerr << "motiondb ingest: " << o.file->name << " is already stored as '"
@@ -80,6 +86,7 @@ void AddIngest(CLI::App& app, Outcome& out) {
   cmd->add_option("--tag", args->tags, "Tag K=V added to every sequence (repeatable)");
   cmd->add_option("--asf", args->asf, "Skeleton for .amc files (default: the .asf beside each)");
   cmd->add_flag("-q,--quiet", args->quiet, "Do not report duplicates");
+  cmd->add_flag("-v,--verbose", args->verbose, "Print a line for every capture once it is committed");
   cmd->callback([&out, args] { out.exit_code = Run(*args); });
 }
 

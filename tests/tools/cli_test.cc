@@ -1,0 +1,104 @@
+// The motiondb CLI end to end: exit statuses, error lines, and the commands
+// over a database of synthetic captures.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "engine/io/import.h"
+#include "testing/test_env.h"
+#include "tools/cli_runner.h"
+
+namespace motiondb {
+namespace {
+
+using testing::RunMotiondb;
+using testing::TempDir;
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    caps_ = (dir_.path() / "caps").string();
+    db_ = (dir_.path() / "db").string();
+    ASSERT_EQ(RunMotiondb({"synth", caps_, "--count", "6", "--seed", "3"}).exit_code, 0);
+    ASSERT_EQ(RunMotiondb({"init", db_}).exit_code, 0);
+  }
+  TempDir dir_;
+  std::string caps_, db_;
+};
+
+TEST(Cli, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(RunMotiondb({}).exit_code, 2);
+  EXPECT_EQ(RunMotiondb({"init"}).exit_code, 2);
+  EXPECT_EQ(RunMotiondb({"frobnicate"}).exit_code, 2);
+  EXPECT_EQ(RunMotiondb({"ls", "x", "--bogus"}).exit_code, 2);
+  EXPECT_EQ(RunMotiondb({"--help"}).exit_code, 0);
+  EXPECT_EQ(RunMotiondb({"ingest", "--help"}).exit_code, 0);
+}
+
+TEST(Cli, AMissingDatabaseIsAOneLineFailure) {
+  TempDir dir;
+  auto r = RunMotiondb({"ls", (dir.path() / "none").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("none"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST_F(CliTest, IngestSkipsABadFileAndReportsIt) {
+  std::ofstream(caps_ + "/broken.bvh") << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n";
+  auto r = RunMotiondb({"ingest", db_, caps_, "--labels", caps_ + "/labels.tsv"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("broken.bvh:"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("ingested 6, duplicates 0, failed 1"), std::string::npos) << r.out;
+  auto ls = RunMotiondb({"ls", db_, "--json"});
+  ASSERT_EQ(ls.exit_code, 0);
+  auto list = nlohmann::json::parse(ls.out);
+  ASSERT_EQ(list.size(), 6u);
+  EXPECT_FALSE(list[0]["tags"]["content"].get<std::string>().empty());
+  // Again: everything is a duplicate now, nothing fails but the broken file.
+  r = RunMotiondb({"ingest", db_, caps_});
+  EXPECT_NE(r.out.find("ingested 0, duplicates 6, failed 1"), std::string::npos) << r.out;
+}
+
+TEST_F(CliTest, ExportGivesBackTheIngestedValues) {
+  ASSERT_EQ(RunMotiondb({"ingest", db_, caps_}).exit_code, 0);
+  auto list = nlohmann::json::parse(RunMotiondb({"ls", db_, "--json"}).out);
+  const std::string name = list[2]["name"];
+  const std::string out = (dir_.path() / "back.bvh").string();
+  ASSERT_EQ(RunMotiondb({"export", db_, name, "-o", out}).exit_code, 0);
+  Motion a, b;
+  ASSERT_TRUE(io::ImportFile(caps_ + "/" + name, {}, &a).ok());
+  ASSERT_TRUE(io::ImportFile(out, {}, &b).ok());
+  EXPECT_EQ(a.values, b.values);
+  EXPECT_EQ(a.frame_time, b.frame_time);
+  // A frame range, to stdout.
+  auto part = RunMotiondb({"export", db_, name, "--frames", "5:9"});
+  ASSERT_EQ(part.exit_code, 0);
+  Motion c;
+  ASSERT_TRUE(io::ReadBvh(part.out, "stdout", {}, &c).ok());
+  ASSERT_EQ(c.frame_count, 4u);
+  EXPECT_TRUE(std::equal(c.values.begin(), c.values.end(), a.values.begin() + 5 * a.channel_count()));
+  EXPECT_EQ(RunMotiondb({"export", db_, name, "--frames", "9:5"}).exit_code, 2);
+  EXPECT_EQ(RunMotiondb({"export", db_, "nope.bvh"}).exit_code, 1);
+}
+
+TEST_F(CliTest, ShowStatVerifyDumpRemove) {
+  ASSERT_EQ(RunMotiondb({"ingest", db_, caps_}).exit_code, 0);
+  auto show = RunMotiondb({"show", db_, "1", "--json"});
+  ASSERT_EQ(show.exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(show.out)["id"], 1);
+  auto stat = nlohmann::json::parse(RunMotiondb({"stat", db_, "--json"}).out);
+  EXPECT_EQ(stat["sequences"], 6);
+  EXPECT_GT(stat["compression_ratio"].get<double>(), 1.0);
+  auto verify = RunMotiondb({"verify", db_});
+  EXPECT_EQ(verify.exit_code, 0) << verify.err;
+  auto dump = RunMotiondb({"dump", db_});
+  ASSERT_EQ(dump.exit_code, 0);
+  EXPECT_EQ(dump.out.rfind("{\"format_version\":1,\"motiondb_dump\":1}", 0), 0u) << dump.out.substr(0, 80);
+  EXPECT_EQ(RunMotiondb({"rm", db_, "1"}).exit_code, 0);
+  EXPECT_EQ(RunMotiondb({"rm", db_, "1"}).exit_code, 1);
+  EXPECT_EQ(RunMotiondb({"verify", db_}).exit_code, 0);
+}
+
+}  // namespace
+}  // namespace motiondb
