@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <functional>
 
 #include "format/decimal_model.h"
 #include "format/varint.h"  // ZigZagEncode

@@ -7,13 +7,14 @@
 // chunks as the store does, encodes them at each --level and decodes them back
 // (checked bit for bit). Prints sizes (text, zstd of the text with
 // --text-zstd, chunks) and speeds (parse vs decode, in MB/s of float32 output
-// and frames/s). Timings are the best of R runs, one thread.
+// and frames/s). Timings are the best of R runs, in CPU time of the one
+// thread doing the work, so other processes on a shared machine do not count.
 #include <CLI/CLI.hpp>
 #include <zstd.h>
 
 #include <algorithm>
 #include <bit>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -41,17 +42,19 @@ struct Chunk {
   std::string bytes;
 };
 
-double Seconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + t.tv_nsec * 1e-9;
 }
 
 template <typename F>
 double BestOf(int repeat, F&& run) {
   double best = 1e300;
   for (int i = 0; i < repeat; ++i) {
-    const auto start = std::chrono::steady_clock::now();
+    const double start = ThreadCpuSeconds();
     run();
-    best = std::min(best, Seconds(start));
+    best = std::min(best, ThreadCpuSeconds() - start);
   }
   return best;
 }
@@ -173,9 +176,7 @@ int Run(const fs::path& dir, const std::vector<int>& levels, bool text_zstd, int
   std::vector<std::string> speed_rows;
   for (int level : levels) {
     fmt::FrameChunkStats stats;
-    const auto start = std::chrono::steady_clock::now();
-    status = EncodeAll(&chunks, level, &stats);
-    const double encode_s = Seconds(start);
+    const double encode_s = BestOf(1, [&] { status = EncodeAll(&chunks, level, &stats); });
     if (status.ok()) status = DecodeAll(chunks, /*verify=*/true);
     if (!status.ok()) {
       std::fprintf(stderr, "codec_bench: %s\n", status.ToString().c_str());
