@@ -1,0 +1,41 @@
+// NeighborGraph: for every point, the other points within a radius, with their
+// squared distances — the threshold graph QT clustering works on.
+//
+// A QT candidate seeded at p only ever contains points within max_diameter of
+// p, and every pair in a candidate is within max_diameter, so QT needs no other
+// distances than these edges. Built with a ball tree (ball_tree.h), queries spread over worker
+// threads; each list is sorted by point index, so the graph is deterministic.
+//
+// Memory: 8 bytes per directed edge (the caller chooses the radius; the edge
+// count is the sum of the neighbourhood sizes).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/pattern/point_set.h"
+
+namespace motiondb::pattern {
+
+class NeighborGraph {
+ public:
+  // Edges between distinct points with squared distance <= radius2.
+  NeighborGraph(const PointSet& points, float radius2, int threads);
+
+  uint32_t size() const { return static_cast<uint32_t>(offset_.size() - 1); }
+  uint64_t edge_count() const { return neighbor_.size(); }
+  std::span<const uint32_t> neighbors(uint32_t p) const {
+    return {neighbor_.data() + offset_[p], neighbor_.data() + offset_[p + 1]};
+  }
+  std::span<const float> squared_distances(uint32_t p) const {
+    return {distance2_.data() + offset_[p], distance2_.data() + offset_[p + 1]};
+  }
+
+ private:
+  std::vector<uint64_t> offset_;
+  std::vector<uint32_t> neighbor_;
+  std::vector<float> distance2_;
+};
+
+}  // namespace motiondb::pattern
