@@ -36,8 +36,8 @@ class PointResolver {
     for (int i = 0; i < body::kLandmarkCount; ++i) {
       const Landmark l = static_cast<Landmark>(i);
       const int j = map_.landmarks[static_cast<size_t>(i)];
-      if (j >= n || (j < 0 && !IsOptionalLandmark(l)))
-        return Status::InvalidArgument("features: landmark " + std::to_string(i) +
+      if (j >= n || (j < 0 && !body::IsOptional(l)))
+        return Status::InvalidArgument("features: landmark " + std::string(body::LandmarkName(l)) +
                                        " has no valid joint (index " + std::to_string(j) + ")");
     }
     return Status::OK();
@@ -85,16 +85,6 @@ class PointResolver {
  private:
   using Recipe = BodyPoints::Recipe;
   static size_t P(Point p) { return static_cast<size_t>(p); }
-
-  static bool IsOptionalLandmark(Landmark l) {
-    switch (l) {
-      case Landmark::kSpine: case Landmark::kNeck: case Landmark::kLeftClavicle:
-      case Landmark::kRightClavicle: case Landmark::kLeftToe: case Landmark::kRightToe:
-        return true;
-      default:
-        return false;
-    }
-  }
 
   static bool Apart(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double reference) {
     return (a - b).norm() >= kPlaceholderFraction * reference;

@@ -22,9 +22,7 @@ target_link_libraries(segment_bench PRIVATE motiondb_segment)
 
 # Feature extraction speed in source frames per second (real captures, and the
 # same padded to a 170-joint rig).
-if(TARGET motiondb_body)
-  add_executable(features_bench features_bench.cc)
-  target_include_directories(features_bench PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(features_bench PRIVATE MOTIONDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(features_bench PRIVATE motiondb_features motiondb_io motiondb_body)
-endif()
+add_executable(features_bench features_bench.cc)
+target_include_directories(features_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(features_bench PRIVATE MOTIONDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(features_bench PRIVATE motiondb_features motiondb_io motiondb_body)
