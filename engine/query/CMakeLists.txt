@@ -1,0 +1,9 @@
+# Query scoring primitives (DESIGN.md steps 6-7): KMP matching, pattern-list
+# similarity, hierarchical fusion and ranking, DTW re-ranking. See README.md.
+motiondb_stage(motiondb_query
+  SOURCES
+    kmp.cc
+    similarity.cc
+    fusion.cc
+    dtw.cc
+  DEPS motiondb_core Eigen3::Eigen)

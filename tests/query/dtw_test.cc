@@ -1,0 +1,166 @@
+// DTW against a brute-force full-matrix implementation on random small inputs,
+// LB_Keogh as a lower bound, and subsequence DTW finding a planted copy.
+#include "engine/query/dtw.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace motiondb::query {
+namespace {
+
+Eigen::MatrixXf RandomMatrix(std::mt19937* rng, int rows, int cols) {
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  Eigen::MatrixXf m(rows, cols);
+  for (int i = 0; i < rows; ++i) {
+    for (int d = 0; d < cols; ++d) m(i, d) = g(*rng);
+  }
+  return m;
+}
+
+// A smooth trajectory (random walk), closer to motion features than noise.
+Eigen::MatrixXf RandomWalk(std::mt19937* rng, int rows, int cols) {
+  Eigen::MatrixXf m = RandomMatrix(rng, rows, cols) * 0.2f;
+  for (int i = 1; i < rows; ++i) m.row(i) += m.row(i - 1);
+  return m;
+}
+
+// Full (n+1)×(m+1) table; cells outside `in_band` are unreachable.
+template <typename Band>
+float BruteForceDtw(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b, Band in_band) {
+  const int n = static_cast<int>(a.rows()), m = static_cast<int>(b.rows());
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<std::vector<float>> D(n + 1, std::vector<float>(m + 1, inf));
+  D[0][0] = 0;
+  for (int i = 1; i <= n; ++i) {
+    for (int j = 1; j <= m; ++j) {
+      if (!in_band(i - 1, j - 1)) continue;
+      const float best = std::min({D[i - 1][j - 1], D[i - 1][j], D[i][j - 1]});
+      D[i][j] = (a.row(i - 1) - b.row(j - 1)).squaredNorm() + best;
+    }
+  }
+  return D[n][m];
+}
+
+float Unconstrained(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b) {
+  return BruteForceDtw(a, b, [](int, int) { return true; });
+}
+
+TEST(DtwTest, MatchesBruteForceInTheBand) {
+  std::mt19937 rng(21);
+  for (int trial = 0; trial < 400; ++trial) {
+    const int n = 1 + trial % 13, m = 1 + (trial * 7) % 17, d = 1 + trial % 4;
+    const float band = std::vector<float>{0.0f, 0.1f, 0.25f, 0.5f, 1.0f}[trial % 5];
+    const Eigen::MatrixXf a = RandomMatrix(&rng, n, d), b = RandomMatrix(&rng, m, d);
+    const size_t r = BandRadius(n, m, band);
+    const float want = BruteForceDtw(a, b, [&](int i, int j) { return InBand(i, j, n, m, r); });
+    const float got = DtwDistance(a, b, {band});
+    ASSERT_TRUE(std::isfinite(want)) << "band must stay connected: n=" << n << " m=" << m;
+    EXPECT_NEAR(got, want, 1e-4f * (1 + want)) << "trial " << trial;
+    EXPECT_NEAR(DtwDistance(b, a, {band}), got, 1e-4f * (1 + want)) << "symmetric";
+  }
+}
+
+TEST(DtwTest, FullBandIsUnconstrainedDtw) {
+  std::mt19937 rng(22);
+  for (int trial = 0; trial < 100; ++trial) {
+    const Eigen::MatrixXf a = RandomMatrix(&rng, 2 + trial % 9, 3), b = RandomMatrix(&rng, 1 + trial % 11, 3);
+    EXPECT_NEAR(DtwDistance(a, b, {1.0f}), Unconstrained(a, b), 1e-4f);
+  }
+}
+
+TEST(DtwTest, BandInvariants) {
+  EXPECT_EQ(BandRadius(100, 100, 0.1f), 10u);
+  EXPECT_EQ(BandRadius(3, 40, 0.1f), 20u);  // the slope (39/2) rounded up wins
+  EXPECT_EQ(BandRadius(5, 5, 0.0f), 1u);
+  EXPECT_EQ(BandRadius(7, 9, 2.0f), 9u);
+  for (size_t n : {1u, 2u, 5u, 30u}) {
+    for (size_t m : {1u, 3u, 30u, 91u}) {
+      const size_t r = BandRadius(n, m, 0.1f);
+      EXPECT_TRUE(InBand(0, 0, n, m, r));
+      EXPECT_TRUE(InBand(n - 1, m - 1, n, m, r));
+      EXPECT_FALSE(InBand(n, 0, n, m, r));
+    }
+  }
+}
+
+TEST(DtwTest, IdenticalIsZeroAndInvalidIsInfinite) {
+  std::mt19937 rng(23);
+  const Eigen::MatrixXf a = RandomMatrix(&rng, 20, 5);
+  EXPECT_EQ(DtwDistance(a, a), 0.0f);
+  EXPECT_EQ(DtwDistance(a, Eigen::MatrixXf(0, 5)), kNoAlignment);
+  EXPECT_EQ(DtwDistance(a, RandomMatrix(&rng, 20, 4)), kNoAlignment);
+  EXPECT_EQ(SubsequenceDtw(a, Eigen::MatrixXf(0, 5)).cost, kNoAlignment);
+  EXPECT_EQ(LbKeogh(MakeKeoghEnvelope(a, 2), RandomMatrix(&rng, 19, 5)), kNoAlignment);
+}
+
+TEST(DtwTest, EarlyAbandonIsExactBelowTheThreshold) {
+  std::mt19937 rng(24);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::MatrixXf a = RandomMatrix(&rng, 15, 3), b = RandomMatrix(&rng, 12, 3);
+    const float exact = DtwDistance(a, b);
+    EXPECT_EQ(DtwDistance(a, b, {}, exact * 1.001f + 1e-6f), exact);
+    const float threshold = exact * std::uniform_real_distribution<float>(0.0f, 1.0f)(rng);
+    const float got = DtwDistance(a, b, {}, threshold);
+    EXPECT_TRUE(got == kNoAlignment || got == exact);
+  }
+}
+
+TEST(DtwTest, LbKeoghNeverExceedsDtw) {
+  std::mt19937 rng(25);
+  for (int trial = 0; trial < 500; ++trial) {
+    const int n = 1 + trial % 30, d = 1 + trial % 5;
+    const float band = std::vector<float>{0.0f, 0.05f, 0.1f, 0.3f}[trial % 4];
+    const Eigen::MatrixXf q = RandomWalk(&rng, n, d), c = RandomWalk(&rng, n, d);
+    const KeoghEnvelope env = MakeKeoghEnvelope(q, BandRadius(n, n, band));
+    const float lb = LbKeogh(env, c);
+    const float dtw = DtwDistance(q, c, {band});
+    EXPECT_LE(lb, dtw * (1 + 1e-5f) + 1e-6f) << "trial " << trial;
+    // Abandoning never reports less than the threshold it stopped at.
+    EXPECT_GE(LbKeogh(env, c, lb * 0.5f), std::min(lb, lb * 0.5f));
+  }
+}
+
+TEST(DtwTest, SubsequenceMatchesBruteForceOverAllWindows) {
+  std::mt19937 rng(26);
+  for (int trial = 0; trial < 150; ++trial) {
+    const int n = 1 + trial % 5, m = 1 + trial % 12, d = 1 + trial % 3;
+    const Eigen::MatrixXf q = RandomMatrix(&rng, n, d), s = RandomMatrix(&rng, m, d);
+    float want = kNoAlignment;
+    for (int b = 0; b < m; ++b) {
+      for (int e = b + 1; e <= m; ++e) want = std::min(want, Unconstrained(q, s.middleRows(b, e - b)));
+    }
+    const SubsequenceMatch got = SubsequenceDtw(q, s);
+    EXPECT_NEAR(got.cost, want, 1e-4f * (1 + want)) << "trial " << trial;
+    ASSERT_LT(got.begin, got.end);
+    ASSERT_LE(got.end, static_cast<uint32_t>(m));
+    EXPECT_NEAR(Unconstrained(q, s.middleRows(got.begin, got.end - got.begin)), got.cost,
+                1e-4f * (1 + want));
+  }
+}
+
+TEST(DtwTest, SubsequenceFindsAPlantedStretchedCopy) {
+  std::mt19937 rng(27);
+  std::normal_distribution<float> noise(0.0f, 0.01f);
+  const Eigen::MatrixXf sequence = RandomWalk(&rng, 400, 6);
+  const int begin = 230, length = 50;
+  // The query is the planted part played 20 % slower (linear resampling), with
+  // a little noise: a second rendition of the same movement.
+  const int qn = 60;
+  Eigen::MatrixXf query(qn, 6);
+  for (int i = 0; i < qn; ++i) {
+    const float t = static_cast<float>(i) * (length - 1) / (qn - 1);
+    const int k = std::min(static_cast<int>(t), length - 2);
+    const float f = t - static_cast<float>(k);
+    query.row(i) = (1 - f) * sequence.row(begin + k) + f * sequence.row(begin + k + 1);
+    for (int d = 0; d < 6; ++d) query(i, d) += noise(rng);
+  }
+  const SubsequenceMatch match = SubsequenceDtw(query, sequence);
+  EXPECT_NEAR(static_cast<int>(match.begin), begin, 2);
+  EXPECT_NEAR(static_cast<int>(match.end), begin + length, 2);
+}
+
+}  // namespace
+}  // namespace motiondb::query
