@@ -32,6 +32,7 @@ constexpr uint32_t kTransitionSeparationDivisor = 2;
 // Sequence limits: clip lengths beyond an hour are not primitives.
 constexpr double kMaxClipSecondsLimit = 3600.0;
 constexpr double kMaxFps = 10000.0;
+constexpr int kMaxDims = 64;
 
 struct FrameLimits {
   uint32_t min_frames;
@@ -85,7 +86,7 @@ Status ValidateOptions(const SegmentOptions& o) {
     return Status::InvalidArgument("segment: fps must be in (0, 10000]");
   }
   if (o.neighbors < 1) return Status::InvalidArgument("segment: neighbors must be >= 1");
-  if (o.dims < 1) return Status::InvalidArgument("segment: dims must be >= 1");
+  if (o.dims < 1 || o.dims > kMaxDims) return Status::InvalidArgument("segment: dims must be in [1, 64]");
   if (!(o.min_clip_seconds > 0)) {
     return Status::InvalidArgument("segment: min_clip_seconds must be > 0");
   }

@@ -56,8 +56,9 @@ struct SegmentOptions {
   // 1000 frames. 300 keeps every length up to 1000 frames within the same budget
   // and uses the exact method where it is cheap.
   uint32_t landmark_threshold = 300;
-  // Landmarks for long sequences: de Silva & Tenenbaum need > dims + 1; a few
-  // times dims makes the triangulation stable; each one costs a Dijkstra.
+  // Landmarks for long sequences: triangulating into dims axes needs at least
+  // dims + 1 of them (de Silva & Tenenbaum); a few times dims makes it stable
+  // against unlucky placements; each one costs a Dijkstra.
   uint32_t landmarks = 40;
 };
 
@@ -71,7 +72,8 @@ struct SegmentAnalysis {
 };
 
 // OK, or InvalidArgument naming the bad field: fps must be in (0, 10000];
-// neighbors >= 1; dims >= 1; min_clip_seconds > 0; max_clip_seconds >=
+// neighbors >= 1; dims in [1, 64] (beyond that the embedding is no longer
+// low-dimensional, and the curve analysis is O(frames * dims)); min_clip_seconds > 0; max_clip_seconds >=
 // 2 * min_clip_seconds (so a long clip can always be split into legal clips);
 // landmarks > dims; the clip lengths at most 1 hour.
 Status ValidateOptions(const SegmentOptions& options);

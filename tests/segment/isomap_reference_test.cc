@@ -9,6 +9,7 @@
 #include <fstream>
 #include <numbers>
 #include <string>
+#include <vector>
 #include <sys/wait.h>
 
 #include "engine/segment/isomap.h"
@@ -43,62 +44,101 @@ Eigen::MatrixXf ReadEmbedding(const std::filesystem::path& path, Eigen::Index ro
   return out;
 }
 
-// scikit-learn's embedding of `frames`, or an empty matrix with *skip set when
-// the reference cannot run here.
-Eigen::MatrixXf Reference(const Eigen::MatrixXf& frames, int k, int dims, std::string* skip) {
-  if (!std::filesystem::exists(kPython)) {
-    *skip = "/usr/bin/python3 is missing (apt-get install python3-sklearn)";
-    return {};
-  }
-  motiondb::testing::TempDir dir;
-  const auto in = dir.path() / "frames.txt", out = dir.path() / "embedding.txt";
-  WriteFrames(frames, in);
-  const std::string command = std::string(kPython) + " '" + Script() + "' '" + in.string() + "' '" +
-                              out.string() + "' " + std::to_string(k) + " " + std::to_string(dims);
-  const int rc = std::system(command.c_str());
-  if (WIFEXITED(rc) && WEXITSTATUS(rc) == 3) {
-    *skip = "numpy/scikit-learn missing for /usr/bin/python3 (apt-get install python3-sklearn)";
-    return {};
-  }
-  EXPECT_EQ(rc, 0) << command;
-  return ReadEmbedding(out, frames.rows(), dims);
-}
+struct Case {
+  const char* name;
+  Eigen::MatrixXf frames;
+  int k, dims;
+  double tolerance;
+};
 
-void CompareWithReference(const Eigen::MatrixXf& frames, int k, int dims, double tolerance) {
-  std::string skip;
-  const Eigen::MatrixXf reference = Reference(frames, k, dims, &skip);
-  if (!skip.empty()) GTEST_SKIP() << skip;
-  ASSERT_EQ(reference.rows(), frames.rows());
-  Eigen::MatrixXf ours;
-  ASSERT_TRUE(Isomap(frames, k, dims, &ours).ok());
-  const double residual = testing::ProcrustesResidual(ours, reference);
-  std::printf("[ reference ] n=%ld dim=%ld k=%d dims=%d Procrustes residual vs sklearn: %.2e\n",
-              static_cast<long>(frames.rows()), static_cast<long>(frames.cols()), k, dims, residual);
-  EXPECT_LT(residual, tolerance);
-}
-
-TEST(IsomapReference, NoisyHelix) {
+Eigen::MatrixXf NoisyHelix() {
   Eigen::MatrixXf frames(300, 3);
   for (int i = 0; i < 300; ++i) {
     const double a = 6 * std::numbers::pi * i / 299;
     frames.row(i) << std::cos(a), std::sin(a), 0.4 * a;
   }
-  frames += 0.02f * Eigen::MatrixXf::Random(300, 3);
-  CompareWithReference(frames, 8, 2, 1e-4);
+  return frames + 0.02f * Eigen::MatrixXf::Random(300, 3);
 }
 
-TEST(IsomapReference, SyntheticWalkRunFeatures) {
-  const auto seq = testing::Synthesize({testing::Walk(5), testing::Run(5)}, 30, 7);
-  CompareWithReference(seq.frames, 10, 3, 1e-3);
-}
-
-TEST(IsomapReference, DisconnectedGraph) {
-  // Three well-separated clusters with k = 4: the graph has 3 components that
-  // both implementations must join the same way.
+// Three well-separated clusters with k = 4: the graph falls apart into
+// components that both implementations must join the same way.
+Eigen::MatrixXf Clusters() {
   Eigen::MatrixXf frames = 0.05f * Eigen::MatrixXf::Random(90, 4);
   for (int i = 0; i < 90; ++i) frames(i, i % 3) += 10.0f;
-  CompareWithReference(frames, 4, 2, 1e-3);
+  return frames;
 }
+
+std::vector<Case> Cases() {
+  return {{"noisy helix", NoisyHelix(), 8, 2, 1e-4},
+          {"synthetic walk->run features",
+           testing::Synthesize({testing::Walk(5), testing::Run(5)}, 30, 7).frames, 10, 3, 1e-3},
+          {"disconnected clusters", Clusters(), 4, 2, 1e-3}};
+}
+
+// One run of the script for every case (importing scikit-learn dominates).
+class IsomapReference : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    cases_ = new std::vector<Case>(Cases());
+    references_ = new std::vector<Eigen::MatrixXf>();
+    if (!std::filesystem::exists(kPython)) {
+      skip_ = "/usr/bin/python3 is missing (apt-get install python3-sklearn)";
+      return;
+    }
+    dir_ = new motiondb::testing::TempDir();
+    std::string command = std::string(kPython) + " '" + Script() + "'";
+    for (size_t i = 0; i < cases_->size(); ++i) {
+      const auto in = dir_->path() / ("frames" + std::to_string(i));
+      WriteFrames((*cases_)[i].frames, in);
+      command += " " + std::to_string((*cases_)[i].k) + " " + std::to_string((*cases_)[i].dims) +
+                 " '" + in.string() + "' '" + in.string() + ".out'";
+    }
+    const int rc = std::system(command.c_str());
+    if (WIFEXITED(rc) && WEXITSTATUS(rc) == 3) {
+      skip_ = "numpy/scikit-learn missing for /usr/bin/python3 (apt-get install python3-sklearn)";
+      return;
+    }
+    if (rc != 0) {
+      failure_ = "reference script failed: " + command;
+      return;
+    }
+    for (size_t i = 0; i < cases_->size(); ++i) {
+      const Case& c = (*cases_)[i];
+      references_->push_back(ReadEmbedding(dir_->path() / ("frames" + std::to_string(i) + ".out"),
+                                           c.frames.rows(), c.dims));
+    }
+  }
+  static void TearDownTestSuite() {
+    delete cases_;
+    delete references_;
+    delete dir_;
+    cases_ = nullptr, references_ = nullptr, dir_ = nullptr;
+  }
+
+  void Compare(size_t i) {
+    if (!skip_.empty()) GTEST_SKIP() << skip_;
+    ASSERT_TRUE(failure_.empty()) << failure_;
+    const Case& c = (*cases_)[i];
+    const Eigen::MatrixXf& reference = (*references_)[i];
+    ASSERT_EQ(reference.rows(), c.frames.rows()) << "unreadable reference output";
+    Eigen::MatrixXf ours;
+    ASSERT_TRUE(Isomap(c.frames, c.k, c.dims, &ours).ok());
+    const double residual = testing::ProcrustesResidual(ours, reference);
+    std::printf("[ reference ] %s: n=%ld dim=%ld k=%d dims=%d, Procrustes residual vs sklearn %.2e\n",
+                c.name, static_cast<long>(c.frames.rows()), static_cast<long>(c.frames.cols()), c.k,
+                c.dims, residual);
+    EXPECT_LT(residual, c.tolerance);
+  }
+
+  static inline std::vector<Case>* cases_ = nullptr;
+  static inline std::vector<Eigen::MatrixXf>* references_ = nullptr;
+  static inline motiondb::testing::TempDir* dir_ = nullptr;
+  static inline std::string skip_, failure_;
+};
+
+TEST_F(IsomapReference, NoisyHelix) { Compare(0); }
+TEST_F(IsomapReference, SyntheticWalkRunFeatures) { Compare(1); }
+TEST_F(IsomapReference, DisconnectedGraph) { Compare(2); }
 
 }  // namespace
 }  // namespace motiondb::segment
