@@ -74,10 +74,13 @@ class AmcParser {
 
   Status Line(std::string_view text) {
     if (text[0] == ':') return Keyword(text);
+    // A frame-number line is one token of digits; a bone line has values after
+    // its name, so bone names may start with digits.
     uint64_t number = 0;
-    if (text[0] >= '0' && text[0] <= '9') {
-      if (ParseUint(text, &number) != NumberError::kOk) return Err("bad frame number " + Quote(text));
-      return StartFrame(number);
+    if (text.find_first_of(" \t") == std::string_view::npos && text[0] >= '0' && text[0] <= '9') {
+      NumberError e = ParseUint(text, &number);
+      if (e == NumberError::kNonFinite) return Err("frame number " + Quote(text) + " is too large");
+      if (e == NumberError::kOk) return StartFrame(number);
     }
     if (frames_ == 0) return Err("bone line " + Quote(text) + " before the first frame number");
     return BoneLine(text);

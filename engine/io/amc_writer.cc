@@ -4,6 +4,7 @@
 // acclaim.h) is reversed back, so the files list dofs and orders as the
 // original did. A bone's direction and length come back from the offset its
 // children share (or its end site): equal geometry, not the original digits.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -40,7 +41,16 @@ std::array<double, 3> BoneVector(const Skeleton& skeleton, size_t j) {
 void WriteBone(std::string* out, const Skeleton& skeleton, size_t j) {
   const Joint& joint = skeleton.joints[j];
   std::array<double, 3> v = BoneVector(skeleton, j);
-  double length = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  // Scaled so that squaring cannot overflow for lengths near DBL_MAX.
+  double scale = std::max({std::fabs(v[0]), std::fabs(v[1]), std::fabs(v[2])});
+  double length = 0;
+  if (scale > 0) {
+    double x = v[0] / scale, y = v[1] / scale, z = v[2] / scale;
+    length = scale * std::sqrt(x * x + y * y + z * z);
+    // Past DBL_MAX / sqrt(3) the unit-direction form cannot be written; a
+    // non-unit direction keeps direction * length equal.
+    if (!std::isfinite(length)) length = scale;
+  }
   std::array<double, 3> direction{};
   if (length > 0) direction = {v[0] / length, v[1] / length, v[2] / length};
   out->append("  begin\n    id ");

@@ -9,6 +9,7 @@
 // parsed for shape and ignored. Rotation orders are stored reversed (acclaim.h).
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -195,6 +196,9 @@ class AsfParser {
     if (t[0] == "name") {
       if (t.size() != 2) return Err("expected 'name <bone>'");
       if (by_name_.count(std::string(t[1])) || t[1] == "root") return Err("duplicate bone name " + Quote(t[1]));
+      // Names that would read back as syntax in :hierarchy or in a BVH export.
+      if (t[1] == "begin" || t[1] == "end" || t[1] == "{" || std::string_view("#:(").find(t[1][0]) != std::string_view::npos)
+        return Err("bone name " + Quote(t[1]) + " would be read as syntax");
       b.name = std::string(t[1]);
       return Status::OK();
     }
@@ -258,6 +262,8 @@ class AsfParser {
       j.axis = b.axis;
       j.axis_order = ReverseAxisOrder(b.axis_order);
       if (!children_.count(b.name)) j.end_site = BoneVector(b);
+      for (double v : BoneVector(b))
+        if (!std::isfinite(v)) return in_.ErrorAt(b.line, "bone " + Quote(b.name) + ": direction * length overflows");
       skeleton_->joints.push_back(std::move(j));
       joint_bone_.resize(skeleton_->joints.size());
       joint_bone_.back() = item.bone;
