@@ -8,9 +8,12 @@
 namespace motiondb::pattern {
 namespace {
 
-// Below this many points a scan (with the leaf's distance pruning) beats
-// another level: a level costs two centre distances per query.
-constexpr uint32_t kLeafSize = 16;
+// Points per leaf. In a leaf each point first costs one float compare (its
+// stored distance to the leaf centre, by the triangle inequality) and most are
+// pruned there; a tree level costs two full centre distances per query. So the
+// tree stops splitting at about one pattern's worth of performances (hundreds),
+// where the compares are cheaper than more levels.
+constexpr uint32_t kLeafSize = 128;
 
 // Relative slack on the triangle-inequality tests: float distances of ~100
 // coordinates carry relative errors near 1e-6, so 1e-4 never prunes a point the
@@ -66,10 +69,19 @@ int32_t BallTree::Build(uint32_t begin, uint32_t end) {
                           std::sqrt(points_.SquaredDistance(far2, p)),
                       p);
   }
-  const size_t half = side.size() / 2;
-  std::nth_element(side.begin(), side.begin() + half, side.end());
+  // Cut between the pivots (each point to the nearer one), which follows the
+  // gaps between clusters, unless that leaves a side with less than 1/8 of the
+  // points (an outlier as pivot): then cut at the median, so depth stays
+  // O(log n).
+  const auto nearer_first = std::partition(side.begin(), side.end(),
+                                           [](const auto& s) { return s.first <= 0.0f; });
+  size_t cut = static_cast<size_t>(nearer_first - side.begin());
+  if (cut < side.size() / 8 || cut > side.size() - side.size() / 8) {
+    cut = side.size() / 2;
+    std::nth_element(side.begin(), side.begin() + cut, side.end());
+  }
   for (size_t i = 0; i < side.size(); ++i) order_[begin + i] = side[i].second;
-  const uint32_t mid = begin + static_cast<uint32_t>(half);
+  const uint32_t mid = begin + static_cast<uint32_t>(cut);
   const int32_t left = Build(begin, mid);
   const int32_t right = Build(mid, end);
   nodes_[id].left = left;

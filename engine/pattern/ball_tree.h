@@ -4,8 +4,10 @@
 // Why balls: motion descriptors are clustered (many performances of a few
 // hundred primitives) in 24-100 dimensions. A node covers its points with a ball
 // around their centroid; a query skips every ball farther than its radius, so it
-// visits roughly the clusters it could touch. Splits cut at the median of the
-// two-pivot bisector, so depth stays log2(n) whatever the outliers. Within a
+// visits roughly the clusters it could touch. A split sends each point to the
+// nearer of two far-apart pivots, which follows the gaps between clusters; when
+// that is lopsided (an outlier as pivot) it cuts at the median instead, so depth
+// stays O(log n). Within a
 // leaf, each point's stored distance to the leaf centre prunes by the triangle
 // inequality before any coordinate is read. Pruning tests carry a small relative
 // slack (float rounding); every reported point is decided by the canonical

@@ -33,6 +33,7 @@ struct Row {
 
 struct Result {
   double seconds = -1;
+  double cpu_seconds = 0;  // user + system of the child: meaningful on a busy machine
   long peak_rss_kb = 0;
   uint64_t clusters = 0;
   uint64_t checksum = 0;  // of the clustering, to compare fast and plain
@@ -97,6 +98,8 @@ Result Measure(const Row& row, bool brute, int threads) {
   rusage usage{};
   wait4(pid, &status, 0, &usage);
   r.peak_rss_kb = usage.ru_maxrss;
+  r.cpu_seconds = usage.ru_utime.tv_sec + usage.ru_utime.tv_usec * 1e-6 +
+                  usage.ru_stime.tv_sec + usage.ru_stime.tv_usec * 1e-6;
   return r;
 }
 
@@ -118,19 +121,19 @@ int main(int argc, char** argv) {
   std::vector<Row> rows = {{1000, 24, 30}, {2000, 48, 60}, {10000, 24, 300}, {10000, 96, 300},
                            {30000, 48, 300}, {100000, 48, 300}, {100000, 96, 300}};
   if (quick) rows.resize(4);
-  std::printf("%8s %4s %9s %9s %10s %10s %9s %s\n", "n", "dim", "threshold", "clusters",
-              "seconds", "peak_MiB", "method", "same");
+  std::printf("%8s %4s %9s %9s %10s %10s %10s %9s %s\n", "n", "dim", "threshold", "clusters",
+              "seconds", "cpu_s", "peak_MiB", "method", "same");
   for (const Row& row : rows) {
     const float threshold = ThresholdFor(SpecFor(row));
     const Result fast = Measure(row, false, threads);
-    std::printf("%8u %4d %9.3f %9llu %10.3f %10.1f %9s %s\n", row.n, row.dim, threshold,
-                (unsigned long long)fast.clusters, fast.seconds, fast.peak_rss_kb / 1024.0,
-                "fast", "");
+    std::printf("%8u %4d %9.3f %9llu %10.3f %10.3f %10.1f %9s %s\n", row.n, row.dim, threshold,
+                (unsigned long long)fast.clusters, fast.seconds, fast.cpu_seconds,
+                fast.peak_rss_kb / 1024.0, "fast", "");
     if (row.n <= brute_max) {
       const Result plain = Measure(row, true, threads);
-      std::printf("%8u %4d %9.3f %9llu %10.3f %10.1f %9s %s\n", row.n, row.dim, threshold,
-                  (unsigned long long)plain.clusters, plain.seconds,
-                  plain.peak_rss_kb / 1024.0, "plain",
+      std::printf("%8u %4d %9.3f %9llu %10.3f %10.3f %10.1f %9s %s\n", row.n, row.dim,
+                  threshold, (unsigned long long)plain.clusters, plain.seconds,
+                  plain.cpu_seconds, plain.peak_rss_kb / 1024.0, "plain",
                   plain.checksum == fast.checksum ? "yes" : "NO");
     }
     std::fflush(stdout);
