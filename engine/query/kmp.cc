@@ -60,4 +60,22 @@ PrefixMatch KmpLongestPrefix(std::span<const Symbol> text, std::span<const Symbo
   return best;
 }
 
+size_t KmpLongestPrefixOccurrences(std::span<const Symbol> text, std::span<const Symbol> pattern,
+                                   std::span<const uint32_t> table, std::vector<size_t>* starts) {
+  starts->clear();
+  if (pattern.empty()) return 0;
+  size_t best = 0;
+  size_t state = 0;
+  for (size_t t = 0; t < text.size(); ++t) {
+    state = KmpStep(pattern, table, state, text[t]);
+    if (state < best || state == 0) continue;
+    if (state > best) {
+      best = state;
+      starts->clear();
+    }
+    starts->push_back(t + 1 - state);
+  }
+  return best;
+}
+
 }  // namespace motiondb::query

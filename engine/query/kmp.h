@@ -11,8 +11,9 @@
 //   KmpMatcher    an object that owns a pattern and its table and is fed a text
 //                 one symbol at a time (for scans that cannot hold the text);
 //   KmpFindAll    every (overlapping) occurrence of a pattern in a text;
-//   KmpLongestPrefix  the longest prefix of a pattern found anywhere in a text,
-//                 the primitive the similarity measure (similarity.h) is made of.
+//   KmpLongestPrefix(Occurrences)  the longest prefix of a pattern found
+//                 anywhere in a text (and where), the primitive the similarity
+//                 measure (similarity.h) is made of.
 //
 // Conventions: an empty pattern matches nothing (no |text|+1 meaningless hits).
 // Functions taking a (pattern, table) pair REQUIRE table == KmpTable(pattern)
@@ -87,5 +88,13 @@ struct PrefixMatch {
 // O(|text|) with the table given.
 PrefixMatch KmpLongestPrefix(std::span<const Symbol> text, std::span<const Symbol> pattern,
                              std::span<const uint32_t> table);
+
+// The same in one full scan, also giving every occurrence of that longest
+// prefix: *starts is replaced by their start positions, ascending (empty when
+// the length is 0). Exact because the matcher's state after a text symbol is
+// the longest prefix ending there, so the prefix of the maximal length L ends
+// exactly where the state equals L.
+size_t KmpLongestPrefixOccurrences(std::span<const Symbol> text, std::span<const Symbol> pattern,
+                                   std::span<const uint32_t> table, std::vector<size_t>* starts);
 
 }  // namespace motiondb::query

@@ -1,6 +1,7 @@
 #include "engine/query/similarity.h"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace motiondb::query {
 
@@ -14,6 +15,9 @@ float FrameWeight(const FrameRange& r) { return static_cast<float>(std::max<uint
 // many more symbols than the query skipped between the two runs: a segmenter
 // disagreement at a join adds or removes one cut, i.e. one symbol.
 constexpr int64_t kExtraGapSymbols = 1;
+
+// Fibonacci hashing: the top bits of s·2^32/φ spread consecutive ids evenly.
+size_t HashSlot(Symbol s, uint32_t shift) { return (s * 0x9E3779B1u) >> shift; }
 
 }  // namespace
 
@@ -40,6 +44,23 @@ QueryScorer::QueryScorer(PatternListView query, SimilarityOptions options)
     distinct_index_[i] = static_cast<uint32_t>(
         std::lower_bound(distinct_.begin(), distinct_.end(), query_[i]) - distinct_.begin());
   }
+  // At most half the slots used: linear probing then averages under two probes.
+  uint32_t bits = 3;
+  while ((size_t{1} << bits) < 2 * distinct_.size()) ++bits;
+  slot_.assign(size_t{1} << bits, 0);
+  slot_shift_ = 32 - bits;
+  for (size_t d = 0; d < distinct_.size(); ++d) {
+    size_t h = HashSlot(distinct_[d], slot_shift_);
+    while (slot_[h] != 0) h = (h + 1) & (slot_.size() - 1);
+    slot_[h] = static_cast<uint32_t>(d + 1);
+  }
+}
+
+int64_t QueryScorer::DistinctIndex(Symbol s) const {
+  for (size_t h = HashSlot(s, slot_shift_);; h = (h + 1) & (slot_.size() - 1)) {
+    if (slot_[h] == 0) return -1;
+    if (distinct_[slot_[h] - 1] == s) return slot_[h] - 1;
+  }
 }
 
 SimilarityResult QueryScorer::Score(PatternListView stored) {
@@ -56,41 +77,46 @@ SimilarityResult QueryScorer::Score(PatternListView stored) {
 }
 
 bool QueryScorer::FindRuns(std::span<const Symbol> stored) {
-  // Which query symbols occur at all: a query position whose symbol is absent
-  // cannot start a run, and skipping it saves a scan of the stored string.
-  present_.assign(distinct_.size(), 0);
-  for (Symbol s : stored) {
-    auto it = std::lower_bound(distinct_.begin(), distinct_.end(), s);
-    if (it != distinct_.end() && *it == s) present_[it - distinct_.begin()] = 1;
+  // Where each query symbol first and last occurs: a query position whose
+  // symbol is absent cannot start a run (no scan at all), and a run starting
+  // with it lies between its first occurrence and its last occurrence plus the
+  // rest of the query (the scan covers only that).
+  constexpr uint32_t kAbsent = UINT32_MAX;
+  first_position_.assign(distinct_.size(), kAbsent);
+  last_position_.assign(distinct_.size(), 0);
+  for (size_t j = 0; j < stored.size(); ++j) {
+    const int64_t d = DistinctIndex(stored[j]);
+    if (d < 0) continue;
+    if (first_position_[d] == kAbsent) first_position_[d] = static_cast<uint32_t>(j);
+    last_position_[d] = static_cast<uint32_t>(j);
   }
   runs_.clear();
   occurrence_.clear();
   const std::span<const Symbol> query(query_);
   for (size_t i = 0; i < query.size();) {
-    if (!present_[distinct_index_[i]]) {
+    const uint32_t from = first_position_[distinct_index_[i]];
+    if (from == kAbsent) {
       ++i;
       continue;
     }
-    const std::span<const uint32_t> table(suffix_table_[i]);
-    const PrefixMatch longest = KmpLongestPrefix(stored, query.subspan(i), table);
+    const size_t to = std::min(stored.size(), last_position_[distinct_index_[i]] + query.size() - i);
+    // The longest piece of the query from i, and every placement of it (for
+    // the chaining below), in one KMP scan.
+    const size_t length = KmpLongestPrefixOccurrences(stored.subspan(from, to - from), query.subspan(i),
+                                                      suffix_table_[i], &starts_);
     Run run;
     run.query_begin = static_cast<uint32_t>(i);
-    run.length = static_cast<uint32_t>(longest.length);
-    for (size_t k = i; k < i + longest.length; ++k) run.weight += weight_[k];
-    // Every placement of the run, for the chaining below. None lies before the
-    // leftmost one KmpLongestPrefix found.
-    starts_.clear();
-    KmpFindAll(stored.subspan(longest.start), query.subspan(i, longest.length),
-               table.first(longest.length), &starts_);
+    run.length = static_cast<uint32_t>(length);
+    for (size_t k = i; k < i + length; ++k) run.weight += weight_[k];
     run.first_occurrence = static_cast<uint32_t>(occurrence_.size());
     for (size_t s : starts_) {
       Occurrence o;
-      o.start = static_cast<uint32_t>(longest.start + s);
+      o.start = static_cast<uint32_t>(from + s);
       occurrence_.push_back(o);
     }
     run.end_occurrence = static_cast<uint32_t>(occurrence_.size());
     runs_.push_back(run);
-    i += longest.length;
+    i += length;
   }
   return !runs_.empty();
 }

@@ -105,6 +105,9 @@ class QueryScorer {
     float chain_weight = 0.0f;
   };
 
+  // Index into distinct_ of `s`, or -1: an open-addressing lookup, since it
+  // runs once per stored symbol.
+  int64_t DistinctIndex(Symbol s) const;
   bool FindRuns(std::span<const Symbol> stored);
   void ChainRuns();
   SimilarityResult Summarise(PatternListView stored) const;
@@ -115,12 +118,15 @@ class QueryScorer {
   std::vector<std::vector<uint32_t>> suffix_table_;  // KmpTable(query_[i..])
   std::vector<Symbol> distinct_;         // sorted distinct query symbols
   std::vector<uint32_t> distinct_index_;  // query_[i] == distinct_[distinct_index_[i]]
+  std::vector<uint32_t> slot_;            // hash slots: 1 + index into distinct_, 0 = empty
+  uint32_t slot_shift_ = 32;
   float total_weight_ = 0.0f;
   float total_transition_weight_ = 0.0f;
 
   // Scratch reused across Score() calls.
   std::vector<Symbol> mapped_stored_;
-  std::vector<uint8_t> present_;  // per distinct_ entry: occurs in stored
+  std::vector<uint32_t> first_position_;  // per distinct_ entry: first stored index, or kAbsent
+  std::vector<uint32_t> last_position_;   // per distinct_ entry: last stored index
   std::vector<Run> runs_;
   std::vector<Occurrence> occurrence_;
   std::vector<size_t> starts_;

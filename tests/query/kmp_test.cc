@@ -111,6 +111,25 @@ TEST(KmpTest, LongestPrefixIsLongestAndLeftmost) {
   }
 }
 
+TEST(KmpTest, LongestPrefixOccurrencesAreAllOfThem) {
+  std::mt19937 rng(6);
+  std::vector<size_t> starts;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const uint32_t alphabet = 1 + trial % 4;
+    const auto text = RandomString(&rng, trial % 50, alphabet);
+    const auto pattern = RandomString(&rng, 1 + trial % 8, alphabet);
+    const auto table = KmpTable(pattern);
+    const size_t length = KmpLongestPrefixOccurrences(text, pattern, table, &starts);
+    const PrefixMatch longest = KmpLongestPrefix(text, pattern, table);
+    EXPECT_EQ(length, longest.length) << "trial " << trial;
+    const std::vector<Symbol> prefix(pattern.begin(), pattern.begin() + static_cast<std::ptrdiff_t>(length));
+    EXPECT_EQ(starts, NaiveFindAll(text, prefix)) << "trial " << trial;
+    if (length > 0) {
+      EXPECT_EQ(starts.front(), longest.start);
+    }
+  }
+}
+
 TEST(KmpTest, PrefixOfTableMatchesPrefixOfPattern) {
   // The table of a prefix is the prefix of the table: callers rely on it.
   std::mt19937 rng(5);
