@@ -26,3 +26,8 @@ add_executable(features_bench features_bench.cc)
 target_include_directories(features_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(features_bench PRIVATE MOTIONDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(features_bench PRIVATE motiondb_features motiondb_io motiondb_body)
+
+# Query scoring primitives: ns per KMP similarity, DTW, LB_Keogh and fusion call.
+add_executable(query_primitives_bench query_primitives_bench.cc)
+target_include_directories(query_primitives_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(query_primitives_bench PRIVATE motiondb_query)
