@@ -85,7 +85,11 @@ class AsfParser {
     if (k == ":version" || k == ":documentation") section_ = kSkip;
     else if (k == ":name") { section_ = kNone; if (t.size() > 1) skeleton_->name = std::string(t[1]); }
     else if (k == ":units") section_ = kUnits;
-    else if (k == ":root") { section_ = kRoot; seen_root_ = true; }
+    else if (k == ":root") {
+      if (seen_root_) return Err("a second :root section");
+      section_ = kRoot;
+      seen_root_ = true;
+    }
     else if (k == ":bonedata") section_ = kBones;
     else if (k == ":hierarchy") section_ = kHierarchy;
     else return Err("unknown ASF section " + Quote(k));
@@ -142,6 +146,7 @@ class AsfParser {
   }
 
   Status Dofs(const std::vector<std::string_view>& t, std::vector<Channel>* out) {
+    if (!out->empty()) return Err("a second " + Quote(t[0]) + " line");
     bool seen[kChannelKinds] = {};
     for (size_t i = 1; i < t.size(); ++i) {
       std::optional<Channel> c = ParseAcclaimChannel(t[i]);

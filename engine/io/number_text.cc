@@ -12,7 +12,7 @@ namespace {
 // from_chars rejects '+', but "+1.5" is valid C/strtod syntax that some tools
 // write; accept it only directly before a digit or '.', so "+-1" stays invalid.
 const char* SkipPlus(const char* p, const char* end) {
-  if (p + 1 < end && *p == '+' && (p[1] == '.' || (p[1] >= '0' && p[1] <= '9'))) return p + 1;
+  if (end - p > 1 && *p == '+' && (p[1] == '.' || (p[1] >= '0' && p[1] <= '9'))) return p + 1;
   return p;
 }
 
