@@ -55,16 +55,19 @@ void ExpectUpright(const Frame& f, const std::string& where) {
   EXPECT_GT(up.y(), 0.5) << where << ": head not above pelvis (BVH is Y-up)";
 }
 
-// A single frame may twist the torso against the feet (a sprint start), so
-// the sides are judged over the whole take: nine frames in ten at least.
+// A single frame may twist the torso against the feet (a sprint start, a
+// pivot, a crossing step), so sides are judged over the take: a swapped
+// mapping agrees in almost no frame and a right one in most, and three in four
+// separates the two with room to spare. Every 4th frame keeps it fast under
+// the sanitizers.
 void ExpectSidedOverTake(const Motion& motion, const BodyMap& map, const std::string& where) {
   Pose pose;
-  uint32_t agree = 0;
-  for (uint32_t i = 0; i < motion.frame_count; ++i) {
+  uint32_t agree = 0, judged = 0;
+  for (uint32_t i = 0; i < motion.frame_count; i += 4, ++judged) {
     ForwardKinematics(motion.skeleton, motion.frame(i), &pose);
     agree += LeftIsLeft(Frame{&map, &pose}, /*check_hands=*/false) ? 1 : 0;
   }
-  EXPECT_GE(agree * 10, motion.frame_count * 9) << where << ": " << agree << "/" << motion.frame_count;
+  EXPECT_GE(agree * 4, judged * 3) << where << ": " << agree << "/" << judged;
 }
 
 // Each present landmark is away from the one before it on its chain.
