@@ -39,8 +39,8 @@ inline constexpr uint8_t kFrameChunkVersion = 1;
 inline constexpr uint32_t kDefaultChunkFrames = 1024;
 
 // zstd level the store uses. Decompression speed is the same at every level;
-// 19 costs ingest time (a few MB/s per core) for ~5-10% smaller chunks than 9
-// (see tools/bench/codec_bench for the measured trade-off).
+// on the bandai captures 19 gives 8% smaller chunks than 3 for 4x the encode
+// CPU (~8 MB/s of float32 per core; tools/bench/codec_bench measures it).
 inline constexpr int kDefaultZstdLevel = 19;
 
 // What the encoder chose, for benchmarks, tests and `motiondb stat`.
