@@ -15,15 +15,12 @@ endfunction()
 # motiondb_test(NAME SOURCES ... DEPS ...)
 # One GoogleTest binary, discovered into CTest. Tests see the internal headers
 # (by path from the project root, e.g. "engine/io/bvh_reader.h").
-# The data folder and the source folder are passed by environment so tests never
-# hard-code paths: MOTIONDB_DATA (../shared/data), MOTIONDB_SOURCE_DIR.
+# Where tests find the data, source and build folders is compiled into
+# motiondb_testing (tests/CMakeLists.txt); environment variables override it.
 function(motiondb_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} motiondb_testing GTest::gtest GTest::gmock GTest::gtest_main)
-  gtest_discover_tests(${name}
-    DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT
-      "MOTIONDB_DATA=${MOTIONDB_DATA_DIR};MOTIONDB_SOURCE_DIR=${PROJECT_SOURCE_DIR};MOTIONDB_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()

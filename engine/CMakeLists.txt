@@ -1,11 +1,11 @@
 # The library, one static target per pipeline stage (see DESIGN.md):
-#   core -> io -> body -> features -> segment -> pattern -> index -> query -> store
+#   core -> io -> body -> features -> segment -> pattern -> store -> index -> query -> db -> ingest
 # Each stage folder has its own CMakeLists.txt calling motiondb_stage().
 motiondb_stage(motiondb_core
   SOURCES core/status.cc core/motion.cc core/rotation.cc
   DEPS Eigen3::Eigen)
 
-foreach(stage io body features segment pattern index query store ingest)
+foreach(stage io body features segment pattern store index query db ingest)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})
   endif()

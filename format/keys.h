@@ -48,7 +48,30 @@ inline std::optional<ChunkKeyParts> ParseChunkKey(std::string_view key) {
   return ChunkKeyParts{GetBigEndian(key, 0, 8), static_cast<uint32_t>(GetBigEndian(key, 8, 4))};
 }
 
-// The one key of meta/.
+// The keys of meta/: the database record and the index record.
 inline constexpr std::string_view kMetaKey = "db";
+inline constexpr std::string_view kIndexMetaKey = "index";
+
+// patterns/ and postings/: node (1 byte) then pattern id.
+inline std::string PatternKey(uint8_t node, uint32_t pattern) {
+  std::string k(1, static_cast<char>(node));
+  PutBigEndian32(&k, pattern);
+  return k;
+}
+struct PatternKeyParts {
+  uint8_t node;
+  uint32_t pattern;
+};
+inline std::optional<PatternKeyParts> ParsePatternKey(std::string_view key) {
+  if (key.size() != 5) return std::nullopt;
+  return PatternKeyParts{static_cast<uint8_t>(key[0]), static_cast<uint32_t>(GetBigEndian(key, 1, 4))};
+}
+
+// pattern_lists/: sequence id then node (1 byte).
+inline std::string PatternListKey(uint64_t sequence_id, uint8_t node) {
+  std::string k = IdKey(sequence_id);
+  k.push_back(static_cast<char>(node));
+  return k;
+}
 
 }  // namespace motiondb::format

@@ -5,8 +5,12 @@ set(MOTIONDB_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "The sha
 add_library(motiondb_testing STATIC testing/test_env.cc)
 target_include_directories(motiondb_testing PUBLIC ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR})
 target_link_libraries(motiondb_testing PUBLIC motiondb_core GTest::gtest)
+target_compile_definitions(motiondb_testing PRIVATE
+  MOTIONDB_DEFAULT_DATA_DIR="${MOTIONDB_DATA_DIR}"
+  MOTIONDB_DEFAULT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MOTIONDB_DEFAULT_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
-foreach(dir core format io body features segment pattern index query store tools)
+foreach(dir core format io body features segment pattern index query store tools reliability)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

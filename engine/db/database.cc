@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "engine/store/catalog.h"
-#include "engine/store/database_impl.h"
+#include "engine/db/database_impl.h"
 #include "engine/store/frame_store.h"
 #include "format/keys.h"
 

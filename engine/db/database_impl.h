@@ -4,6 +4,10 @@
 #include <filesystem>
 #include <memory>
 
+#include <mutex>
+#include <vector>
+
+#include "engine/index/index_store.h"
 #include "engine/store/lmdb_env.h"
 #include "engine/store/records.h"
 #include "motiondb/database.h"
@@ -14,6 +18,15 @@ struct Database::Impl {
   std::filesystem::path path;
   std::unique_ptr<store::Env> env;
   store::Meta meta;  // as of Open: format version and chunk size (counters are re-read by writers)
+
+  // Pattern libraries for queries, by index generation.
+  index::LibraryCache read_libraries;
+  // The writer's libraries, valid for index generation `writer_generation`
+  // (0: must be reloaded). Only touched inside write transactions, which LMDB
+  // serializes, but guarded anyway so a failed write can invalidate it.
+  std::mutex writer_mutex;
+  std::vector<pattern::PatternLibrary> writer_libraries;
+  uint64_t writer_generation = 0;
 };
 
 }  // namespace motiondb

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/store/catalog.h"
-#include "engine/store/database_impl.h"
+#include "engine/db/database_impl.h"
 #include "engine/store/frame_store.h"
 #include "format/keys.h"
 #include "motiondb/database.h"

@@ -6,7 +6,10 @@
 #include <cmath>
 
 #include "engine/store/catalog.h"
-#include "engine/store/database_impl.h"
+#include "engine/body/body_map.h"
+#include "engine/db/database_impl.h"
+#include "engine/index/analysis.h"
+#include "engine/index/index_store.h"
 #include "engine/store/frame_store.h"
 #include "format/keys.h"
 #include "motiondb/database.h"
@@ -49,12 +52,62 @@ Status InternSkeleton(store::WriteTxn& txn, store::Meta& meta, const Skeleton& s
                  store::EncodeIdRef(RecordType::kSkeletonHashRef, *id, hash_key));
 }
 
+// The index as of now, if there is one (read outside the write transaction so
+// the expensive analysis can run before it).
+Status PeekIndex(store::Env& env, index::IndexMeta* meta, bool* exists) {
+  std::unique_ptr<store::ReadTxn> txn;
+  MOTIONDB_RETURN_IF_ERROR(env.BeginRead(&txn));
+  return index::LoadIndexMeta(*txn, meta, exists);
+}
+
+// Adds the sequence to the index inside the ingest's transaction. `analysis`
+// is computed with `analysed_with`; if the index changed parameters since (a
+// rebuild raced this ingest), it is recomputed here.
+Status IndexInTxn(Database::Impl& impl, store::WriteTxn& txn, uint64_t id, const Motion& motion,
+                  const body::BodyMap& map, const index::IndexParams& analysed_with,
+                  index::SequenceAnalysis* analysis, bool* analysed) {
+  index::IndexMeta meta;
+  bool exists = false;
+  MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(txn, &meta, &exists));
+  if (!exists) return Status::OK();
+  if (!*analysed || index::ParamsToTags(meta.params) != index::ParamsToTags(analysed_with)) {
+    MOTIONDB_RETURN_IF_ERROR(index::AnalyzeMotion(motion, map, meta.params, index::AllNodes(), analysis));
+    *analysed = true;
+  }
+  std::lock_guard<std::mutex> lock(impl.writer_mutex);
+  if (impl.writer_generation != meta.generation || impl.writer_libraries.size() != kNodeCount) {
+    impl.writer_libraries = index::EmptyLibraries();
+    for (int n = 0; n < kNodeCount; ++n)
+      MOTIONDB_RETURN_IF_ERROR(index::LoadLibrary(txn, static_cast<Node>(n), meta, &impl.writer_libraries[n]));
+  }
+  impl.writer_generation = 0;  // dirty until the commit succeeds
+  MOTIONDB_RETURN_IF_ERROR(index::IndexSequence(txn, meta, impl.writer_libraries, id, map, *analysis));
+  ++meta.generation;
+  MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kMeta, format::kIndexMetaKey, index::EncodeIndexMeta(meta)));
+  impl.writer_generation = meta.generation;  // provisional: reset below if the commit fails
+  return Status::OK();
+}
+
 }  // namespace
 
 Status Database::Ingest(const Motion& motion, const IngestOptions& options, IngestResult* result) {
   if (options.name.empty()) return Status::InvalidArgument("a sequence needs a name");
   if (options.name.size() > 400) return Status::InvalidArgument("sequence name longer than 400 bytes");
   MOTIONDB_RETURN_IF_ERROR(ValidateMotion(motion).WithContext(options.name));
+
+  // A database of human motion: a rig that does not map onto the body is refused.
+  body::BodyMap map;
+  MOTIONDB_RETURN_IF_ERROR(body::MapSkeleton(motion.skeleton, nullptr, &map).WithContext(options.name));
+  // With an index, analyse before taking the writer lock.
+  index::IndexMeta index_meta;
+  bool indexed = false, analysed = false;
+  index::SequenceAnalysis analysis;
+  MOTIONDB_RETURN_IF_ERROR(PeekIndex(*impl_->env, &index_meta, &indexed));
+  if (indexed) {
+    MOTIONDB_RETURN_IF_ERROR(
+        index::AnalyzeMotion(motion, map, index_meta.params, index::AllNodes(), &analysis).WithContext(options.name));
+    analysed = true;
+  }
 
   const uint64_t content_hash = store::ContentHash(motion);
   const uint32_t chunk_frames = impl_->meta.chunk_frames;
@@ -66,7 +119,7 @@ Status Database::Ingest(const Motion& motion, const IngestOptions& options, Inge
                              std::chrono::system_clock::now().time_since_epoch())
                              .count();
 
-  return impl_->env->Write([&](store::WriteTxn& txn) -> Status {
+  Status s = impl_->env->Write([&](store::WriteTxn& txn) -> Status {
     *result = IngestResult();
     const std::string hash_key = format::IdKey(content_hash);
     std::string_view value;
@@ -126,9 +179,15 @@ Status Database::Ingest(const Motion& motion, const IngestOptions& options, Inge
     MOTIONDB_RETURN_IF_ERROR(
         txn.Put(Table::kHashes, hash_key, store::EncodeIdRef(RecordType::kHashRef, info.id, hash_key)));
     MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kMeta, format::kMetaKey, store::EncodeMeta(meta)));
+    MOTIONDB_RETURN_IF_ERROR(IndexInTxn(*impl_, txn, info.id, motion, map, index_meta.params, &analysis, &analysed));
     result->id = info.id;
     return Status::OK();
   });
+  if (!s.ok()) {
+    std::lock_guard<std::mutex> lock(impl_->writer_mutex);
+    impl_->writer_generation = 0;  // the libraries may hold this failed write's patterns
+  }
+  return s;
 }
 
 Status Database::Remove(std::string_view id_or_name) {
@@ -139,7 +198,14 @@ Status Database::Remove(std::string_view id_or_name) {
     MOTIONDB_RETURN_IF_ERROR(txn.DeletePrefix(Table::kFrames, format::IdKey(id)));
     MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kSequences, format::IdKey(id)));
     MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kNames, row.info.name));
-    return txn.Delete(Table::kHashes, format::IdKey(row.info.content_hash));
+    MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kHashes, format::IdKey(row.info.content_hash)));
+    index::IndexMeta meta;
+    bool exists = false;
+    MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(txn, &meta, &exists));
+    if (!exists) return Status::OK();
+    MOTIONDB_RETURN_IF_ERROR(index::UnindexSequence(txn, id));
+    ++meta.generation;
+    return txn.Put(Table::kMeta, format::kIndexMetaKey, index::EncodeIndexMeta(meta));
   });
 }
 

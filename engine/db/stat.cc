@@ -2,7 +2,7 @@
 #include <filesystem>
 
 #include "engine/store/catalog.h"
-#include "engine/store/database_impl.h"
+#include "engine/db/database_impl.h"
 #include "motiondb/database.h"
 
 namespace motiondb {

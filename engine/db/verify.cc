@@ -1,12 +1,14 @@
 // Database::Verify: every record decodes, every checksum matches, every
 // reference holds in both directions, and every sequence's frames decode to the
 // content hash it was ingested with (`motiondb verify`).
+#include <map>
 #include <set>
 #include <unordered_map>
 #include <unordered_set>
 
 #include "engine/store/catalog.h"
-#include "engine/store/database_impl.h"
+#include "engine/db/database_impl.h"
+#include "engine/db/verify_index.h"
 #include "engine/store/frame_store.h"
 #include "format/keys.h"
 #include "motiondb/database.h"
@@ -34,7 +36,8 @@ class Verifier {
     MOTIONDB_RETURN_IF_ERROR(CheckSequences(meta));
     MOTIONDB_RETURN_IF_ERROR(CheckRefs(Table::kNames, RecordType::kNameRef));
     MOTIONDB_RETURN_IF_ERROR(CheckRefs(Table::kHashes, RecordType::kHashRef));
-    return CheckOrphanChunks();
+    MOTIONDB_RETURN_IF_ERROR(CheckOrphanChunks());
+    return VerifyIndex(txn_, frames_, [this](std::string line) { Problem(std::move(line)); }, &report_->records);
   }
 
  private:
@@ -88,6 +91,7 @@ class Verifier {
       names_[row.info.name] = row.info.id;
       hashes_[row.info.content_hash] = row.info.id;
       sequence_ids_.insert(row.info.id);
+      frames_[row.info.id] = row.info.frame_count;
       auto sk = skeleton_channels_.find(row.info.skeleton_id);
       if (sk == skeleton_channels_.end()) {
         Problem(what + " refers to missing skeleton " + std::to_string(row.info.skeleton_id));
@@ -163,6 +167,7 @@ class Verifier {
   std::unordered_map<std::string, uint64_t> names_;
   std::unordered_map<uint64_t, uint64_t> hashes_;
   std::unordered_set<uint64_t> sequence_ids_;
+  std::map<uint64_t, uint32_t> frames_;  // sequence id -> frame count
 };
 
 }  // namespace

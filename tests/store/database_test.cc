@@ -4,7 +4,7 @@
 
 #include <cstring>
 
-#include "engine/store/database_impl.h"
+#include "engine/db/database_impl.h"
 #include "engine/store/lmdb_env.h"
 #include "format/keys.h"
 #include "store/test_motion.h"
@@ -61,9 +61,9 @@ TEST(Database, IngestThenReadGivesBackTheSameBits) {
   EXPECT_EQ(back.frame_count, m.frame_count);
   EXPECT_EQ(back.frame_time, m.frame_time);
   EXPECT_TRUE(SameBits(back.values, m.values));
-  ASSERT_EQ(back.skeleton.joints.size(), 3u);
-  EXPECT_EQ(back.skeleton.joints[2].offset, m.skeleton.joints[2].offset);
-  EXPECT_EQ(back.skeleton.joints[2].end_site, m.skeleton.joints[2].end_site);
+  ASSERT_EQ(back.skeleton.joints.size(), m.skeleton.joints.size());
+  EXPECT_EQ(back.skeleton.joints[4].offset, m.skeleton.joints[4].offset);
+  EXPECT_EQ(back.skeleton.joints[4].end_site, m.skeleton.joints[4].end_site);
 
   Motion part;
   ASSERT_TRUE(db->ReadMotion(r.id, 1000, 1030, &part).ok());
@@ -112,6 +112,18 @@ TEST(Database, SharesOneSkeletonRecordAcrossSequences) {
   EXPECT_EQ(st.skeletons, 1u);
   EXPECT_EQ(st.frames, 40u);
   EXPECT_GT(st.stored_frame_bytes, 0u);
+}
+
+TEST(Database, RefusesARigThatIsNotAHumanBody) {
+  TempDir dir;
+  auto db = CreateDb(dir);
+  Motion m = MakeTestMotion(10);
+  m.skeleton.joints.resize(3);  // hips, spine, chest: no limbs
+  m.values.resize(10 * m.channel_count());
+  IngestResult r;
+  Status s = db->Ingest(m, testing::Named("stick.bvh"), &r);
+  EXPECT_TRUE(s.IsInvalidArgument()) << s.ToString();
+  EXPECT_NE(s.message().find("stick.bvh"), std::string::npos) << s.message();
 }
 
 TEST(Database, RefusesInconsistentMotions) {

@@ -12,21 +12,22 @@ namespace motiondb::testing {
 namespace fs = std::filesystem;
 
 namespace {
-fs::path FromEnv(const char* name) {
+// The environment variable when set, else the folder the build configured.
+fs::path FromEnv(const char* name, const char* configured) {
   const char* v = std::getenv(name);
-  return v ? fs::path(v) : fs::path();
+  return v ? fs::path(v) : fs::path(configured);
 }
 }  // namespace
 
 fs::path DataDir() {
-  fs::path p = FromEnv("MOTIONDB_DATA");
+  fs::path p = FromEnv("MOTIONDB_DATA", MOTIONDB_DEFAULT_DATA_DIR);
   std::error_code ec;
   if (p.empty() || !fs::is_directory(p, ec)) return {};
   return fs::canonical(p, ec);
 }
 
-fs::path SourceDir() { return FromEnv("MOTIONDB_SOURCE_DIR"); }
-fs::path BinaryDir() { return FromEnv("MOTIONDB_BINARY_DIR"); }
+fs::path SourceDir() { return FromEnv("MOTIONDB_SOURCE_DIR", MOTIONDB_DEFAULT_SOURCE_DIR); }
+fs::path BinaryDir() { return FromEnv("MOTIONDB_BINARY_DIR", MOTIONDB_DEFAULT_BINARY_DIR); }
 
 bool InCi() {
   const char* v = std::getenv("CI");

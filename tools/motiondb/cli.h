@@ -62,6 +62,8 @@ void AddDump(CLI::App& app, Outcome& out);
 void AddVerify(CLI::App& app, Outcome& out);
 void AddSynth(CLI::App& app, Outcome& out);
 void AddSkeleton(CLI::App& app, Outcome& out);
+void AddIndex(CLI::App& app, Outcome& out);
+void AddSegments(CLI::App& app, Outcome& out);
 
 // JSON of a sequence, shared by ls/show.
 nlohmann::json SequenceJson(const SequenceInfo& info);

@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   AddVerify(app, outcome);
   AddSynth(app, outcome);
   AddSkeleton(app, outcome);
+  AddIndex(app, outcome);
+  AddSegments(app, outcome);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -60,6 +60,34 @@ struct VerifyReport {
   bool ok() const { return problems.empty(); }
 };
 
+// The hierarchical motion index (DESIGN.md steps 2-5).
+struct IndexBuildReport {
+  uint64_t sequences = 0, segments = 0, patterns = 0;
+  double analysis_seconds = 0, clustering_seconds = 0, write_seconds = 0;
+  std::vector<std::string> skipped;  // "name: why" for captures left out
+};
+
+struct NodeIndexStats {
+  Node node = Node::kBody;
+  uint32_t patterns = 0;
+  uint64_t segments = 0;         // symbols over all pattern lists
+  uint64_t postings = 0;         // (sequence, position) entries
+  uint64_t posting_bytes = 0;    // stored posting records
+};
+
+struct IndexStats {
+  bool exists = false;
+  uint64_t generation = 0;
+  uint64_t sequences = 0;        // indexed sequences
+  std::vector<NodeIndexStats> nodes;  // 18, in Node order
+};
+
+// One symbol of a pattern list: segment [begin, end) in source frames.
+struct SegmentInfo {
+  uint32_t begin = 0, end = 0;
+  uint32_t pattern = 0;
+};
+
 class Database {
  public:
   // Opens the database in directory `path`. NotFound when there is none (and
@@ -95,6 +123,15 @@ class Database {
   Status Verify(VerifyReport* report) const;
   // Calls `line` with every record as one JSON object per line (`motiondb dump`).
   Status Dump(const std::function<void(const std::string&)>& line) const;
+
+  // Builds (or rebuilds) the whole index in one transaction. Once an index
+  // exists, Ingest indexes every new capture in its own transaction.
+  // `progress` (may be empty) gets (done, total, stage).
+  Status BuildIndex(const std::function<void(size_t, size_t, const char*)>& progress,
+                    IndexBuildReport* report);
+  Status IndexStat(IndexStats* out) const;
+  // The pattern list of sequence `id` for `node`. NotFound without an index.
+  Status Segments(uint64_t id, Node node, std::vector<SegmentInfo>* out) const;
 
   const std::filesystem::path& path() const;
 

@@ -1,0 +1,90 @@
+// Database::BuildIndex, IndexStat, Segments: the index through the public API.
+#include "engine/db/database_impl.h"
+#include "engine/index/builder.h"
+#include "engine/index/index_store.h"
+#include "engine/store/catalog.h"
+#include "format/keys.h"
+#include "motiondb/database.h"
+
+namespace motiondb {
+
+using store::Table;
+
+Status Database::BuildIndex(const std::function<void(size_t, size_t, const char*)>& progress,
+                            IndexBuildReport* report) {
+  // A rebuild keeps the parameters the index was built with; a first build
+  // takes the defaults.
+  index::IndexParams params = index::DefaultIndexParams();
+  {
+    std::unique_ptr<store::ReadTxn> txn;
+    MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
+    index::IndexMeta meta;
+    bool exists = false;
+    MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(*txn, &meta, &exists));
+    if (exists) params = meta.params;
+  }
+  index::BuildReport r;
+  Status s = index::BuildIndex(*impl_->env, params, progress, &r);
+  {
+    std::lock_guard<std::mutex> lock(impl_->writer_mutex);
+    impl_->writer_generation = 0;
+  }
+  MOTIONDB_RETURN_IF_ERROR(s);
+  *report = IndexBuildReport{r.sequences,        r.segments,      r.patterns, r.analysis_seconds,
+                             r.clustering_seconds, r.write_seconds, r.skipped};
+  return Status::OK();
+}
+
+Status Database::IndexStat(IndexStats* out) const {
+  *out = IndexStats();
+  std::unique_ptr<store::ReadTxn> txn;
+  MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
+  index::IndexMeta meta;
+  MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(*txn, &meta, &out->exists));
+  if (!out->exists) return Status::OK();
+  out->generation = meta.generation;
+  MDB_stat st;
+  MOTIONDB_RETURN_IF_ERROR(txn->TableStat(Table::kSegments, &st));
+  out->sequences = st.ms_entries;
+  out->nodes.resize(kNodeCount);
+  for (int n = 0; n < kNodeCount; ++n) {
+    out->nodes[n].node = static_cast<Node>(n);
+    out->nodes[n].patterns = meta.pattern_count[n];
+  }
+  Status inner;
+  MOTIONDB_RETURN_IF_ERROR(txn->Scan(Table::kPatternLists, "", [&](std::string_view k, std::string_view v) {
+    index::PatternList list;
+    inner = index::DecodePatternList(k, v, &list);
+    if (inner.ok()) out->nodes[list.node].segments += list.patterns.size();
+    return inner.ok();
+  }));
+  MOTIONDB_RETURN_IF_ERROR(inner);
+  MOTIONDB_RETURN_IF_ERROR(txn->Scan(Table::kPostings, "", [&](std::string_view k, std::string_view v) {
+    std::vector<index::PostingEntry> entries;
+    inner = index::DecodePosting(k, v, &entries);
+    if (!inner.ok()) return false;
+    auto& node = out->nodes[static_cast<uint8_t>(k[0])];
+    node.postings += entries.size();
+    node.posting_bytes += v.size();
+    return true;
+  }));
+  return inner;
+}
+
+Status Database::Segments(uint64_t id, Node node, std::vector<SegmentInfo>* out) const {
+  out->clear();
+  std::unique_ptr<store::ReadTxn> txn;
+  MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
+  store::SequenceRow row;
+  MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(*txn, id, &row));
+  index::IndexMeta meta;
+  bool exists = false;
+  MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(*txn, &meta, &exists));
+  if (!exists) return Status::NotFound("the database has no index (run `motiondb index build`)");
+  index::PatternList list;
+  MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(*txn, id, node, &list));
+  for (size_t i = 0; i < list.patterns.size(); ++i) out->push_back({list.begins[i], list.ends[i], list.patterns[i]});
+  return Status::OK();
+}
+
+}  // namespace motiondb

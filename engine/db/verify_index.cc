@@ -1,0 +1,92 @@
+#include "engine/db/verify_index.h"
+
+#include <set>
+#include <tuple>
+
+#include "engine/index/index_records.h"
+#include "engine/index/index_store.h"
+#include "format/keys.h"
+
+namespace motiondb {
+
+using store::Table;
+
+namespace {
+
+// (node, pattern, sequence, position) of one symbol.
+using Symbol = std::tuple<int, uint32_t, uint64_t, uint32_t>;
+
+}  // namespace
+
+Status VerifyIndex(const store::Txn& txn, const std::map<uint64_t, uint32_t>& sequences,
+                   const std::function<void(std::string)>& problem, uint64_t* records) {
+  index::IndexMeta meta;
+  bool exists = false;
+  Status s = index::LoadIndexMeta(txn, &meta, &exists);
+  if (!s.ok()) return problem("index meta: " + s.message()), Status::OK();
+  if (!exists) {
+    MDB_stat st;
+    MOTIONDB_RETURN_IF_ERROR(txn.TableStat(Table::kPatternLists, &st));
+    if (st.ms_entries) problem("pattern lists exist without an index meta record");
+    return Status::OK();
+  }
+  ++*records;
+  for (int n = 0; n < kNodeCount; ++n) {
+    pattern::PatternLibrary lib(1);
+    Status ls = index::LoadLibrary(txn, static_cast<Node>(n), meta, &lib);
+    if (!ls.ok()) problem(ls.message());
+    *records += meta.pattern_count[n];
+  }
+  std::set<Symbol> from_lists, from_postings;
+  std::set<uint64_t> indexed;
+  MOTIONDB_RETURN_IF_ERROR(txn.Scan(Table::kSegments, "", [&](std::string_view k, std::string_view v) {
+    ++*records;
+    index::SequenceIndex si;
+    Status st = index::DecodeSequenceIndex(k, v, &si);
+    if (!st.ok()) return problem(st.message()), true;
+    if (!sequences.count(si.sequence_id)) problem("index record of missing sequence " + std::to_string(si.sequence_id));
+    indexed.insert(si.sequence_id);
+    return true;
+  }));
+  for (const auto& [id, frames] : sequences)
+    if (!indexed.count(id)) problem("sequence " + std::to_string(id) + " is not indexed");
+  size_t lists = 0;
+  MOTIONDB_RETURN_IF_ERROR(txn.Scan(Table::kPatternLists, "", [&](std::string_view k, std::string_view v) {
+    ++*records;
+    ++lists;
+    index::PatternList l;
+    Status st = index::DecodePatternList(k, v, &l);
+    if (!st.ok()) return problem(st.message()), true;
+    auto seq = sequences.find(l.sequence_id);
+    const std::string what = "sequence " + std::to_string(l.sequence_id) + " " +
+                             std::string(NodeName(static_cast<Node>(l.node))) + " list";
+    if (seq == sequences.end()) return problem(what + " without its sequence"), true;
+    for (uint32_t i = 0; i < l.patterns.size(); ++i) {
+      if (l.patterns[i] >= meta.pattern_count[l.node]) problem(what + " names missing pattern " + std::to_string(l.patterns[i]));
+      if (l.ends[i] > seq->second) problem(what + " ends past the sequence");
+      from_lists.insert({l.node, l.patterns[i], l.sequence_id, i});
+    }
+    return true;
+  }));
+  if (lists != indexed.size() * kNodeCount)
+    problem(std::to_string(lists) + " pattern lists for " + std::to_string(indexed.size()) + " indexed sequences");
+  MOTIONDB_RETURN_IF_ERROR(txn.Scan(Table::kPostings, "", [&](std::string_view k, std::string_view v) {
+    ++*records;
+    std::vector<index::PostingEntry> entries;
+    Status st = index::DecodePosting(k, v, &entries);
+    if (!st.ok()) return problem(st.message()), true;
+    auto parts = format::ParsePatternKey(k);
+    for (const auto& e : entries) from_postings.insert({parts->node, parts->pattern, e.sequence_id, e.position});
+    return true;
+  }));
+  if (from_lists != from_postings) {
+    size_t missing = 0, extra = 0;
+    for (const Symbol& x : from_lists) missing += !from_postings.count(x);
+    for (const Symbol& x : from_postings) extra += !from_lists.count(x);
+    problem("postings disagree with pattern lists: " + std::to_string(missing) + " symbols unposted, " +
+            std::to_string(extra) + " postings without a symbol");
+  }
+  return Status::OK();
+}
+
+}  // namespace motiondb

@@ -1,0 +1,64 @@
+#include "engine/index/analysis.h"
+
+#include <thread>
+
+#include "engine/pattern/descriptor.h"
+#include "engine/segment/segment.h"
+
+namespace motiondb::index {
+
+NodeMask AllNodes() {
+  NodeMask m;
+  m.fill(true);
+  return m;
+}
+
+Status DescribeSegments(const features::SequenceFeatures& features, Node node, std::vector<uint32_t> cuts,
+                        NodeSegments* out) {
+  const Eigen::MatrixXf frames = features.Node(node);
+  NodeSegments segs;
+  const size_t count = cuts.size() < 2 ? 0 : cuts.size() - 1;
+  segs.descriptors.resize(static_cast<Eigen::Index>(count), pattern::DescriptorDim(static_cast<int>(frames.cols())));
+  for (size_t i = 0; i < count; ++i) {
+    Eigen::VectorXf d;
+    MOTIONDB_RETURN_IF_ERROR(pattern::SegmentDescriptor(frames, cuts[i], cuts[i + 1], &d));
+    segs.descriptors.row(static_cast<Eigen::Index>(i)) = d.transpose();
+    segs.begins.push_back(features.SourceFrame(cuts[i]));
+    // The end is exclusive: the source frame of the next segment's start, or the
+    // capture's end for the last one.
+    segs.ends.push_back(i + 1 == count ? features.source_frames : features.SourceFrame(cuts[i + 1]));
+  }
+  segs.cuts = std::move(cuts);
+  *out = std::move(segs);
+  return Status::OK();
+}
+
+Status AnalyzeMotion(const Motion& motion, const body::BodyMap& map, const IndexParams& params,
+                     const NodeMask& mask, SequenceAnalysis* out) {
+  SequenceAnalysis a;
+  MOTIONDB_RETURN_IF_ERROR(features::ComputeFeatures(motion, map, &a.features));
+  // Nodes are independent: segment them on two threads (the machines motiondb
+  // targets have at least two cores; ISOMAP dominates ingest time).
+  Status status[kNodeCount];
+  auto work = [&](int parity) {
+    for (int n = parity; n < kNodeCount; n += 2) {
+      if (!mask[n]) continue;
+      const Node node = static_cast<Node>(n);
+      std::vector<uint32_t> cuts;
+      if (a.features.frames > 0) {
+        status[n] = segment::SegmentSequence(a.features.Node(node), params.segment, &cuts);
+        if (!status[n].ok()) continue;
+      }
+      status[n] = DescribeSegments(a.features, node, std::move(cuts), &a.nodes[n]);
+      a.analysed[n] = status[n].ok();
+    }
+  };
+  std::thread helper(work, 1);
+  work(0);
+  helper.join();
+  for (const Status& s : status) MOTIONDB_RETURN_IF_ERROR(s);
+  *out = std::move(a);
+  return Status::OK();
+}
+
+}  // namespace motiondb::index

@@ -1,0 +1,70 @@
+// The index's stored records <-> C++ values (fbs/index.fbs, FORMAT.md "Index").
+// Decoders verify envelope, schema and the record's invariants; errors are
+// Corruption naming the record.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/body/body_map.h"
+#include "engine/index/params.h"
+#include "motiondb/motion.h"
+#include "motiondb/status.h"
+
+namespace motiondb::index {
+
+struct IndexMeta {
+  uint64_t generation = 0;
+  IndexParams params;
+  std::array<uint32_t, kNodeCount> pattern_count{};
+};
+
+struct SequenceIndex {
+  uint64_t sequence_id = 0;
+  std::array<int, body::kLandmarkCount> landmarks{};
+  uint32_t analysis_frames = 0;
+};
+
+struct PatternRow {
+  uint8_t node = 0;
+  uint32_t id = 0;
+  uint32_t count = 0;
+  float radius = 0;
+  Eigen::VectorXf representative;
+};
+
+struct PatternList {
+  uint64_t sequence_id = 0;
+  uint8_t node = 0;
+  std::vector<uint32_t> patterns, begins, ends, cuts;
+};
+
+// One posting: the sequence and the position of the pattern in its list.
+struct PostingEntry {
+  uint64_t sequence_id = 0;
+  uint32_t position = 0;
+  auto operator<=>(const PostingEntry&) const = default;
+};
+
+std::string EncodeIndexMeta(const IndexMeta& meta);
+Status DecodeIndexMeta(std::string_view value, IndexMeta* out);
+
+std::string EncodeSequenceIndex(const SequenceIndex& s, std::string_view key);
+Status DecodeSequenceIndex(std::string_view key, std::string_view value, SequenceIndex* out);
+
+std::string EncodePattern(const PatternRow& p, std::string_view key);
+Status DecodePattern(std::string_view key, std::string_view value, PatternRow* out);
+
+std::string EncodePatternList(const PatternList& l, std::string_view key);
+Status DecodePatternList(std::string_view key, std::string_view value, PatternList* out);
+
+// Entries sorted by (sequence, position); delta + varint coded.
+std::string EncodePosting(uint8_t node, uint32_t pattern, const std::vector<PostingEntry>& entries,
+                          std::string_view key);
+Status DecodePosting(std::string_view key, std::string_view value, std::vector<PostingEntry>* out);
+
+}  // namespace motiondb::index

@@ -1,0 +1,204 @@
+#include "engine/index/index_store.h"
+
+#include <algorithm>
+#include <set>
+
+#include "format/keys.h"
+
+namespace motiondb::index {
+
+using store::Table;
+
+Status LoadIndexMeta(const store::Txn& txn, IndexMeta* meta, bool* exists) {
+  std::string_view value;
+  Status s = txn.Get(Table::kMeta, format::kIndexMetaKey, &value);
+  *exists = s.ok();
+  if (s.IsNotFound()) return Status::OK();
+  MOTIONDB_RETURN_IF_ERROR(s);
+  return DecodeIndexMeta(value, meta);
+}
+
+Status LoadSequenceIndex(const store::Txn& txn, uint64_t sequence_id, SequenceIndex* out) {
+  const std::string key = format::IdKey(sequence_id);
+  std::string_view value;
+  Status s = txn.Get(Table::kSegments, key, &value);
+  if (s.IsNotFound()) return Status::Corruption("sequence " + std::to_string(sequence_id) + " is not indexed");
+  MOTIONDB_RETURN_IF_ERROR(s);
+  return DecodeSequenceIndex(key, value, out);
+}
+
+Status LoadPatternList(const store::Txn& txn, uint64_t sequence_id, Node node, PatternList* out) {
+  const std::string key = format::PatternListKey(sequence_id, static_cast<uint8_t>(node));
+  std::string_view value;
+  Status s = txn.Get(Table::kPatternLists, key, &value);
+  if (s.IsNotFound())
+    return Status::Corruption("sequence " + std::to_string(sequence_id) + " has no " +
+                              std::string(NodeName(node)) + " pattern list");
+  MOTIONDB_RETURN_IF_ERROR(s);
+  return DecodePatternList(key, value, out);
+}
+
+Status LoadPosting(const store::Txn& txn, Node node, uint32_t pattern, std::vector<PostingEntry>* out) {
+  const std::string key = format::PatternKey(static_cast<uint8_t>(node), pattern);
+  std::string_view value;
+  Status s = txn.Get(Table::kPostings, key, &value);
+  if (s.IsNotFound()) return out->clear(), Status::OK();
+  MOTIONDB_RETURN_IF_ERROR(s);
+  return DecodePosting(key, value, out);
+}
+
+Status LoadLibrary(const store::Txn& txn, Node node, const IndexMeta& meta, pattern::PatternLibrary* out) {
+  const uint8_t n = static_cast<uint8_t>(node);
+  std::vector<PatternRow> rows;
+  Status inner;
+  MOTIONDB_RETURN_IF_ERROR(txn.Scan(Table::kPatterns, std::string(1, static_cast<char>(n)),
+                                    [&](std::string_view k, std::string_view v) {
+                                      PatternRow row;
+                                      inner = DecodePattern(k, v, &row);
+                                      if (!inner.ok()) return false;
+                                      rows.push_back(std::move(row));
+                                      return true;
+                                    }));
+  MOTIONDB_RETURN_IF_ERROR(inner);
+  if (rows.size() != meta.pattern_count[n])
+    return Status::Corruption(std::string(NodeName(node)) + ": " + std::to_string(rows.size()) +
+                              " pattern records, the index says " + std::to_string(meta.pattern_count[n]));
+  const int dim = rows.empty() ? 1 : static_cast<int>(rows[0].representative.size());
+  pattern::PatternLibrary lib(dim);
+  for (uint32_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].id != i || rows[i].representative.size() != dim)
+      return Status::Corruption(std::string(NodeName(node)) + ": pattern " + std::to_string(i) + " is missing or malformed");
+    pattern::Pattern p;
+    p.representative = std::move(rows[i].representative);
+    p.count = rows[i].count;
+    p.radius = rows[i].radius;
+    MOTIONDB_RETURN_IF_ERROR(lib.Add(std::move(p)));
+  }
+  *out = std::move(lib);
+  return Status::OK();
+}
+
+std::vector<pattern::PatternLibrary> EmptyLibraries() {
+  std::vector<pattern::PatternLibrary> libs;
+  libs.reserve(kNodeCount);
+  for (int n = 0; n < kNodeCount; ++n) libs.emplace_back(1);
+  return libs;
+}
+
+body::BodyMap MapFromLandmarks(const std::array<int, body::kLandmarkCount>& landmarks) {
+  body::BodyMap map;
+  map.landmarks = landmarks;
+  map.method = "stored";
+  return map;
+}
+
+Status LibraryCache::Get(const store::Txn& txn, Node node, const IndexMeta& meta,
+                         std::shared_ptr<const pattern::PatternLibrary>* out) {
+  const int n = static_cast<int>(node);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (generation_ == meta.generation && libraries_[n]) return *out = libraries_[n], Status::OK();
+  }
+  auto lib = std::make_shared<pattern::PatternLibrary>(1);
+  MOTIONDB_RETURN_IF_ERROR(LoadLibrary(txn, node, meta, lib.get()));
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (generation_ != meta.generation) {
+    // Only the newest generation is kept; older snapshots load their own.
+    if (meta.generation < generation_) return *out = lib, Status::OK();
+    generation_ = meta.generation;
+    libraries_ = {};
+  }
+  libraries_[n] = lib;
+  *out = lib;
+  return Status::OK();
+}
+
+namespace {
+
+Status WritePattern(store::WriteTxn& txn, Node node, uint32_t id, const pattern::Pattern& p) {
+  PatternRow row;
+  row.node = static_cast<uint8_t>(node);
+  row.id = id;
+  row.count = p.count;
+  row.radius = p.radius;
+  row.representative = p.representative;
+  const std::string key = format::PatternKey(row.node, id);
+  return txn.Put(Table::kPatterns, key, EncodePattern(row, key));
+}
+
+Status AppendPostings(store::WriteTxn& txn, Node node, uint64_t sequence_id,
+                      const std::vector<uint32_t>& patterns) {
+  std::map<uint32_t, std::vector<uint32_t>> positions;
+  for (uint32_t i = 0; i < patterns.size(); ++i) positions[patterns[i]].push_back(i);
+  for (const auto& [pattern, where] : positions) {
+    std::vector<PostingEntry> entries;
+    MOTIONDB_RETURN_IF_ERROR(LoadPosting(txn, node, pattern, &entries));
+    for (uint32_t pos : where) entries.push_back({sequence_id, pos});
+    std::sort(entries.begin(), entries.end());
+    const std::string key = format::PatternKey(static_cast<uint8_t>(node), pattern);
+    MOTIONDB_RETURN_IF_ERROR(
+        txn.Put(Table::kPostings, key, EncodePosting(static_cast<uint8_t>(node), pattern, entries, key)));
+  }
+  return Status::OK();
+}
+
+}  // namespace
+
+Status IndexSequence(store::WriteTxn& txn, IndexMeta& meta,
+                     std::vector<pattern::PatternLibrary>& libraries, uint64_t sequence_id,
+                     const body::BodyMap& map, const SequenceAnalysis& analysis) {
+  SequenceIndex si;
+  si.sequence_id = sequence_id;
+  si.landmarks = map.landmarks;
+  si.analysis_frames = analysis.features.frames;
+  const std::string key = format::IdKey(sequence_id);
+  MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kSegments, key, EncodeSequenceIndex(si, key)));
+  for (int n = 0; n < kNodeCount; ++n) {
+    const Node node = static_cast<Node>(n);
+    const NodeSegments& segs = analysis.nodes[n];
+    PatternList list;
+    list.sequence_id = sequence_id;
+    list.node = static_cast<uint8_t>(n);
+    list.begins = segs.begins;
+    list.ends = segs.ends;
+    list.cuts = segs.cuts;
+    std::set<uint32_t> touched;
+    for (Eigen::Index i = 0; i < segs.descriptors.rows(); ++i) {
+      uint32_t id = 0;
+      bool founded = false;
+      MOTIONDB_RETURN_IF_ERROR(libraries[n].Assign(segs.descriptors.row(i).transpose(),
+                                                   meta.params.join_distance[n], &id, &founded));
+      list.patterns.push_back(id);
+      touched.insert(id);
+    }
+    for (uint32_t id : touched) MOTIONDB_RETURN_IF_ERROR(WritePattern(txn, node, id, libraries[n].pattern(id)));
+    meta.pattern_count[n] = libraries[n].size();
+    const std::string list_key = format::PatternListKey(sequence_id, list.node);
+    MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kPatternLists, list_key, EncodePatternList(list, list_key)));
+    MOTIONDB_RETURN_IF_ERROR(AppendPostings(txn, node, sequence_id, list.patterns));
+  }
+  return Status::OK();
+}
+
+Status UnindexSequence(store::WriteTxn& txn, uint64_t sequence_id) {
+  for (int n = 0; n < kNodeCount; ++n) {
+    const Node node = static_cast<Node>(n);
+    PatternList list;
+    Status s = LoadPatternList(txn, sequence_id, node, &list);
+    if (!s.ok()) continue;  // not indexed (e.g. ingested before the index existed)
+    std::set<uint32_t> patterns(list.patterns.begin(), list.patterns.end());
+    for (uint32_t p : patterns) {
+      std::vector<PostingEntry> entries;
+      MOTIONDB_RETURN_IF_ERROR(LoadPosting(txn, node, p, &entries));
+      std::erase_if(entries, [&](const PostingEntry& e) { return e.sequence_id == sequence_id; });
+      const std::string key = format::PatternKey(static_cast<uint8_t>(n), p);
+      if (entries.empty()) MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kPostings, key));
+      else MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kPostings, key, EncodePosting(static_cast<uint8_t>(n), p, entries, key)));
+    }
+    MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kPatternLists, format::PatternListKey(sequence_id, list.node)));
+  }
+  Status s = txn.Delete(Table::kSegments, format::IdKey(sequence_id));
+  return s.IsNotFound() ? Status::OK() : s;
+}
+
+}  // namespace motiondb::index

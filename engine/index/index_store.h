@@ -1,0 +1,59 @@
+// Reading and writing the index's records inside a transaction, and a cache of
+// pattern libraries for readers.
+#pragma once
+
+#include <array>
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include "engine/index/analysis.h"
+#include "engine/index/index_records.h"
+#include "engine/pattern/pattern_library.h"
+#include "engine/store/lmdb_env.h"
+
+namespace motiondb::index {
+
+// *exists = false (and OK) when the database has no index yet.
+Status LoadIndexMeta(const store::Txn& txn, IndexMeta* meta, bool* exists);
+Status LoadSequenceIndex(const store::Txn& txn, uint64_t sequence_id, SequenceIndex* out);
+Status LoadPatternList(const store::Txn& txn, uint64_t sequence_id, Node node, PatternList* out);
+// An absent posting is an empty one.
+Status LoadPosting(const store::Txn& txn, Node node, uint32_t pattern, std::vector<PostingEntry>* out);
+// Every pattern of `node`, in id order; Corruption when ids have gaps or the
+// count disagrees with the meta record.
+Status LoadLibrary(const store::Txn& txn, Node node, const IndexMeta& meta, pattern::PatternLibrary* out);
+
+// One empty library per node (index = Node value), to be filled by LoadLibrary.
+std::vector<pattern::PatternLibrary> EmptyLibraries();
+
+// The body map an indexed sequence was analysed with (its landmarks).
+body::BodyMap MapFromLandmarks(const std::array<int, body::kLandmarkCount>& landmarks);
+
+// Pattern libraries by (node, index generation), shared by readers. A library
+// is immutable once cached; a new generation loads a new one.
+class LibraryCache {
+ public:
+  Status Get(const store::Txn& txn, Node node, const IndexMeta& meta,
+             std::shared_ptr<const pattern::PatternLibrary>* out);
+
+ private:
+  std::mutex mutex_;
+  uint64_t generation_ = 0;
+  std::array<std::shared_ptr<const pattern::PatternLibrary>, kNodeCount> libraries_;
+};
+
+// Adds `analysis` of sequence `sequence_id` to the index: every segment joins
+// its nearest pattern within the node's join distance or founds a new one
+// (`libraries` are updated in place), and the sequence's records, pattern
+// records and postings are written. meta.pattern_count is updated; the caller
+// writes the meta record.
+Status IndexSequence(store::WriteTxn& txn, IndexMeta& meta,
+                     std::vector<pattern::PatternLibrary>& libraries, uint64_t sequence_id,
+                     const body::BodyMap& map, const SequenceAnalysis& analysis);
+
+// Removes a sequence's index records and its postings. Patterns stay as they
+// are: the library is a vocabulary, and a rebuild recounts it.
+Status UnindexSequence(store::WriteTxn& txn, uint64_t sequence_id);
+
+}  // namespace motiondb::index

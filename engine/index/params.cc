@@ -1,0 +1,90 @@
+#include "engine/index/params.h"
+
+#include <charconv>
+#include <string>
+
+#include "engine/features/features.h"
+#include "engine/pattern/pattern_library.h"
+#include "engine/pattern/threshold.h"
+
+namespace motiondb::index {
+
+IndexParams DefaultIndexParams() {
+  IndexParams p;
+  p.segment.fps = features::kAnalysisFps;
+  // Every node's per-frame feature has unit scale: each leaf's terms are unit
+  // vectors weighted 1/sqrt(terms) and an inner node divides its leaves by
+  // sqrt(leaves) (features.h). So one chord serves all nodes: the threshold of
+  // a single unit direction turned by kPatternAngleDegrees (threshold.h), which
+  // applied to the whole normalised vector means "every bone of the part turned
+  // by that angle through the whole segment".
+  const float diameter = pattern::DefaultMaxDiameter(3);
+  for (int n = 0; n < kNodeCount; ++n) {
+    p.max_diameter[n] = diameter;
+    p.merge_diameter[n] = pattern::DefaultMergeDiameter(diameter);
+    p.join_distance[n] = pattern::DefaultJoinDistance(diameter);
+  }
+  return p;
+}
+
+namespace {
+
+std::string Num(double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+bool ParseNum(const std::string& s, double* v) {
+  auto r = std::from_chars(s.data(), s.data() + s.size(), *v);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+}  // namespace
+
+Tags ParamsToTags(const IndexParams& p) {
+  Tags t = {{"segment.fps", Num(p.segment.fps)},
+            {"segment.neighbors", Num(p.segment.neighbors)},
+            {"segment.dims", Num(p.segment.dims)},
+            {"segment.min_clip_seconds", Num(p.segment.min_clip_seconds)},
+            {"segment.max_clip_seconds", Num(p.segment.max_clip_seconds)},
+            {"segment.landmark_threshold", Num(p.segment.landmark_threshold)},
+            {"segment.landmarks", Num(p.segment.landmarks)}};
+  for (int n = 0; n < kNodeCount; ++n) {
+    const std::string node(NodeName(static_cast<Node>(n)));
+    t.emplace_back("qt.max_diameter." + node, Num(p.max_diameter[n]));
+    t.emplace_back("qt.merge_diameter." + node, Num(p.merge_diameter[n]));
+    t.emplace_back("qt.join_distance." + node, Num(p.join_distance[n]));
+  }
+  return t;
+}
+
+Status ParamsFromTags(const Tags& tags, IndexParams* out) {
+  IndexParams p = DefaultIndexParams();
+  for (const auto& [key, text] : tags) {
+    double v = 0;
+    if (!ParseNum(text, &v)) return Status::Corruption("index parameter " + key + " = '" + text + "'");
+    if (key == "segment.fps") p.segment.fps = v;
+    else if (key == "segment.neighbors") p.segment.neighbors = static_cast<int>(v);
+    else if (key == "segment.dims") p.segment.dims = static_cast<int>(v);
+    else if (key == "segment.min_clip_seconds") p.segment.min_clip_seconds = v;
+    else if (key == "segment.max_clip_seconds") p.segment.max_clip_seconds = v;
+    else if (key == "segment.landmark_threshold") p.segment.landmark_threshold = static_cast<uint32_t>(v);
+    else if (key == "segment.landmarks") p.segment.landmarks = static_cast<uint32_t>(v);
+    else {
+      bool known = false;
+      for (int n = 0; n < kNodeCount && !known; ++n) {
+        const std::string node(NodeName(static_cast<Node>(n)));
+        if (key == "qt.max_diameter." + node) p.max_diameter[n] = static_cast<float>(v), known = true;
+        if (key == "qt.merge_diameter." + node) p.merge_diameter[n] = static_cast<float>(v), known = true;
+        if (key == "qt.join_distance." + node) p.join_distance[n] = static_cast<float>(v), known = true;
+      }
+      if (!known) return Status::NotSupported("unknown index parameter " + key);
+    }
+  }
+  MOTIONDB_RETURN_IF_ERROR(segment::ValidateOptions(p.segment));
+  *out = p;
+  return Status::OK();
+}
+
+}  // namespace motiondb::index

@@ -1,0 +1,118 @@
+// motiondb index build | index stat, and motiondb segments: the motion index.
+#include <cstdio>
+#include <iostream>
+
+#include "tools/motiondb/cli.h"
+
+namespace motiondb::cli {
+
+namespace {
+
+void AddIndexBuild(CLI::App& parent, Outcome& out) {
+  auto* cmd = parent.add_subcommand("build", "Build or rebuild the whole index in one transaction");
+  auto db_path = std::make_shared<std::string>();
+  cmd->add_option("DB", *db_path, "Database directory")->required();
+  cmd->callback([&out, db_path] {
+    std::unique_ptr<Database> db;
+    Status s = OpenDatabase(*db_path, false, &db);
+    if (!s.ok()) return void(out.exit_code = Report("index build", s));
+    ProgressBar bar("index");
+    IndexBuildReport r;
+    s = db->BuildIndex([&](size_t done, size_t total, const char* stage) { bar.Update(done, total, stage); }, &r);
+    bar.Finish();
+    if (!s.ok()) return void(out.exit_code = Report("index build", s));
+    for (const auto& skipped : r.skipped) std::cerr << "motiondb index build: skipped " << skipped << "\n";
+    std::printf("indexed %llu sequences: %llu segments, %llu patterns over 18 nodes "
+                "(analysis %.2f s, clustering %.2f s, write %.2f s)\n",
+                (unsigned long long)r.sequences, (unsigned long long)r.segments, (unsigned long long)r.patterns,
+                r.analysis_seconds, r.clustering_seconds, r.write_seconds);
+  });
+}
+
+void AddIndexStat(CLI::App& parent, Outcome& out) {
+  auto* cmd = parent.add_subcommand("stat", "Patterns per node, list lengths and posting sizes");
+  auto db_path = std::make_shared<std::string>();
+  auto as_json = std::make_shared<bool>(false);
+  cmd->add_option("DB", *db_path, "Database directory")->required();
+  cmd->add_flag("--json", *as_json, "Print JSON");
+  cmd->callback([&out, db_path, as_json] {
+    std::unique_ptr<Database> db;
+    IndexStats st;
+    Status s = OpenDatabase(*db_path, true, &db);
+    if (s.ok()) s = db->IndexStat(&st);
+    if (!s.ok()) return void(out.exit_code = Report("index stat", s));
+    if (*as_json) {
+      nlohmann::json nodes = nlohmann::json::object();
+      for (const auto& n : st.nodes)
+        nodes[std::string(NodeName(n.node))] = {{"patterns", n.patterns}, {"segments", n.segments},
+                                               {"postings", n.postings}, {"posting_bytes", n.posting_bytes}};
+      std::cout << nlohmann::json{{"exists", st.exists}, {"generation", st.generation},
+                                  {"sequences", st.sequences}, {"nodes", nodes}}
+                       .dump(2)
+                << "\n";
+      return;
+    }
+    if (!st.exists) return void(std::printf("no index (run `motiondb index build %s`)\n", db_path->c_str()));
+    std::printf("index generation %llu, %llu sequences\n\n", (unsigned long long)st.generation,
+                (unsigned long long)st.sequences);
+    std::printf("%-16s %9s %10s %12s %10s %13s\n", "node", "patterns", "segments", "mean list", "postings",
+                "posting bytes");
+    for (const auto& n : st.nodes)
+      std::printf("%-16s %9u %10llu %12.1f %10llu %13llu\n", std::string(NodeName(n.node)).c_str(), n.patterns,
+                  (unsigned long long)n.segments, st.sequences ? double(n.segments) / st.sequences : 0.0,
+                  (unsigned long long)n.postings, (unsigned long long)n.posting_bytes);
+  });
+}
+
+}  // namespace
+
+void AddIndex(CLI::App& app, Outcome& out) {
+  auto* cmd = app.add_subcommand("index", "Build and inspect the hierarchical motion index");
+  cmd->require_subcommand(1);
+  AddIndexBuild(*cmd, out);
+  AddIndexStat(*cmd, out);
+}
+
+void AddSegments(CLI::App& app, Outcome& out) {
+  auto* cmd = app.add_subcommand("segments", "Show a sequence's cuts and patterns per node");
+  auto db_path = std::make_shared<std::string>();
+  auto seq = std::make_shared<std::string>();
+  auto node_name = std::make_shared<std::string>();
+  auto as_json = std::make_shared<bool>(false);
+  cmd->add_option("DB", *db_path, "Database directory")->required();
+  cmd->add_option("SEQ", *seq, "Sequence id or name")->required();
+  cmd->add_option("--node", *node_name, "One node (default: all 18)");
+  cmd->add_flag("--json", *as_json, "Print JSON");
+  cmd->callback([&out, db_path, seq, node_name, as_json] {
+    std::vector<Node> nodes;
+    if (node_name->empty()) {
+      for (int n = 0; n < kNodeCount; ++n) nodes.push_back(static_cast<Node>(n));
+    } else if (auto n = ParseNode(*node_name)) {
+      nodes.push_back(*n);
+    } else {
+      return void(out.exit_code = (Report("segments", Status::InvalidArgument("unknown node '" + *node_name + "'")),
+                                   kExitUsage));
+    }
+    std::unique_ptr<Database> db;
+    SequenceInfo info;
+    Status s = OpenDatabase(*db_path, true, &db);
+    if (s.ok()) s = db->Find(*seq, &info);
+    nlohmann::json all = nlohmann::json::object();
+    for (Node n : nodes) {
+      std::vector<SegmentInfo> segs;
+      if (s.ok()) s = db->Segments(info.id, n, &segs);
+      if (!s.ok()) break;
+      nlohmann::json arr = nlohmann::json::array();
+      for (const auto& g : segs) arr.push_back({{"begin", g.begin}, {"end", g.end}, {"pattern", g.pattern}});
+      all[std::string(NodeName(n))] = arr;
+      if (*as_json) continue;
+      std::printf("%-16s", std::string(NodeName(n)).c_str());
+      for (const auto& g : segs) std::printf(" [%u,%u)#%u", g.begin, g.end, g.pattern);
+      std::printf("\n");
+    }
+    if (!s.ok()) return void(out.exit_code = Report("segments", s));
+    if (*as_json) std::cout << nlohmann::json{{"id", info.id}, {"name", info.name}, {"nodes", all}}.dump(2) << "\n";
+  });
+}
+
+}  // namespace motiondb::cli
