@@ -46,9 +46,9 @@ TEST(CutRule, ForcedCutsNearTheEndsAreDropped) {
 }
 
 TEST(CutRule, LongClipsSplitAtTheirBestWeakPoint) {
-  const CutLimits limits{5, 30, 0.5};
+  const CutLimits limits{5, 40, 0.5};
   // Nothing salient, but 0.4 at 33 is the best interior point of [0, 50).
-  const Cuts cuts = AssembleCuts(50, {}, {{12, 0.1}, {33, 0.4}}, {5, 40, 0.5});
+  const Cuts cuts = AssembleCuts(50, {}, {{12, 0.1}, {33, 0.4}}, limits);
   EXPECT_EQ(cuts, (Cuts{0, 33, 50}));
 }
 
