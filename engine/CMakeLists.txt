@@ -5,7 +5,7 @@ motiondb_stage(motiondb_core
   SOURCES core/status.cc core/motion.cc core/rotation.cc
   DEPS Eigen3::Eigen)
 
-foreach(stage io body features segment pattern store index query db ingest)
+foreach(stage io body features segment pattern store index query db ingest eval)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})
   endif()

@@ -6,4 +6,5 @@ motiondb_stage(motiondb_query
     similarity.cc
     fusion.cc
     dtw.cc
-  DEPS motiondb_core Eigen3::Eigen)
+    query_engine.cc
+  DEPS motiondb_index motiondb_store motiondb_core Eigen3::Eigen)

@@ -64,6 +64,8 @@ void AddSynth(CLI::App& app, Outcome& out);
 void AddSkeleton(CLI::App& app, Outcome& out);
 void AddIndex(CLI::App& app, Outcome& out);
 void AddSegments(CLI::App& app, Outcome& out);
+void AddQuery(CLI::App& app, Outcome& out);
+void AddEval(CLI::App& app, Outcome& out);
 
 // JSON of a sequence, shared by ls/show.
 nlohmann::json SequenceJson(const SequenceInfo& info);

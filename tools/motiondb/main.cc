@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   AddSkeleton(app, outcome);
   AddIndex(app, outcome);
   AddSegments(app, outcome);
+  AddQuery(app, outcome);
+  AddEval(app, outcome);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -25,6 +25,7 @@
 
 #include "motiondb/motion.h"
 #include "motiondb/options.h"
+#include "motiondb/query.h"
 #include "motiondb/status.h"
 #include "motiondb/transaction.h"
 
@@ -132,6 +133,15 @@ class Database {
   Status IndexStat(IndexStats* out) const;
   // The pattern list of sequence `id` for `node`. NotFound without an index.
   Status Segments(uint64_t id, Node node, std::vector<SegmentInfo>* out) const;
+
+  // Finds the stored sequences most like `example` (see query.h). NotFound
+  // when the database has no index.
+  Status Query(const Motion& example, const QueryOptions& options, std::vector<QueryHit>* hits,
+               QueryStats* stats = nullptr) const;
+  // The same with frames [begin, end) of stored sequence `id` as the example
+  // (end clamped; UINT32_MAX for all).
+  Status QueryStored(uint64_t id, uint32_t begin, uint32_t end, const QueryOptions& options,
+                     std::vector<QueryHit>* hits, QueryStats* stats = nullptr) const;
 
   const std::filesystem::path& path() const;
 

@@ -1,0 +1,116 @@
+#include "engine/eval/evaluate.h"
+
+#include <algorithm>
+#include <unordered_map>
+
+namespace motiondb::eval {
+
+namespace {
+
+struct Item {
+  uint64_t id;
+  std::string label, group;  // group: the exclude column's value
+};
+
+void Add(Measures* m, const Measures& q) {
+  ++m->queries;
+  m->p_at_1 += q.p_at_1;
+  m->p_at_10 += q.p_at_10;
+  m->recall_at_10 += q.recall_at_10;
+  m->r_precision += q.r_precision;
+  m->map += q.map;
+}
+
+void Average(Measures* m) {
+  if (!m->queries) return;
+  const double n = static_cast<double>(m->queries);
+  m->p_at_1 /= n, m->p_at_10 /= n, m->recall_at_10 /= n, m->r_precision /= n, m->map /= n;
+}
+
+// The measures of one ranking (ids of eligible items, best first) given the
+// relevant count.
+Measures Score(const std::vector<bool>& relevant_at, size_t relevant) {
+  Measures m;
+  m.queries = 1;
+  size_t hits = 0;
+  double ap = 0;
+  for (size_t r = 0; r < relevant_at.size(); ++r) {
+    if (relevant_at[r]) {
+      ++hits;
+      ap += double(hits) / double(r + 1);
+    }
+    if (r == 0) m.p_at_1 = hits;
+    if (r + 1 == 10) m.p_at_10 = hits / 10.0, m.recall_at_10 = relevant ? double(hits) / relevant : 0;
+    if (r + 1 == relevant) m.r_precision = double(hits) / relevant;
+  }
+  if (relevant_at.size() < 10) {
+    m.p_at_10 = hits / 10.0;
+    m.recall_at_10 = relevant ? double(hits) / relevant : 0;
+  }
+  if (relevant_at.size() < relevant) m.r_precision = relevant ? double(hits) / relevant : 0;
+  m.map = relevant ? ap / relevant : 0;
+  return m;
+}
+
+}  // namespace
+
+Status Evaluate(const Database& db, const ingest::LabelTable& labels, const EvalOptions& options,
+                EvalReport* report) {
+  *report = EvalReport();
+  std::vector<SequenceInfo> list;
+  MOTIONDB_RETURN_IF_ERROR(db.List(&list));
+  std::unordered_map<uint64_t, Item> items;
+  for (const SequenceInfo& info : list) {
+    const Tags* tags = labels.find(info.name);
+    std::string label, group;
+    if (tags)
+      for (const auto& [k, v] : *tags) {
+        if (k == options.column) label = v;
+        if (k == options.exclude_column) group = v;
+      }
+    if (label.empty()) {
+      ++report->unlabelled;
+      continue;
+    }
+    items[info.id] = {info.id, label, group};
+  }
+  if (items.empty()) return Status::InvalidArgument("no stored sequence has a '" + options.column + "' label");
+  std::vector<double> latencies;
+  for (const SequenceInfo& info : list) {
+    auto q = items.find(info.id);
+    if (q == items.end()) continue;
+    auto eligible = [&](const Item& it) {
+      return it.id != q->second.id && (options.exclude_column.empty() || it.group != q->second.group);
+    };
+    size_t relevant = 0;
+    for (const auto& [id, it] : items) relevant += eligible(it) && it.label == q->second.label;
+    if (relevant == 0) continue;  // nothing to find: the query says nothing
+    QueryOptions qo = options.query;
+    qo.exclude_self = true;
+    qo.top_k = items.size();
+    qo.max_candidates = std::max(qo.max_candidates, items.size());
+    std::vector<QueryHit> hits;
+    QueryStats stats;
+    MOTIONDB_RETURN_IF_ERROR(db.QueryStored(info.id, 0, UINT32_MAX, qo, &hits, &stats));
+    latencies.push_back(stats.seconds * 1e3);
+    std::vector<bool> relevant_at;
+    for (const QueryHit& h : hits) {
+      auto it = items.find(h.id);
+      if (it == items.end() || !eligible(it->second)) continue;
+      relevant_at.push_back(it->second.label == q->second.label);
+    }
+    const Measures m = Score(relevant_at, relevant);
+    Add(&report->classes[q->second.label], m);
+    Add(&report->overall, m);
+  }
+  for (auto& [label, m] : report->classes) Average(&m);
+  Average(&report->overall);
+  std::sort(latencies.begin(), latencies.end());
+  if (!latencies.empty()) {
+    report->latency_median_ms = latencies[latencies.size() / 2];
+    report->latency_p99_ms = latencies[std::min(latencies.size() - 1, latencies.size() * 99 / 100)];
+  }
+  return Status::OK();
+}
+
+}  // namespace motiondb::eval

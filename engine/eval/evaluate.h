@@ -1,0 +1,49 @@
+// Built-in evaluation (`motiondb eval`): leave-one-out retrieval over a
+// labelled database, scored per class as in the paper's Table 2 plus the
+// standard ranking measures.
+//
+// Every labelled sequence is a query (QueryStored over all its frames, itself
+// left out). The relevant items are the other sequences with the same label.
+// With `exclude_column` set (e.g. "style"), items sharing the query's value in
+// that column are left out of both the ranking and the relevant set — the
+// cross-style protocol, which hides near-duplicate takes.
+//
+// Measures per query, averaged per class and overall:
+//   P@1, P@10       share of relevant items among the first 1 / 10 hits
+//   recall@10       share of the relevant items found in the first 10
+//   R-precision     share of relevant items among the first R (R = relevant count)
+//   AP              average precision over the whole ranking (items never
+//                   retrieved count as ranked last); mAP is its mean
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/ingest/labels.h"
+#include "motiondb/database.h"
+
+namespace motiondb::eval {
+
+struct EvalOptions {
+  std::string column = "content";
+  std::string exclude_column;  // empty: none
+  QueryOptions query;          // node, alpha, rerank; top_k is set by the evaluation
+};
+
+struct Measures {
+  size_t queries = 0;
+  double p_at_1 = 0, p_at_10 = 0, recall_at_10 = 0, r_precision = 0, map = 0;
+};
+
+struct EvalReport {
+  std::map<std::string, Measures> classes;
+  Measures overall;
+  double latency_median_ms = 0, latency_p99_ms = 0;
+  size_t unlabelled = 0;  // stored sequences without a label (not queried, never relevant)
+};
+
+Status Evaluate(const Database& db, const ingest::LabelTable& labels, const EvalOptions& options,
+                EvalReport* report);
+
+}  // namespace motiondb::eval

@@ -1,0 +1,54 @@
+// Queries by example: "find motions like this one", for the whole body or any
+// of the 18 nodes (DESIGN.md steps 6-7; engine/query/README.md defines the
+// similarity and the fusion).
+//
+// A query is segmented and mapped onto the pattern library exactly like a
+// stored capture, its candidates come from the inverted index (a query never
+// scores every sequence), each candidate's pattern lists are scored with KMP,
+// node scores are fused up the tree, and the hits are ranked by the fused score
+// of the query node. Optionally the best candidates are re-ranked by DTW on the
+// node's features. A query runs in one read transaction and never writes.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "motiondb/motion.h"
+
+namespace motiondb {
+
+struct QueryOptions {
+  Node node = Node::kBody;        // the part to match ("left_arm_chain" for a left-hand wave)
+  size_t top_k = 10;
+  float alpha = 2.0f / 3.0f;      // fusion weight of a node's own score
+  // Re-rank the best `rerank_pool` candidates by subsequence DTW on the node's
+  // features (exact, slower).
+  bool rerank = false;
+  size_t rerank_pool = 50;
+  // Leave the query's own sequence out of the hits (for stored-sequence queries).
+  bool exclude_self = false;
+  // Score at most this many candidates: those sharing the most (rare) patterns
+  // with the query. Bounds query time on very large databases.
+  size_t max_candidates = 4000;
+};
+
+struct QueryHit {
+  uint64_t id = 0;
+  std::string name;
+  float score = 0;  // fused KMP score of the query node (or DTW's, re-ranked: 1 / (1 + cost))
+  // Raw KMP score of every node that was scored (NaN for the others).
+  std::array<float, kNodeCount> node_scores{};
+  uint32_t begin = 0, end = 0;  // best-matching frames [begin, end) in the hit
+  float dtw_cost = std::numeric_limits<float>::quiet_NaN();  // when re-ranked
+};
+
+struct QueryStats {
+  size_t candidates = 0;   // sequences found through the postings
+  size_t scored = 0;       // scored with KMP
+  size_t query_segments = 0;
+  double seconds = 0;
+};
+
+}  // namespace motiondb

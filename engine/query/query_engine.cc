@@ -1,0 +1,233 @@
+#include "engine/query/query_engine.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+
+#include "engine/body/body_map.h"
+#include "engine/features/features.h"
+#include "engine/index/analysis.h"
+#include "engine/query/dtw.h"
+#include "engine/query/fusion.h"
+#include "engine/query/similarity.h"
+#include "engine/store/catalog.h"
+
+namespace motiondb::query {
+
+namespace {
+
+// One node's pattern string with its frame ranges.
+struct NodeString {
+  std::vector<Symbol> symbols;
+  std::vector<FrameRange> ranges;
+  PatternListView view() const { return {symbols, ranges}; }
+};
+
+// The query node and every node its fused score reads: the whole tree for a
+// whole-body query (FuseUp), the node and its ancestors for a part (FuseDown).
+index::NodeMask NeededNodes(Node node) {
+  index::NodeMask mask{};
+  if (node == Node::kBody) return index::AllNodes();
+  for (Node n = node;; n = NodeParent(n)) {
+    mask[static_cast<int>(n)] = true;
+    if (n == Node::kBody) break;
+  }
+  return mask;
+}
+
+NodeString FromList(const index::PatternList& list, uint32_t begin, uint32_t end) {
+  NodeString s;
+  for (size_t i = 0; i < list.patterns.size(); ++i) {
+    const uint32_t b = std::max(begin, list.begins[i]), e = std::min(end, list.ends[i]);
+    if (b >= e) continue;  // outside the requested frames
+    s.symbols.push_back(list.patterns[i]);
+    s.ranges.push_back({b, e});
+  }
+  return s;
+}
+
+// The query's strings from a stored sequence: its own pattern lists, clipped to
+// the requested frames (it was segmented and mapped when it was indexed).
+Status StoredStrings(const store::Txn& txn, const QueryExample& ex, const index::NodeMask& mask,
+                     std::array<NodeString, kNodeCount>* out) {
+  for (int n = 0; n < kNodeCount; ++n) {
+    if (!mask[n]) continue;
+    index::PatternList list;
+    MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, ex.sequence_id, static_cast<Node>(n), &list));
+    (*out)[n] = FromList(list, ex.begin, ex.end);
+  }
+  return Status::OK();
+}
+
+// The query's strings from a motion: analysed like an ingest, each segment
+// mapped to its nearest library pattern.
+Status MotionStrings(const store::Txn& txn, index::LibraryCache& libraries, const index::IndexMeta& meta,
+                     const Motion& motion, const index::NodeMask& mask, index::SequenceAnalysis* analysis,
+                     std::array<NodeString, kNodeCount>* out) {
+  body::BodyMap map;
+  MOTIONDB_RETURN_IF_ERROR(body::MapSkeleton(motion.skeleton, nullptr, &map));
+  MOTIONDB_RETURN_IF_ERROR(index::AnalyzeMotion(motion, map, meta.params, mask, analysis));
+  for (int n = 0; n < kNodeCount; ++n) {
+    if (!mask[n]) continue;
+    std::shared_ptr<const pattern::PatternLibrary> lib;
+    MOTIONDB_RETURN_IF_ERROR(libraries.Get(txn, static_cast<Node>(n), meta, &lib));
+    const index::NodeSegments& segs = analysis->nodes[n];
+    for (Eigen::Index i = 0; i < segs.descriptors.rows(); ++i) {
+      pattern::PatternMatch m = lib->Nearest(segs.descriptors.row(i).transpose());
+      if (m.index < 0) continue;  // an empty library: nothing can match
+      (*out)[n].symbols.push_back(static_cast<Symbol>(m.index));
+      (*out)[n].ranges.push_back({segs.begins[static_cast<size_t>(i)], segs.ends[static_cast<size_t>(i)]});
+    }
+  }
+  return Status::OK();
+}
+
+// Sequences sharing patterns with the query node's string, best first: each
+// shared pattern counts by its rarity (idf), so a pattern every sequence has
+// (standing still) does not crowd out the telling ones.
+Status Candidates(const store::Txn& txn, Node node, const NodeString& query, uint64_t total_sequences,
+                  uint64_t exclude, size_t limit, std::vector<uint64_t>* out, size_t* found) {
+  std::unordered_map<uint64_t, double> weight;
+  std::vector<Symbol> distinct = query.symbols;
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  for (Symbol p : distinct) {
+    std::vector<index::PostingEntry> entries;
+    MOTIONDB_RETURN_IF_ERROR(index::LoadPosting(txn, node, p, &entries));
+    size_t sequences = 0;
+    for (size_t i = 0; i < entries.size(); ++i) sequences += i == 0 || entries[i].sequence_id != entries[i - 1].sequence_id;
+    const double idf = std::log(1.0 + double(total_sequences) / std::max<size_t>(sequences, 1));
+    for (size_t i = 0; i < entries.size(); ++i)
+      if (i == 0 || entries[i].sequence_id != entries[i - 1].sequence_id) weight[entries[i].sequence_id] += idf;
+  }
+  *found = weight.size();
+  std::vector<std::pair<double, uint64_t>> ranked;
+  for (const auto& [id, w] : weight)
+    if (id != exclude) ranked.push_back({-w, id});
+  std::sort(ranked.begin(), ranked.end());
+  if (ranked.size() > limit) ranked.resize(limit);
+  out->clear();
+  for (const auto& r : ranked) out->push_back(r.second);
+  return Status::OK();
+}
+
+// The node's features of stored sequence `id`, frames [begin, end).
+Status StoredFeatures(const store::Txn& txn, uint64_t id, uint32_t begin, uint32_t end, Node node,
+                      Eigen::MatrixXf* out, features::SequenceFeatures* all) {
+  store::SequenceRow row;
+  MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, id, &row));
+  end = std::min(end, row.info.frame_count);
+  begin = std::min(begin, end);
+  Motion motion;
+  MOTIONDB_RETURN_IF_ERROR(store::LoadMotion(txn, row, begin, end, &motion));
+  index::SequenceIndex si;
+  MOTIONDB_RETURN_IF_ERROR(index::LoadSequenceIndex(txn, id, &si));
+  MOTIONDB_RETURN_IF_ERROR(features::ComputeFeatures(motion, index::MapFromLandmarks(si.landmarks), all));
+  *out = all->Node(node);
+  return Status::OK();
+}
+
+// Exact re-ranking: subsequence DTW of the query's node features inside each
+// candidate's, cost per query frame (so queries of any length compare).
+Status Rerank(const store::Txn& txn, const Eigen::MatrixXf& query, Node node, std::vector<QueryHit>* hits) {
+  if (query.rows() == 0) return Status::OK();
+  for (QueryHit& h : *hits) {
+    Eigen::MatrixXf cand;
+    features::SequenceFeatures f;
+    MOTIONDB_RETURN_IF_ERROR(StoredFeatures(txn, h.id, 0, UINT32_MAX, node, &cand, &f));
+    if (cand.rows() == 0) continue;
+    SubsequenceMatch m = SubsequenceDtw(query, cand);
+    h.dtw_cost = m.cost / static_cast<float>(query.rows());
+    h.score = 1.0f / (1.0f + h.dtw_cost);
+    h.begin = f.SourceFrame(m.begin);
+    h.end = m.end >= f.frames ? f.source_frames : f.SourceFrame(m.end);
+  }
+  std::stable_sort(hits->begin(), hits->end(), [](const QueryHit& a, const QueryHit& b) {
+    return a.dtw_cost < b.dtw_cost || (a.dtw_cost == b.dtw_cost && a.id < b.id);
+  });
+  return Status::OK();
+}
+
+}  // namespace
+
+Status RunQuery(const store::Txn& txn, index::LibraryCache& libraries, const QueryExample& ex,
+                const QueryOptions& options, std::vector<QueryHit>* hits, QueryStats* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  *stats = QueryStats();
+  hits->clear();
+  index::IndexMeta meta;
+  bool exists = false;
+  MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(txn, &meta, &exists));
+  if (!exists) return Status::NotFound("the database has no index (run `motiondb index build`)");
+  const Node node = options.node;
+  const int qn = static_cast<int>(node);
+  const index::NodeMask mask = NeededNodes(node);
+
+  std::array<NodeString, kNodeCount> query;
+  index::SequenceAnalysis analysis;
+  if (ex.motion) {
+    MOTIONDB_RETURN_IF_ERROR(MotionStrings(txn, libraries, meta, *ex.motion, mask, &analysis, &query));
+  } else {
+    store::SequenceRow row;
+    MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, ex.sequence_id, &row));
+    MOTIONDB_RETURN_IF_ERROR(StoredStrings(txn, ex, mask, &query));
+  }
+  stats->query_segments = query[qn].symbols.size();
+
+  MDB_stat st;
+  MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSegments, &st));
+  const uint64_t exclude = !ex.motion && options.exclude_self ? ex.sequence_id : 0;
+  std::vector<uint64_t> candidates;
+  MOTIONDB_RETURN_IF_ERROR(Candidates(txn, node, query[qn], st.ms_entries, exclude,
+                                      std::max<size_t>(options.max_candidates, 1), &candidates, &stats->candidates));
+
+  std::vector<QueryScorer> scorers;
+  std::vector<int> nodes;
+  for (int n = 0; n < kNodeCount; ++n)
+    if (mask[n]) scorers.emplace_back(query[n].view()), nodes.push_back(n);
+  std::vector<Hit> ranked;
+  std::unordered_map<uint64_t, QueryHit> details;
+  for (uint64_t id : candidates) {
+    QueryHit h;
+    h.id = id;
+    NodeScores raw = AbsentScores();
+    for (size_t k = 0; k < nodes.size(); ++k) {
+      index::PatternList list;
+      MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, id, static_cast<Node>(nodes[k]), &list));
+      const NodeString stored = FromList(list, 0, UINT32_MAX);
+      SimilarityResult r = scorers[k].Score(stored.view());
+      raw[nodes[k]] = r.score;
+      if (nodes[k] == qn) h.begin = r.range.begin, h.end = r.range.end;
+    }
+    h.node_scores = raw;
+    h.score = FusedScoreFor(raw, node, options.alpha);
+    ranked.push_back({id, h.score});
+    details[id] = h;
+  }
+  stats->scored = candidates.size();
+  RankHits(&ranked, options.rerank ? std::max(options.rerank_pool, options.top_k) : options.top_k);
+  for (const Hit& r : ranked) hits->push_back(details[r.id]);
+
+  if (options.rerank) {
+    Eigen::MatrixXf qf;
+    if (ex.motion) {
+      qf = analysis.features.Node(node);
+    } else {
+      features::SequenceFeatures f;
+      MOTIONDB_RETURN_IF_ERROR(StoredFeatures(txn, ex.sequence_id, ex.begin, ex.end, node, &qf, &f));
+    }
+    MOTIONDB_RETURN_IF_ERROR(Rerank(txn, qf, node, hits));
+    if (hits->size() > options.top_k) hits->resize(options.top_k);
+  }
+  for (QueryHit& h : *hits) {
+    store::SequenceRow row;
+    MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, h.id, &row));
+    h.name = row.info.name;
+  }
+  stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return Status::OK();
+}
+
+}  // namespace motiondb::query

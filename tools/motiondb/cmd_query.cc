@@ -1,0 +1,169 @@
+// motiondb query | eval: retrieval by example, and its evaluation.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "engine/eval/evaluate.h"
+#include "engine/io/import.h"
+#include "tools/motiondb/cli.h"
+
+namespace motiondb::cli {
+
+namespace {
+
+struct QueryArgs {
+  std::string db, file, seq, frames, node = "body";
+  size_t top = 10;
+  float alpha = 2.0f / 3.0f;
+  bool rerank = false, json = false;
+};
+
+Status ParseNodeArg(const std::string& name, Node* out) {
+  auto n = ParseNode(name);
+  if (!n) return Status::InvalidArgument("unknown node '" + name + "' (see DESIGN.md: body, upper_body, ..., right_foot)");
+  *out = *n;
+  return Status::OK();
+}
+
+nlohmann::json HitJson(const QueryHit& h) {
+  nlohmann::json nodes = nlohmann::json::object();
+  for (int n = 0; n < kNodeCount; ++n)
+    if (!std::isnan(h.node_scores[n])) nodes[std::string(NodeName(static_cast<Node>(n)))] = h.node_scores[n];
+  nlohmann::json j = {{"id", h.id}, {"name", h.name}, {"score", h.score}, {"frames", {h.begin, h.end}},
+                      {"node_scores", nodes}};
+  if (!std::isnan(h.dtw_cost)) j["dtw_cost"] = h.dtw_cost;
+  return j;
+}
+
+int RunQueryCommand(const QueryArgs& a) {
+  QueryOptions options;
+  Status s = ParseNodeArg(a.node, &options.node);
+  uint32_t begin = 0, end = UINT32_MAX;
+  if (s.ok() && !a.frames.empty()) s = ParseFrameRange(a.frames, &begin, &end);
+  if (s.ok() && a.file.empty() == a.seq.empty()) s = Status::InvalidArgument("give either FILE or --seq SEQ");
+  if (!s.ok()) return Report("query", s), kExitUsage;
+  options.top_k = a.top;
+  options.alpha = a.alpha;
+  options.rerank = a.rerank;
+  std::unique_ptr<Database> db;
+  s = OpenDatabase(a.db, true, &db);
+  std::vector<QueryHit> hits;
+  QueryStats stats;
+  if (s.ok() && !a.file.empty()) {
+    Motion m;
+    s = io::ImportFile(a.file, {}, &m);
+    if (s.ok() && (begin > 0 || end < m.frame_count)) {
+      end = std::min(end, m.frame_count);
+      if (begin >= end) s = Status::InvalidArgument("--frames " + a.frames + " is outside " + a.file);
+      else {
+        const size_t c = m.channel_count();
+        m.values = std::vector<float>(m.values.begin() + begin * c, m.values.begin() + end * c);
+        m.frame_count = end - begin;
+      }
+    }
+    if (s.ok()) s = db->Query(m, options, &hits, &stats);
+  } else if (s.ok()) {
+    SequenceInfo info;
+    s = db->Find(a.seq, &info);
+    options.exclude_self = true;
+    if (s.ok()) s = db->QueryStored(info.id, begin, end, options, &hits, &stats);
+  }
+  if (!s.ok()) return Report("query", s);
+  if (a.json) {
+    nlohmann::json arr = nlohmann::json::array();
+    for (const auto& h : hits) arr.push_back(HitJson(h));
+    std::cout << nlohmann::json{{"node", a.node}, {"candidates", stats.candidates}, {"scored", stats.scored},
+                                {"seconds", stats.seconds}, {"hits", arr}}
+                     .dump(2)
+              << "\n";
+    return kExitOk;
+  }
+  std::printf("%zu candidates, %zu scored, %.1f ms (node %s)\n", stats.candidates, stats.scored,
+              stats.seconds * 1e3, a.node.c_str());
+  std::printf("%4s %6s  %-48s %7s  %s\n", "rank", "id", "name", "score", "frames");
+  for (size_t i = 0; i < hits.size(); ++i)
+    std::printf("%4zu %6llu  %-48s %7.3f  [%u, %u)\n", i + 1, (unsigned long long)hits[i].id, hits[i].name.c_str(),
+                hits[i].score, hits[i].begin, hits[i].end);
+  return kExitOk;
+}
+
+struct EvalArgs {
+  std::string db, labels, column = "content", exclude_column, node = "body";
+  bool rerank = false, json = false;
+};
+
+nlohmann::json MeasuresJson(const eval::Measures& m) {
+  return {{"queries", m.queries},   {"p_at_1", m.p_at_1},           {"p_at_10", m.p_at_10},
+          {"recall_at_10", m.recall_at_10}, {"r_precision", m.r_precision}, {"map", m.map}};
+}
+
+int RunEval(const EvalArgs& a) {
+  eval::EvalOptions options;
+  options.column = a.column;
+  options.exclude_column = a.exclude_column;
+  options.query.rerank = a.rerank;
+  Status s = ParseNodeArg(a.node, &options.query.node);
+  if (!s.ok()) return Report("eval", s), kExitUsage;
+  ingest::LabelTable labels;
+  std::unique_ptr<Database> db;
+  eval::EvalReport r;
+  s = ingest::ReadLabels(a.labels, &labels);
+  if (s.ok()) s = OpenDatabase(a.db, true, &db);
+  if (s.ok()) s = eval::Evaluate(*db, labels, options, &r);
+  if (!s.ok()) return Report("eval", s);
+  if (a.json) {
+    nlohmann::json classes = nlohmann::json::object();
+    for (const auto& [label, m] : r.classes) classes[label] = MeasuresJson(m);
+    std::cout << nlohmann::json{{"node", a.node}, {"column", a.column}, {"exclude_column", a.exclude_column},
+                                {"classes", classes}, {"overall", MeasuresJson(r.overall)},
+                                {"latency_ms", {{"median", r.latency_median_ms}, {"p99", r.latency_p99_ms}}}}
+                     .dump(2)
+              << "\n";
+    return kExitOk;
+  }
+  std::printf("leave-one-out on '%s'%s%s, node %s\n\n", a.column.c_str(),
+              a.exclude_column.empty() ? "" : ", leaving out the query's own ", a.exclude_column.c_str(),
+              a.node.c_str());
+  std::printf("%-28s %7s %6s %6s %9s %7s %6s\n", "class", "queries", "P@1", "P@10", "recall@10", "R-prec", "AP");
+  auto row = [](const std::string& name, const eval::Measures& m) {
+    std::printf("%-28s %7zu %6.3f %6.3f %9.3f %7.3f %6.3f\n", name.c_str(), m.queries, m.p_at_1, m.p_at_10,
+                m.recall_at_10, m.r_precision, m.map);
+  };
+  for (const auto& [label, m] : r.classes) row(label, m);
+  row("all (mAP in the last column)", r.overall);
+  std::printf("\nquery latency: median %.2f ms, p99 %.2f ms\n", r.latency_median_ms, r.latency_p99_ms);
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddQuery(CLI::App& app, Outcome& out) {
+  auto* cmd = app.add_subcommand("query", "Find the stored motions most like an example");
+  auto a = std::make_shared<QueryArgs>();
+  cmd->add_option("DB", a->db, "Database directory")->required();
+  cmd->add_option("FILE", a->file, "A BVH or AMC capture to use as the example");
+  cmd->add_option("--seq", a->seq, "A stored sequence (id or name) as the example");
+  cmd->add_option("--frames", a->frames, "Frames A:B of the example");
+  cmd->add_option("--node", a->node, "Body node to match (body, left_arm_chain, ...)")->capture_default_str();
+  cmd->add_option("--top", a->top, "Number of hits")->capture_default_str();
+  cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own score")->capture_default_str();
+  cmd->add_flag("--rerank", a->rerank, "Re-rank the best candidates by DTW on the node's features");
+  cmd->add_flag("--json", a->json, "Print JSON");
+  cmd->callback([&out, a] { out.exit_code = RunQueryCommand(*a); });
+}
+
+void AddEval(CLI::App& app, Outcome& out) {
+  auto* cmd = app.add_subcommand("eval", "Leave-one-out retrieval quality over a labelled database");
+  auto a = std::make_shared<EvalArgs>();
+  cmd->add_option("DB", a->db, "Database directory")->required();
+  cmd->add_option("--labels", a->labels, "TSV of labels (first column: sequence name)")->required();
+  cmd->add_option("--column", a->column, "Label column that defines relevance")->capture_default_str();
+  cmd->add_option("--exclude-column", a->exclude_column,
+                  "Leave out items sharing the query's value in this column (e.g. style)");
+  cmd->add_option("--node", a->node, "Body node to match")->capture_default_str();
+  cmd->add_flag("--rerank", a->rerank, "Re-rank by DTW");
+  cmd->add_flag("--json", a->json, "Print JSON");
+  cmd->callback([&out, a] { out.exit_code = RunEval(*a); });
+}
+
+}  // namespace motiondb::cli
