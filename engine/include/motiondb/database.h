@@ -87,6 +87,7 @@ struct IndexStats {
 struct SegmentInfo {
   uint32_t begin = 0, end = 0;
   uint32_t pattern = 0;
+  friend bool operator==(const SegmentInfo&, const SegmentInfo&) = default;
 };
 
 class Database {

@@ -1,0 +1,1 @@
+motiondb_test(index_test SOURCES index_test.cc DEPS motiondb_db motiondb_synth)

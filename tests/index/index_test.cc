@@ -1,0 +1,196 @@
+// The index inside the store: a full build, incremental indexing on ingest,
+// unindexing on remove, consistency with a rebuild, and verify catching a
+// corrupted posting.
+#include <gtest/gtest.h>
+
+#include "engine/index/index_records.h"
+#include "engine/store/lmdb_env.h"
+#include "format/keys.h"
+#include "motiondb/database.h"
+#include "testing/test_env.h"
+#include "tools/synth/synth.h"
+
+namespace motiondb {
+namespace {
+
+using testing::TempDir;
+
+synth::SynthOptions Small() {
+  synth::SynthOptions o;
+  o.count = 12;
+  o.seed = 5;
+  o.min_seconds = 3;
+  o.max_seconds = 5;
+  return o;
+}
+
+std::unique_ptr<Database> Open(const std::filesystem::path& path) {
+  OpenOptions o;
+  o.create_if_missing = true;
+  std::unique_ptr<Database> db;
+  EXPECT_TRUE(Database::Open(path, o, &db).ok());
+  return db;
+}
+
+void IngestRange(Database& db, uint64_t first, uint64_t last) {
+  for (uint64_t i = first; i < last; ++i) {
+    synth::SynthSequence s = synth::Generate(i, Small());
+    IngestOptions o;
+    o.name = s.name;
+    o.tags = {{"content", s.label}};
+    IngestResult r;
+    Status st = db.Ingest(s.motion, o, &r);
+    ASSERT_TRUE(st.ok()) << st.ToString();
+  }
+}
+
+void ExpectVerifies(const Database& db) {
+  VerifyReport report;
+  ASSERT_TRUE(db.Verify(&report).ok());
+  EXPECT_TRUE(report.ok()) << report.problems.front();
+}
+
+// Cuts of every node of every sequence, by name: segmentation does not depend
+// on the rest of the database, so a grown and a rebuilt index agree on them.
+std::map<std::string, std::vector<std::vector<SegmentInfo>>> AllCuts(const Database& db) {
+  std::map<std::string, std::vector<std::vector<SegmentInfo>>> out;
+  std::vector<SequenceInfo> list;
+  EXPECT_TRUE(db.List(&list).ok());
+  for (const auto& info : list)
+    for (int n = 0; n < kNodeCount; ++n) {
+      std::vector<SegmentInfo> segs;
+      EXPECT_TRUE(db.Segments(info.id, static_cast<Node>(n), &segs).ok());
+      for (auto& s : segs) s.pattern = 0;
+      out[info.name].push_back(segs);
+    }
+  return out;
+}
+
+TEST(Index, BuildThenGrowIncrementallyStaysConsistent) {
+  TempDir dir;
+  auto db = Open(dir.path() / "grown");
+  IngestRange(*db, 0, 6);
+  IndexStats st;
+  ASSERT_TRUE(db->IndexStat(&st).ok());
+  EXPECT_FALSE(st.exists);
+  IndexBuildReport report;
+  ASSERT_TRUE(db->BuildIndex({}, &report).ok());
+  EXPECT_EQ(report.sequences, 6u);
+  EXPECT_GT(report.patterns, 18u);
+  ExpectVerifies(*db);
+
+  IngestRange(*db, 6, 12);  // each ingest indexes in its own transaction
+  ExpectVerifies(*db);
+  ASSERT_TRUE(db->IndexStat(&st).ok());
+  EXPECT_EQ(st.sequences, 12u);
+  for (const auto& n : st.nodes) {
+    EXPECT_GT(n.patterns, 0u) << NodeName(n.node);
+    EXPECT_EQ(n.segments, n.postings) << NodeName(n.node);
+  }
+  ASSERT_TRUE(db->Remove("1").ok());
+  ExpectVerifies(*db);
+
+  // A database built from scratch with the same captures: same invariants, same cuts.
+  auto rebuilt = Open(dir.path() / "rebuilt");
+  IngestRange(*rebuilt, 1, 12);
+  ASSERT_TRUE(rebuilt->BuildIndex({}, &report).ok());
+  ExpectVerifies(*rebuilt);
+  EXPECT_EQ(AllCuts(*db), AllCuts(*rebuilt));
+}
+
+TEST(Index, VerifyCatchesACorruptedPosting) {
+  TempDir dir;
+  const auto path = dir.path() / "db";
+  {
+    auto db = Open(path);
+    IngestRange(*db, 0, 4);
+    IndexBuildReport report;
+    ASSERT_TRUE(db->BuildIndex({}, &report).ok());
+    ExpectVerifies(*db);
+  }
+  // Rewrite one posting with a valid envelope but a missing entry: only the
+  // cross-check of postings against pattern lists can see it.
+  std::unique_ptr<store::Env> env;
+  ASSERT_TRUE(store::Env::Open(path.string(), {}, &env).ok());
+  ASSERT_TRUE(env->Write([](store::WriteTxn& txn) {
+                   std::string key, value;
+                   MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kPostings, "", [&](std::string_view k, std::string_view v) {
+                     key = std::string(k);
+                     value = std::string(v);
+                     return false;
+                   }));
+                   std::vector<index::PostingEntry> entries;
+                   MOTIONDB_RETURN_IF_ERROR(index::DecodePosting(key, value, &entries));
+                   entries.pop_back();
+                   auto parts = format::ParsePatternKey(key);
+                   return txn.Put(store::Table::kPostings, key,
+                                  index::EncodePosting(parts->node, parts->pattern, entries, key));
+                 })
+                  .ok());
+  env.reset();
+  std::unique_ptr<Database> db;
+  OpenOptions ro;
+  ro.read_only = true;
+  ASSERT_TRUE(Database::Open(path, ro, &db).ok());
+  VerifyReport report;
+  ASSERT_TRUE(db->Verify(&report).ok());
+  ASSERT_FALSE(report.ok());
+  EXPECT_NE(report.problems[0].find("postings disagree"), std::string::npos) << report.problems[0];
+}
+
+TEST(Query, FindsItselfAndItsClassAndPartsFindTheirAction) {
+  TempDir dir;
+  auto db = Open(dir.path() / "db");
+  synth::SynthOptions o = Small();
+  o.count = 24;
+  o.chain_fraction = 0;
+  for (uint64_t i = 0; i < o.count; ++i) {
+    synth::SynthSequence s = synth::Generate(i, o);
+    IngestOptions io;
+    io.name = s.name;
+    io.tags = {{"content", s.label}};
+    IngestResult r;
+    ASSERT_TRUE(db->Ingest(s.motion, io, &r).ok());
+  }
+  IndexBuildReport report;
+  ASSERT_TRUE(db->BuildIndex({}, &report).ok());
+  std::vector<SequenceInfo> list;
+  ASSERT_TRUE(db->List(&list).ok());
+
+  // A stored sequence queried by itself is its own best hit.
+  QueryOptions q;
+  q.top_k = 3;
+  std::vector<QueryHit> hits;
+  QueryStats stats;
+  ASSERT_TRUE(db->QueryStored(list[0].id, 0, UINT32_MAX, q, &hits, &stats).ok());
+  ASSERT_FALSE(hits.empty());
+  EXPECT_EQ(hits[0].id, list[0].id);
+  EXPECT_LT(stats.scored, list.size() + 1);
+
+  // A left-hand wave, matched on the left arm chain, ranks left waves above right waves.
+  for (const auto& info : list) {
+    if (info.tag("content") != "wave_left") continue;
+    q.node = Node::kLeftArmChain;
+    q.exclude_self = true;
+    q.top_k = 6;
+    ASSERT_TRUE(db->QueryStored(info.id, 0, UINT32_MAX, q, &hits, &stats).ok());
+    ASSERT_FALSE(hits.empty());
+    SequenceInfo best;
+    ASSERT_TRUE(db->Find(std::to_string(hits[0].id), &best).ok());
+    EXPECT_EQ(best.tag("content"), "wave_left") << info.name << " -> " << best.name;
+    EXPECT_LT(hits[0].begin, hits[0].end);
+    EXPECT_FALSE(std::isnan(hits[0].node_scores[static_cast<int>(Node::kLeftArmChain)]));
+    break;
+  }
+  // Re-ranking keeps the query's own sequence first.
+  q = QueryOptions();
+  q.rerank = true;
+  q.top_k = 3;
+  ASSERT_TRUE(db->QueryStored(list[1].id, 0, UINT32_MAX, q, &hits, &stats).ok());
+  ASSERT_FALSE(hits.empty());
+  EXPECT_EQ(hits[0].id, list[1].id);
+  EXPECT_NEAR(hits[0].dtw_cost, 0.0f, 1e-4f);
+}
+
+}  // namespace
+}  // namespace motiondb
