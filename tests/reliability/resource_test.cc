@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <fstream>
 #include <string>
 
@@ -48,7 +49,13 @@ std::string BvhHeaderWithFrames(const std::string& frames) {
          "MOTION\nFrames: " + frames + "\nFrame Time: 0.0333333\n";
 }
 
+// Prints what a case cost (for the record; nothing is asserted on time).
+void Print(const BoundedResult& r) {
+  std::printf("[ cost     ] %s\n", r.Describe().c_str());
+}
+
 void ExpectBoundedRefusal(const BoundedResult& r) {
+  Print(r);
   EXPECT_TRUE(r.completed) << r.Describe();
   EXPECT_EQ(r.error, "") << r.Describe();
   EXPECT_LE(r.peak_rss_growth_bytes, kRefusalRssBytes) << r.Describe();
@@ -200,6 +207,7 @@ TEST(ResourceLimits, DeepNestingDoesNotOverflowTheStackEvenWithLimitsLifted) {
     if (s.message().rfind("deep.bvh:", 0) != 0) return "message does not name the file: " + s.message();
     return std::string();
   });
+  Print(r);
   EXPECT_TRUE(r.completed) << r.Describe();
   EXPECT_EQ(r.error, "") << r.Describe();
 }
@@ -227,9 +235,13 @@ TEST(ResourceLimits, HundredThousandDeepAsfIsRefusedByTheBoneLimit) {
   ExpectBoundedRefusal(r);
 }
 
-TEST(ResourceLimits, HundredThousandDeepAsfHierarchyIsRefusedByDepth) {
-  // Bones allowed, so the :hierarchy walk itself meets the 10^5 levels.
-  const std::string text = DeepAsf(100000);
+TEST(ResourceLimits, DeepAsfHierarchyIsRefusedByDepth) {
+  // Bones allowed, so the :hierarchy walk itself meets the nesting. 10^4
+  // levels, not 10^5: parsing a :bonedata of n bones grows faster than
+  // linearly (~0.2 s for 10^4, ~12 s for 10^5), harmless under the default
+  // 4096-bone limit but too slow for a unit test; 10^4 is already 20x the
+  // 512-level depth limit.
+  const std::string text = DeepAsf(10000);
   io::ImportLimits limits;
   limits.max_joints = 1u << 20;
   BoundedResult r = RunBounded([&] {
@@ -237,9 +249,9 @@ TEST(ResourceLimits, HundredThousandDeepAsfHierarchyIsRefusedByDepth) {
     return CheckRefusal(io::ReadAsf(text, "deep.asf", limits, &s), Status::Code::kResourceLimit,
                         "deep.asf:");
   });
-  // 10^5 bones are parsed before the hierarchy: memory grows with them (the
-  // text is ~7 MB), so only the absence of a crash and of count-sized
-  // allocations is asserted.
+  // 10^4 bones are parsed before the hierarchy: memory grows with them, so
+  // only the absence of a crash and of count-sized allocations is asserted.
+  Print(r);
   EXPECT_TRUE(r.completed) << r.Describe();
   EXPECT_EQ(r.error, "") << r.Describe();
   EXPECT_LE(r.largest_allocation_bytes, 64 * kMiB) << r.Describe();
@@ -262,11 +274,12 @@ TEST(ResourceLimits, MillionLineMappingFileIsHandledInLinearMemory) {
     Status m = body::MapSkeleton(human, &o, &map);
     return m.ok() ? std::string() : "a human rig no longer maps: " + m.ToString();
   });
+  Print(r);
   EXPECT_TRUE(r.completed) << r.Describe();
   EXPECT_EQ(r.error, "") << r.Describe();
-  // Each statement keeps one name and one hash-map entry (~150 B with the
-  // allocator's overhead); 512 B per line bounds that with room for ASan's
-  // redzones, and catches anything quadratic or count-sized.
+  // Each statement keeps one name and one hash-map entry (~85 B measured,
+  // allocator overhead included); 512 B per line bounds that with room for
+  // ASan's redzones, and catches anything quadratic or count-sized.
   EXPECT_LE(r.peak_rss_growth_bytes, int64_t{512} * lines) << r.Describe();
 }
 

@@ -1,0 +1,361 @@
+// make_seeds OUTDIR: writes the seed corpus of every fuzz target into
+// OUTDIR/<target>/ (bvh_fuzz, asf_amc_fuzz, mapping_fuzz, frame_codec_fuzz,
+// record_fuzz). Every seed is made here, from text written in this file or from
+// structures encoded by the project's own writers (synthetic motions from
+// tools/synth, the frame codec, the record encoders): nothing is copied from
+// third-party captures. Deterministic: same build, same bytes.
+//
+// Seeds are small on purpose (a few KB): libFuzzer mutates short inputs much
+// faster, and each seed only needs to reach deep code (a valid header, a valid
+// envelope) for mutation to explore from there. Exit status 0, or 1 with a
+// one-line error when a file cannot be written or a writer fails.
+#include <zstd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "engine/io/import.h"
+#include "engine/store/frame_store.h"
+#include "engine/store/records.h"
+#include "format/frame_codec.h"
+#include "format/varint.h"
+#include "fuzz/record_cases.h"
+#include "tools/synth/synth.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace motiondb;
+
+// Frames kept from each synthetic motion: enough for the codec's predictors
+// to warm up (2 values per channel) and to span a partial chunk, few enough
+// that a seed stays a few KB.
+constexpr uint32_t kSeedFrames = 12;
+
+bool g_failed = false;
+
+void Write(const fs::path& dir, const std::string& name, const std::string& bytes) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  std::ofstream f(dir / name, std::ios::binary | std::ios::trunc);
+  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!f) {
+    std::fprintf(stderr, "make_seeds: %s: cannot write\n", (dir / name).c_str());
+    g_failed = true;
+  }
+}
+
+void Require(const Status& s, const char* what) {
+  if (s.ok()) return;
+  std::fprintf(stderr, "make_seeds: %s: %s\n", what, s.ToString().c_str());
+  std::exit(1);
+}
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
+// The first kSeedFrames frames of synthetic sequence `index` (a walk, a jump...).
+Motion SyntheticMotion(uint64_t index) {
+  synth::SynthOptions options;
+  options.min_seconds = options.max_seconds = 1;
+  Motion m = synth::Generate(index, options).motion;
+  m.frame_count = std::min(m.frame_count, kSeedFrames);
+  m.values.resize(size_t{m.frame_count} * m.channel_count());
+  return m;
+}
+
+// ---- BVH ----
+
+constexpr const char* kSmallBvh =
+    "HIERARCHY\n"
+    "ROOT Hips\n"
+    "{\n"
+    "  OFFSET 0.00 0.00 0.00\n"
+    "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+    "  JOINT LeftUpLeg\n"
+    "  {\n"
+    "    OFFSET 9.5 -4 0\n"
+    "    CHANNELS 3 Zrotation Xrotation Yrotation\n"
+    "    End Site\n"
+    "    {\n"
+    "      OFFSET 0 -40 0\n"
+    "    }\n"
+    "  }\n"
+    "  JOINT Spine\n"
+    "  {\n"
+    "    OFFSET 0 10 0\n"
+    "    CHANNELS 3 Xrotation Yrotation Zrotation\n"
+    "    End Site\n"
+    "    {\n"
+    "      OFFSET 0 30 0\n"
+    "    }\n"
+    "  }\n"
+    "}\n"
+    "MOTION\n"
+    "Frames: 3\n"
+    "Frame Time: 0.0333333\n"
+    "0 90 0 0 0 0 1.5 -2.25 3 -0 1e-3 359.999\n"
+    "0.5 90.1 -0.25 10 -20 30 1.6 -2.3 3.1 0.1 2E+1 -180\n"
+    "1 90.2 -0.5 179.9 -179.9 0.000001 1.7 -2.4 3.2 0.2 3 4\n";
+
+void BvhSeeds(const fs::path& dir) {
+  Write(dir, "small.bvh", kSmallBvh);
+  Write(dir, "small_crlf.bvh", Replace(kSmallBvh, "\n", "\r\n"));
+  Write(dir, "small_tabs.bvh", Replace(Replace(kSmallBvh, "  ", "\t"), " ", " \t "));
+  std::string no_newline = kSmallBvh;
+  no_newline.pop_back();
+  Write(dir, "no_final_newline.bvh", no_newline);
+  std::string zero = kSmallBvh;
+  zero = zero.substr(0, zero.find("Frames:")) + "Frames: 0\nFrame Time: 0.008333\n";
+  Write(dir, "zero_frames.bvh", zero);
+  // Exporters that give every joint six channels (MotionBuilder) and
+  // namespaced names (Mixamo).
+  std::string six = Replace(kSmallBvh, "CHANNELS 3 Zrotation Xrotation Yrotation",
+                            "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation");
+  six = Replace(six, "0 90 0 0 0 0 1.5", "0 90 0 0 0 0 9.5 -4 0 1.5");
+  six = Replace(six, "0.5 90.1 -0.25 10 -20 30 1.6", "0.5 90.1 -0.25 10 -20 30 9.5 -4 0 1.6");
+  six = Replace(six, "1 90.2 -0.5 179.9 -179.9 0.000001 1.7", "1 90.2 -0.5 179.9 -179.9 0.000001 9.5 -4 0 1.7");
+  Write(dir, "six_channel_joint.bvh", six);
+  Write(dir, "mixamo_names.bvh", Replace(Replace(kSmallBvh, "Hips", "mixamorig:Hips"), "Spine", "mixamorig:Spine"));
+  // Full synthetic humans (21 joints) as exported by the project's writer.
+  for (uint64_t index : {0, 2, 5}) {
+    Motion m = SyntheticMotion(index);
+    Write(dir, "synth_" + std::to_string(index) + ".bvh", io::WriteBvh(m, 0, m.frame_count));
+  }
+}
+
+// ---- ASF/AMC (asf_amc_fuzz input: ASF text, "\n@@AMC@@\n", AMC text) ----
+
+constexpr const char* kAsf =
+    ":version 1.10\n"
+    ":name seed\n"
+    ":units\n"
+    "  mass 1.0\n"
+    "  length 0.45\n"
+    "  angle deg\n"
+    ":documentation\n"
+    "  written by fuzz/make_seeds.cc\n"
+    ":root\n"
+    "  order TX TY TZ RX RY RZ\n"
+    "  axis XYZ\n"
+    "  position 0 0 0\n"
+    "  orientation 0 0 0\n"
+    ":bonedata\n"
+    "  begin\n"
+    "    id 1\n"
+    "    name lfemur\n"
+    "    direction 0.34 -0.94 0\n"
+    "    length 7.1\n"
+    "    axis 0 0 20 XYZ\n"
+    "    dof rx ry rz\n"
+    "    limits (-160.0 20.0)\n"
+    "           (-70.0 70.0)\n"
+    "           (-60.0 70.0)\n"
+    "  end\n"
+    "  begin\n"
+    "    id 2\n"
+    "    name ltibia\n"
+    "    direction 0.34 -0.94 0\n"
+    "    length 7.4\n"
+    "    axis 0 0 20 XYZ\n"
+    "    dof rx\n"
+    "    limits (-10.0 170.0)\n"
+    "  end\n"
+    "  begin\n"
+    "    id 3\n"
+    "    name lowerback\n"
+    "    direction 0 1 0\n"
+    "    length 2.0\n"
+    "    axis 0 0 0 XYZ\n"
+    "    dof rx ry rz\n"
+    "    limits (-20.0 45.0)\n"
+    "           (-30.0 30.0)\n"
+    "           (-30.0 30.0)\n"
+    "  end\n"
+    ":hierarchy\n"
+    "  begin\n"
+    "    root lfemur lowerback\n"
+    "    lfemur ltibia\n"
+    "  end\n";
+
+constexpr const char* kAmc =
+    ":FULLY-SPECIFIED\n"
+    ":DEGREES\n"
+    "1\n"
+    "root 9.37 17.8 -17.4 -2.1 5.6 -3.3\n"
+    "lfemur -22.5 2.1 11.0\n"
+    "ltibia 35.2\n"
+    "lowerback 4.1 -0.3 1.2\n"
+    "2\n"
+    "lowerback 4.2 -0.2 1.1\n"
+    "root 9.38 17.9 -17.3 -2.0 5.5 -3.2\n"
+    "ltibia 36.0\n"
+    "lfemur -22.0 2.0 10.5\n";
+
+void AsfAmcSeeds(const fs::path& dir) {
+  const std::string sep = "\n@@AMC@@\n";
+  Write(dir, "cmu_like.txt", std::string(kAsf) + sep + kAmc);
+  Write(dir, "asf_only.txt", kAsf);
+  Write(dir, "crlf.txt", Replace(std::string(kAsf) + sep + kAmc, "\n", "\r\n"));
+  std::string radians = Replace(kAsf, "angle deg", "angle rad");
+  Write(dir, "radians.txt", radians + sep + Replace(Replace(kAmc, ":DEGREES", ":RADIANS"), "35.2", "0.61"));
+  Write(dir, "samples_per_second.txt", std::string(kAsf) + sep + ":SAMPLES-PER-SECOND 60\n" + kAmc);
+  Write(dir, "no_frames.txt", std::string(kAsf) + sep + ":FULLY-SPECIFIED\n:DEGREES\n");
+  // The project's own exporters, on the skeleton parsed above.
+  Skeleton skeleton;
+  Require(io::ReadAsf(kAsf, "seed.asf", io::ImportLimits(), &skeleton), "seed.asf");
+  Motion m;
+  Require(io::ReadAmc(kAmc, "seed.amc", skeleton, io::ImportLimits(), &m), "seed.amc");
+  Write(dir, "rewritten.txt", io::WriteAsf(skeleton) + sep + io::WriteAmc(m, 0, m.frame_count));
+}
+
+// ---- mapping files (mapping_fuzz's fixed human names Hips, LeftThigh, ...) ----
+
+void MappingSeeds(const fs::path& dir) {
+  const std::string full =
+      "# every required landmark, by name\n"
+      "Hips = pelvis\nSpine = spine\nChest = chest\nNeck = neck\nHead = head\n"
+      "LeftThigh = left_thigh\nLeftShin = left_shin\nLeftFoot = left_foot\nLeftToe = left_toe\n"
+      "RightThigh = right_thigh\nRightShin = right_shin\nRightFoot = right_foot\nRightToe = right_toe\n"
+      "LeftUpperArm = left_upper_arm\nLeftForeArm = left_forearm\nLeftHand = left_hand\n"
+      "RightUpperArm = right_upper_arm\nRightForeArm = right_forearm\nRightHand = right_hand\n";
+  Write(dir, "full.map", full);
+  Write(dir, "bom_crlf.map", "\xEF\xBB\xBF" + Replace(full, "\n", "\r\n"));
+  Write(dir, "leaves_and_ignores.map",
+        "Bip01 Ponytail1 = head   # a name with spaces\n"
+        "Head = leaf:head\n"
+        "ignore Bip01 Prop1\n"
+        "\n"
+        "   LeftHand   =   leaf:left_hand  \n"
+        "a=b=left_foot\n");
+  Write(dir, "empty.map", "");
+}
+
+// ---- frame codec (frame_codec_fuzz input: frames:u16le channels:u16le mode:u8 body) ----
+
+std::string CodecPrefix(uint32_t frames, uint32_t channels, bool payload_mode) {
+  std::string p;
+  for (uint32_t v : {frames, channels}) {
+    p.push_back(static_cast<char>(v & 0xff));
+    p.push_back(static_cast<char>((v >> 8) & 0xff));
+  }
+  p.push_back(payload_mode ? 1 : 0);
+  return p;
+}
+
+// The residual streams inside an encoded chunk (header varints, zstd frame,
+// 4-byte checksum), for the mode that has the target compress them itself.
+std::string DecompressedPayload(const std::string& chunk) {
+  std::string_view in(chunk);
+  in.remove_prefix(1);  // version
+  uint64_t frames = 0, channels = 0, payload = 0;
+  if (!format::GetVarint64(&in, &frames) || !format::GetVarint64(&in, &channels) ||
+      !format::GetVarint64(&in, &payload) || in.size() < 4)
+    return std::string();
+  in.remove_suffix(4);
+  std::string out(payload, '\0');
+  const size_t n = ZSTD_decompress(out.data(), out.size(), in.data(), in.size());
+  if (ZSTD_isError(n)) return std::string();
+  out.resize(n);
+  return out;
+}
+
+void CodecSeeds(const fs::path& dir) {
+  for (uint64_t index : {0, 3}) {
+    Motion m = SyntheticMotion(index);
+    const uint32_t channels = static_cast<uint32_t>(m.channel_count());
+    std::string chunk;
+    Require(format::EncodeFrameChunk(m.values, m.frame_count, channels, 3, &chunk), "frame codec");
+    const std::string name = "synth_" + std::to_string(index);
+    Write(dir, name + "_chunk", CodecPrefix(m.frame_count, channels, false) + chunk.substr(0, chunk.size() - 4));
+    Write(dir, name + "_payload", CodecPrefix(m.frame_count, channels, true) + DecompressedPayload(chunk));
+  }
+  // Values no model predicts: NaN payloads, infinities, -0, denormals.
+  const std::vector<float> odd = {std::numeric_limits<float>::quiet_NaN(), -0.0f,
+                                  std::numeric_limits<float>::infinity(), 1e-45f, 3.0f, 3.0f};
+  std::string chunk;
+  Require(format::EncodeFrameChunk(odd, 3, 2, 3, &chunk), "frame codec");
+  Write(dir, "special_values_chunk", CodecPrefix(3, 2, false) + chunk.substr(0, chunk.size() - 4));
+}
+
+// ---- store records (record_fuzz input: fuzz/record_cases.h) ----
+
+void WriteRecord(const fs::path& dir, const std::string& name, fuzz::RecordCase c,
+                 const std::string& sealed) {
+  const char selector = static_cast<char>(c);
+  Write(dir, name + "_value", std::string(1, selector) + sealed);
+  // The payload alone, for the mode in which the target seals it.
+  const std::string payload = sealed.substr(2, sealed.size() - format::kEnvelopeOverhead);
+  Write(dir, name + "_payload", std::string(1, static_cast<char>(selector | fuzz::kSealFlag)) + payload);
+}
+
+void RecordSeeds(const fs::path& dir) {
+  using fuzz::KeyOf;
+  using fuzz::RecordCase;
+  store::Meta meta;
+  meta.library_version = "0.1.0";
+  meta.created_unix_ms = 1700000000000;
+  meta.chunk_frames = fuzz::kChunkFrames;
+  meta.params = {{"isomap_k", "8"}, {"qt_diameter", "0.5"}};
+  WriteRecord(dir, "meta", RecordCase::kMeta, store::EncodeMeta(meta));
+
+  Motion m = SyntheticMotion(1);
+  Skeleton skeleton;
+  Require(io::ReadAsf(kAsf, "seed.asf", io::ImportLimits(), &skeleton), "seed.asf");
+  WriteRecord(dir, "skeleton_bvh", RecordCase::kSkeleton,
+              store::EncodeSkeleton(fuzz::kSkeletonId, m.skeleton, KeyOf(RecordCase::kSkeleton)));
+  WriteRecord(dir, "skeleton_asf", RecordCase::kSkeleton,
+              store::EncodeSkeleton(fuzz::kSkeletonId, skeleton, KeyOf(RecordCase::kSkeleton)));
+
+  const uint32_t channels = static_cast<uint32_t>(m.channel_count());
+  store::SequenceRow row;
+  row.info = {.id = fuzz::kSequenceId, .name = "synth_walk.bvh", .frame_count = fuzz::kSequenceFrames,
+              .frame_time = 1.0 / 30, .skeleton_id = fuzz::kSkeletonId,
+              .joint_count = static_cast<uint32_t>(m.skeleton.joints.size()), .channel_count = channels,
+              .source = SourceFormat::kBvh, .tags = {{"content", "walk"}, {"studio", "synth"}},
+              .content_hash = fuzz::kContentHash, .stored_bytes = 4096,
+              .source_path = "captures/synth_walk.bvh", .ingested_unix_ms = 1700000000000};
+  row.chunk_frames = fuzz::kChunkFrames;
+  row.chunk_count = (fuzz::kSequenceFrames + fuzz::kChunkFrames - 1) / fuzz::kChunkFrames;
+  WriteRecord(dir, "sequence", RecordCase::kSequence, store::EncodeSequence(row, KeyOf(RecordCase::kSequence)));
+
+  // The chunk the fixed key names: frames 64..99 of a 100-frame sequence.
+  std::vector<float> values;
+  for (uint32_t f = 0; f < fuzz::kChunkFrameCount; ++f)
+    for (uint32_t c = 0; c < channels; ++c) values.push_back(m.values[(f % m.frame_count) * channels + c]);
+  std::vector<std::string> codec;
+  Require(store::EncodeChunks(values, fuzz::kChunkFrameCount, channels, fuzz::kChunkFrameCount, &codec),
+          "frame codec");
+  store::FrameChunk chunk{fuzz::kSequenceId, fuzz::kChunkIndex, fuzz::kChunkFirstFrame,
+                          fuzz::kChunkFrameCount, channels, codec.at(0)};
+  WriteRecord(dir, "frame_chunk", RecordCase::kFrameChunk,
+              store::EncodeFrameChunk(chunk, KeyOf(RecordCase::kFrameChunk)));
+
+  for (RecordCase c : {RecordCase::kNameRef, RecordCase::kHashRef, RecordCase::kSkeletonHashRef})
+    WriteRecord(dir, "id_ref_" + std::to_string(static_cast<int>(c)), c,
+                store::EncodeIdRef(fuzz::TypeOf(c), 42, KeyOf(c)));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: make_seeds OUTDIR   (writes OUTDIR/<target>/...)\n");
+    return 2;
+  }
+  const fs::path out = argv[1];
+  BvhSeeds(out / "bvh_fuzz");
+  AsfAmcSeeds(out / "asf_amc_fuzz");
+  MappingSeeds(out / "mapping_fuzz");
+  CodecSeeds(out / "frame_codec_fuzz");
+  RecordSeeds(out / "record_fuzz");
+  return g_failed ? 1 : 0;
+}

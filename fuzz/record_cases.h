@@ -1,0 +1,81 @@
+// The input layout of fuzz/record_fuzz.cc, shared with the seed generator
+// (fuzz/make_seeds.cc) so that seeds are records the target can actually open.
+//
+//   input := selector:u8 rest:bytes
+//
+// selector & 0x07 picks the decoder (RecordCase below; 7 wraps to meta).
+// selector & 0x08 set: `rest` is a FlatBuffer payload, and the target seals it
+// in a valid envelope (type, version, XXH3 checksum) under the case's fixed
+// key before decoding. Without it `rest` is the whole stored value, checksum
+// included. Sealing matters because a random mutation almost never keeps the
+// checksum valid, so without it the fuzzer would only ever test the checksum
+// comparison and never the FlatBuffer verifier or a record's own invariants.
+//
+// Every record is checked under one fixed key per case: the checksum covers the
+// key, so a seed encoded under another key would never open.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "format/keys.h"
+#include "format/record.h"
+
+namespace motiondb::fuzz {
+
+enum class RecordCase : uint8_t {
+  kMeta = 0,
+  kSkeleton = 1,
+  kSequence = 2,
+  kFrameChunk = 3,
+  kNameRef = 4,
+  kHashRef = 5,
+  kSkeletonHashRef = 6,
+};
+inline constexpr int kRecordCaseCount = 7;
+inline constexpr uint8_t kSealFlag = 0x08;
+
+inline RecordCase CaseOf(uint8_t selector) {
+  const int c = selector & 0x07;
+  return static_cast<RecordCase>(c < kRecordCaseCount ? c : 0);
+}
+
+// The sequence every fuzzed frame chunk claims to belong to: 100 frames in
+// chunks of 64, so the fixed key names chunk 1, the last and partial one
+// (frames 64..99) — the case where off-by-one errors in chunk bounds live.
+inline constexpr uint64_t kSequenceId = 1;
+inline constexpr uint32_t kSequenceFrames = 100;
+inline constexpr uint32_t kChunkFrames = 64;
+inline constexpr uint32_t kChunkIndex = 1;
+inline constexpr uint32_t kChunkFirstFrame = kChunkIndex * kChunkFrames;
+inline constexpr uint32_t kChunkFrameCount = kSequenceFrames - kChunkFirstFrame;
+inline constexpr uint64_t kSkeletonId = 1;
+inline constexpr uint64_t kContentHash = 0x0123456789abcdefULL;
+
+inline format::RecordType TypeOf(RecordCase c) {
+  switch (c) {
+    case RecordCase::kMeta: return format::RecordType::kMeta;
+    case RecordCase::kSkeleton: return format::RecordType::kSkeleton;
+    case RecordCase::kSequence: return format::RecordType::kSequence;
+    case RecordCase::kFrameChunk: return format::RecordType::kFrameChunk;
+    case RecordCase::kNameRef: return format::RecordType::kNameRef;
+    case RecordCase::kHashRef: return format::RecordType::kHashRef;
+    case RecordCase::kSkeletonHashRef: return format::RecordType::kSkeletonHashRef;
+  }
+  return format::RecordType::kMeta;
+}
+
+inline std::string KeyOf(RecordCase c) {
+  switch (c) {
+    case RecordCase::kMeta: return std::string(format::kMetaKey);
+    case RecordCase::kSkeleton: return format::IdKey(kSkeletonId);
+    case RecordCase::kSequence: return format::IdKey(kSequenceId);
+    case RecordCase::kFrameChunk: return format::ChunkKey(kSequenceId, kChunkIndex);
+    case RecordCase::kNameRef: return "walk_01.bvh";
+    case RecordCase::kHashRef: return format::IdKey(kContentHash);
+    case RecordCase::kSkeletonHashRef: return format::IdKey(kContentHash);
+  }
+  return std::string();
+}
+
+}  // namespace motiondb::fuzz
