@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The main job: install, build, generate synthetic captures, ingest them into an
-# embedded database, print its stat. Usage: tools/demo.sh [WORKDIR]
+# The main job: install, build, generate labelled synthetic captures, ingest and
+# index them in an embedded database, query it, and evaluate retrieval.
+# Usage: tools/demo.sh [WORKDIR]     (default: ./demo)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./tools/setup.sh
@@ -12,4 +13,13 @@ rm -rf "$WORK"
 $BIN synth "$WORK/captures" --count 64 --seed 1
 $BIN init "$WORK/db"
 $BIN ingest "$WORK/db" "$WORK/captures" --labels "$WORK/captures/labels.tsv"
+$BIN index build "$WORK/db"
 $BIN stat "$WORK/db"
+echo
+echo "== whole-body query: the stored walk synth_000000 (top 5)"
+$BIN query "$WORK/db" --seq synth_000000_walk_asymmetric.bvh --top 5
+echo
+echo "== part query: a left-hand wave on the left arm chain, from the file (top 5)"
+$BIN query "$WORK/db" "$WORK/captures/synth_000003_wave_left_crouched.bvh" --node left_arm_chain --top 5
+echo
+$BIN eval "$WORK/db" --labels "$WORK/captures/labels.tsv"

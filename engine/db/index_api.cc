@@ -11,7 +11,7 @@ namespace motiondb {
 using store::Table;
 
 Status Database::BuildIndex(const std::function<void(size_t, size_t, const char*)>& progress,
-                            IndexBuildReport* report) {
+                            IndexBuildReport* report, const IndexBuildOptions& options) {
   // A rebuild keeps the parameters the index was built with; a first build
   // takes the defaults.
   index::IndexParams params = index::DefaultIndexParams();
@@ -22,6 +22,11 @@ Status Database::BuildIndex(const std::function<void(size_t, size_t, const char*
     bool exists = false;
     MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(*txn, &meta, &exists));
     if (exists) params = meta.params;
+  }
+  if (options.pattern_angle_degrees != 0) {
+    if (!(options.pattern_angle_degrees > 0 && options.pattern_angle_degrees <= 180))
+      return Status::InvalidArgument("pattern angle must be in (0, 180] degrees");
+    params = index::WithPatternAngle(params, options.pattern_angle_degrees);
   }
   index::BuildReport r;
   Status s = index::BuildIndex(*impl_->env, params, progress, &r);

@@ -9,6 +9,16 @@
 
 namespace motiondb::index {
 
+IndexParams WithPatternAngle(IndexParams p, double angle_degrees) {
+  const float diameter = pattern::DefaultMaxDiameter(3, angle_degrees);
+  for (int n = 0; n < kNodeCount; ++n) {
+    p.max_diameter[n] = diameter;
+    p.merge_diameter[n] = pattern::DefaultMergeDiameter(diameter);
+    p.join_distance[n] = pattern::DefaultJoinDistance(diameter);
+  }
+  return p;
+}
+
 IndexParams DefaultIndexParams() {
   IndexParams p;
   p.segment.fps = features::kAnalysisFps;
@@ -18,13 +28,7 @@ IndexParams DefaultIndexParams() {
   // a single unit direction turned by kPatternAngleDegrees (threshold.h), which
   // applied to the whole normalised vector means "every bone of the part turned
   // by that angle through the whole segment".
-  const float diameter = pattern::DefaultMaxDiameter(3);
-  for (int n = 0; n < kNodeCount; ++n) {
-    p.max_diameter[n] = diameter;
-    p.merge_diameter[n] = pattern::DefaultMergeDiameter(diameter);
-    p.join_distance[n] = pattern::DefaultJoinDistance(diameter);
-  }
-  return p;
+  return WithPatternAngle(p, pattern::kPatternAngleDegrees);
 }
 
 namespace {

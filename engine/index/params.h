@@ -22,6 +22,9 @@ struct IndexParams {
 // The defaults (see params.cc for how each was chosen).
 IndexParams DefaultIndexParams();
 
+// `params` with every node's diameters derived from `angle_degrees`.
+IndexParams WithPatternAngle(IndexParams params, double angle_degrees);
+
 // As key/value pairs (IndexMetaRecord.params) and back.
 Tags ParamsToTags(const IndexParams& params);
 Status ParamsFromTags(const Tags& tags, IndexParams* out);

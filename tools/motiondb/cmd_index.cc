@@ -11,14 +11,18 @@ namespace {
 void AddIndexBuild(CLI::App& parent, Outcome& out) {
   auto* cmd = parent.add_subcommand("build", "Build or rebuild the whole index in one transaction");
   auto db_path = std::make_shared<std::string>();
+  auto options = std::make_shared<IndexBuildOptions>();
   cmd->add_option("DB", *db_path, "Database directory")->required();
-  cmd->callback([&out, db_path] {
+  cmd->add_option("--pattern-angle", options->pattern_angle_degrees,
+                  "QT diameter as a per-bone angle in degrees (default 30; kept by later rebuilds)");
+  cmd->callback([&out, db_path, options] {
     std::unique_ptr<Database> db;
     Status s = OpenDatabase(*db_path, false, &db);
     if (!s.ok()) return void(out.exit_code = Report("index build", s));
     ProgressBar bar("index");
     IndexBuildReport r;
-    s = db->BuildIndex([&](size_t done, size_t total, const char* stage) { bar.Update(done, total, stage); }, &r);
+    s = db->BuildIndex([&](size_t done, size_t total, const char* stage) { bar.Update(done, total, stage); }, &r,
+                       *options);
     bar.Finish();
     if (!s.ok()) return void(out.exit_code = Report("index build", s));
     for (const auto& skipped : r.skipped) std::cerr << "motiondb index build: skipped " << skipped << "\n";

@@ -68,6 +68,14 @@ struct IndexBuildReport {
   std::vector<std::string> skipped;  // "name: why" for captures left out
 };
 
+struct IndexBuildOptions {
+  // The QT cluster diameter as the angle every bone of a part may turn through
+  // a whole segment and still be the same pattern (0: the default, 30 degrees;
+  // see engine/pattern/threshold.h). Smaller gives more, finer patterns. Used
+  // by the first build; a rebuild keeps the index's own parameters unless set.
+  double pattern_angle_degrees = 0;
+};
+
 struct NodeIndexStats {
   Node node = Node::kBody;
   uint32_t patterns = 0;
@@ -130,7 +138,7 @@ class Database {
   // exists, Ingest indexes every new capture in its own transaction.
   // `progress` (may be empty) gets (done, total, stage).
   Status BuildIndex(const std::function<void(size_t, size_t, const char*)>& progress,
-                    IndexBuildReport* report);
+                    IndexBuildReport* report, const IndexBuildOptions& options = {});
   Status IndexStat(IndexStats* out) const;
   // The pattern list of sequence `id` for `node`. NotFound without an index.
   Status Segments(uint64_t id, Node node, std::vector<SegmentInfo>* out) const;
