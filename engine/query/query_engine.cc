@@ -84,23 +84,28 @@ Status MotionStrings(const store::Txn& txn, index::LibraryCache& libraries, cons
   return Status::OK();
 }
 
-// Sequences sharing patterns with the query node's string, best first: each
-// shared pattern counts by its rarity (idf), so a pattern every sequence has
-// (standing still) does not crowd out the telling ones.
-Status Candidates(const store::Txn& txn, Node node, const NodeString& query, uint64_t total_sequences,
-                  uint64_t exclude, size_t limit, std::vector<uint64_t>* out, size_t* found) {
+// Sequences sharing patterns with the query, best first. Every node the fused
+// score reads contributes (a walk with a different arm swing still shares its
+// legs' patterns), and each shared pattern counts by its rarity (idf), so a
+// pattern every sequence has (standing still) does not crowd out the telling ones.
+Status Candidates(const store::Txn& txn, const index::NodeMask& mask,
+                  const std::array<NodeString, kNodeCount>& query, uint64_t total_sequences, uint64_t exclude,
+                  size_t limit, std::vector<uint64_t>* out, size_t* found) {
   std::unordered_map<uint64_t, double> weight;
-  std::vector<Symbol> distinct = query.symbols;
-  std::sort(distinct.begin(), distinct.end());
-  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-  for (Symbol p : distinct) {
-    std::vector<index::PostingEntry> entries;
-    MOTIONDB_RETURN_IF_ERROR(index::LoadPosting(txn, node, p, &entries));
-    size_t sequences = 0;
-    for (size_t i = 0; i < entries.size(); ++i) sequences += i == 0 || entries[i].sequence_id != entries[i - 1].sequence_id;
-    const double idf = std::log(1.0 + double(total_sequences) / std::max<size_t>(sequences, 1));
-    for (size_t i = 0; i < entries.size(); ++i)
-      if (i == 0 || entries[i].sequence_id != entries[i - 1].sequence_id) weight[entries[i].sequence_id] += idf;
+  for (int n = 0; n < kNodeCount; ++n) {
+    if (!mask[n]) continue;
+    std::vector<Symbol> distinct = query[n].symbols;
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+    for (Symbol p : distinct) {
+      std::vector<index::PostingEntry> entries;
+      MOTIONDB_RETURN_IF_ERROR(index::LoadPosting(txn, static_cast<Node>(n), p, &entries));
+      std::vector<uint64_t> ids;
+      for (size_t i = 0; i < entries.size(); ++i)
+        if (i == 0 || entries[i].sequence_id != entries[i - 1].sequence_id) ids.push_back(entries[i].sequence_id);
+      const double idf = std::log(1.0 + double(total_sequences) / std::max<size_t>(ids.size(), 1));
+      for (uint64_t id : ids) weight[id] += idf;
+    }
   }
   *found = weight.size();
   std::vector<std::pair<double, uint64_t>> ranked;
@@ -180,7 +185,7 @@ Status RunQuery(const store::Txn& txn, index::LibraryCache& libraries, const Que
   MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSegments, &st));
   const uint64_t exclude = !ex.motion && options.exclude_self ? ex.sequence_id : 0;
   std::vector<uint64_t> candidates;
-  MOTIONDB_RETURN_IF_ERROR(Candidates(txn, node, query[qn], st.ms_entries, exclude,
+  MOTIONDB_RETURN_IF_ERROR(Candidates(txn, mask, query, st.ms_entries, exclude,
                                       std::max<size_t>(options.max_candidates, 1), &candidates, &stats->candidates));
 
   std::vector<QueryScorer> scorers;

@@ -31,3 +31,9 @@ target_link_libraries(features_bench PRIVATE motiondb_features motiondb_io motio
 add_executable(query_primitives_bench query_primitives_bench.cc)
 target_include_directories(query_primitives_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(query_primitives_bench PRIVATE motiondb_query)
+
+# Ingest throughput (frames/s, MB/s of BVH) and storage ratios of a folder.
+add_executable(ingest_bench ingest_bench.cc)
+target_include_directories(ingest_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(ingest_bench PRIVATE MOTIONDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(ingest_bench PRIVATE motiondb_ingest)

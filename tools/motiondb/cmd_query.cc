@@ -89,6 +89,7 @@ int RunQueryCommand(const QueryArgs& a) {
 
 struct EvalArgs {
   std::string db, labels, column = "content", exclude_column, node = "body";
+  float alpha = 2.0f / 3.0f;
   bool rerank = false, json = false;
 };
 
@@ -102,6 +103,7 @@ int RunEval(const EvalArgs& a) {
   options.column = a.column;
   options.exclude_column = a.exclude_column;
   options.query.rerank = a.rerank;
+  options.query.alpha = a.alpha;
   Status s = ParseNodeArg(a.node, &options.query.node);
   if (!s.ok()) return Report("eval", s), kExitUsage;
   ingest::LabelTable labels;
@@ -161,6 +163,7 @@ void AddEval(CLI::App& app, Outcome& out) {
   cmd->add_option("--exclude-column", a->exclude_column,
                   "Leave out items sharing the query's value in this column (e.g. style)");
   cmd->add_option("--node", a->node, "Body node to match")->capture_default_str();
+  cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own score")->capture_default_str();
   cmd->add_flag("--rerank", a->rerank, "Re-rank by DTW");
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([&out, a] { out.exit_code = RunEval(*a); });
