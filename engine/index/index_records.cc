@@ -7,6 +7,7 @@
 #include "format/keys.h"
 #include "format/record.h"
 #include "format/varint.h"
+#include "engine/store/flatbuffer_record.h"
 #include "index_generated.h"
 
 namespace motiondb::index {
@@ -15,28 +16,6 @@ namespace fb = motiondb::fbs;
 using format::RecordType;
 
 namespace {
-
-template <typename Table>
-Status OpenTable(RecordType type, std::string_view key, std::string_view value, std::string* scratch,
-                 const Table** out) {
-  std::string_view payload;
-  MOTIONDB_RETURN_IF_ERROR(format::OpenRecord(type, key, value, &payload));
-  scratch->assign(payload.data(), payload.size());  // aligned copy (LMDB values are not)
-  flatbuffers::Verifier verifier(reinterpret_cast<const uint8_t*>(scratch->data()), scratch->size());
-  if (!verifier.VerifyBuffer<Table>(nullptr))
-    return Status::Corruption(std::string(format::RecordTypeName(type)) + " record: schema check failed");
-  *out = flatbuffers::GetRoot<Table>(scratch->data());
-  return Status::OK();
-}
-
-Status Bad(RecordType type, const std::string& why) {
-  return Status::Corruption(std::string(format::RecordTypeName(type)) + " record: " + why);
-}
-
-std::string Seal(flatbuffers::FlatBufferBuilder& b, RecordType type, std::string_view key) {
-  return format::SealRecord(type, key,
-                            std::string_view(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize()));
-}
 
 template <typename T>
 std::vector<T> ToVector(const flatbuffers::Vector<T>* v) {
@@ -57,13 +36,13 @@ std::string EncodeIndexMeta(const IndexMeta& m) {
   auto jd = b.CreateVector(m.params.join_distance.data(), kNodeCount);
   auto pc = b.CreateVector(m.pattern_count.data(), kNodeCount);
   b.Finish(fb::CreateIndexMetaRecord(b, m.generation, m.params.segment.fps, pv, md, jd, pc));
-  return Seal(b, RecordType::kIndexMeta, format::kIndexMetaKey);
+  return store::SealBuilder(b, RecordType::kIndexMeta, format::kIndexMetaKey);
 }
 
 Status DecodeIndexMeta(std::string_view value, IndexMeta* out) {
   std::string scratch;
   const fb::IndexMetaRecord* r = nullptr;
-  MOTIONDB_RETURN_IF_ERROR(OpenTable(RecordType::kIndexMeta, format::kIndexMetaKey, value, &scratch, &r));
+  MOTIONDB_RETURN_IF_ERROR(store::OpenTable(RecordType::kIndexMeta, format::kIndexMetaKey, value, &scratch, &r));
   IndexMeta m;
   m.generation = r->generation();
   Tags tags;
@@ -71,9 +50,9 @@ Status DecodeIndexMeta(std::string_view value, IndexMeta* out) {
     for (const fb::KeyValue* kv : *r->params())
       tags.emplace_back(kv->key() ? kv->key()->str() : "", kv->value() ? kv->value()->str() : "");
   Status s = ParamsFromTags(tags, &m.params);
-  if (!s.ok()) return Bad(RecordType::kIndexMeta, s.message());
+  if (!s.ok()) return store::BadRecord(RecordType::kIndexMeta, s.message());
   if (!r->pattern_count() || r->pattern_count()->size() != kNodeCount)
-    return Bad(RecordType::kIndexMeta, "pattern counts for " + std::to_string(kNodeCount) + " nodes expected");
+    return store::BadRecord(RecordType::kIndexMeta, "pattern counts for " + std::to_string(kNodeCount) + " nodes expected");
   for (int n = 0; n < kNodeCount; ++n) m.pattern_count[n] = r->pattern_count()->Get(n);
   *out = std::move(m);
   return Status::OK();
@@ -85,20 +64,20 @@ std::string EncodeSequenceIndex(const SequenceIndex& s, std::string_view key) {
   flatbuffers::FlatBufferBuilder b;
   auto lm = b.CreateVector(s.landmarks.data(), s.landmarks.size());
   b.Finish(fb::CreateSequenceIndexRecord(b, s.sequence_id, lm, s.analysis_frames));
-  return Seal(b, RecordType::kSegments, key);
+  return store::SealBuilder(b, RecordType::kSegments, key);
 }
 
 Status DecodeSequenceIndex(std::string_view key, std::string_view value, SequenceIndex* out) {
   std::string scratch;
   const fb::SequenceIndexRecord* r = nullptr;
-  MOTIONDB_RETURN_IF_ERROR(OpenTable(RecordType::kSegments, key, value, &scratch, &r));
+  MOTIONDB_RETURN_IF_ERROR(store::OpenTable(RecordType::kSegments, key, value, &scratch, &r));
   if (!r->landmarks() || r->landmarks()->size() != body::kLandmarkCount)
-    return Bad(RecordType::kSegments, "landmark count");
+    return store::BadRecord(RecordType::kSegments, "landmark count");
   SequenceIndex s;
   s.sequence_id = r->sequence_id();
   for (int i = 0; i < body::kLandmarkCount; ++i) s.landmarks[i] = r->landmarks()->Get(i);
   s.analysis_frames = r->analysis_frames();
-  if (format::ParseIdKey(key) != s.sequence_id) return Bad(RecordType::kSegments, "stored under another key");
+  if (format::ParseIdKey(key) != s.sequence_id) return store::BadRecord(RecordType::kSegments, "stored under another key");
   *out = s;
   return Status::OK();
 }
@@ -109,13 +88,13 @@ std::string EncodePattern(const PatternRow& p, std::string_view key) {
   flatbuffers::FlatBufferBuilder b;
   auto rep = b.CreateVector(p.representative.data(), static_cast<size_t>(p.representative.size()));
   b.Finish(fb::CreatePatternRecord(b, p.node, p.id, p.count, p.radius, rep));
-  return Seal(b, RecordType::kPattern, key);
+  return store::SealBuilder(b, RecordType::kPattern, key);
 }
 
 Status DecodePattern(std::string_view key, std::string_view value, PatternRow* out) {
   std::string scratch;
   const fb::PatternRecord* r = nullptr;
-  MOTIONDB_RETURN_IF_ERROR(OpenTable(RecordType::kPattern, key, value, &scratch, &r));
+  MOTIONDB_RETURN_IF_ERROR(store::OpenTable(RecordType::kPattern, key, value, &scratch, &r));
   PatternRow p;
   p.node = r->node();
   p.id = r->id();
@@ -123,14 +102,14 @@ Status DecodePattern(std::string_view key, std::string_view value, PatternRow* o
   p.radius = r->radius();
   auto parts = format::ParsePatternKey(key);
   if (!parts || parts->node != p.node || parts->pattern != p.id || p.node >= kNodeCount)
-    return Bad(RecordType::kPattern, "stored under another key");
-  if (!r->representative() || r->representative()->size() == 0) return Bad(RecordType::kPattern, "no representative");
+    return store::BadRecord(RecordType::kPattern, "stored under another key");
+  if (!r->representative() || r->representative()->size() == 0) return store::BadRecord(RecordType::kPattern, "no representative");
   p.representative.resize(r->representative()->size());
   for (uint32_t i = 0; i < r->representative()->size(); ++i) {
     p.representative[i] = r->representative()->Get(i);
-    if (!std::isfinite(p.representative[i])) return Bad(RecordType::kPattern, "non-finite representative");
+    if (!std::isfinite(p.representative[i])) return store::BadRecord(RecordType::kPattern, "non-finite representative");
   }
-  if (!std::isfinite(p.radius) || p.radius < 0) return Bad(RecordType::kPattern, "bad radius");
+  if (!std::isfinite(p.radius) || p.radius < 0) return store::BadRecord(RecordType::kPattern, "bad radius");
   *out = std::move(p);
   return Status::OK();
 }
@@ -142,13 +121,13 @@ std::string EncodePatternList(const PatternList& l, std::string_view key) {
   auto p = b.CreateVector(l.patterns), be = b.CreateVector(l.begins), en = b.CreateVector(l.ends),
        cu = b.CreateVector(l.cuts);
   b.Finish(fb::CreatePatternListRecord(b, l.sequence_id, l.node, p, be, en, cu));
-  return Seal(b, RecordType::kPatternList, key);
+  return store::SealBuilder(b, RecordType::kPatternList, key);
 }
 
 Status DecodePatternList(std::string_view key, std::string_view value, PatternList* out) {
   std::string scratch;
   const fb::PatternListRecord* r = nullptr;
-  MOTIONDB_RETURN_IF_ERROR(OpenTable(RecordType::kPatternList, key, value, &scratch, &r));
+  MOTIONDB_RETURN_IF_ERROR(store::OpenTable(RecordType::kPatternList, key, value, &scratch, &r));
   PatternList l;
   l.sequence_id = r->sequence_id();
   l.node = r->node();
@@ -157,13 +136,13 @@ Status DecodePatternList(std::string_view key, std::string_view value, PatternLi
   l.ends = ToVector(r->ends());
   l.cuts = ToVector(r->cuts());
   if (key != format::PatternListKey(l.sequence_id, l.node) || l.node >= kNodeCount)
-    return Bad(RecordType::kPatternList, "stored under another key");
+    return store::BadRecord(RecordType::kPatternList, "stored under another key");
   const size_t n = l.patterns.size();
   if (l.begins.size() != n || l.ends.size() != n || (n ? l.cuts.size() != n + 1 : l.cuts.size() > 1))
-    return Bad(RecordType::kPatternList, "field lengths disagree");
+    return store::BadRecord(RecordType::kPatternList, "field lengths disagree");
   for (size_t i = 0; i < n; ++i)
     if (l.begins[i] > l.ends[i] || (i && l.begins[i] < l.begins[i - 1]) || l.cuts[i] >= l.cuts[i + 1])
-      return Bad(RecordType::kPatternList, "frame ranges out of order");
+      return store::BadRecord(RecordType::kPatternList, "frame ranges out of order");
   *out = std::move(l);
   return Status::OK();
 }
@@ -182,32 +161,32 @@ std::string EncodePosting(uint8_t node, uint32_t pattern, const std::vector<Post
   flatbuffers::FlatBufferBuilder b(data.size() + 64);
   auto dv = b.CreateVector(reinterpret_cast<const uint8_t*>(data.data()), data.size());
   b.Finish(fb::CreatePostingRecord(b, node, pattern, static_cast<uint32_t>(entries.size()), dv));
-  return Seal(b, RecordType::kPosting, key);
+  return store::SealBuilder(b, RecordType::kPosting, key);
 }
 
 Status DecodePosting(std::string_view key, std::string_view value, std::vector<PostingEntry>* out) {
   std::string scratch;
   const fb::PostingRecord* r = nullptr;
-  MOTIONDB_RETURN_IF_ERROR(OpenTable(RecordType::kPosting, key, value, &scratch, &r));
+  MOTIONDB_RETURN_IF_ERROR(store::OpenTable(RecordType::kPosting, key, value, &scratch, &r));
   auto parts = format::ParsePatternKey(key);
   if (!parts || parts->node != r->node() || parts->pattern != r->pattern())
-    return Bad(RecordType::kPosting, "stored under another key");
+    return store::BadRecord(RecordType::kPosting, "stored under another key");
   std::string_view data;
   if (r->data()) data = std::string_view(reinterpret_cast<const char*>(r->data()->data()), r->data()->size());
   // Each entry takes at least 2 bytes: bound the allocation by the input.
-  if (uint64_t{r->entries()} * 2 > data.size()) return Bad(RecordType::kPosting, "entry count exceeds data");
+  if (uint64_t{r->entries()} * 2 > data.size()) return store::BadRecord(RecordType::kPosting, "entry count exceeds data");
   out->clear();
   out->reserve(r->entries());
   uint64_t seq = 0;
   for (uint32_t i = 0; i < r->entries(); ++i) {
     uint64_t delta = 0, pos = 0;
     if (!format::GetVarint64(&data, &delta) || !format::GetVarint64(&data, &pos) || pos > UINT32_MAX)
-      return Bad(RecordType::kPosting, "truncated entries");
-    if (i > 0 && delta == 0 && pos <= out->back().position) return Bad(RecordType::kPosting, "entries out of order");
+      return store::BadRecord(RecordType::kPosting, "truncated entries");
+    if (i > 0 && delta == 0 && pos <= out->back().position) return store::BadRecord(RecordType::kPosting, "entries out of order");
     seq += delta;
     out->push_back({seq, static_cast<uint32_t>(pos)});
   }
-  if (!data.empty()) return Bad(RecordType::kPosting, "trailing bytes");
+  if (!data.empty()) return store::BadRecord(RecordType::kPosting, "trailing bytes");
   return Status::OK();
 }
 

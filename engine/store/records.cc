@@ -7,6 +7,7 @@
 
 #include "format/checksum.h"
 #include "format/keys.h"
+#include "engine/store/flatbuffer_record.h"
 #include "records_generated.h"
 
 namespace motiondb::store {
@@ -16,36 +17,12 @@ using format::RecordType;
 
 namespace {
 
-// Opens the envelope and copies the payload to `scratch` so FlatBuffers reads
-// aligned memory (LMDB values are only 2-byte aligned), then verifies it.
-template <typename Table>
-Status OpenTable(RecordType type, std::string_view key, std::string_view value,
-                 std::string* scratch, const Table** out) {
-  std::string_view payload;
-  MOTIONDB_RETURN_IF_ERROR(format::OpenRecord(type, key, value, &payload));
-  scratch->assign(payload.data(), payload.size());
-  flatbuffers::Verifier verifier(reinterpret_cast<const uint8_t*>(scratch->data()), scratch->size());
-  if (!verifier.VerifyBuffer<Table>(nullptr))
-    return Status::Corruption(std::string(format::RecordTypeName(type)) + " record: schema check failed");
-  *out = flatbuffers::GetRoot<Table>(scratch->data());
-  return Status::OK();
-}
-
-Status Bad(RecordType type, const std::string& why) {
-  return Status::Corruption(std::string(format::RecordTypeName(type)) + " record: " + why);
-}
-
 std::string Str(const flatbuffers::String* s) { return s ? s->str() : std::string(); }
 
 bool Read3(const flatbuffers::Vector<double>* v, std::array<double, 3>* out) {
   if (!v || v->size() != 3) return false;
   for (int i = 0; i < 3; ++i) (*out)[i] = v->Get(i);
   return true;
-}
-
-std::string Finish(flatbuffers::FlatBufferBuilder& b, RecordType type, std::string_view key) {
-  return format::SealRecord(
-      type, key, std::string_view(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize()));
 }
 
 flatbuffers::Offset<flatbuffers::Vector<flatbuffers::Offset<fb::KeyValue>>> BuildTags(
@@ -74,7 +51,7 @@ std::string EncodeMeta(const Meta& m) {
   auto root = fb::CreateMetaRecord(b, magic, m.format_version, lib, m.created_unix_ms,
                                    m.next_sequence_id, m.next_skeleton_id, m.chunk_frames, params);
   b.Finish(root);
-  return Finish(b, RecordType::kMeta, format::kMetaKey);
+  return SealBuilder(b, RecordType::kMeta, format::kMetaKey);
 }
 
 Status DecodeMeta(std::string_view value, Meta* out) {
@@ -89,7 +66,7 @@ Status DecodeMeta(std::string_view value, Meta* out) {
   out->next_skeleton_id = r->next_skeleton_id();
   out->chunk_frames = r->chunk_frames();
   out->params = ReadTags(r->params());
-  if (out->chunk_frames == 0) return Bad(RecordType::kMeta, "chunk_frames is 0");
+  if (out->chunk_frames == 0) return BadRecord(RecordType::kMeta, "chunk_frames is 0");
   return Status::OK();
 }
 
@@ -118,6 +95,10 @@ uint64_t SkeletonHash(const Skeleton& s) {
 
 std::string EncodeSkeleton(uint64_t id, const Skeleton& s, std::string_view key) {
   flatbuffers::FlatBufferBuilder b;
+  // FlatBuffers leaves out scalars equal to their default, and -0.0 == 0.0:
+  // write every field so a -0.0 length unit reads back with its sign (and the
+  // content hash still matches).
+  b.ForceDefaults(true);
   std::vector<flatbuffers::Offset<fb::JointRecord>> joints;
   for (const Joint& j : s.joints) {
     auto name = b.CreateString(j.name);
@@ -133,7 +114,7 @@ std::string EncodeSkeleton(uint64_t id, const Skeleton& s, std::string_view key)
   auto name = b.CreateString(s.name);
   auto jv = b.CreateVector(joints);
   b.Finish(fb::CreateSkeletonRecord(b, id, name, jv, s.angles_in_radians, s.length_unit, SkeletonHash(s)));
-  return Finish(b, RecordType::kSkeleton, key);
+  return SealBuilder(b, RecordType::kSkeleton, key);
 }
 
 Status DecodeSkeleton(std::string_view key, std::string_view value, uint64_t* id, Skeleton* out) {
@@ -144,31 +125,31 @@ Status DecodeSkeleton(std::string_view key, std::string_view value, uint64_t* id
   s.name = Str(r->name());
   s.angles_in_radians = r->angles_in_radians();
   s.length_unit = r->length_unit();
-  if (!r->joints() || r->joints()->size() == 0) return Bad(RecordType::kSkeleton, "no joints");
+  if (!r->joints() || r->joints()->size() == 0) return BadRecord(RecordType::kSkeleton, "no joints");
   for (const fb::JointRecord* jr : *r->joints()) {
     Joint j;
     j.name = Str(jr->name());
     j.parent = jr->parent();
     const int32_t index = static_cast<int32_t>(s.joints.size());
     if (j.parent < -1 || j.parent >= index || (index > 0 && j.parent < 0) || (index == 0 && j.parent != -1))
-      return Bad(RecordType::kSkeleton, "joint " + std::to_string(index) + " has a bad parent");
+      return BadRecord(RecordType::kSkeleton, "joint " + std::to_string(index) + " has a bad parent");
     if (!Read3(jr->offset(), &j.offset) || !Read3(jr->axis(), &j.axis))
-      return Bad(RecordType::kSkeleton, "joint " + std::to_string(index) + " lacks offset or axis");
+      return BadRecord(RecordType::kSkeleton, "joint " + std::to_string(index) + " lacks offset or axis");
     if (jr->channels()) {
       for (uint8_t c : *jr->channels()) {
-        if (c >= kChannelKinds) return Bad(RecordType::kSkeleton, "unknown channel " + std::to_string(c));
+        if (c >= kChannelKinds) return BadRecord(RecordType::kSkeleton, "unknown channel " + std::to_string(c));
         j.channels.push_back(static_cast<Channel>(c));
       }
     }
     j.axis_order = Str(jr->axis_order());
     if (jr->has_end_site()) {
       std::array<double, 3> e;
-      if (!Read3(jr->end_site(), &e)) return Bad(RecordType::kSkeleton, "bad end site");
+      if (!Read3(jr->end_site(), &e)) return BadRecord(RecordType::kSkeleton, "bad end site");
       j.end_site = e;
     }
     s.joints.push_back(std::move(j));
   }
-  if (SkeletonHash(s) != r->hash()) return Bad(RecordType::kSkeleton, "content hash mismatch");
+  if (SkeletonHash(s) != r->hash()) return BadRecord(RecordType::kSkeleton, "content hash mismatch");
   *id = r->id();
   *out = std::move(s);
   return Status::OK();
@@ -186,7 +167,7 @@ std::string EncodeSequence(const SequenceRow& row, std::string_view key) {
                                     i.frame_time, i.frame_count, i.channel_count, row.chunk_frames,
                                     row.chunk_count, i.content_hash, tags, path, i.ingested_unix_ms,
                                     i.stored_bytes));
-  return Finish(b, RecordType::kSequence, key);
+  return SealBuilder(b, RecordType::kSequence, key);
 }
 
 Status DecodeSequence(std::string_view key, std::string_view value, SequenceRow* out) {
@@ -199,7 +180,7 @@ Status DecodeSequence(std::string_view key, std::string_view value, SequenceRow*
   i.name = Str(r->name());
   i.skeleton_id = r->skeleton_id();
   if (r->source_format() > static_cast<uint8_t>(SourceFormat::kAsfAmc))
-    return Bad(RecordType::kSequence, "unknown source format");
+    return BadRecord(RecordType::kSequence, "unknown source format");
   i.source = static_cast<SourceFormat>(r->source_format());
   i.frame_time = r->frame_time();
   i.frame_count = r->frame_count();
@@ -211,10 +192,10 @@ Status DecodeSequence(std::string_view key, std::string_view value, SequenceRow*
   i.stored_bytes = r->stored_bytes();
   row.chunk_frames = r->chunk_frames();
   row.chunk_count = r->chunk_count();
-  if (!(i.frame_time > 0) || !std::isfinite(i.frame_time)) return Bad(RecordType::kSequence, "bad frame time");
-  if (row.chunk_frames == 0) return Bad(RecordType::kSequence, "chunk_frames is 0");
+  if (!(i.frame_time > 0) || !std::isfinite(i.frame_time)) return BadRecord(RecordType::kSequence, "bad frame time");
+  if (row.chunk_frames == 0) return BadRecord(RecordType::kSequence, "chunk_frames is 0");
   const uint64_t want_chunks = (uint64_t{i.frame_count} + row.chunk_frames - 1) / row.chunk_frames;
-  if (want_chunks != row.chunk_count) return Bad(RecordType::kSequence, "chunk count disagrees with frames");
+  if (want_chunks != row.chunk_count) return BadRecord(RecordType::kSequence, "chunk count disagrees with frames");
   *out = std::move(row);
   return Status::OK();
 }
@@ -226,7 +207,7 @@ std::string EncodeFrameChunk(const FrameChunk& c, std::string_view key) {
   auto data = b.CreateVector(reinterpret_cast<const uint8_t*>(c.data.data()), c.data.size());
   b.Finish(fb::CreateFrameChunkRecord(b, c.sequence_id, c.chunk_index, c.first_frame, c.frame_count,
                                       c.channel_count, data));
-  return Finish(b, RecordType::kFrameChunk, key);
+  return SealBuilder(b, RecordType::kFrameChunk, key);
 }
 
 Status DecodeFrameChunk(std::string_view key, std::string_view value, std::string* scratch,
@@ -238,7 +219,7 @@ Status DecodeFrameChunk(std::string_view key, std::string_view value, std::strin
   out->first_frame = r->first_frame();
   out->frame_count = r->frame_count();
   out->channel_count = r->channel_count();
-  if (!r->data()) return Bad(RecordType::kFrameChunk, "no data");
+  if (!r->data()) return BadRecord(RecordType::kFrameChunk, "no data");
   out->data = std::string_view(reinterpret_cast<const char*>(r->data()->data()), r->data()->size());
   return Status::OK();
 }
@@ -248,7 +229,7 @@ Status DecodeFrameChunk(std::string_view key, std::string_view value, std::strin
 std::string EncodeIdRef(RecordType type, uint64_t id, std::string_view key) {
   flatbuffers::FlatBufferBuilder b(64);
   b.Finish(fb::CreateIdRecord(b, id));
-  return Finish(b, type, key);
+  return SealBuilder(b, type, key);
 }
 
 Status DecodeIdRef(RecordType type, std::string_view key, std::string_view value, uint64_t* id) {
