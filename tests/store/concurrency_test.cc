@@ -24,7 +24,10 @@ uint32_t FramesOf(int k) { return 20 + 37 * (k % 5); }
 
 Status IngestNumbered(Database& db, int k) {
   IngestResult r;
-  return db.Ingest(MakeTestMotion(FramesOf(k), k), testing::Named("s" + std::to_string(k)), &r);
+  // Built by insert, not "s" + to_string(k): g++ 12 warns falsely (-Wrestrict) on that.
+  std::string name = std::to_string(k);
+  name.insert(0, 1, 's');
+  return db.Ingest(MakeTestMotion(FramesOf(k), k), testing::Named(name), &r);
 }
 
 // Reads everything visible in one snapshot and checks each sequence is whole.
