@@ -38,9 +38,17 @@ std::optional<Channel> ParseAcclaimChannel(std::string_view token) {
 }
 
 std::string_view AcclaimChannelName(Channel c, bool upper) {
-  static constexpr std::string_view kLower[kChannelKinds] = {"tx", "ty", "tz", "rx", "ry", "rz"};
-  static constexpr std::string_view kUpper[kChannelKinds] = {"TX", "TY", "TZ", "RX", "RY", "RZ"};
-  return (upper ? kUpper : kLower)[static_cast<int>(c) % kChannelKinds];
+  // A switch rather than a table picked by a conditional: g++ 12 at -O0 with
+  // the sanitizers mis-read that table (every name came out "tx").
+  switch (c) {
+    case Channel::kXposition: return upper ? "TX" : "tx";
+    case Channel::kYposition: return upper ? "TY" : "ty";
+    case Channel::kZposition: return upper ? "TZ" : "tz";
+    case Channel::kXrotation: return upper ? "RX" : "rx";
+    case Channel::kYrotation: return upper ? "RY" : "ry";
+    case Channel::kZrotation: return upper ? "RZ" : "rz";
+  }
+  return upper ? "TX" : "tx";
 }
 
 }  // namespace motiondb::io
