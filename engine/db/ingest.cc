@@ -97,7 +97,11 @@ Status Database::Ingest(const Motion& motion, const IngestOptions& options, Inge
 
   // A database of human motion: a rig that does not map onto the body is refused.
   body::BodyMap map;
-  MOTIONDB_RETURN_IF_ERROR(body::MapSkeleton(motion.skeleton, nullptr, &map).WithContext(options.name));
+  body::MappingOverride mapping;
+  if (!options.body_mapping.empty())
+    MOTIONDB_RETURN_IF_ERROR(body::ReadMappingFile(options.body_mapping, "mapping file", &mapping));
+  MOTIONDB_RETURN_IF_ERROR(body::MapSkeleton(motion.skeleton, options.body_mapping.empty() ? nullptr : &mapping, &map)
+                               .WithContext(options.name));
   // With an index, analyse before taking the writer lock.
   index::IndexMeta index_meta;
   bool indexed = false, analysed = false;
@@ -158,6 +162,7 @@ Status Database::Ingest(const Motion& motion, const IngestOptions& options, Inge
     info.ingested_unix_ms = now_ms;
     row.chunk_frames = chunk_frames;
     row.chunk_count = static_cast<uint32_t>(chunks.size());
+    row.landmarks.assign(map.landmarks.begin(), map.landmarks.end());
 
     for (uint32_t c = 0; c < chunks.size(); ++c) {
       store::FrameChunk chunk;

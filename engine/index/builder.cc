@@ -47,9 +47,18 @@ Status AnalyseAll(store::Env& env, const IndexParams& params, const BuildProgres
     plan->ids.push_back(info.id);
     Motion motion;
     MOTIONDB_RETURN_IF_ERROR(store::LoadMotion(*txn, rows[i], 0, info.frame_count, &motion));
+    // The landmarks chosen at ingest (perhaps by a mapping file); captures from
+    // before they were stored are mapped by the built-in rules.
     body::BodyMap map;
     SequenceAnalysis analysis;
-    Status s = body::MapSkeleton(motion.skeleton, nullptr, &map);
+    Status s;
+    if (rows[i].landmarks.size() == body::kLandmarkCount) {
+      std::array<int, body::kLandmarkCount> lm;
+      std::copy(rows[i].landmarks.begin(), rows[i].landmarks.end(), lm.begin());
+      map = MapFromLandmarks(lm);
+    } else {
+      s = body::MapSkeleton(motion.skeleton, nullptr, &map);
+    }
     if (s.ok()) s = AnalyzeMotion(motion, map, params, AllNodes(), &analysis);
     if (!s.ok()) {
       report->skipped.push_back(info.name + ": " + s.message());

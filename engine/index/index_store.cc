@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 
+#include "engine/store/records.h"
 #include "format/keys.h"
 
 namespace motiondb::index {
@@ -84,6 +85,8 @@ std::vector<pattern::PatternLibrary> EmptyLibraries() {
   for (int n = 0; n < kNodeCount; ++n) libs.emplace_back(1);
   return libs;
 }
+
+static_assert(store::kStoredLandmarkCount == body::kLandmarkCount, "sequence records store every landmark");
 
 body::BodyMap MapFromLandmarks(const std::array<int, body::kLandmarkCount>& landmarks) {
   body::BodyMap map;

@@ -70,6 +70,7 @@ Status IngestFiles(Database& db, const std::vector<PlannedFile>& files, const Bu
       IngestOptions ingest;
       ingest.name = files[i].name;
       ingest.source_path = files[i].path.string();
+      ingest.body_mapping = options.body_mapping;
       if (options.labels)
         if (const Tags* t = options.labels->find(files[i].name)) ingest.tags = *t;
       ingest.tags.insert(ingest.tags.end(), options.tags.begin(), options.tags.end());

@@ -33,6 +33,7 @@ struct BulkOptions {
   io::ImportOptions import;
   const LabelTable* labels = nullptr;  // tags by sequence name
   Tags tags;                           // added to every sequence
+  std::string body_mapping;            // mapping file text (IngestOptions::body_mapping)
 };
 
 struct FileOutcome {

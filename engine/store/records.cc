@@ -163,10 +163,11 @@ std::string EncodeSequence(const SequenceRow& row, std::string_view key) {
   auto name = b.CreateString(i.name);
   auto tags = BuildTags(b, i.tags);
   auto path = b.CreateString(i.source_path);
+  auto landmarks = b.CreateVector(row.landmarks);
   b.Finish(fb::CreateSequenceRecord(b, i.id, name, i.skeleton_id, static_cast<uint8_t>(i.source),
                                     i.frame_time, i.frame_count, i.channel_count, row.chunk_frames,
                                     row.chunk_count, i.content_hash, tags, path, i.ingested_unix_ms,
-                                    i.stored_bytes));
+                                    i.stored_bytes, landmarks, i.joint_count));
   return SealBuilder(b, RecordType::kSequence, key);
 }
 
@@ -192,6 +193,12 @@ Status DecodeSequence(std::string_view key, std::string_view value, SequenceRow*
   i.stored_bytes = r->stored_bytes();
   row.chunk_frames = r->chunk_frames();
   row.chunk_count = r->chunk_count();
+  if (r->landmarks()) row.landmarks.assign(r->landmarks()->begin(), r->landmarks()->end());
+  i.joint_count = r->joint_count();
+  if (!row.landmarks.empty() && row.landmarks.size() != kStoredLandmarkCount)
+    return BadRecord(RecordType::kSequence, "landmark count");
+  for (int32_t j : row.landmarks)
+    if (j < -1 || j >= static_cast<int32_t>(i.joint_count)) return BadRecord(RecordType::kSequence, "landmark joint out of range");
   if (!(i.frame_time > 0) || !std::isfinite(i.frame_time)) return BadRecord(RecordType::kSequence, "bad frame time");
   if (row.chunk_frames == 0) return BadRecord(RecordType::kSequence, "chunk_frames is 0");
   const uint64_t want_chunks = (uint64_t{i.frame_count} + row.chunk_frames - 1) / row.chunk_frames;

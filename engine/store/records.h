@@ -30,10 +30,16 @@ struct Meta {
   Tags params;
 };
 
+// body::kLandmarkCount (the store does not depend on the body stage).
+inline constexpr size_t kStoredLandmarkCount = 21;
+
 struct SequenceRow {
   SequenceInfo info;
   uint32_t chunk_frames = 0;
   uint32_t chunk_count = 0;
+  // The body landmarks the capture was mapped with at ingest (a mapping file
+  // may have chosen them), so an index build analyses it the same way.
+  std::vector<int32_t> landmarks;
 };
 
 struct FrameChunk {

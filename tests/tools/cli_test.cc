@@ -60,6 +60,18 @@ TEST_F(CliTest, IngestSkipsABadFileAndReportsIt) {
   EXPECT_NE(r.out.find("ingested 0, duplicates 6, failed 1"), std::string::npos) << r.out;
 }
 
+TEST_F(CliTest, IngestTakesAMappingFileAndReportsItsErrors) {
+  const std::string bad = (dir_.path() / "bad.map").string(), good = (dir_.path() / "good.map").string();
+  std::ofstream(bad) << "# a mapping\nLeftForeArm = left_elbow_thing\n";
+  auto r = RunMotiondb({"ingest", db_, caps_, "--map", bad});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("bad.map:2:"), std::string::npos) << r.err;
+  std::ofstream(good) << "LeftForeArm = left_forearm\nRightForeArm = right_forearm\n";
+  r = RunMotiondb({"ingest", db_, caps_, "--map", good});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(RunMotiondb({"verify", db_}).exit_code, 0);
+}
+
 TEST_F(CliTest, ExportGivesBackTheIngestedValues) {
   ASSERT_EQ(RunMotiondb({"ingest", db_, caps_}).exit_code, 0);
   auto list = nlohmann::json::parse(RunMotiondb({"ls", db_, "--json"}).out);

@@ -1,7 +1,10 @@
 // motiondb ingest DB PATH... [--labels TSV] [--tag K=V]... [--asf FILE]
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <iostream>
 
+#include "engine/body/body_map.h"
 #include "engine/ingest/bulk_ingest.h"
 #include "tools/motiondb/cli.h"
 
@@ -15,6 +18,7 @@ struct IngestArgs {
   std::string labels;
   std::vector<std::string> tags;
   std::string asf;
+  std::string map;
   bool quiet = false;
   bool verbose = false;
 };
@@ -33,6 +37,16 @@ int Run(const IngestArgs& args) {
   options.import.asf_override = args.asf;
   Status s = ParseTags(args.tags, &options.tags);
   if (!s.ok()) return Report("ingest", s), kExitUsage;
+  if (!args.map.empty()) {
+    std::ifstream in(args.map, std::ios::binary);
+    if (!in) return Report("ingest", Status::IOError(args.map + ": cannot open"));
+    std::ostringstream text;
+    text << in.rdbuf();
+    options.body_mapping = text.str();
+    body::MappingOverride check;  // report a bad file by its own name, before any ingest
+    s = body::ReadMappingFile(options.body_mapping, args.map, &check);
+    if (!s.ok()) return Report("ingest", s);
+  }
   ingest::LabelTable labels;
   if (!args.labels.empty()) {
     s = ingest::ReadLabels(args.labels, &labels);
@@ -85,6 +99,7 @@ void AddIngest(CLI::App& app, Outcome& out) {
   cmd->add_option("--labels", args->labels, "TSV of labels; first column is the sequence name");
   cmd->add_option("--tag", args->tags, "Tag K=V added to every sequence (repeatable)");
   cmd->add_option("--asf", args->asf, "Skeleton for .amc files (default: the .asf beside each)");
+  cmd->add_option("--map", args->map, "Joint mapping file overriding the built-in body mapping");
   cmd->add_flag("-q,--quiet", args->quiet, "Do not report duplicates");
   cmd->add_flag("-v,--verbose", args->verbose, "Print a line for every capture once it is committed");
   cmd->callback([&out, args] { out.exit_code = Run(*args); });

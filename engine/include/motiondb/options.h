@@ -29,6 +29,10 @@ struct IngestOptions {
   Tags tags;
   // Where the capture came from (informational).
   std::string source_path;
+  // The text of a joint mapping file (engine/body/README.md) that overrides
+  // the built-in rules for mapping the skeleton onto the body; empty: none.
+  // The landmarks it picks are stored with the sequence and used by the index.
+  std::string body_mapping;
 };
 
 }  // namespace motiondb
