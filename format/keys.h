@@ -3,6 +3,7 @@
 // id and a sequence's chunks in frame order.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -20,6 +21,19 @@ inline uint64_t GetBigEndian(std::string_view bytes, size_t pos, size_t width) {
   uint64_t v = 0;
   for (size_t i = 0; i < width; ++i) v = (v << 8) | static_cast<uint8_t>(bytes[pos + i]);
   return v;
+}
+
+// Lowercase hex of the first `max_bytes` bytes, "..." appended when cut (for
+// naming keys in messages and dumps).
+inline std::string HexBytes(std::string_view bytes, size_t max_bytes = SIZE_MAX) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (size_t i = 0; i < bytes.size() && i < max_bytes; ++i) {
+    out.push_back(kHex[static_cast<uint8_t>(bytes[i]) >> 4]);
+    out.push_back(kHex[static_cast<uint8_t>(bytes[i]) & 15]);
+  }
+  if (bytes.size() > max_bytes) out += "...";
+  return out;
 }
 
 // sequences/, skeletons/, hashes/: one 8-byte id or hash.

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "format/checksum.h"
+#include "format/keys.h"
 
 namespace motiondb::format {
 
@@ -15,16 +16,6 @@ uint64_t EnvelopeChecksum(RecordType type, std::string_view key, std::string_vie
   return h.Digest() ^ Hash64(nullptr, 0, static_cast<uint64_t>(type));
 }
 
-std::string KeyHex(std::string_view key) {
-  static const char* kHex = "0123456789abcdef";
-  std::string out;
-  for (size_t i = 0; i < key.size() && i < 16; ++i) {
-    out.push_back(kHex[static_cast<uint8_t>(key[i]) >> 4]);
-    out.push_back(kHex[static_cast<uint8_t>(key[i]) & 15]);
-  }
-  if (key.size() > 16) out += "...";
-  return out;
-}
 
 }  // namespace
 
@@ -59,7 +50,7 @@ std::string SealRecord(RecordType type, std::string_view key, std::string_view p
 
 Status OpenRecord(RecordType expected, std::string_view key, std::string_view value,
                   std::string_view* payload) {
-  const std::string where = std::string(RecordTypeName(expected)) + " record " + KeyHex(key);
+  const std::string where = std::string(RecordTypeName(expected)) + " record " + HexBytes(key, 16);
   if (value.size() < kEnvelopeOverhead)
     return Status::Corruption(where + ": " + std::to_string(value.size()) + " bytes is too short");
   const std::string_view body = value.substr(0, value.size() - 8);

@@ -28,16 +28,6 @@ double ShortestAsDouble(float v) {
   return std::strtod(buf, nullptr);
 }
 
-std::string Hex(std::string_view bytes) {
-  static const char* kHex = "0123456789abcdef";
-  std::string out;
-  for (unsigned char c : bytes) {
-    out.push_back(kHex[c >> 4]);
-    out.push_back(kHex[c & 15]);
-  }
-  return out;
-}
-
 json TagsJson(const Tags& tags) {
   json out = json::object();
   for (const auto& [k, v] : tags) out[k] = v;
@@ -64,7 +54,7 @@ json SequenceJson(const store::SequenceRow& r) {
   return {{"table", "sequences"}, {"id", i.id}, {"name", i.name}, {"skeleton", i.skeleton_id},
           {"source_format", static_cast<int>(i.source)}, {"frame_time", i.frame_time},
           {"frames", i.frame_count}, {"channels", i.channel_count}, {"chunk_frames", r.chunk_frames},
-          {"chunks", r.chunk_count}, {"content_hash", Hex(format::IdKey(i.content_hash))},
+          {"chunks", r.chunk_count}, {"content_hash", format::HexBytes(format::IdKey(i.content_hash))},
           {"tags", TagsJson(i.tags)}, {"source_path", i.source_path},
           {"ingested_unix_ms", i.ingested_unix_ms}, {"stored_bytes", i.stored_bytes}};
 }
@@ -107,7 +97,7 @@ class Dumper {
 
  private:
   void Error(Table t, std::string_view key, const Status& s) {
-    line_(json{{"table", store::TableName(t)}, {"key_hex", Hex(key)}, {"error", s.message()}}.dump());
+    line_(json{{"table", store::TableName(t)}, {"key_hex", format::HexBytes(key)}, {"error", s.message()}}.dump());
   }
 
   Status Each(Table t, const std::function<Status(std::string_view, std::string_view)>& fn) {
@@ -124,7 +114,7 @@ class Dumper {
       Status s = store::DecodeIdRef(type, k, v, &id);
       if (s.ok()) {
         json j = {{"table", store::TableName(t)}, {"id", id}};
-        if (t == Table::kNames) j["name"] = std::string(k); else j["key_hex"] = Hex(k);
+        if (t == Table::kNames) j["name"] = std::string(k); else j["key_hex"] = format::HexBytes(k);
         line_(j.dump());
       }
       return s;

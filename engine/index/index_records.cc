@@ -8,6 +8,7 @@
 #include "format/record.h"
 #include "format/varint.h"
 #include "engine/store/flatbuffer_record.h"
+#include "engine/store/tags_record.h"
 #include "index_generated.h"
 
 namespace motiondb::index {
@@ -28,10 +29,7 @@ std::vector<T> ToVector(const flatbuffers::Vector<T>* v) {
 
 std::string EncodeIndexMeta(const IndexMeta& m) {
   flatbuffers::FlatBufferBuilder b;
-  std::vector<flatbuffers::Offset<fb::KeyValue>> params;
-  for (const auto& [k, v] : ParamsToTags(m.params))
-    params.push_back(fb::CreateKeyValue(b, b.CreateString(k), b.CreateString(v)));
-  auto pv = b.CreateVector(params);
+  auto pv = store::BuildTags(b, ParamsToTags(m.params));
   auto md = b.CreateVector(m.params.max_diameter.data(), kNodeCount);
   auto jd = b.CreateVector(m.params.join_distance.data(), kNodeCount);
   auto pc = b.CreateVector(m.pattern_count.data(), kNodeCount);
@@ -45,11 +43,7 @@ Status DecodeIndexMeta(std::string_view value, IndexMeta* out) {
   MOTIONDB_RETURN_IF_ERROR(store::OpenTable(RecordType::kIndexMeta, format::kIndexMetaKey, value, &scratch, &r));
   IndexMeta m;
   m.generation = r->generation();
-  Tags tags;
-  if (r->params())
-    for (const fb::KeyValue* kv : *r->params())
-      tags.emplace_back(kv->key() ? kv->key()->str() : "", kv->value() ? kv->value()->str() : "");
-  Status s = ParamsFromTags(tags, &m.params);
+  Status s = ParamsFromTags(store::ReadTags(r->params()), &m.params);
   if (!s.ok()) return store::BadRecord(RecordType::kIndexMeta, s.message());
   if (!r->pattern_count() || r->pattern_count()->size() != kNodeCount)
     return store::BadRecord(RecordType::kIndexMeta, "pattern counts for " + std::to_string(kNodeCount) + " nodes expected");

@@ -8,6 +8,7 @@
 #include "format/checksum.h"
 #include "format/keys.h"
 #include "engine/store/flatbuffer_record.h"
+#include "engine/store/tags_record.h"
 #include "records_generated.h"
 
 namespace motiondb::store {
@@ -23,20 +24,6 @@ bool Read3(const flatbuffers::Vector<double>* v, std::array<double, 3>* out) {
   if (!v || v->size() != 3) return false;
   for (int i = 0; i < 3; ++i) (*out)[i] = v->Get(i);
   return true;
-}
-
-flatbuffers::Offset<flatbuffers::Vector<flatbuffers::Offset<fb::KeyValue>>> BuildTags(
-    flatbuffers::FlatBufferBuilder& b, const Tags& tags) {
-  std::vector<flatbuffers::Offset<fb::KeyValue>> out;
-  for (const auto& [k, v] : tags) out.push_back(fb::CreateKeyValue(b, b.CreateString(k), b.CreateString(v)));
-  return b.CreateVector(out);
-}
-
-Tags ReadTags(const flatbuffers::Vector<flatbuffers::Offset<fb::KeyValue>>* tags) {
-  Tags out;
-  if (!tags) return out;
-  for (const fb::KeyValue* kv : *tags) out.emplace_back(Str(kv->key()), Str(kv->value()));
-  return out;
 }
 
 }  // namespace
