@@ -1,0 +1,366 @@
+// scale_bench: how motiondb scales with database size, through the public API
+// only. For each size N it builds a database of N short synthetic captures
+// (tools/synth; plus a row for the Bandai Namco dataset-2 folder when present)
+// and measures, each phase in its own forked child so that getrusage gives that
+// phase's own CPU time and peak RSS:
+//   ingest   N captures into an empty database (no index yet): frames/s
+//   build    Database::BuildIndex: wall, CPU, peak RSS
+//   grow     M more captures into the indexed database, each indexed in its
+//            own ingest transaction: frames/s
+//   query    Q queries by stored sequence and by example motion, whole body
+//            and left_arm_chain: median and p99 latency
+//   brute    brute-force DTW k-NN (scale_brute.h) over the same N sequences
+//            for a few of the same queries: median latency, and its ratio to
+//            motiondb's whole-body query
+// Prints one table; not run by ctest. Numbers depend on the machine and its
+// load: CPU seconds are printed next to wall seconds for that reason.
+//
+//   scale_bench [--sizes 1000,10000,100000] [--extra 200] [--queries 100]
+//               [--brute-queries 5] [--bandai DIR | --no-bandai] [--tmp DIR] [--keep]
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "motiondb/database.h"
+#include "tools/bench/scale_brute.h"
+#include "tools/bench/scale_corpus.h"
+
+namespace fs = std::filesystem;
+using namespace motiondb;
+using motiondb::bench::Corpus;
+
+namespace {
+
+// What a phase child reports through its pipe (plain data).
+struct PhaseResult {
+  bool ok = false;
+  char error[240] = {};
+  uint64_t items = 0, frames = 0;
+  double seconds = 0;        // of the measured calls only (generation excluded)
+  double median_ms[4] = {}, p99_ms[4] = {};
+  double extra_seconds = 0;  // phase-specific (brute: feature preparation)
+  // Filled in by the parent from wait4:
+  double wall_seconds = 0, cpu_seconds = 0;
+  long peak_rss_kb = 0;
+};
+
+void SetError(PhaseResult* r, const std::string& what) {
+  r->ok = false;
+  std::snprintf(r->error, sizeof r->error, "%s", what.c_str());
+}
+
+double Since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Runs `phase` in a forked child; its result comes back through a pipe and its
+// own CPU time and peak RSS from wait4.
+PhaseResult RunInChild(const std::function<void(PhaseResult*)>& phase) {
+  PhaseResult r;
+  int fds[2];
+  if (pipe(fds) != 0) return SetError(&r, "pipe failed"), r;
+  std::fflush(stdout);
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    PhaseResult child;
+    phase(&child);
+    if (write(fds[1], &child, sizeof child) != sizeof child) _exit(1);
+    _exit(0);
+  }
+  close(fds[1]);
+  if (read(fds[0], &r, sizeof r) != sizeof r) SetError(&r, "phase child died");
+  close(fds[0]);
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  r.wall_seconds = Since(t0);
+  r.peak_rss_kb = usage.ru_maxrss;
+  r.cpu_seconds = usage.ru_utime.tv_sec + usage.ru_utime.tv_usec * 1e-6 + usage.ru_stime.tv_sec +
+                  usage.ru_stime.tv_usec * 1e-6;
+  return r;
+}
+
+// Median and 99th percentile (nearest rank) of `ms`.
+void Percentiles(std::vector<double> ms, double* median, double* p99) {
+  if (ms.empty()) return;
+  std::sort(ms.begin(), ms.end());
+  *median = ms[ms.size() / 2];
+  *p99 = ms[std::min(ms.size() - 1, size_t(0.99 * ms.size()))];
+}
+
+Status OpenDb(const fs::path& dir, std::unique_ptr<Database>* db) {
+  OpenOptions open;
+  open.create_if_missing = true;
+  return Database::Open(dir, open, db);
+}
+
+// Ingests corpus items [first, first + count); only the Ingest calls are timed.
+void IngestPhase(const Corpus& corpus, const fs::path& dir, size_t first, size_t count, PhaseResult* r) {
+  std::unique_ptr<Database> db;
+  Status s = OpenDb(dir, &db);
+  for (size_t i = first; s.ok() && i < first + count; ++i) {
+    bench::CorpusItem item;
+    s = corpus.Load(i, &item);
+    if (!s.ok()) break;
+    IngestOptions options;
+    options.name = item.name;
+    IngestResult result;
+    const auto t0 = std::chrono::steady_clock::now();
+    s = db->Ingest(item.motion, options, &result);
+    r->seconds += Since(t0);
+    r->items += 1;
+    r->frames += item.motion.frame_count;
+  }
+  if (!s.ok()) return SetError(r, s.ToString());
+  r->ok = true;
+}
+
+void BuildPhase(const fs::path& dir, PhaseResult* r) {
+  std::unique_ptr<Database> db;
+  Status s = OpenDb(dir, &db);
+  IndexBuildReport report;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (s.ok()) s = db->BuildIndex({}, &report);
+  r->seconds = Since(t0);
+  if (!s.ok()) return SetError(r, s.ToString());
+  r->items = report.patterns;
+  r->frames = report.segments;
+  r->median_ms[0] = report.analysis_seconds;
+  r->median_ms[1] = report.clustering_seconds;
+  r->median_ms[2] = report.write_seconds;
+  r->ok = true;
+}
+
+// Queries by example: the corpus items `examples` (stored ones, so the same
+// examples serve QueryStored and brute force). Columns: stored/body,
+// stored/part, motion/body, motion/part.
+void QueryPhase(const Corpus& corpus, const fs::path& dir, const std::vector<size_t>& examples, PhaseResult* r) {
+  std::unique_ptr<Database> db;
+  Status s = OpenDb(dir, &db);
+  std::vector<double> ms[4];
+  const Node nodes[2] = {Node::kBody, Node::kLeftArmChain};
+  for (size_t i : examples) {
+    bench::CorpusItem item;
+    if (s.ok()) s = corpus.Load(i, &item);
+    SequenceInfo info;
+    if (s.ok()) s = db->Find(item.name, &info);
+    for (int k = 0; s.ok() && k < 4; ++k) {
+      QueryOptions q;
+      q.node = nodes[k % 2];
+      q.exclude_self = true;
+      std::vector<QueryHit> hits;
+      const auto t0 = std::chrono::steady_clock::now();
+      s = k < 2 ? db->QueryStored(info.id, 0, UINT32_MAX, q, &hits) : db->Query(item.motion, q, &hits);
+      ms[k].push_back(Since(t0) * 1e3);
+    }
+    if (!s.ok()) break;
+    r->items += 1;
+  }
+  if (!s.ok()) return SetError(r, s.ToString());
+  for (int k = 0; k < 4; ++k) Percentiles(ms[k], &r->median_ms[k], &r->p99_ms[k]);
+  r->ok = true;
+}
+
+// Brute-force DTW k-NN over the first `stored` corpus items (as stored: read
+// back from the database), for the `examples`, leave-one-out.
+void BrutePhase(const fs::path& dir, size_t stored, const std::vector<size_t>& examples, PhaseResult* r) {
+  std::unique_ptr<Database> db;
+  Status s = OpenDb(dir, &db);
+  std::vector<SequenceInfo> infos;
+  if (s.ok()) s = db->List(&infos);
+  bench::BruteForceKnn knn;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (size_t i = 0; s.ok() && i < infos.size(); ++i) {
+    Motion m;
+    s = db->ReadMotion(infos[i].id, 0, UINT32_MAX, &m);
+    if (s.ok()) s = knn.Add(infos[i].id, m);
+  }
+  r->extra_seconds = Since(t0);
+  std::vector<double> ms;
+  for (size_t e : examples) {
+    if (!s.ok() || e >= infos.size()) break;
+    Motion m;
+    s = db->ReadMotion(infos[e].id, 0, UINT32_MAX, &m);
+    std::vector<bench::Neighbour> hits;
+    const auto t1 = std::chrono::steady_clock::now();
+    if (s.ok()) s = knn.Query(m, infos[e].id, 10, &hits);
+    ms.push_back(Since(t1) * 1e3);
+    r->items += 1;
+  }
+  if (!s.ok()) return SetError(r, s.ToString());
+  (void)stored;
+  Percentiles(ms, &r->median_ms[0], &r->p99_ms[0]);
+  r->ok = true;
+}
+
+uint64_t DataFileBytes(const fs::path& dir) {
+  std::error_code ec;
+  const auto n = fs::file_size(dir / "data.mdb", ec);
+  return ec ? 0 : n;
+}
+
+struct Settings {
+  size_t extra = 200, queries = 100, brute_queries = 5;
+  fs::path tmp;
+  bool keep = false;
+};
+
+bool Check(const char* phase, const PhaseResult& r) {
+  if (r.ok) return true;
+  std::printf("  %s failed: %s\n", phase, r.error);
+  return false;
+}
+
+// Evenly spread picks of `count` out of [0, n).
+std::vector<size_t> Spread(size_t n, size_t count) {
+  std::vector<size_t> out;
+  count = std::min(count, n);
+  for (size_t i = 0; i < count; ++i) out.push_back(i * n / count);
+  return out;
+}
+
+// The measurements of one row of the summary table.
+struct Row {
+  std::string data;
+  size_t stored = 0;
+  PhaseResult ingest, build, grow, query, brute;
+  uint64_t bytes = 0;  // data.mdb after grow
+};
+
+// One table row: the whole pipeline on `corpus` with `stored` captures before
+// the index and the next `extra` after it. Prints each phase as it ends.
+Row RunRow(const Corpus& corpus, size_t stored, const Settings& set) {
+  Row row;
+  row.data = corpus.label();
+  row.stored = stored;
+  const size_t extra = std::min(set.extra, corpus.size() - stored);
+  const fs::path dir = set.tmp / ("scale-" + corpus.label() + "-" + std::to_string(stored));
+  fs::remove_all(dir);
+  std::printf("== %s: %zu captures, then %zu incrementally\n", corpus.label().c_str(), stored, extra);
+  const PhaseResult& ingest = row.ingest =
+      RunInChild([&](PhaseResult* r) { IngestPhase(corpus, dir, 0, stored, r); });
+  if (!Check("ingest", ingest)) return row;
+  std::printf("  ingest   %9llu frames %8.2f s  %9.0f frames/s  %7.2f ms/capture  (phase wall %.1f s, cpu %.1f s with generation, peak %.0f MiB)\n",
+              (unsigned long long)ingest.frames, ingest.seconds, ingest.frames / ingest.seconds,
+              ingest.seconds * 1e3 / ingest.items, ingest.wall_seconds, ingest.cpu_seconds,
+              ingest.peak_rss_kb / 1024.0);
+  const uint64_t raw_bytes = DataFileBytes(dir);
+  const PhaseResult& build = row.build = RunInChild([&](PhaseResult* r) { BuildPhase(dir, r); });
+  if (!Check("build", build)) return row;
+  std::printf("  build    %8.2f s wall %8.2f s cpu  peak %7.0f MiB  (analyse %.2f, cluster %.2f, write %.2f s; "
+              "%llu segments, %llu patterns)\n",
+              build.seconds, build.cpu_seconds, build.peak_rss_kb / 1024.0, build.median_ms[0], build.median_ms[1],
+              build.median_ms[2], (unsigned long long)build.frames, (unsigned long long)build.items);
+  const uint64_t indexed_bytes = DataFileBytes(dir);
+  const PhaseResult& grow = row.grow;
+  if (extra > 0) {
+    row.grow = RunInChild([&](PhaseResult* r) { IngestPhase(corpus, dir, stored, extra, r); });
+    if (!Check("grow", grow)) return row;
+    std::printf("  grow     %9llu frames %8.2f s  %9.0f frames/s  %7.2f ms/capture  (cpu %.1f s with generation)\n",
+                (unsigned long long)grow.frames, grow.seconds, grow.frames / grow.seconds,
+                grow.seconds * 1e3 / grow.items, grow.cpu_seconds);
+  }
+  row.bytes = DataFileBytes(dir);
+  std::printf("  data.mdb %8.1f MB frames only, %8.1f MB indexed, %8.1f MB after grow\n", raw_bytes / 1e6,
+              indexed_bytes / 1e6, row.bytes / 1e6);
+  const std::vector<size_t> examples = Spread(stored, set.queries);
+  const PhaseResult& query = row.query =
+      RunInChild([&](PhaseResult* r) { QueryPhase(corpus, dir, examples, r); });
+  if (!Check("query", query)) return row;
+  const char* names[4] = {"stored body", "stored left_arm_chain", "motion body", "motion left_arm_chain"};
+  for (int k = 0; k < 4; ++k)
+    std::printf("  query    %-22s median %8.2f ms  p99 %8.2f ms  (%llu queries)\n", names[k], query.median_ms[k],
+                query.p99_ms[k], (unsigned long long)query.items);
+  const std::vector<size_t> brute_examples = Spread(stored, set.brute_queries);
+  const PhaseResult& brute = row.brute =
+      RunInChild([&](PhaseResult* r) { BrutePhase(dir, stored, brute_examples, r); });
+  if (Check("brute", brute))
+    std::printf("  brute    DTW %zu-NN over %zu    median %8.2f ms  p99 %8.2f ms  (%llu queries; features %.1f s, "
+                "peak %.0f MiB)  brute/motiondb = %.2fx (by motion), %.2fx (stored)\n",
+                size_t(10), stored + extra, brute.median_ms[0], brute.p99_ms[0], (unsigned long long)brute.items,
+                brute.extra_seconds, brute.peak_rss_kb / 1024.0, brute.median_ms[0] / query.median_ms[2],
+                brute.median_ms[0] / query.median_ms[0]);
+  std::fflush(stdout);
+  if (!set.keep) fs::remove_all(dir);
+  return row;
+}
+
+// frames/s of a phase, or 0 when it did not run.
+double Rate(const PhaseResult& r) { return r.ok && r.seconds > 0 ? r.frames / r.seconds : 0; }
+
+void PrintSummary(const std::vector<Row>& rows) {
+  std::printf("\n%-10s %7s %9s %9s %8s %8s %8s %9s %8s %15s %15s %15s %9s %7s\n", "data", "N", "frames",
+              "ingest/s", "build_s", "cpu_s", "peak_MB", "grow/s", "mdb_MB", "stored_body_ms", "stored_arm_ms",
+              "motion_body_ms", "brute_ms", "ratio");
+  for (const Row& r : rows) {
+    const auto pair = [&](int k) {
+      return r.query.ok ? std::to_string(r.query.median_ms[k]).substr(0, 6) + "/" +
+                              std::to_string(r.query.p99_ms[k]).substr(0, 6)
+                        : std::string("-");
+    };
+    std::printf("%-10s %7zu %9llu %9.0f %8.2f %8.2f %8.0f %9.0f %8.1f %15s %15s %15s %9.2f %7.2f\n",
+                r.data.c_str(), r.stored, (unsigned long long)r.ingest.frames, Rate(r.ingest),
+                r.build.ok ? r.build.seconds : 0, r.build.cpu_seconds, r.build.peak_rss_kb / 1024.0,
+                Rate(r.grow), r.bytes / 1e6, pair(0).c_str(), pair(1).c_str(), pair(2).c_str(),
+                r.brute.ok ? r.brute.median_ms[0] : 0,
+                r.brute.ok && r.query.ok ? r.brute.median_ms[0] / r.query.median_ms[2] : 0);
+  }
+  std::printf("query columns: median/p99 ms; ratio = brute-force median / motion_body median (both compute the example's features)\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"scale_bench: ingest, index build and query against database size"};
+  std::vector<size_t> sizes = {1000, 10000, 100000};
+  Settings set;
+  std::string bandai = std::string(MOTIONDB_SOURCE_DIR) + "/../shared/data/bandai/dataset-2";
+  std::string tmp = fs::temp_directory_path().string();
+  bool no_bandai = false;
+  double min_seconds = 2, max_seconds = 4;
+  app.add_option("--sizes", sizes, "synthetic database sizes")->delimiter(',');
+  app.add_option("--extra", set.extra, "captures ingested after the index exists");
+  app.add_option("--queries", set.queries, "queries per node and kind");
+  app.add_option("--brute-queries", set.brute_queries, "brute-force DTW queries");
+  app.add_option("--bandai", bandai, "real-data folder (its captures form the first row)");
+  app.add_flag("--no-bandai", no_bandai, "skip the real-data row");
+  app.add_option("--min-seconds", min_seconds, "shortest synthetic capture");
+  app.add_option("--max-seconds", max_seconds, "longest synthetic capture");
+  app.add_option("--tmp", tmp, "where the databases are made (removed afterwards)");
+  app.add_flag("--keep", set.keep, "keep the databases");
+  CLI11_PARSE(app, argc, argv);
+  set.tmp = fs::path(tmp) / ("motiondb-scale-bench-" + std::to_string(getpid()));
+  fs::create_directories(set.tmp);
+
+  std::vector<Row> rows;
+  if (!no_bandai && fs::is_directory(bandai)) {
+    std::unique_ptr<Corpus> corpus;
+    const Status s = bench::FolderCorpus(bandai, &corpus);
+    if (!s.ok()) std::printf("bandai: %s\n", s.ToString().c_str());
+    // The last ~10 % (at least one) arrive after the index, like new takes.
+    else if (corpus->size() > 1) {
+      Settings real = set;
+      real.extra = std::max<size_t>(1, corpus->size() / 10);
+      rows.push_back(RunRow(*corpus, corpus->size() - real.extra, real));
+    }
+  }
+  for (size_t n : sizes) {
+    const std::unique_ptr<Corpus> corpus = bench::SyntheticCorpus(n + set.extra, min_seconds, max_seconds);
+    rows.push_back(RunRow(*corpus, n, set));
+  }
+  PrintSummary(rows);
+  if (!set.keep) fs::remove_all(set.tmp);
+  return EXIT_SUCCESS;
+}
