@@ -14,6 +14,10 @@ target_link_libraries(qt_bench PRIVATE motiondb_pattern)
 add_executable(qt_accuracy qt_accuracy.cc)
 target_include_directories(qt_accuracy PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qt_accuracy PRIVATE motiondb_pattern)
+# The labelled segments of one node of an indexed database, qt_accuracy's input.
+add_executable(segment_export segment_export.cc)
+target_include_directories(segment_export PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(segment_export PRIVATE motiondb_index motiondb_ingest)
 
 # ISOMAP segmentation time per node by sequence length (synthetic input).
 add_executable(segment_bench segment_bench.cc)
