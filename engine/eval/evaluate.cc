@@ -54,8 +54,8 @@ Measures Score(const std::vector<bool>& relevant_at, size_t relevant) {
 
 }  // namespace
 
-Status Evaluate(const Database& db, const ingest::LabelTable& labels, const EvalOptions& options,
-                EvalReport* report) {
+Status EvaluateRanker(const Database& db, const ingest::LabelTable& labels, const EvalOptions& options,
+                      const Ranker& rank, EvalReport* report) {
   *report = EvalReport();
   std::vector<SequenceInfo> list;
   MOTIONDB_RETURN_IF_ERROR(db.List(&list));
@@ -85,17 +85,13 @@ Status Evaluate(const Database& db, const ingest::LabelTable& labels, const Eval
     size_t relevant = 0;
     for (const auto& [id, it] : items) relevant += eligible(it) && it.label == q->second.label;
     if (relevant == 0) continue;  // nothing to find: the query says nothing
-    QueryOptions qo = options.query;
-    qo.exclude_self = true;
-    qo.top_k = items.size();
-    qo.max_candidates = std::max(qo.max_candidates, items.size());
-    std::vector<QueryHit> hits;
-    QueryStats stats;
-    MOTIONDB_RETURN_IF_ERROR(db.QueryStored(info.id, 0, UINT32_MAX, qo, &hits, &stats));
-    latencies.push_back(stats.seconds * 1e3);
+    std::vector<uint64_t> ranked;
+    double seconds = 0;
+    MOTIONDB_RETURN_IF_ERROR(rank(info.id, &ranked, &seconds));
+    latencies.push_back(seconds * 1e3);
     std::vector<bool> relevant_at;
-    for (const QueryHit& h : hits) {
-      auto it = items.find(h.id);
+    for (uint64_t id : ranked) {
+      auto it = items.find(id);
       if (it == items.end() || !eligible(it->second)) continue;
       relevant_at.push_back(it->second.label == q->second.label);
     }
@@ -111,6 +107,26 @@ Status Evaluate(const Database& db, const ingest::LabelTable& labels, const Eval
     report->latency_p99_ms = latencies[std::min(latencies.size() - 1, latencies.size() * 99 / 100)];
   }
   return Status::OK();
+}
+
+Status Evaluate(const Database& db, const ingest::LabelTable& labels, const EvalOptions& options,
+                EvalReport* report) {
+  std::vector<SequenceInfo> list;
+  MOTIONDB_RETURN_IF_ERROR(db.List(&list));
+  QueryOptions qo = options.query;
+  qo.exclude_self = true;
+  // Every stored sequence is ranked, so AP sees the whole list.
+  qo.top_k = list.size();
+  qo.max_candidates = std::max(qo.max_candidates, list.size());
+  auto rank = [&](uint64_t id, std::vector<uint64_t>* ranked, double* seconds) {
+    std::vector<QueryHit> hits;
+    QueryStats stats;
+    MOTIONDB_RETURN_IF_ERROR(db.QueryStored(id, 0, UINT32_MAX, qo, &hits, &stats));
+    *seconds = stats.seconds;
+    for (const QueryHit& h : hits) ranked->push_back(h.id);
+    return Status::OK();
+  };
+  return EvaluateRanker(db, labels, options, rank, report);
 }
 
 }  // namespace motiondb::eval

@@ -16,6 +16,7 @@
 //                   retrieved count as ranked last); mAP is its mean
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -43,7 +44,20 @@ struct EvalReport {
   size_t unlabelled = 0;  // stored sequences without a label (not queried, never relevant)
 };
 
+// Evaluates motiondb's own retrieval (QueryStored with options.query).
 Status Evaluate(const Database& db, const ingest::LabelTable& labels, const EvalOptions& options,
                 EvalReport* report);
+
+// A retrieval method under evaluation: for stored query `id`, the stored
+// sequences best first (the query itself and unlabelled ids are ignored; a
+// relevant item missing from the ranking counts as ranked last) and the
+// seconds the query took (its latency).
+using Ranker = std::function<Status(uint64_t id, std::vector<uint64_t>* ranked, double* seconds)>;
+
+// The same protocol and measures for any method (options.query is not used):
+// the DTW baseline and Evaluate both go through it. A ranker error stops the
+// evaluation and is returned.
+Status EvaluateRanker(const Database& db, const ingest::LabelTable& labels, const EvalOptions& options,
+                      const Ranker& rank, EvalReport* report);
 
 }  // namespace motiondb::eval

@@ -1,8 +1,10 @@
 // motiondb query | eval: retrieval by example, and its evaluation.
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 
+#include "engine/eval/dtw_baseline.h"
 #include "engine/eval/evaluate.h"
 #include "engine/io/import.h"
 #include "tools/motiondb/cli.h"
@@ -91,7 +93,41 @@ struct EvalArgs {
   std::string db, labels, column = "content", exclude_column, node = "body";
   float alpha = 2.0f / 3.0f;
   bool rerank = false, json = false;
+  std::string baseline;  // empty: motiondb's own retrieval; "dtw": the DTW k-NN baseline
+  bool root_motion = false;
 };
+
+// What the DTW baseline adds to the report.
+struct BaselineInfo {
+  size_t sequences = 0;
+  double feature_seconds = 0;
+  std::vector<std::string> skipped;
+};
+
+// The baseline's features for every stored sequence, then the evaluation with
+// one brute-force k-NN query per labelled sequence. Latency is the k-NN search
+// alone (distances to every other sequence and the sort): the features of a
+// stored query are computed once beforehand, like an index.
+Status EvaluateDtwBaseline(const Database& db, const ingest::LabelTable& labels, const eval::EvalOptions& options,
+                           bool root_motion, eval::EvalReport* report, BaselineInfo* info) {
+  using Clock = std::chrono::steady_clock;
+  eval::DtwBaseline baseline({.node = options.query.node, .root_motion = root_motion});
+  const auto start = Clock::now();
+  MOTIONDB_RETURN_IF_ERROR(baseline.Build(db));
+  info->feature_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  info->sequences = baseline.size();
+  info->skipped = baseline.skipped();
+  auto rank = [&](uint64_t id, std::vector<uint64_t>* ranked, double* seconds) {
+    if (!baseline.Holds(id)) return Status::OK();  // skipped: ranks nothing
+    std::vector<eval::Neighbor> neighbors;
+    const auto t0 = Clock::now();
+    MOTIONDB_RETURN_IF_ERROR(baseline.Neighbors(id, &neighbors));
+    *seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    for (const eval::Neighbor& n : neighbors) ranked->push_back(n.id);
+    return Status::OK();
+  };
+  return eval::EvaluateRanker(db, labels, options, rank, report);
+}
 
 nlohmann::json MeasuresJson(const eval::Measures& m) {
   return {{"queries", m.queries},   {"p_at_1", m.p_at_1},           {"p_at_10", m.p_at_10},
@@ -105,27 +141,42 @@ int RunEval(const EvalArgs& a) {
   options.query.rerank = a.rerank;
   options.query.alpha = a.alpha;
   Status s = ParseNodeArg(a.node, &options.query.node);
+  if (s.ok() && !a.baseline.empty() && a.baseline != "dtw")
+    s = Status::InvalidArgument("unknown --baseline '" + a.baseline + "' (the one baseline is 'dtw')");
+  if (s.ok() && a.root_motion && a.baseline.empty()) s = Status::InvalidArgument("--root-motion needs --baseline dtw");
   if (!s.ok()) return Report("eval", s), kExitUsage;
   ingest::LabelTable labels;
   std::unique_ptr<Database> db;
   eval::EvalReport r;
+  BaselineInfo baseline;
   s = ingest::ReadLabels(a.labels, &labels);
   if (s.ok()) s = OpenDatabase(a.db, true, &db);
-  if (s.ok()) s = eval::Evaluate(*db, labels, options, &r);
+  if (s.ok() && a.baseline.empty()) s = eval::Evaluate(*db, labels, options, &r);
+  if (s.ok() && !a.baseline.empty()) s = EvaluateDtwBaseline(*db, labels, options, a.root_motion, &r, &baseline);
   if (!s.ok()) return Report("eval", s);
   if (a.json) {
     nlohmann::json classes = nlohmann::json::object();
     for (const auto& [label, m] : r.classes) classes[label] = MeasuresJson(m);
-    std::cout << nlohmann::json{{"node", a.node}, {"column", a.column}, {"exclude_column", a.exclude_column},
-                                {"classes", classes}, {"overall", MeasuresJson(r.overall)},
-                                {"latency_ms", {{"median", r.latency_median_ms}, {"p99", r.latency_p99_ms}}}}
-                     .dump(2)
-              << "\n";
+    nlohmann::json j = {{"node", a.node}, {"column", a.column}, {"exclude_column", a.exclude_column},
+                        {"classes", classes}, {"overall", MeasuresJson(r.overall)},
+                        {"latency_ms", {{"median", r.latency_median_ms}, {"p99", r.latency_p99_ms}}}};
+    if (!a.baseline.empty())
+      j["baseline"] = {{"method", a.baseline}, {"root_motion", a.root_motion}, {"fps", eval::kBaselineFps},
+                       {"sequences", baseline.sequences}, {"feature_seconds", baseline.feature_seconds},
+                       {"skipped", baseline.skipped}};
+    std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
-  std::printf("leave-one-out on '%s'%s%s, node %s\n\n", a.column.c_str(),
+  std::printf("leave-one-out on '%s'%s%s, node %s\n", a.column.c_str(),
               a.exclude_column.empty() ? "" : ", leaving out the query's own ", a.exclude_column.c_str(),
               a.node.c_str());
+  if (!a.baseline.empty()) {
+    std::printf("baseline: brute-force k-NN, full multivariate DTW on heading-normalised joint positions at %g fps%s\n",
+                eval::kBaselineFps, a.root_motion ? " with root motion" : "");
+    std::printf("features of %zu sequences in %.2f s\n", baseline.sequences, baseline.feature_seconds);
+    for (const std::string& why : baseline.skipped) std::printf("skipped %s\n", why.c_str());
+  }
+  std::printf("\n");
   std::printf("%-28s %7s %6s %6s %9s %7s %6s\n", "class", "queries", "P@1", "P@10", "recall@10", "R-prec", "AP");
   auto row = [](const std::string& name, const eval::Measures& m) {
     std::printf("%-28s %7zu %6.3f %6.3f %9.3f %7.3f %6.3f\n", name.c_str(), m.queries, m.p_at_1, m.p_at_10,
@@ -165,6 +216,9 @@ void AddEval(CLI::App& app, Outcome& out) {
   cmd->add_option("--node", a->node, "Body node to match")->capture_default_str();
   cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own score")->capture_default_str();
   cmd->add_flag("--rerank", a->rerank, "Re-rank by DTW");
+  cmd->add_option("--baseline", a->baseline,
+                  "Evaluate a baseline instead: 'dtw' = brute-force DTW k-NN on joint positions at 10 fps");
+  cmd->add_flag("--root-motion", a->root_motion, "With --baseline dtw: add root speed, turn rate and height");
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([&out, a] { out.exit_code = RunEval(*a); });
 }
