@@ -1,6 +1,6 @@
 // make_seeds OUTDIR: writes the seed corpus of every fuzz target into
 // OUTDIR/<target>/ (bvh_fuzz, asf_amc_fuzz, mapping_fuzz, frame_codec_fuzz,
-// record_fuzz). Every seed is made here, from text written in this file or from
+// record_fuzz, query_fuzz). Every seed is made here, from text written in this file or from
 // structures encoded by the project's own writers (synthetic motions from
 // tools/synth, the frame codec, the record encoders): nothing is copied from
 // third-party captures. Deterministic: same build, same bytes.
@@ -24,6 +24,7 @@
 #include "engine/store/records.h"
 #include "format/frame_codec.h"
 #include "format/varint.h"
+#include "fuzz/query_input.h"
 #include "fuzz/record_cases.h"
 #include "tools/synth/synth.h"
 
@@ -344,6 +345,62 @@ void RecordSeeds(const fs::path& dir) {
                 store::EncodeIdRef(fuzz::TypeOf(c), 42, KeyOf(c)));
 }
 
+// ---- queries (query_fuzz input: fuzz/query_input.h) ----
+
+// Frames of a BVH query seed: the longest query the target runs
+// (fuzz::kMaxQuerySeconds at the synth's 30 fps); a seed stays ~15 KB.
+constexpr uint32_t kQueryFrames = 30;
+
+void QuerySeeds(const fs::path& dir) {
+  using fuzz::QueryInput;
+  auto stored = [](uint8_t sequence, uint8_t node, uint32_t begin, uint32_t end, uint8_t extra_flags = 0) {
+    QueryInput q;
+    q.flags = fuzz::kStoredFlag | extra_flags;
+    q.sequence = sequence;
+    q.node = node;
+    q.begin = begin;
+    q.end = end;
+    return q;
+  };
+  // Whole stored sequences, every node; frame ranges; re-ranking.
+  for (uint8_t n = 0; n < kNodeCount; ++n)
+    Write(dir, "stored_node_" + std::to_string(n), EncodeQueryInput(stored(n % 8, n, 0, 0xffffffff)));
+  Write(dir, "stored_range", EncodeQueryInput(stored(1, 0, 10, 40, fuzz::kExcludeSelfFlag)));
+  Write(dir, "stored_rerank", EncodeQueryInput(stored(2, 4, 0, 30, fuzz::kRerankFlag | fuzz::kExcludeSelfFlag)));
+  // Values at and past the edges of every field.
+  QueryInput edge = stored(3, 0, 0, 0xffffffff);
+  edge.top_k = fuzz::kSizeMax;
+  edge.rerank_pool = fuzz::kSizeMax;
+  edge.max_candidates = 1;
+  edge.alpha = 1;
+  Write(dir, "stored_edges", EncodeQueryInput(edge));
+  edge = stored(200, kNodeCount, 59, 60, fuzz::kRerankFlag);
+  edge.top_k = 0;
+  edge.alpha = std::numeric_limits<float>::quiet_NaN();
+  Write(dir, "stored_out_of_range", EncodeQueryInput(edge));
+  // Nodes past the last one (the enum's byte can hold any value).
+  for (uint8_t n : {uint8_t{kNodeCount}, uint8_t{255}})
+    Write(dir, "stored_node_" + std::to_string(n), EncodeQueryInput(stored(0, n, 0, 0xffffffff)));
+  Write(dir, "stored_empty_range", EncodeQueryInput(stored(0, 0, 40, 10)));
+  // BVH queries: synthetic humans written by io::WriteBvh.
+  synth::SynthOptions options;
+  options.seed = 3;  // not the target's database seed: these are new captures
+  options.min_seconds = options.max_seconds = 2;  // cut to kQueryFrames below
+  const std::pair<uint64_t, uint8_t> queries[] = {{0, 0}, {3, static_cast<uint8_t>(Node::kLeftArmChain)},
+                                                  {6, static_cast<uint8_t>(Node::kLowerBody)}};
+  for (const auto& [index, node] : queries) {
+    Motion m = synth::Generate(index, options).motion;
+    const std::string bvh = io::WriteBvh(m, 0, std::min(m.frame_count, kQueryFrames));
+    QueryInput q;
+    q.node = node;
+    q.bvh = bvh;
+    Write(dir, "bvh_" + std::to_string(index), EncodeQueryInput(q));
+    q.flags = fuzz::kRerankFlag;
+    q.top_k = 3;
+    Write(dir, "bvh_rerank_" + std::to_string(index), EncodeQueryInput(q));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -357,5 +414,6 @@ int main(int argc, char** argv) {
   MappingSeeds(out / "mapping_fuzz");
   CodecSeeds(out / "frame_codec_fuzz");
   RecordSeeds(out / "record_fuzz");
+  QuerySeeds(out / "query_fuzz");
   return g_failed ? 1 : 0;
 }

@@ -1,0 +1,121 @@
+// The input layout of fuzz/query_fuzz.cc, shared with the seed generator
+// (fuzz/make_seeds.cc) so that seeds decode to the queries they were written
+// for. All integers little-endian; the header is 27 bytes, and a short input
+// reads as zeros past its end (so every input is a complete header).
+//
+//   flags:u8        bit 0: stored query (QueryStored), else a BVH query
+//                   bit 1: rerank, bit 2: exclude_self
+//   node:u8         raw: values >= kNodeCount are out of range on purpose
+//   top_k:u32  rerank_pool:u32  max_candidates:u32   0xffffffff means SIZE_MAX
+//   alpha:f32       raw bits: NaN, infinities and negatives reach the API
+//   sequence:u8     < stored count: that stored sequence (in id order);
+//                   otherwise used as the raw id (0, ids nothing has)
+//   begin:u32  end:u32   the stored query's frame range, raw
+//   rest            BVH query text (BVH queries only)
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <string_view>
+
+#include "motiondb/query.h"
+
+namespace motiondb::fuzz {
+
+// BVH queries longer than this are skipped by the target. Analysing a query
+// (ISOMAP segmentation of every node the query reads) costs ~O(n^2 log n) in
+// its analysis frames (segment.h): with the fuzz tree's instrumentation a
+// whole-body query of 1 s (30 analysis frames) took 0.16 s of CPU and one of
+// 2 s took 0.73 s, so 1 s keeps every execution well inside the 1 s timeout.
+// The cost of long queries is the method's, measured by tools/bench, not a
+// robustness question; 1 s still holds a few primitives (0.25-2 s each).
+inline constexpr double kMaxQuerySeconds = 1.0;
+
+inline constexpr uint8_t kStoredFlag = 1, kRerankFlag = 2, kExcludeSelfFlag = 4;
+inline constexpr uint32_t kSizeMax = 0xffffffff;  // encodes SIZE_MAX
+
+struct QueryInput {
+  uint8_t flags = 0;
+  uint8_t node = 0;
+  uint32_t top_k = 10, rerank_pool = 50, max_candidates = 4000;
+  float alpha = 2.0f / 3.0f;
+  uint8_t sequence = 0;
+  uint32_t begin = 0, end = 0xffffffff;
+  std::string_view bvh;
+
+  bool stored() const { return flags & kStoredFlag; }
+  QueryOptions options() const {
+    auto size = [](uint32_t v) { return v == kSizeMax ? std::numeric_limits<size_t>::max() : size_t{v}; };
+    QueryOptions q;
+    q.node = static_cast<Node>(node);
+    q.top_k = size(top_k);
+    q.rerank_pool = size(rerank_pool);
+    q.max_candidates = size(max_candidates);
+    q.alpha = alpha;
+    q.rerank = flags & kRerankFlag;
+    q.exclude_self = flags & kExcludeSelfFlag;
+    return q;
+  }
+};
+
+namespace query_input_detail {
+
+struct Reader {
+  std::string_view in;
+  uint8_t U8() {
+    if (in.empty()) return 0;
+    const uint8_t v = static_cast<uint8_t>(in.front());
+    in.remove_prefix(1);
+    return v;
+  }
+  uint32_t U32() {
+    uint32_t v = 0;
+    for (int i = 0; i < 4; ++i) v |= uint32_t{U8()} << (8 * i);
+    return v;
+  }
+};
+
+inline void PutU32(std::string* out, uint32_t v) {
+  for (int i = 0; i < 4; ++i) out->push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+}
+
+}  // namespace query_input_detail
+
+inline QueryInput DecodeQueryInput(std::string_view bytes) {
+  query_input_detail::Reader r{bytes};
+  QueryInput q;
+  q.flags = r.U8();
+  q.node = r.U8();
+  q.top_k = r.U32();
+  q.rerank_pool = r.U32();
+  q.max_candidates = r.U32();
+  const uint32_t bits = r.U32();
+  std::memcpy(&q.alpha, &bits, sizeof bits);
+  q.sequence = r.U8();
+  q.begin = r.U32();
+  q.end = r.U32();
+  q.bvh = r.in;
+  return q;
+}
+
+inline std::string EncodeQueryInput(const QueryInput& q) {
+  using query_input_detail::PutU32;
+  std::string out;
+  out.push_back(static_cast<char>(q.flags));
+  out.push_back(static_cast<char>(q.node));
+  PutU32(&out, q.top_k);
+  PutU32(&out, q.rerank_pool);
+  PutU32(&out, q.max_candidates);
+  uint32_t bits;
+  std::memcpy(&bits, &q.alpha, sizeof bits);
+  PutU32(&out, bits);
+  out.push_back(static_cast<char>(q.sequence));
+  PutU32(&out, q.begin);
+  PutU32(&out, q.end);
+  out.append(q.bvh);
+  return out;
+}
+
+}  // namespace motiondb::fuzz
