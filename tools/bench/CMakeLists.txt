@@ -44,7 +44,7 @@ target_link_libraries(ingest_bench PRIVATE motiondb_ingest)
 
 # Scale: ingest, index build (wall, CPU, peak RSS), incremental ingest and query
 # latency against database size, with brute-force DTW k-NN in the same run.
-add_executable(scale_bench scale_bench.cc scale_corpus.cc scale_brute.cc)
+add_executable(scale_bench scale_bench.cc scale_corpus.cc)
 target_include_directories(scale_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(scale_bench PRIVATE MOTIONDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(scale_bench PRIVATE motiondb_db motiondb_ingest motiondb_synth CLI11::CLI11)
+target_link_libraries(scale_bench PRIVATE motiondb_eval motiondb_db motiondb_ingest motiondb_synth CLI11::CLI11)

@@ -9,7 +9,7 @@
 //            own ingest transaction: frames/s
 //   query    Q queries by stored sequence and by example motion, whole body
 //            and left_arm_chain: median and p99 latency
-//   brute    brute-force DTW k-NN (scale_brute.h) over the same N sequences
+//   brute    brute-force DTW k-NN (engine/eval/dtw_baseline.h) over the same sequences
 //            for a few of the same queries: median latency, and its ratio to
 //            motiondb's whole-body query
 // Prints one table; not run by ctest. Numbers depend on the machine and its
@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "motiondb/database.h"
-#include "tools/bench/scale_brute.h"
+#include "engine/eval/dtw_baseline.h"
 #include "tools/bench/scale_corpus.h"
 
 namespace fs = std::filesystem;
@@ -173,34 +173,30 @@ void QueryPhase(const Corpus& corpus, const fs::path& dir, const std::vector<siz
   r->ok = true;
 }
 
-// Brute-force DTW k-NN over the first `stored` corpus items (as stored: read
-// back from the database), for the `examples`, leave-one-out.
-void BrutePhase(const fs::path& dir, size_t stored, const std::vector<size_t>& examples, PhaseResult* r) {
+// The brute-force DTW baseline (engine/eval/dtw_baseline.h: full DTW on
+// heading-normalised joint positions at 10 fps) over every stored sequence, for
+// the `examples` (positions in ingest order), leave-one-out: each query ranks
+// all other sequences, as `motiondb eval --baseline dtw` does. Its feature
+// preparation (its "index") is timed apart from the queries.
+void BrutePhase(const fs::path& dir, const std::vector<size_t>& examples, PhaseResult* r) {
   std::unique_ptr<Database> db;
   Status s = OpenDb(dir, &db);
   std::vector<SequenceInfo> infos;
   if (s.ok()) s = db->List(&infos);
-  bench::BruteForceKnn knn;
+  eval::DtwBaseline baseline{eval::BaselineOptions{}};
   const auto t0 = std::chrono::steady_clock::now();
-  for (size_t i = 0; s.ok() && i < infos.size(); ++i) {
-    Motion m;
-    s = db->ReadMotion(infos[i].id, 0, UINT32_MAX, &m);
-    if (s.ok()) s = knn.Add(infos[i].id, m);
-  }
+  if (s.ok()) s = baseline.Build(*db);
   r->extra_seconds = Since(t0);
   std::vector<double> ms;
   for (size_t e : examples) {
     if (!s.ok() || e >= infos.size()) break;
-    Motion m;
-    s = db->ReadMotion(infos[e].id, 0, UINT32_MAX, &m);
-    std::vector<bench::Neighbour> hits;
+    std::vector<eval::Neighbor> ranking;
     const auto t1 = std::chrono::steady_clock::now();
-    if (s.ok()) s = knn.Query(m, infos[e].id, 10, &hits);
+    s = baseline.Neighbors(infos[e].id, &ranking);
     ms.push_back(Since(t1) * 1e3);
     r->items += 1;
   }
   if (!s.ok()) return SetError(r, s.ToString());
-  (void)stored;
   Percentiles(ms, &r->median_ms[0], &r->p99_ms[0]);
   r->ok = true;
 }
@@ -213,6 +209,9 @@ uint64_t DataFileBytes(const fs::path& dir) {
 
 struct Settings {
   size_t extra = 200, queries = 100, brute_queries = 5;
+  // Rows larger than this skip the index (build, grow, query): ingest and
+  // brute force only, for sizes whose index build does not fit the time at hand.
+  size_t index_max = SIZE_MAX;
   fs::path tmp;
   bool keep = false;
 };
@@ -239,6 +238,22 @@ struct Row {
   uint64_t bytes = 0;  // data.mdb after grow
 };
 
+// Brute-force DTW k-NN over the database in `dir`, compared with the row's
+// query latencies when it has them.
+void RunBrute(const fs::path& dir, size_t stored, const Settings& set, Row* row) {
+  const std::vector<size_t> examples = Spread(stored, set.brute_queries);
+  const PhaseResult& brute = row->brute = RunInChild([&](PhaseResult* r) { BrutePhase(dir, examples, r); });
+  if (!Check("brute", brute)) return;
+  std::printf("  brute    DTW k-NN, all ranked  median %8.2f ms  p99 %8.2f ms  (%llu queries; features %.1f s, "
+              "peak %.0f MiB)",
+              brute.median_ms[0], brute.p99_ms[0], (unsigned long long)brute.items, brute.extra_seconds,
+              brute.peak_rss_kb / 1024.0);
+  if (row->query.ok)
+    std::printf("  brute/motiondb = %.2fx (stored), %.2fx (by motion)", brute.median_ms[0] / row->query.median_ms[0],
+                brute.median_ms[0] / row->query.median_ms[2]);
+  std::printf("\n");
+}
+
 // One table row: the whole pipeline on `corpus` with `stored` captures before
 // the index and the next `extra` after it. Prints each phase as it ends.
 Row RunRow(const Corpus& corpus, size_t stored, const Settings& set) {
@@ -256,7 +271,13 @@ Row RunRow(const Corpus& corpus, size_t stored, const Settings& set) {
               (unsigned long long)ingest.frames, ingest.seconds, ingest.frames / ingest.seconds,
               ingest.seconds * 1e3 / ingest.items, ingest.wall_seconds, ingest.cpu_seconds,
               ingest.peak_rss_kb / 1024.0);
-  const uint64_t raw_bytes = DataFileBytes(dir);
+  const uint64_t raw_bytes = row.bytes = DataFileBytes(dir);
+  if (stored > set.index_max) {
+    std::printf("  (no index: above --index-max)\n  data.mdb %8.1f MB\n", raw_bytes / 1e6);
+    RunBrute(dir, stored, set, &row);
+    if (!set.keep) fs::remove_all(dir);
+    return row;
+  }
   const PhaseResult& build = row.build = RunInChild([&](PhaseResult* r) { BuildPhase(dir, r); });
   if (!Check("build", build)) return row;
   std::printf("  build    %8.2f s wall %8.2f s cpu  peak %7.0f MiB  (analyse %.2f, cluster %.2f, write %.2f s; "
@@ -283,15 +304,7 @@ Row RunRow(const Corpus& corpus, size_t stored, const Settings& set) {
   for (int k = 0; k < 4; ++k)
     std::printf("  query    %-22s median %8.2f ms  p99 %8.2f ms  (%llu queries)\n", names[k], query.median_ms[k],
                 query.p99_ms[k], (unsigned long long)query.items);
-  const std::vector<size_t> brute_examples = Spread(stored, set.brute_queries);
-  const PhaseResult& brute = row.brute =
-      RunInChild([&](PhaseResult* r) { BrutePhase(dir, stored, brute_examples, r); });
-  if (Check("brute", brute))
-    std::printf("  brute    DTW %zu-NN over %zu    median %8.2f ms  p99 %8.2f ms  (%llu queries; features %.1f s, "
-                "peak %.0f MiB)  brute/motiondb = %.2fx (by motion), %.2fx (stored)\n",
-                size_t(10), stored + extra, brute.median_ms[0], brute.p99_ms[0], (unsigned long long)brute.items,
-                brute.extra_seconds, brute.peak_rss_kb / 1024.0, brute.median_ms[0] / query.median_ms[2],
-                brute.median_ms[0] / query.median_ms[0]);
+  RunBrute(dir, stored, set, &row);
   std::fflush(stdout);
   if (!set.keep) fs::remove_all(dir);
   return row;
@@ -315,9 +328,9 @@ void PrintSummary(const std::vector<Row>& rows) {
                 r.build.ok ? r.build.seconds : 0, r.build.cpu_seconds, r.build.peak_rss_kb / 1024.0,
                 Rate(r.grow), r.bytes / 1e6, pair(0).c_str(), pair(1).c_str(), pair(2).c_str(),
                 r.brute.ok ? r.brute.median_ms[0] : 0,
-                r.brute.ok && r.query.ok ? r.brute.median_ms[0] / r.query.median_ms[2] : 0);
+                r.brute.ok && r.query.ok ? r.brute.median_ms[0] / r.query.median_ms[0] : 0);
   }
-  std::printf("query columns: median/p99 ms; ratio = brute-force median / motion_body median (both compute the example's features)\n");
+  std::printf("0 or -: not measured (no index above --index-max); query columns: median/p99 ms; ratio = brute-force median / stored_body median (both by a stored sequence, leave-one-out)\n");
 }
 
 }  // namespace
@@ -340,6 +353,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-seconds", max_seconds, "longest synthetic capture");
   app.add_option("--tmp", tmp, "where the databases are made (removed afterwards)");
   app.add_flag("--keep", set.keep, "keep the databases");
+  app.add_option("--index-max", set.index_max, "larger rows: ingest and brute force only");
   CLI11_PARSE(app, argc, argv);
   set.tmp = fs::path(tmp) / ("motiondb-scale-bench-" + std::to_string(getpid()));
   fs::create_directories(set.tmp);
