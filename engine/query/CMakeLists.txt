@@ -4,7 +4,9 @@ motiondb_stage(motiondb_query
   SOURCES
     kmp.cc
     similarity.cc
+    soft_alignment.cc
     fusion.cc
     dtw.cc
+    rerank.cc
     query_engine.cc
   DEPS motiondb_index motiondb_store motiondb_core Eigen3::Eigen)

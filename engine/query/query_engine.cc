@@ -4,14 +4,16 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <unordered_map>
 
 #include "engine/body/body_map.h"
 #include "engine/features/features.h"
 #include "engine/index/analysis.h"
-#include "engine/query/dtw.h"
+#include "engine/query/rerank.h"
 #include "engine/query/fusion.h"
 #include "engine/query/similarity.h"
+#include "engine/query/soft_alignment.h"
 #include "engine/store/catalog.h"
 
 namespace motiondb::query {
@@ -84,27 +86,67 @@ Status MotionStrings(const store::Txn& txn, index::LibraryCache& libraries, cons
   return Status::OK();
 }
 
+// Everything that scores one node of the query against stored pattern lists.
+struct NodeMatcher {
+  NodeMatcher(int n, std::shared_ptr<const pattern::PatternLibrary> lib, float diameter,
+              const NodeString& query)
+      : node(n), library(std::move(lib)), exact(query.view()), soft(query.view()),
+        affinity(*library, diameter, query.symbols) {}
+
+  // The node's similarity (README.md, "Node score"): the mean of the exact
+  // (KMP) similarity and the soft alignment — the same evidence read at two
+  // resolutions, the pattern itself and its neighbourhood, neither more
+  // trustworthy than the other. *range gets KMP's best-matching frames.
+  float Score(PatternListView stored, FrameRange* range) {
+    const SimilarityResult r = exact.Score(stored);
+    *range = r.range;
+    return 0.5f * (r.score + soft.Score(stored, affinity));
+  }
+
+  int node;
+  std::shared_ptr<const pattern::PatternLibrary> library;  // keeps `affinity`'s library alive
+  QueryScorer exact;
+  SoftAligner soft;
+  PatternAffinity affinity;
+};
+
+// Below this affinity a library pattern is not a neighbour of a query pattern:
+// exp(-4), i.e. representatives more than two diameters apart, farther than
+// any two members of one pattern can be from each other's representatives.
+constexpr float kNeighbourAffinity = 0.0183156f;  // exp(-4)
+
 // Sequences sharing patterns with the query, best first. Every node the fused
 // score reads contributes (a walk with a different arm swing still shares its
-// legs' patterns), and each shared pattern counts by its rarity (idf), so a
-// pattern every sequence has (standing still) does not crowd out the telling ones.
+// legs' patterns); each query pattern brings the postings of itself and of its
+// neighbours in the library (the same motion, a little different, often falls
+// into the next pattern), weighted by affinity and rarity (idf), so a pattern
+// every sequence has (standing still) does not crowd out the telling ones.
 Status Candidates(const store::Txn& txn, const index::NodeMask& mask,
-                  const std::array<NodeString, kNodeCount>& query, uint64_t total_sequences, uint64_t exclude,
-                  size_t limit, std::vector<uint64_t>* out, size_t* found) {
+                  const std::array<NodeString, kNodeCount>& query,
+                  std::array<PatternAffinity*, kNodeCount>& affinity, uint64_t total_sequences,
+                  uint64_t exclude, size_t limit, std::vector<uint64_t>* out, size_t* found) {
   std::unordered_map<uint64_t, double> weight;
+  std::vector<index::PostingEntry> entries;
+  std::vector<uint64_t> ids;
   for (int n = 0; n < kNodeCount; ++n) {
     if (!mask[n]) continue;
-    std::vector<Symbol> distinct = query[n].symbols;
-    std::sort(distinct.begin(), distinct.end());
-    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-    for (Symbol p : distinct) {
-      std::vector<index::PostingEntry> entries;
+    // The best affinity of each library pattern to any query pattern.
+    std::unordered_map<Symbol, float> near;
+    for (size_t i = 0; i < query[n].symbols.size(); ++i) {
+      for (Symbol p = 0; p < affinity[n]->library_size(); ++p) {
+        const float a = affinity[n]->Of(i, p);
+        if (a < kNeighbourAffinity) continue;
+        float& best = near[p];
+        best = std::max(best, a);
+      }
+    }
+    for (const auto& [p, a] : near) {
       MOTIONDB_RETURN_IF_ERROR(index::LoadPosting(txn, static_cast<Node>(n), p, &entries));
-      std::vector<uint64_t> ids;
+      ids.clear();
       for (size_t i = 0; i < entries.size(); ++i)
         if (i == 0 || entries[i].sequence_id != entries[i - 1].sequence_id) ids.push_back(entries[i].sequence_id);
       const double idf = std::log(1.0 + double(total_sequences) / std::max<size_t>(ids.size(), 1));
-      for (uint64_t id : ids) weight[id] += idf;
+      for (uint64_t id : ids) weight[id] += a * idf;
     }
   }
   *found = weight.size();
@@ -118,9 +160,9 @@ Status Candidates(const store::Txn& txn, const index::NodeMask& mask,
   return Status::OK();
 }
 
-// The node's features of stored sequence `id`, frames [begin, end).
-Status StoredFeatures(const store::Txn& txn, uint64_t id, uint32_t begin, uint32_t end, Node node,
-                      Eigen::MatrixXf* out, features::SequenceFeatures* all) {
+// The features of frames [begin, end) of stored sequence `id`.
+Status StoredFeatures(const store::Txn& txn, uint64_t id, uint32_t begin, uint32_t end,
+                      features::SequenceFeatures* out) {
   store::SequenceRow row;
   MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, id, &row));
   end = std::min(end, row.info.frame_count);
@@ -129,30 +171,7 @@ Status StoredFeatures(const store::Txn& txn, uint64_t id, uint32_t begin, uint32
   MOTIONDB_RETURN_IF_ERROR(store::LoadMotion(txn, row, begin, end, &motion));
   index::SequenceIndex si;
   MOTIONDB_RETURN_IF_ERROR(index::LoadSequenceIndex(txn, id, &si));
-  MOTIONDB_RETURN_IF_ERROR(features::ComputeFeatures(motion, index::MapFromLandmarks(si.landmarks), all));
-  *out = all->Node(node);
-  return Status::OK();
-}
-
-// Exact re-ranking: subsequence DTW of the query's node features inside each
-// candidate's, cost per query frame (so queries of any length compare).
-Status Rerank(const store::Txn& txn, const Eigen::MatrixXf& query, Node node, std::vector<QueryHit>* hits) {
-  if (query.rows() == 0) return Status::OK();
-  for (QueryHit& h : *hits) {
-    Eigen::MatrixXf cand;
-    features::SequenceFeatures f;
-    MOTIONDB_RETURN_IF_ERROR(StoredFeatures(txn, h.id, 0, UINT32_MAX, node, &cand, &f));
-    if (cand.rows() == 0) continue;
-    SubsequenceMatch m = SubsequenceDtw(query, cand);
-    h.dtw_cost = m.cost / static_cast<float>(query.rows());
-    h.score = 1.0f / (1.0f + h.dtw_cost);
-    h.begin = f.SourceFrame(m.begin);
-    h.end = m.end >= f.frames ? f.source_frames : f.SourceFrame(m.end);
-  }
-  std::stable_sort(hits->begin(), hits->end(), [](const QueryHit& a, const QueryHit& b) {
-    return a.dtw_cost < b.dtw_cost || (a.dtw_cost == b.dtw_cost && a.id < b.id);
-  });
-  return Status::OK();
+  return features::ComputeFeatures(motion, index::MapFromLandmarks(si.landmarks), out);
 }
 
 }  // namespace
@@ -181,30 +200,34 @@ Status RunQuery(const store::Txn& txn, index::LibraryCache& libraries, const Que
   }
   stats->query_segments = query[qn].symbols.size();
 
+  std::vector<std::unique_ptr<NodeMatcher>> matchers;
+  std::array<PatternAffinity*, kNodeCount> affinity_of{};
+  for (int n = 0; n < kNodeCount; ++n) {
+    if (!mask[n]) continue;
+    std::shared_ptr<const pattern::PatternLibrary> lib;
+    MOTIONDB_RETURN_IF_ERROR(libraries.Get(txn, static_cast<Node>(n), meta, &lib));
+    matchers.push_back(std::make_unique<NodeMatcher>(n, std::move(lib), meta.params.max_diameter[n], query[n]));
+    affinity_of[n] = &matchers.back()->affinity;
+  }
   MDB_stat st;
   MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSegments, &st));
   const uint64_t exclude = !ex.motion && options.exclude_self ? ex.sequence_id : 0;
   std::vector<uint64_t> candidates;
-  MOTIONDB_RETURN_IF_ERROR(Candidates(txn, mask, query, st.ms_entries, exclude,
+  MOTIONDB_RETURN_IF_ERROR(Candidates(txn, mask, query, affinity_of, st.ms_entries, exclude,
                                       std::max<size_t>(options.max_candidates, 1), &candidates, &stats->candidates));
 
-  std::vector<QueryScorer> scorers;
-  std::vector<int> nodes;
-  for (int n = 0; n < kNodeCount; ++n)
-    if (mask[n]) scorers.emplace_back(query[n].view()), nodes.push_back(n);
   std::vector<Hit> ranked;
   std::unordered_map<uint64_t, QueryHit> details;
   for (uint64_t id : candidates) {
     QueryHit h;
     h.id = id;
     NodeScores raw = AbsentScores();
-    for (size_t k = 0; k < nodes.size(); ++k) {
+    for (auto& m : matchers) {
       index::PatternList list;
-      MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, id, static_cast<Node>(nodes[k]), &list));
-      const NodeString stored = FromList(list, 0, UINT32_MAX);
-      SimilarityResult r = scorers[k].Score(stored.view());
-      raw[nodes[k]] = r.score;
-      if (nodes[k] == qn) h.begin = r.range.begin, h.end = r.range.end;
+      MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, id, static_cast<Node>(m->node), &list));
+      FrameRange range;
+      raw[m->node] = m->Score(FromList(list, 0, UINT32_MAX).view(), &range);
+      if (m->node == qn) h.begin = range.begin, h.end = range.end;
     }
     h.node_scores = raw;
     h.score = FusedScoreFor(raw, node, options.alpha);
@@ -216,14 +239,13 @@ Status RunQuery(const store::Txn& txn, index::LibraryCache& libraries, const Que
   for (const Hit& r : ranked) hits->push_back(details[r.id]);
 
   if (options.rerank) {
-    Eigen::MatrixXf qf;
-    if (ex.motion) {
-      qf = analysis.features.Node(node);
-    } else {
-      features::SequenceFeatures f;
-      MOTIONDB_RETURN_IF_ERROR(StoredFeatures(txn, ex.sequence_id, ex.begin, ex.end, node, &qf, &f));
+    features::SequenceFeatures stored_features;
+    const features::SequenceFeatures* qf = &analysis.features;
+    if (!ex.motion) {
+      MOTIONDB_RETURN_IF_ERROR(StoredFeatures(txn, ex.sequence_id, ex.begin, ex.end, &stored_features));
+      qf = &stored_features;
     }
-    MOTIONDB_RETURN_IF_ERROR(Rerank(txn, qf, node, hits));
+    MOTIONDB_RETURN_IF_ERROR(RerankHits(txn, *qf, node, options.rerank_pool, hits));
     if (hits->size() > options.top_k) hits->resize(options.top_k);
   }
   for (QueryHit& h : *hits) {

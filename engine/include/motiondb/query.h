@@ -4,7 +4,8 @@
 //
 // A query is segmented and mapped onto the pattern library exactly like a
 // stored capture, its candidates come from the inverted index (a query never
-// scores every sequence), each candidate's pattern lists are scored with KMP,
+// scores every sequence), each candidate's pattern lists are scored with KMP
+// and with a soft alignment through the patterns' representatives,
 // node scores are fused up the tree, and the hits are ranked by the fused score
 // of the query node. Optionally the best candidates are re-ranked by DTW on the
 // node's features. A query runs in one read transaction and never writes.
@@ -23,8 +24,10 @@ struct QueryOptions {
   Node node = Node::kBody;        // the part to match ("left_arm_chain" for a left-hand wave)
   size_t top_k = 10;
   float alpha = 2.0f / 3.0f;      // fusion weight of a node's own score
-  // Re-rank the best `rerank_pool` candidates by subsequence DTW on the node's
-  // features (exact, slower).
+  // Re-rank the best `rerank_pool` hits by DTW on the features at 10 fps (the
+  // body's and the root travel's for a whole-body query, the node's for a
+  // part): exact and better, ~2 ms per re-ranked hit. The hits after the pool
+  // keep their KMP order. engine/query/README.md has the definition.
   bool rerank = false;
   size_t rerank_pool = 50;
   // Leave the query's own sequence out of the hits (for stored-sequence queries).
@@ -37,7 +40,7 @@ struct QueryOptions {
 struct QueryHit {
   uint64_t id = 0;
   std::string name;
-  float score = 0;  // fused KMP score of the query node (or DTW's, re-ranked: 1 / (1 + cost))
+  float score = 0;  // fused node score (KMP + soft alignment) of the query node; re-ranked: 1 / (1 + DTW cost)
   // Raw KMP score of every node that was scored (NaN for the others).
   std::array<float, kNodeCount> node_scores{};
   uint32_t begin = 0, end = 0;  // best-matching frames [begin, end) in the hit

@@ -1,0 +1,43 @@
+// Exact re-ranking of the best KMP candidates by DTW on the features
+// (QueryOptions::rerank; definition in README.md, "Re-ranking with DTW").
+//
+// The pattern strings quantise each segment to its pattern; re-ranking goes
+// back to the frames. For each of the first `pool` hits, the query's features
+// are aligned by DTW with the hit's features over the stretch KMP matched
+// (widened to the query's length when shorter, so a hit is judged on as much
+// motion as the query shows), at kRerankFps. A whole-body query compares two
+// aspects of the motion, each DTW-aligned on its own: what the limbs do (the
+// body node's features) and where the body goes (the torso leaf, which carries
+// root travel: speed, turning, height). A part query compares its node. The
+// hits are sorted by the sum of the aspects' costs per aligned frame pair:
+// every node's features have norm ~1 by construction (features.h), so the
+// costs share one scale and are added as they are. Hits past the pool keep
+// their KMP order after the re-ranked ones.
+//
+// Errors: those of reading a hit's frames or index records (Corruption, I/O);
+// *hits is then left partially re-scored and must be discarded.
+#pragma once
+
+#include <vector>
+
+#include "engine/features/features.h"
+#include "engine/store/lmdb_env.h"
+#include "motiondb/query.h"
+#include "motiondb/status.h"
+
+namespace motiondb::query {
+
+// DTW runs at 10 fps: the rate of the DTW baselines this stage is measured
+// against, well above the ~2-3 Hz of the primitives being compared (a step, a
+// wave), and 9x cheaper than aligning at the 30 fps analysis rate.
+inline constexpr double kRerankFps = 10.0;
+
+// The nodes whose features a re-ranked query at `node` compares.
+std::vector<Node> RerankAspects(Node node);
+
+// Re-scores and re-sorts the first `pool` of *hits (see above) against the
+// query's features `query` (all nodes, from ComputeFeatures).
+Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& query, Node node,
+                  size_t pool, std::vector<QueryHit>* hits);
+
+}  // namespace motiondb::query

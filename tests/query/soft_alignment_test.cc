@@ -1,0 +1,78 @@
+// SoftAligner / PatternAffinity: graded similarity through the distances of
+// pattern representatives (engine/query/soft_alignment.h).
+#include "engine/query/soft_alignment.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace motiondb::query {
+namespace {
+
+// Patterns 0 and 1 are near (0.1 apart), 2 is far from both; diameter 1.
+pattern::PatternLibrary Library() {
+  pattern::PatternLibrary lib(2);
+  for (const auto& [x, y] : {std::pair{0.0f, 0.0f}, {0.1f, 0.0f}, {5.0f, 5.0f}}) {
+    pattern::Pattern p;
+    p.representative = Eigen::Vector2f(x, y);
+    EXPECT_TRUE(lib.Add(p).ok());
+  }
+  return lib;
+}
+
+struct List {
+  std::vector<Symbol> symbols;
+  std::vector<FrameRange> ranges;
+  List(std::vector<Symbol> s, uint32_t frames_each = 10) : symbols(std::move(s)) {
+    for (size_t i = 0; i < symbols.size(); ++i)
+      ranges.push_back({uint32_t(i) * frames_each, uint32_t(i + 1) * frames_each});
+  }
+  PatternListView view() const { return {symbols, ranges}; }
+};
+
+float Score(const List& q, const List& s) {
+  const pattern::PatternLibrary lib = Library();
+  PatternAffinity affinity(lib, 1.0f, q.symbols);
+  return SoftAligner(q.view()).Score(s.view(), affinity);
+}
+
+TEST(PatternAffinity, IsAGaussianOfTheRepresentativeDistance) {
+  const pattern::PatternLibrary lib = Library();
+  const std::vector<Symbol> q = {0, 2};
+  PatternAffinity a(lib, 1.0f, q);
+  EXPECT_FLOAT_EQ(a.Of(0, 0), 1.0f);
+  EXPECT_NEAR(a.Of(0, 1), std::exp(-0.01f), 1e-6f);
+  EXPECT_NEAR(a.Of(1, 0), std::exp(-50.0f), 1e-20f);
+  EXPECT_EQ(a.Of(0, 7), 0.0f);  // not in the library
+  EXPECT_EQ(a.library_size(), 3u);
+}
+
+TEST(SoftAligner, ContainedQueryScoresOneAndUnrelatedNearZero) {
+  EXPECT_FLOAT_EQ(Score(List({0, 2}), List({2, 0, 2, 1})), 1.0f);
+  EXPECT_LT(Score(List({0, 0}), List({2, 2})), 1e-6f);
+}
+
+TEST(SoftAligner, NearPatternsCountAlmostFully) {
+  // Exact symbols differ (KMP would score 0), the representatives are 0.1 apart.
+  EXPECT_NEAR(Score(List({0, 0}), List({1, 1})), std::exp(-0.01f), 1e-5f);
+}
+
+TEST(SoftAligner, KeepsTheQueryOrder) {
+  // "0 then 2" against "2 then 0": only one of the two can be matched in order.
+  EXPECT_NEAR(Score(List({0, 2}), List({2, 0})), 0.5f, 1e-5f);
+}
+
+TEST(SoftAligner, WeighsSymbolsByTheirFrames) {
+  List q({0, 2});
+  q.ranges = {{0, 30}, {30, 40}};  // 30 frames of pattern 0, 10 of pattern 2
+  EXPECT_NEAR(Score(q, List({0})), 0.75f, 1e-5f);
+  EXPECT_NEAR(Score(q, List({2})), 0.25f, 1e-5f);
+}
+
+TEST(SoftAligner, EmptyStringsScoreZero) {
+  EXPECT_EQ(Score(List({}), List({0})), 0.0f);
+  EXPECT_EQ(Score(List({0}), List({})), 0.0f);
+}
+
+}  // namespace
+}  // namespace motiondb::query
