@@ -1,6 +1,7 @@
 #include "engine/features/features.h"
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "engine/features/body_points.h"
@@ -16,10 +17,23 @@ constexpr std::array<int, kLeafCount> kLeafDirections = {2, 2, 2, 2, 2, 2, 1, 2,
 
 size_t LeafIndex(Node leaf) { return static_cast<size_t>(static_cast<int>(leaf) - kFirstLeaf); }
 
+// Slower than one frame per second a capture cannot show human movement, whose
+// primitives last 0.25-2 s (segment.h): such a frame time is a broken file, and
+// accepting it would let a few source frames stand for hours of analysis
+// frames (a frame time of 1e30 s for more than 2^32 of them). The bound is
+// generous: real captures run at 24-240 fps.
+constexpr double kMaxFrameTime = 1.0;  // seconds
+
 Status ValidateMotion(const Motion& motion) {
-  if (!std::isfinite(motion.frame_time) || !(motion.frame_time > 0))
-    return Status::InvalidArgument("features: frame time must be positive, got " +
+  if (!std::isfinite(motion.frame_time) || !(motion.frame_time > 0) || motion.frame_time > kMaxFrameTime)
+    return Status::InvalidArgument("features: frame time must be in (0, 1] s, got " +
                                    std::to_string(motion.frame_time));
+  // AnalysisFrameCount's uint32 result: at most 30 analysis frames per source
+  // frame, so only inputs near 2^32 / 30 frames come close.
+  if (motion.frame_count > 0 &&
+      static_cast<double>(motion.frame_count - 1) * motion.frame_time * kAnalysisFps >= double{UINT32_MAX})
+    return Status::InvalidArgument("features: " + std::to_string(motion.frame_count) +
+                                   " frames are more than 2^32 analysis frames");
   const size_t expected = static_cast<size_t>(motion.frame_count) * motion.channel_count();
   if (motion.values.size() != expected)
     return Status::InvalidArgument("features: motion has " + std::to_string(motion.values.size()) +

@@ -55,8 +55,9 @@
 // at the analysis rate. SourceFrame() maps analysis frames back.
 //
 // Failure: ComputeFeatures returns InvalidArgument for a motion whose values do
-// not match its skeleton, a bad frame time, a BodyMap whose landmarks do not fit
-// the skeleton, or zero-length limbs; *out is then left unspecified.
+// not match its skeleton, a frame time outside (0, 1] s, a BodyMap whose
+// landmarks do not fit the skeleton, or zero-length limbs; *out is then left
+// unspecified.
 // Thread safety: plain values and a pure function.
 #pragma once
 

@@ -214,6 +214,18 @@ TEST(FeaturesTest, RefusesBadInput) {
   no_time.frame_time = 0;
   EXPECT_TRUE(ComputeFeatures(no_time, rig.map, &f).IsInvalidArgument());
 
+  // Found by fuzz/query_fuzz: a frame time of 1e30 s overflowed the analysis
+  // frame count (undefined behaviour), and any frame time of hours asked a few
+  // frames to become millions of analysis frames.
+  for (double slow : {1.5, 3600.0, 1e30}) {
+    Motion too_slow = good;
+    too_slow.frame_time = slow;
+    EXPECT_TRUE(ComputeFeatures(too_slow, rig.map, &f).IsInvalidArgument()) << slow;
+  }
+  Motion one_fps = good;
+  one_fps.frame_time = 1.0;
+  EXPECT_TRUE(ComputeFeatures(one_fps, rig.map, &f).ok());
+
   body::BodyMap bad_map = rig.map;
   bad_map.landmarks[static_cast<size_t>(body::Landmark::kLeftForearm)] = 999;
   EXPECT_TRUE(ComputeFeatures(good, bad_map, &f).IsInvalidArgument());

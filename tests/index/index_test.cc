@@ -3,6 +3,9 @@
 // corrupted posting.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
+
 #include "engine/index/index_records.h"
 #include "engine/store/lmdb_env.h"
 #include "format/keys.h"
@@ -190,6 +193,62 @@ TEST(Query, FindsItselfAndItsClassAndPartsFindTheirAction) {
   ASSERT_FALSE(hits.empty());
   EXPECT_EQ(hits[0].id, list[1].id);
   EXPECT_NEAR(hits[0].dtw_cost, 0.0f, 1e-4f);
+
+  // Only the pool is re-ranked: sorted by DTW cost, ranges inside the hit;
+  // the hits after it keep their KMP order and have no DTW cost.
+  q.rerank_pool = 4;
+  q.top_k = 10;
+  q.node = Node::kRightArmChain;
+  ASSERT_TRUE(db->QueryStored(list[2].id, 0, UINT32_MAX, q, &hits, &stats).ok());
+  ASSERT_GT(hits.size(), q.rerank_pool);
+  for (size_t i = 0; i < hits.size(); ++i) {
+    SequenceInfo info;
+    ASSERT_TRUE(db->Find(std::to_string(hits[i].id), &info).ok());
+    EXPECT_LT(hits[i].begin, hits[i].end);
+    EXPECT_LE(hits[i].end, info.frame_count);
+    if (i < q.rerank_pool) {
+      EXPECT_TRUE(std::isfinite(hits[i].dtw_cost)) << i;
+      if (i > 0) {
+        EXPECT_LE(hits[i - 1].dtw_cost, hits[i].dtw_cost);
+      }
+    } else {
+      EXPECT_TRUE(std::isnan(hits[i].dtw_cost)) << i;
+      if (i > q.rerank_pool) {
+        EXPECT_GE(hits[i - 1].score, hits[i].score);
+      }
+    }
+  }
+}
+
+// Found by fuzz/query_fuzz: a node byte past the last node indexed the
+// query's node arrays out of bounds; it must be refused like any bad option.
+TEST(Query, RefusesOutOfRangeOptions) {
+  TempDir dir;
+  auto db = Open(dir.path() / "db");
+  IngestRange(*db, 0, 4);
+  IndexBuildReport report;
+  ASSERT_TRUE(db->BuildIndex({}, &report).ok());
+  std::vector<SequenceInfo> list;
+  ASSERT_TRUE(db->List(&list).ok());
+  std::vector<QueryHit> hits;
+  for (int node : {kNodeCount, 255}) {
+    QueryOptions q;
+    q.node = static_cast<Node>(node);
+    EXPECT_TRUE(db->QueryStored(list[0].id, 0, UINT32_MAX, q, &hits).IsInvalidArgument()) << node;
+    synth::SynthSequence s = synth::Generate(0, Small());
+    EXPECT_TRUE(db->Query(s.motion, q, &hits).IsInvalidArgument()) << node;
+  }
+  QueryOptions q;
+  q.alpha = std::nanf("");
+  EXPECT_TRUE(db->QueryStored(list[0].id, 0, UINT32_MAX, q, &hits).IsInvalidArgument());
+  q = QueryOptions();
+  q.top_k = 0;
+  EXPECT_TRUE(db->QueryStored(list[0].id, 0, UINT32_MAX, q, &hits).IsInvalidArgument());
+  // The largest sizes are limits, not allocations.
+  q = QueryOptions();
+  q.top_k = q.rerank_pool = q.max_candidates = SIZE_MAX;
+  ASSERT_TRUE(db->QueryStored(list[0].id, 0, UINT32_MAX, q, &hits).ok());
+  EXPECT_LE(hits.size(), list.size());
 }
 
 }  // namespace
