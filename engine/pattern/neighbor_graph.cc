@@ -47,4 +47,43 @@ NeighborGraph::NeighborGraph(const PointSet& points, float radius2, int threads)
   }
 }
 
+std::vector<uint32_t> CoreNumbers(const NeighborGraph& graph) {
+  const uint32_t n = graph.size();
+  std::vector<uint32_t> degree(n);
+  uint32_t max_degree = 0;
+  for (uint32_t p = 0; p < n; ++p) {
+    degree[p] = static_cast<uint32_t>(graph.neighbors(p).size());
+    max_degree = std::max(max_degree, degree[p]);
+  }
+  // Vertices sorted by degree (bucket sort); start[d] is where degree d begins.
+  std::vector<uint32_t> start(size_t{max_degree} + 2, 0);
+  for (uint32_t p = 0; p < n; ++p) ++start[degree[p] + 1];
+  for (uint32_t d = 0; d <= max_degree; ++d) start[d + 1] += start[d];
+  std::vector<uint32_t> order(n), position(n);
+  {
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (uint32_t p = 0; p < n; ++p) {
+      position[p] = fill[degree[p]]++;
+      order[position[p]] = p;
+    }
+  }
+  // Peel in order of current degree; a neighbour of higher degree moves down
+  // one bucket by swapping with the first vertex of its bucket.
+  for (uint32_t i = 0; i < n; ++i) {
+    const uint32_t p = order[i];
+    for (uint32_t q : graph.neighbors(p)) {
+      if (degree[q] <= degree[p]) continue;
+      const uint32_t dq = degree[q];
+      const uint32_t first = order[start[dq]];
+      if (first != q) {
+        std::swap(order[position[q]], order[start[dq]]);
+        std::swap(position[q], position[first]);
+      }
+      ++start[dq];
+      --degree[q];
+    }
+  }
+  return degree;  // peeled degrees are the core numbers
+}
+
 }  // namespace motiondb::pattern

@@ -38,4 +38,11 @@ class NeighborGraph {
   std::vector<float> distance2_;
 };
 
+// The core number of every vertex (the largest k such that the vertex lies in
+// a subgraph where every vertex has >= k neighbours), by Batagelj and
+// Zaversnik's O(V + E) peeling. A clique through p lies in such a subgraph with
+// k = its size - 1, so core + 1 bounds the clique; and a subgraph's core numbers
+// never exceed the graph's, so the bound holds as points are removed.
+std::vector<uint32_t> CoreNumbers(const NeighborGraph& graph);
+
 }  // namespace motiondb::pattern

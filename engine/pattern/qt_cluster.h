@@ -43,8 +43,10 @@ struct Cluster {
 // What the fast implementation did, for benchmarks and tuning.
 struct QtStats {
   uint64_t edges = 0;             // directed pairs within max_diameter
-  uint64_t evaluations = 0;       // candidates grown exactly
-  uint64_t invalidations = 0;     // exact candidates that lost a member
+  uint64_t evaluations = 0;       // growths run to a complete candidate
+  uint64_t abandoned = 0;         // growths stopped early (could not win yet)
+  uint64_t growth_steps = 0;      // greedy picks over all growths
+  uint64_t invalidations = 0;     // stored growths reset because a member was taken
   double graph_seconds = 0.0;     // building the threshold graph
   double cluster_seconds = 0.0;   // the heap loop and medoids
 };

@@ -1,101 +1,48 @@
 // Fast QT clustering with the exact result of the plain rule (qt_cluster.h).
 //
-// Three facts make it fast without changing the answer:
+// Each round's winner is the candidate with the largest key (size, then lowest
+// seed) over the pool. The driver proves which one it is while growing as
+// little as it can. Why each piece keeps the answer exact:
 //  1. A candidate seeded at p lies inside p's radius-max_diameter neighbourhood
-//     and all its pairs are edges of the threshold graph (neighbor_graph.h), so
-//     growing a candidate is set intersection over sorted edge lists.
-//  2. The remaining neighbourhood size + 1 bounds a candidate's size from above
-//     and only shrinks. Candidates sit in a max-heap keyed by (size, -seed) that
-//     holds either such a bound or the exact size; a bound that reaches the top
-//     is made exact, and an exact entry at the top is the true winner, since
-//     every other entry's true key is no larger than its heap key.
-//  3. Removing a point the greedy growth never picked leaves the growth
-//     unchanged (it was never the arg-min, so every step picks the same point).
-//     So an exact candidate stays valid until one of its own members is taken;
-//     only then is it put back as a bound. (Its size may then grow or shrink:
-//     greedy growth is not monotone, which is why a bound, not the old size, goes
-//     back into the heap.)
-// Bounds at the top of the heap are made exact in batches across threads; each
-// is a pure function of the pool, so the batch size changes work, not results.
+//     and is a clique of the threshold graph (neighbor_graph.h): every pair is
+//     an edge. So growing uses edge lists only.
+//  2. Upper bounds on a seed's candidate size: its remaining neighbours + 1, its
+//     core number + 1 (CoreNumbers: a clique of size k sits in a (k-1)-core, and
+//     removing points never raises a core number, so the first ones stay valid),
+//     and members + alive of a partial growth (qt_growth.h), which stays valid
+//     as unpicked points leave (each leaving alive point is counted off).
+//  3. Candidates sit in a max-heap keyed by (bound or exact size, -seed). An
+//     exact entry at the top is the true winner: every other entry's true key is
+//     no larger than its heap key. Stale entries (seed taken, or its state reset)
+//     are skipped; an entry whose bound has fallen since is pushed back lower.
+//  4. A bound at the top is grown only until its bound can no longer beat the
+//     best exact candidate known (a second lazy heap of exact entries): then it
+//     cannot win this round, and it goes back with the tighter bound, its state
+//     kept. Later it resumes where it stopped (qt_growth.h: removing unpicked
+//     points leaves the growth so far unchanged), so no step is done twice while
+//     the state holds.
+//  5. Removing a point the growth never picked leaves it unchanged, so a state
+//     (complete or partial) is reset only when one of its own members is taken.
+//     (A reset candidate may then grow or shrink: greedy growth is not monotone,
+//     which is why the general bounds, not the old size, go back into the heap.)
+// Bounds at the top of the heap are grown in batches across threads against the
+// best exact key known before the batch. Every bound is valid and every exact
+// size is exact whatever the batch, so the thread count changes the work done,
+// never the clusters.
 #include <algorithm>
 #include <chrono>
 #include <queue>
 #include <thread>
 
 #include "engine/pattern/neighbor_graph.h"
+#include "engine/pattern/qt_growth.h"
 #include "engine/pattern/qt_internal.h"
 
 namespace motiondb::pattern {
 namespace {
 
-struct Alive {
-  uint32_t point;
-  float key;  // largest squared distance to a member so far
-};
-
-// Per-thread scratch of GrowCandidate: the alive list and a stamped copy of
-// the newest member's edges (so each alive point finds its edge in O(1)).
-struct GrowScratch {
-  std::vector<Alive> alive;
-  std::vector<uint32_t> stamp;
-  std::vector<float> edge_d2;
-  uint32_t clock = 0;
-};
-
-// Grows the candidate of `seed` over the points with pool[p] != 0 into
-// *members (ascending).
-void GrowCandidate(const NeighborGraph& graph, const std::vector<char>& pool, uint32_t seed,
-                   GrowScratch* scratch, std::vector<uint32_t>* members) {
-  std::vector<Alive>& alive = scratch->alive;
-  if (scratch->stamp.size() != pool.size()) {
-    scratch->stamp.assign(pool.size(), 0);
-    scratch->edge_d2.assign(pool.size(), 0.0f);
-    scratch->clock = 0;
-  }
-  alive.clear();
-  {
-    const auto nb = graph.neighbors(seed);
-    const auto d2 = graph.squared_distances(seed);
-    for (size_t i = 0; i < nb.size(); ++i) {
-      if (pool[nb[i]]) alive.push_back({nb[i], d2[i]});
-    }
-  }
-  members->assign(1, seed);
-  // Index in alive of the arg-min (key, point); alive is sorted by point, so a
-  // strict `<` keeps the lowest index among equal keys.
-  size_t best = 0;
-  for (size_t i = 1; i < alive.size(); ++i) {
-    if (alive[i].key < alive[best].key) best = i;
-  }
-  while (!alive.empty()) {
-    const uint32_t m = alive[best].point;
-    members->push_back(m);
-    if (++scratch->clock == 0) {  // wrapped: clear the stamps once
-      std::fill(scratch->stamp.begin(), scratch->stamp.end(), 0);
-      scratch->clock = 1;
-    }
-    const uint32_t now = scratch->clock;
-    const auto nb = graph.neighbors(m);
-    const auto d2 = graph.squared_distances(m);
-    for (size_t j = 0; j < nb.size(); ++j) {
-      scratch->stamp[nb[j]] = now;
-      scratch->edge_d2[nb[j]] = d2[j];
-    }
-    // Keep the alive points adjacent to m (the others are farther than
-    // max_diameter from it), raising their keys; find the next arg-min on the way.
-    size_t out = 0, next = 0;
-    for (size_t i = 0; i < alive.size(); ++i) {
-      const uint32_t q = alive[i].point;
-      if (i == best || scratch->stamp[q] != now) continue;
-      const Alive kept{q, std::max(alive[i].key, scratch->edge_d2[q])};
-      if (out > 0 && kept.key < alive[next].key) next = out;
-      alive[out++] = kept;
-    }
-    alive.resize(out);
-    best = next;
-  }
-  std::sort(members->begin(), members->end());
-}
+using internal::QtGrowth;
+using internal::QtKey;
 
 struct Entry {
   uint32_t size;     // exact size or an upper bound
@@ -108,13 +55,16 @@ struct Entry {
 
 class FastQt {
  public:
-  FastQt(const PointSet& points, const NeighborGraph& graph, int threads, QtStats* stats)
+  FastQt(const PointSet& points, const NeighborGraph& graph, float threshold2, int threads,
+         QtStats* stats)
       : points_(points), graph_(graph), threads_(threads), stats_(stats), n_(points.size()),
-        pool_(n_, 1), bound_(n_), version_(n_, 0), path_(n_, 0), candidate_(n_),
-        scratch_(threads) {
+        pool_(n_, 1), neighbour_bound_(n_), core_bound_(CoreNumbers(graph)), version_(n_, 0),
+        growth_(n_), scratch_(threads),
+        context_{&points_, &graph_, &pool_, threshold2} {
     for (uint32_t p = 0; p < n_; ++p) {
-      bound_[p] = static_cast<uint32_t>(graph.neighbors(p).size()) + 1;
-      heap_.push({bound_[p], p, 0, false});
+      neighbour_bound_[p] = static_cast<uint32_t>(graph.neighbors(p).size()) + 1;
+      ++core_bound_[p];
+      heap_.push({Bound(p), p, 0, false});
     }
   }
 
@@ -126,10 +76,10 @@ class FastQt {
       heap_.pop();
       if (Stale(top)) continue;
       if (top.exact) {
-        remaining -= static_cast<uint32_t>(candidate_[top.seed].size());
+        remaining -= static_cast<uint32_t>(growth_[top.seed].members.size());
         out.push_back(Take(top.seed));
-      } else if (bound_[top.seed] < top.size) {
-        heap_.push({bound_[top.seed], top.seed, top.version, false});
+      } else if (Bound(top.seed) < top.size) {
+        heap_.push({Bound(top.seed), top.seed, top.version, false});
       } else {
         Evaluate(CollectBatch(top));
       }
@@ -139,6 +89,20 @@ class FastQt {
 
  private:
   bool Stale(const Entry& e) const { return !pool_[e.seed] || e.version != version_[e.seed]; }
+
+  // The tightest upper bound known on p's candidate size (its exact size once
+  // its growth is complete).
+  uint32_t Bound(uint32_t p) const {
+    const uint32_t general = std::min(neighbour_bound_[p], core_bound_[p]);
+    return growth_[p].started() ? std::min(general, growth_[p].bound()) : general;
+  }
+
+  // The key of the best exact candidate in the pool (size 0 when none).
+  QtKey BestExact() {
+    while (!exact_.empty() && Stale(exact_.top())) exact_.pop();
+    if (exact_.empty()) return {};
+    return {exact_.top().size, exact_.top().seed};
+  }
 
   // `first` and the next current bounds at the top of the heap, up to a batch
   // that keeps every thread busy.
@@ -152,8 +116,8 @@ class FastQt {
       if (!Stale(e) && e.exact) break;
       heap_.pop();
       if (Stale(e)) continue;
-      if (bound_[e.seed] < e.size) {
-        heap_.push({bound_[e.seed], e.seed, e.version, false});
+      if (Bound(e.seed) < e.size) {
+        heap_.push({Bound(e.seed), e.seed, e.version, false});
       } else {
         batch.push_back(e.seed);
       }
@@ -161,11 +125,14 @@ class FastQt {
     return batch;
   }
 
-  // Grows the candidates of `batch` (in parallel) and queues them as exact.
+  // Grows the candidates of `batch` (in parallel) until each is complete or
+  // cannot beat the best exact candidate, and queues them again.
   void Evaluate(const std::vector<uint32_t>& batch) {
+    const QtKey beat = BestExact();
+    std::vector<uint64_t> steps(batch.size(), 0);
     auto work = [&](size_t t, size_t stride) {
       for (size_t i = t; i < batch.size(); i += stride) {
-        GrowCandidate(graph_, pool_, batch[i], &scratch_[t], &candidate_[batch[i]]);
+        steps[i] = internal::Grow(context_, batch[i], beat, &scratch_[t], &growth_[batch[i]]);
       }
     };
     const size_t workers = std::min<size_t>(threads_, batch.size());
@@ -173,52 +140,66 @@ class FastQt {
     for (size_t t = 1; t < workers; ++t) threads.emplace_back(work, t, workers);
     work(0, workers);
     for (std::thread& th : threads) th.join();
-    stats_->evaluations += batch.size();
-    for (uint32_t s : batch) {
-      path_[s] = 1;
-      heap_.push({static_cast<uint32_t>(candidate_[s].size()), s, version_[s], true});
+    for (size_t i = 0; i < batch.size(); ++i) {
+      const uint32_t s = batch[i];
+      stats_->growth_steps += steps[i];
+      const bool complete = growth_[s].complete();
+      ++(complete ? stats_->evaluations : stats_->abandoned);
+      const Entry entry{Bound(s), s, version_[s], complete};
+      heap_.push(entry);
+      if (complete) exact_.push(entry);
     }
   }
 
   // Emits the candidate of `seed` and takes its points out of the pool.
   Cluster Take(uint32_t seed) {
     Cluster cluster;
-    cluster.members = std::move(candidate_[seed]);
+    cluster.members = std::move(growth_[seed].members);
     for (uint32_t x : cluster.members) pool_[x] = 0;
-    std::vector<uint32_t> invalidated;
+    std::vector<uint32_t> reset;
     for (uint32_t x : cluster.members) {
-      std::vector<uint32_t>().swap(candidate_[x]);
+      growth_[x].Reset();
       for (uint32_t p : graph_.neighbors(x)) {
         if (!pool_[p]) continue;
-        --bound_[p];
-        // A grown candidate that loses a member no longer holds:
-        // back to the neighbourhood bound.
-        if (path_[p] && std::binary_search(candidate_[p].begin(), candidate_[p].end(), x)) {
-          path_[p] = 0;
+        --neighbour_bound_[p];
+        QtGrowth& g = growth_[p];
+        if (!g.started()) continue;
+        if (std::binary_search(g.members.begin(), g.members.end(), x)) {
+          // A growth that picked x no longer holds: back to the general bounds.
+          g.Reset();
           ++version_[p];
           ++stats_->invalidations;
-          std::vector<uint32_t>().swap(candidate_[p]);
-          invalidated.push_back(p);
+          reset.push_back(p);
+        } else if (std::binary_search(g.alive.begin(), g.alive.end(), x,
+                                      [](const auto& a, const auto& b) {
+                                        return Point(a) < Point(b);
+                                      })) {
+          --g.alive_in_pool;  // an unpicked point left: the growth so far holds
         }
       }
     }
-    for (uint32_t p : invalidated) heap_.push({bound_[p], p, version_[p], false});
+    for (uint32_t p : reset) heap_.push({Bound(p), p, version_[p], false});
     internal::SetMedoid(points_, &cluster);
     return cluster;
   }
+
+  static uint32_t Point(uint32_t p) { return p; }
+  static uint32_t Point(const internal::AlivePoint& a) { return a.point; }
 
   const PointSet& points_;
   const NeighborGraph& graph_;
   const int threads_;
   QtStats* stats_;
   const uint32_t n_;
-  std::vector<char> pool_;         // 1 while a point is not yet in a cluster
-  std::vector<uint32_t> bound_;    // remaining neighbours + 1
-  std::vector<uint32_t> version_;  // bumped when a seed's candidate dies
-  std::vector<char> path_;         // candidate_[p] holds p's current candidate
-  std::vector<std::vector<uint32_t>> candidate_;
-  std::vector<GrowScratch> scratch_;  // one per worker
-  std::priority_queue<Entry> heap_;
+  std::vector<char> pool_;                // 1 while a point is not yet in a cluster
+  std::vector<uint32_t> neighbour_bound_;  // remaining neighbours + 1
+  std::vector<uint32_t> core_bound_;       // core number in the full graph + 1
+  std::vector<uint32_t> version_;          // bumped when a seed's growth is reset
+  std::vector<QtGrowth> growth_;           // each seed's stored growth
+  std::vector<internal::GrowScratch> scratch_;  // one per worker
+  internal::GrowContext context_;
+  std::priority_queue<Entry> heap_;        // every seed in the pool, bound or exact
+  std::priority_queue<Entry> exact_;       // the exact candidates
 };
 
 }  // namespace
@@ -229,10 +210,11 @@ Status QtCluster(const Eigen::MatrixXf& matrix, float max_diameter,
   const PointSet points(matrix);
   const int threads = internal::ThreadCount(options);
   const auto start = std::chrono::steady_clock::now();
-  const NeighborGraph graph(points, internal::SquaredThreshold(max_diameter), threads);
+  const float threshold2 = internal::SquaredThreshold(max_diameter);
+  const NeighborGraph graph(points, threshold2, threads);
   const auto graph_done = std::chrono::steady_clock::now();
   QtStats stats;
-  *clusters = FastQt(points, graph, threads, &stats).Run();
+  *clusters = FastQt(points, graph, threshold2, threads, &stats).Run();
   if (options.stats != nullptr) {
     stats.edges = graph.edge_count();
     stats.graph_seconds = std::chrono::duration<double>(graph_done - start).count();

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "engine/pattern/neighbor_graph.h"
 #include "engine/pattern/point_set.h"
 #include "engine/pattern/qt_cluster.h"
 #include "engine/pattern/synthetic.h"
@@ -159,6 +160,84 @@ TEST(QtClusterTest, FastEqualsBruteForceOnRandomInputs) {
       options.threads = threads;
       ASSERT_TRUE(QtCluster(m, threshold, &got, options).ok());
       ExpectSameClusters(want, got, context + " threads " + std::to_string(threads));
+    }
+  }
+}
+
+// Dense blobs, where most seeds have nearly the winner's size and growths are
+// abandoned, resumed and reset: a few tight Gaussian blobs (some points
+// duplicated, some coordinates rounded to make ties), threshold near a blob's
+// diameter.
+TEST(QtClusterTest, FastEqualsBruteForceOnDenseBlobs) {
+  uint64_t abandoned = 0, invalidations = 0;
+  for (uint64_t seed = 0; seed < 40; ++seed) {
+    std::mt19937_64 rng(1000 + seed);
+    std::normal_distribution<double> normal;
+    const int dim = 1 + int(rng() % 6);
+    const int n = 60 + int(rng() % 120);
+    const int blobs = 1 + int(rng() % 3);
+    Eigen::MatrixXf centres(blobs, dim);
+    for (int b = 0; b < blobs; ++b)
+      for (int d = 0; d < dim; ++d) centres(b, d) = float(3.0 * normal(rng));
+    Eigen::MatrixXf m(n, dim);
+    for (int i = 0; i < n; ++i) {
+      if (i > 0 && rng() % 8 == 0) {
+        m.row(i) = m.row(int(rng() % i));  // a duplicate
+        continue;
+      }
+      for (int d = 0; d < dim; ++d) {
+        float v = centres(i % blobs, d) +
+                  float(0.5 * normal(rng));
+        if (seed % 2) v = std::round(v * 4.0f) / 4.0f;  // a grid: equal distances
+        m(i, d) = v;
+      }
+    }
+    const float threshold = 0.8f + 0.1f * float(rng() % 12) * std::sqrt(float(dim));
+    const std::string context = "dense seed " + std::to_string(seed) + " n " +
+                                std::to_string(n) + " dim " + std::to_string(dim);
+    std::vector<Cluster> want, got;
+    ASSERT_TRUE(QtClusterBruteForce(m, threshold, &want).ok());
+    ExpectQtInvariants(m, want, threshold);
+    for (int threads : {1, 2, 4}) {
+      QtOptions options;
+      options.threads = threads;
+      QtStats stats;
+      options.stats = &stats;
+      ASSERT_TRUE(QtCluster(m, threshold, &got, options).ok());
+      ExpectSameClusters(want, got, context + " threads " + std::to_string(threads));
+      abandoned += stats.abandoned;
+      invalidations += stats.invalidations;
+    }
+  }
+  // The cases reach the paths they are meant to test.
+  EXPECT_GT(abandoned, 0u);
+  EXPECT_GT(invalidations, 0u);
+}
+
+// Core numbers by peeling against the definition, checked on random graphs:
+// core(p) >= k iff p survives repeatedly deleting vertices of degree < k.
+TEST(NeighborGraphTest, CoreNumbersMatchRepeatedPeeling) {
+  for (uint64_t seed = 0; seed < 20; ++seed) {
+    std::mt19937_64 rng(seed);
+    const int n = 1 + int(rng() % 80);
+    Eigen::MatrixXf m(n, 2);
+    for (int i = 0; i < n; ++i) m(i, 0) = float(rng() % 20), m(i, 1) = float(rng() % 20);
+    const PointSet points(m);
+    const NeighborGraph graph(points, 9.0f, 1);
+    const std::vector<uint32_t> core = CoreNumbers(graph);
+    ASSERT_EQ(core.size(), size_t(n));
+    for (uint32_t k = 0; k <= uint32_t(n); ++k) {
+      std::vector<char> in(n, 1);
+      for (bool changed = true; changed;) {
+        changed = false;
+        for (int p = 0; p < n; ++p) {
+          if (!in[p]) continue;
+          uint32_t degree = 0;
+          for (uint32_t q : graph.neighbors(p)) degree += in[q];
+          if (degree < k) in[p] = 0, changed = true;
+        }
+      }
+      for (int p = 0; p < n; ++p) EXPECT_EQ(core[p] >= k, bool(in[p])) << seed << " " << p;
     }
   }
 }

@@ -1,10 +1,15 @@
 // qt_bench: wall time and peak memory of QT clustering on synthetic descriptors
 // shaped like motion segments (a few hundred clusters of varied sizes, low
 // intrinsic dimension, 5 % outliers), fast QtCluster against the plain rule
-// where the plain rule finishes. Each measurement runs in a forked child so that
-// its peak RSS is its own. Prints a table; not run by ctest.
+// where the plain rule finishes (the checksum of both clusterings must match).
+// Each measurement runs in a forked child so that its peak RSS is its own.
+// Prints a table with wall and CPU time, peak RSS, the threshold graph's edges
+// and the growths run (complete / abandoned early) and their greedy steps.
+// --points clusters a raw little-endian float32 row-major file instead (e.g.
+// real segment descriptors dumped from an index build). Not run by ctest.
 //
-//   qt_bench [--threads N] [--brute-max N] [--quick]
+//   qt_bench [--threads N] [--brute-max N] [--quick] [--max-n N]
+//   qt_bench --points FILE --dim D --diameter X [--threads N] [--brute-max N]
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,6 +20,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "engine/pattern/qt_cluster.h"
@@ -29,6 +35,8 @@ struct Row {
   uint32_t n;
   int dim;
   int clusters;
+  std::string file;  // when set: the points come from this raw float32 file
+  float diameter = 0;
 };
 
 struct Result {
@@ -37,6 +45,7 @@ struct Result {
   long peak_rss_kb = 0;
   uint64_t clusters = 0;
   uint64_t checksum = 0;  // of the clustering, to compare fast and plain
+  motiondb::pattern::QtStats stats;
 };
 
 SyntheticSpec SpecFor(const Row& row) {
@@ -66,6 +75,32 @@ uint64_t Checksum(const std::vector<Cluster>& clusters) {
   return h;
 }
 
+Eigen::MatrixXf ReadPoints(const Row& row) {
+  std::vector<float> raw;
+  if (FILE* f = std::fopen(row.file.c_str(), "rb")) {
+    float buffer[4096];
+    size_t got;
+    while ((got = std::fread(buffer, sizeof(float), 4096, f)) > 0) {
+      raw.insert(raw.end(), buffer, buffer + got);
+    }
+    std::fclose(f);
+  }
+  const Eigen::Index rows = Eigen::Index(raw.size()) / row.dim;
+  Eigen::MatrixXf points(rows, row.dim);
+  for (Eigen::Index r = 0; r < rows; ++r)
+    for (int c = 0; c < row.dim; ++c) points(r, c) = raw[size_t(r) * row.dim + c];
+  return points;
+}
+
+Eigen::MatrixXf PointsFor(const Row& row) {
+  if (!row.file.empty()) return ReadPoints(row);
+  return motiondb::pattern::MakeSyntheticClusters(SpecFor(row)).points;
+}
+
+float DiameterFor(const Row& row) {
+  return row.file.empty() ? ThresholdFor(SpecFor(row)) : row.diameter;
+}
+
 // Runs one clustering in a child process; the child reports through a pipe.
 Result Measure(const Row& row, bool brute, int threads) {
   int fds[2];
@@ -73,16 +108,16 @@ Result Measure(const Row& row, bool brute, int threads) {
   const pid_t pid = fork();
   if (pid == 0) {
     close(fds[0]);
-    const SyntheticSpec spec = SpecFor(row);
-    const Eigen::MatrixXf points = motiondb::pattern::MakeSyntheticClusters(spec).points;
+    const Eigen::MatrixXf points = PointsFor(row);
     std::vector<Cluster> clusters;
+    Result r;
     motiondb::pattern::QtOptions options;
     options.threads = threads;
+    options.stats = &r.stats;
     const auto start = std::chrono::steady_clock::now();
     const motiondb::Status s =
-        brute ? motiondb::pattern::QtClusterBruteForce(points, ThresholdFor(spec), &clusters)
-              : motiondb::pattern::QtCluster(points, ThresholdFor(spec), &clusters, options);
-    Result r;
+        brute ? motiondb::pattern::QtClusterBruteForce(points, DiameterFor(row), &clusters)
+              : motiondb::pattern::QtCluster(points, DiameterFor(row), &clusters, options);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!s.ok()) r.seconds = -1;
     r.clusters = clusters.size();
@@ -103,40 +138,64 @@ Result Measure(const Row& row, bool brute, int threads) {
   return r;
 }
 
+void Print(const Row& row, const Result& r, const char* method, const char* same) {
+  std::printf("%8u %4d %9.3f %9llu %9.3f %9.3f %9.1f %11llu %9llu %9llu %12llu %8.2f %6s %s\n", row.n,
+              row.dim, DiameterFor(row), (unsigned long long)r.clusters, r.seconds,
+              r.cpu_seconds, r.peak_rss_kb / 1024.0, (unsigned long long)r.stats.edges,
+              (unsigned long long)r.stats.evaluations, (unsigned long long)r.stats.abandoned,
+              (unsigned long long)r.stats.growth_steps, r.stats.graph_seconds, method, same);
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int threads = 2;
-  uint32_t brute_max = 2000;
+  uint32_t brute_max = 2000, max_n = 300000;
   bool quick = false;
+  Row file_row{0, 0, 0, "", 0.0f};
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--brute-max") && i + 1 < argc) brute_max = std::atoi(argv[++i]);
+    auto next = [&] { return i + 1 < argc ? argv[++i] : (char*)"0"; };
+    if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--brute-max")) brute_max = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--max-n")) max_n = std::atoi(next());
     else if (!std::strcmp(argv[i], "--quick")) quick = true;
+    else if (!std::strcmp(argv[i], "--points")) file_row.file = next();
+    else if (!std::strcmp(argv[i], "--dim")) file_row.dim = std::atoi(next());
+    else if (!std::strcmp(argv[i], "--diameter")) file_row.diameter = float(std::atof(next()));
     else {
-      std::fprintf(stderr, "usage: qt_bench [--threads N] [--brute-max N] [--quick]\n");
+      std::fprintf(stderr,
+                   "usage: qt_bench [--threads N] [--brute-max N] [--quick] [--max-n N]\n"
+                   "       qt_bench --points FILE --dim D --diameter X [--threads N]\n");
       return EXIT_FAILURE;
     }
   }
-  std::vector<Row> rows = {{1000, 24, 30}, {2000, 48, 60}, {10000, 24, 300}, {10000, 96, 300},
-                           {30000, 48, 300}, {100000, 48, 300}, {100000, 96, 300}};
+  std::vector<Row> rows;
+  for (const auto& [n, dim, clusters] : std::vector<std::tuple<uint32_t, int, int>>{
+           {1000, 24, 30}, {2000, 48, 60}, {10000, 24, 300}, {10000, 96, 300},
+           {30000, 48, 300}, {100000, 48, 300}, {100000, 96, 300}, {300000, 48, 1000}}) {
+    rows.push_back(Row{n, dim, clusters, "", 0.0f});
+  }
   if (quick) rows.resize(4);
-  std::printf("%8s %4s %9s %9s %10s %10s %10s %9s %s\n", "n", "dim", "threshold", "clusters",
-              "seconds", "cpu_s", "peak_MiB", "method", "same");
+  std::erase_if(rows, [&](const Row& r) { return r.n > max_n; });
+  if (!file_row.file.empty()) {
+    if (file_row.dim <= 0) {
+      std::fprintf(stderr, "qt_bench: --points needs --dim\n");
+      return EXIT_FAILURE;
+    }
+    file_row.n = uint32_t(ReadPoints(file_row).rows());
+    rows = {file_row};
+  }
+  std::printf("%8s %4s %9s %9s %9s %9s %9s %11s %9s %9s %12s %8s %6s %s\n", "n", "dim",
+              "diameter", "clusters", "seconds", "cpu_s", "peak_MiB", "edges", "complete",
+              "abandoned", "steps", "graph_s", "method", "same");
   for (const Row& row : rows) {
-    const float threshold = ThresholdFor(SpecFor(row));
     const Result fast = Measure(row, false, threads);
-    std::printf("%8u %4d %9.3f %9llu %10.3f %10.3f %10.1f %9s %s\n", row.n, row.dim, threshold,
-                (unsigned long long)fast.clusters, fast.seconds, fast.cpu_seconds,
-                fast.peak_rss_kb / 1024.0, "fast", "");
+    Print(row, fast, "fast", "");
     if (row.n <= brute_max) {
       const Result plain = Measure(row, true, threads);
-      std::printf("%8u %4d %9.3f %9llu %10.3f %10.3f %10.1f %9s %s\n", row.n, row.dim,
-                  threshold, (unsigned long long)plain.clusters, plain.seconds,
-                  plain.cpu_seconds, plain.peak_rss_kb / 1024.0, "plain",
-                  plain.checksum == fast.checksum ? "yes" : "NO");
+      Print(row, plain, "plain", plain.checksum == fast.checksum ? "yes" : "NO");
     }
-    std::fflush(stdout);
   }
   return EXIT_SUCCESS;
 }
