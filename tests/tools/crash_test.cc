@@ -1,7 +1,14 @@
-// Crash safety: `motiondb ingest` is killed with SIGKILL at random moments;
-// after every kill the database opens, verifies clean and holds exactly the
-// captures whose commit had been acknowledged (plus, at most, the one whose
-// commit finished just before the kill and had not printed its line yet).
+// Crash safety: `motiondb ingest` (with indexing on) is killed with SIGKILL at
+// random moments; after every kill the database opens, verifies clean (verify
+// covers the index records), holds exactly the captures whose commit had been
+// acknowledged (plus, at most, the one whose commit finished just before the
+// kill and had not printed its line yet), and its index is consistent with
+// them: it indexes exactly the present sequences, each has its pattern lists,
+// and a query over them runs.
+//
+// Indexing is on because an index is built before the kills: from a few
+// captures ingested first, so every later ingest indexes its capture in the
+// same transaction as it stores it (the path a kill must not tear apart).
 //
 // MOTIONDB_CRASH_KILLS sets the number of kills (default 12; the closing note
 // of the reliability issue reports a run with 200).
@@ -47,6 +54,40 @@ pid_t StartIngest(const std::string& db, const std::string& caps, int* out_fd) {
   return pid;
 }
 
+// The database before the kills: `seed` ingested and indexed. *index_us is
+// the wall time of the index build.
+void CreateIndexedDatabase(const std::string& db, const std::string& seed, int64_t* index_us) {
+  ASSERT_EQ(testing::RunMotiondb({"init", db}).exit_code, 0);
+  ASSERT_EQ(testing::RunMotiondb({"ingest", "-q", db, seed}).exit_code, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(testing::RunMotiondb({"index", "build", db}).exit_code, 0);
+  *index_us = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The index agrees with the stored sequences: it exists, counts exactly them,
+// has every node's pattern list of each, and answers a query.
+void ExpectIndexConsistent(const Database& db, const std::vector<SequenceInfo>& list, int round) {
+  IndexStats st;
+  ASSERT_TRUE(db.IndexStat(&st).ok()) << "round " << round;
+  ASSERT_TRUE(st.exists) << "round " << round << ": the index is gone";
+  EXPECT_EQ(st.sequences, list.size()) << "round " << round;
+  uint64_t symbols = 0;
+  for (const auto& info : list)
+    for (int n = 0; n < kNodeCount; ++n) {
+      std::vector<SegmentInfo> segs;
+      Status s = db.Segments(info.id, static_cast<Node>(n), &segs);
+      ASSERT_TRUE(s.ok()) << "round " << round << ": " << info.name << ": " << s.ToString();
+      symbols += segs.size();
+    }
+  uint64_t indexed_symbols = 0;
+  for (const auto& node : st.nodes) indexed_symbols += node.segments;
+  EXPECT_EQ(symbols, indexed_symbols) << "round " << round;
+  std::vector<QueryHit> hits;
+  Status s = db.QueryStored(list.back().id, 0, UINT32_MAX, QueryOptions(), &hits);
+  ASSERT_TRUE(s.ok()) << "round " << round << ": " << s.ToString();
+  EXPECT_FALSE(hits.empty()) << "round " << round << ": a stored sequence does not find itself";
+}
+
 std::set<std::string> Acknowledged(int fd) {
   std::string all;
   char buf[4096];
@@ -65,16 +106,37 @@ std::set<std::string> Acknowledged(int fd) {
 TEST(CrashSafety, KilledIngestLeavesExactlyTheCommittedCaptures) {
   TempDir dir;
   const std::string caps = (dir.path() / "caps").string(), db = (dir.path() / "db").string();
-  ASSERT_EQ(testing::RunMotiondb({"synth", caps, "--count", "24", "--seed", "11"}).exit_code, 0);
-  ASSERT_EQ(testing::RunMotiondb({"init", db}).exit_code, 0);
+  const std::string seed = (dir.path() / "seed").string();
+  constexpr size_t kCaptures = 24, kSeedCaptures = 4;
+  ASSERT_EQ(testing::RunMotiondb({"synth", caps, "--count", std::to_string(kCaptures), "--seed", "11"}).exit_code, 0);
+  ASSERT_EQ(testing::RunMotiondb({"synth", seed, "--count", std::to_string(kSeedCaptures), "--seed", "12"}).exit_code,
+            0);
+  int64_t index_us = 0;
+  ASSERT_NO_FATAL_FAILURE(CreateIndexedDatabase(db, seed, &index_us));
+  // An indexed ingest analyses every capture, even one already stored (the
+  // duplicate is found in the write transaction), so a run reaches its
+  // (k+1)-th new capture after ~(stored + k) analyses. Kill moments are drawn
+  // from that span, measured on this machine: the index build's time per
+  // capture, plus a fixed 0.4 s for the process start, so kills land in the
+  // commits and not only before the first.
+  const int64_t per_capture_us = std::max<int64_t>(index_us / int64_t{kSeedCaptures}, 1000);
   std::mt19937 rng(20261214);  // fixed: the same kill moments on every run
   std::set<std::string> stored_before;
-  int kills = 0, completed = 0;
+  {
+    std::unique_ptr<Database> handle;
+    ASSERT_TRUE(Database::Open(db, OpenOptions(), &handle).ok());
+    std::vector<SequenceInfo> list;
+    ASSERT_TRUE(handle->List(&list).ok());
+    for (const auto& i : list) stored_before.insert(i.name);
+  }
+  int kills = 0, completed = 0, refills = 0;
+  size_t committed = 0;  // captures that a killed or finished run added
   for (int round = 0; round < Kills(); ++round) {
     int fd = -1;
     pid_t pid = StartIngest(db, caps, &fd);
     ASSERT_GT(pid, 0);
-    std::this_thread::sleep_for(std::chrono::microseconds(rng() % 400000));
+    const int64_t span_us = 400000 + static_cast<int64_t>(stored_before.size() - kSeedCaptures + 2) * per_capture_us;
+    std::this_thread::sleep_for(std::chrono::microseconds(rng() % static_cast<uint64_t>(span_us)));
     kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);
@@ -100,16 +162,24 @@ TEST(CrashSafety, KilledIngestLeavesExactlyTheCommittedCaptures) {
     size_t unexplained = 0;
     for (const auto& n : stored) unexplained += !acked.count(n) && !stored_before.count(n);
     EXPECT_LE(unexplained, 1u) << "round " << round;
+    ASSERT_NO_FATAL_FAILURE(ExpectIndexConsistent(*handle, list, round));
+    committed += stored.size() - stored_before.size();
     stored_before = stored;
-    if (stored.size() == 24) {  // all in: start over so later kills hit real work
+    if (stored.size() == kCaptures + kSeedCaptures) {  // all in: start over so later kills hit real work
       handle.reset();
       std::filesystem::remove_all(db);
-      ASSERT_EQ(testing::RunMotiondb({"init", db}).exit_code, 0);
+      ASSERT_NO_FATAL_FAILURE(CreateIndexedDatabase(db, seed, &index_us));
+      ++refills;
       stored_before.clear();
+      ASSERT_TRUE(Database::Open(db, ro, &handle).ok());
+      ASSERT_TRUE(handle->List(&list).ok());
+      for (const auto& i : list) stored_before.insert(i.name);
     }
   }
   EXPECT_GT(kills, 0);
-  std::printf("crash test: %d kills, %d runs finished before their kill\n", kills, completed);
+  std::printf("crash test: %.0f ms per capture analysed; %d kills, %d runs finished before their kill, "
+              "%zu captures committed and indexed, %d times all %zu were in\n",
+              per_capture_us / 1e3, kills, completed, committed, refills, kCaptures);
 }
 
 }  // namespace
