@@ -59,7 +59,7 @@ class FastQt {
          QtStats* stats)
       : points_(points), graph_(graph), threads_(threads), stats_(stats), n_(points.size()),
         pool_(n_, 1), neighbour_bound_(n_), core_bound_(CoreNumbers(graph)), version_(n_, 0),
-        growth_(n_), scratch_(threads),
+        growth_(n_),
         context_{&points_, &graph_, &pool_, threshold2} {
     for (uint32_t p = 0; p < n_; ++p) {
       neighbour_bound_[p] = static_cast<uint32_t>(graph.neighbors(p).size()) + 1;
@@ -130,9 +130,9 @@ class FastQt {
   void Evaluate(const std::vector<uint32_t>& batch) {
     const QtKey beat = BestExact();
     std::vector<uint64_t> steps(batch.size(), 0);
-    auto work = [&](size_t t, size_t stride) {
-      for (size_t i = t; i < batch.size(); i += stride) {
-        steps[i] = internal::Grow(context_, batch[i], beat, &scratch_[t], &growth_[batch[i]]);
+    auto work = [&](size_t first, size_t stride) {
+      for (size_t i = first; i < batch.size(); i += stride) {
+        steps[i] = internal::Grow(context_, batch[i], beat, &growth_[batch[i]]);
       }
     };
     const size_t workers = std::min<size_t>(threads_, batch.size());
@@ -196,7 +196,6 @@ class FastQt {
   std::vector<uint32_t> core_bound_;       // core number in the full graph + 1
   std::vector<uint32_t> version_;          // bumped when a seed's growth is reset
   std::vector<QtGrowth> growth_;           // each seed's stored growth
-  std::vector<internal::GrowScratch> scratch_;  // one per worker
   internal::GrowContext context_;
   std::priority_queue<Entry> heap_;        // every seed in the pool, bound or exact
   std::priority_queue<Entry> exact_;       // the exact candidates

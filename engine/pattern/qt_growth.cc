@@ -19,10 +19,11 @@ size_t ArgMin(const std::vector<AlivePoint>& alive) {
 // of m (the others can no longer join), raising their keys; returns the index
 // of the next arg-min. Two ways to find m's distances, equal bit for bit (the
 // graph's are SquaredDistanceWithin values too, and the distance is symmetric):
-// stamping m's edge list costs deg(m) scattered writes, computing the distance
-// to each alive point costs padded_dim / kLanes vector blocks; late in a growth
-// few points are alive and computing is cheaper.
-size_t AddMember(const GrowContext& c, uint32_t m, size_t picked, GrowScratch* s,
+// merging m's sorted edge list with the sorted alive list costs about deg(m)
+// sequential compares, computing the distance to each alive point costs
+// padded_dim / kLanes vector blocks; late in a growth few points are alive and
+// computing is cheaper.
+size_t AddMember(const GrowContext& c, uint32_t m, size_t picked,
                  std::vector<AlivePoint>* alive_list) {
   std::vector<AlivePoint>& alive = *alive_list;
   const auto nb = c.graph->neighbors(m);
@@ -43,20 +44,20 @@ size_t AddMember(const GrowContext& c, uint32_t m, size_t picked, GrowScratch* s
       keep(alive[i].point, std::max(alive[i].key, d2));
     }
   } else {
-    if (++s->clock == 0) {  // wrapped: clear the stamps once
-      std::fill(s->stamp.begin(), s->stamp.end(), 0);
-      s->clock = 1;
-    }
-    const uint32_t now = s->clock;
+    // Both lists are sorted by point: walk m's edges alongside, jumping by
+    // binary search when they are much longer than the alive list.
     const auto d2 = c.graph->squared_distances(m);
-    for (size_t j = 0; j < nb.size(); ++j) {
-      s->stamp[nb[j]] = now;
-      s->edge_d2[nb[j]] = d2[j];
-    }
-    for (size_t i = 0; i < alive.size(); ++i) {
+    const bool jump = nb.size() > 8 * alive.size();
+    size_t j = 0;
+    for (size_t i = 0; i < alive.size() && j < nb.size(); ++i) {
       const uint32_t q = alive[i].point;
-      if (i == picked || s->stamp[q] != now) continue;
-      keep(q, std::max(alive[i].key, s->edge_d2[q]));
+      if (jump) {
+        j = size_t(std::lower_bound(nb.begin() + j, nb.end(), q) - nb.begin());
+      } else {
+        while (j < nb.size() && nb[j] < q) ++j;
+      }
+      if (j == nb.size() || nb[j] != q || i == picked) continue;
+      keep(q, std::max(alive[i].key, d2[j]));
     }
   }
   alive.resize(out);
@@ -82,13 +83,7 @@ void DropTaken(const GrowContext& c, QtGrowth* g) {
 
 }  // namespace
 
-uint64_t Grow(const GrowContext& c, uint32_t seed, const QtKey& beat, GrowScratch* s,
-              QtGrowth* g) {
-  if (s->stamp.size() != c.pool->size()) {
-    s->stamp.assign(c.pool->size(), 0);
-    s->edge_d2.assign(c.pool->size(), 0.0f);
-    s->clock = 0;
-  }
+uint64_t Grow(const GrowContext& c, uint32_t seed, const QtKey& beat, QtGrowth* g) {
   if (g->started()) {
     DropTaken(c, g);
   } else {
@@ -103,7 +98,7 @@ uint64_t Grow(const GrowContext& c, uint32_t seed, const QtKey& beat, GrowScratc
          Beats(static_cast<uint32_t>(g->members.size() + g->alive.size()), seed, beat)) {
     const uint32_t m = g->alive[best].point;
     g->members.push_back(m);
-    best = AddMember(c, m, best, s, &g->alive);
+    best = AddMember(c, m, best, &g->alive);
     ++steps;
   }
   // Members come sorted up to `sorted` (the state stored before); merge the rest.

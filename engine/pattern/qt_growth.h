@@ -15,7 +15,7 @@
 //    size from above. Grow stops as soon as that bound can no longer beat the
 //    key of a known exact candidate (`beat`), leaving the state to resume later.
 //
-// Ownership: a QtGrowth owns its vectors; a GrowScratch belongs to one thread.
+// Ownership: a QtGrowth owns its vectors.
 #pragma once
 
 #include <cstdint>
@@ -54,14 +54,6 @@ struct QtGrowth {
   }
 };
 
-// Per-thread scratch: a stamped copy of the newest member's edges, so that each
-// alive point finds its edge in O(1).
-struct GrowScratch {
-  std::vector<uint32_t> stamp;
-  std::vector<float> edge_d2;
-  uint32_t clock = 0;
-};
-
 // What a growth reads: the points, the threshold graph and the pool.
 struct GrowContext {
   const PointSet* points;
@@ -73,7 +65,8 @@ struct GrowContext {
 // Starts (if *growth is empty) or resumes the growth of `seed` and runs it until
 // it is complete or its bound no longer beats `beat`. Returns the greedy steps
 // taken (each the pick of one member).
-uint64_t Grow(const GrowContext& context, uint32_t seed, const QtKey& beat, GrowScratch* scratch,
-              QtGrowth* growth);
+// Each call touches only *growth, so calls on distinct growths may run
+// concurrently while the pool does not change.
+uint64_t Grow(const GrowContext& context, uint32_t seed, const QtKey& beat, QtGrowth* growth);
 
 }  // namespace motiondb::pattern::internal
