@@ -349,7 +349,7 @@ void RecordSeeds(const fs::path& dir) {
 
 // Frames of a BVH query seed: the longest query the target runs
 // (fuzz::kMaxQuerySeconds at the synth's 30 fps); a seed stays ~15 KB.
-constexpr uint32_t kQueryFrames = 30;
+constexpr uint32_t kQueryFrames = 15;
 
 void QuerySeeds(const fs::path& dir) {
   using fuzz::QueryInput;

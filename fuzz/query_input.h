@@ -28,10 +28,13 @@ namespace motiondb::fuzz {
 // (ISOMAP segmentation of every node the query reads) costs ~O(n^2 log n) in
 // its analysis frames (segment.h): with the fuzz tree's instrumentation a
 // whole-body query of 1 s (30 analysis frames) took 0.16 s of CPU and one of
-// 2 s took 0.73 s, so 1 s keeps every execution well inside the 1 s timeout.
-// The cost of long queries is the method's, measured by tools/bench, not a
-// robustness question; 1 s still holds a few primitives (0.25-2 s each).
-inline constexpr double kMaxQuerySeconds = 1.0;
+// 2 s took 0.73 s; a lower-body query with re-ranking of 1 s took 0.22 s of
+// CPU but 1.35 s of wall time (libFuzzer's timeout clock) on a loaded machine.
+// Half a second (~4x cheaper) keeps every execution far inside the timeout
+// even with two targets sharing a core. The cost of long queries is the
+// method's, measured by tools/bench, not a robustness question; 0.5 s still
+// holds a primitive or two (0.25-2 s each).
+inline constexpr double kMaxQuerySeconds = 0.5;
 
 inline constexpr uint8_t kStoredFlag = 1, kRerankFlag = 2, kExcludeSelfFlag = 4;
 inline constexpr uint32_t kSizeMax = 0xffffffff;  // encodes SIZE_MAX
