@@ -5,6 +5,7 @@
 #include <memory>
 
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "engine/index/index_store.h"
@@ -28,5 +29,13 @@ struct Database::Impl {
   std::vector<pattern::PatternLibrary> writer_libraries;
   uint64_t writer_generation = 0;
 };
+
+// A Node's byte can hold any value and the engine indexes arrays by it, so
+// every entry point that takes a node checks it first.
+inline Status CheckNode(Node node) {
+  if (static_cast<int>(node) < kNodeCount) return Status::OK();
+  return Status::InvalidArgument("node " + std::to_string(static_cast<int>(node)) + " is not one of the " +
+                                 std::to_string(kNodeCount) + " nodes");
+}
 
 }  // namespace motiondb

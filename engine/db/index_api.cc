@@ -78,6 +78,7 @@ Status Database::IndexStat(IndexStats* out) const {
 
 Status Database::Segments(uint64_t id, Node node, std::vector<SegmentInfo>* out) const {
   out->clear();
+  MOTIONDB_RETURN_IF_ERROR(CheckNode(node));
   std::unique_ptr<store::ReadTxn> txn;
   MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
   store::SequenceRow row;

@@ -12,10 +12,7 @@ namespace {
 Status Run(Database::Impl& impl, const query::QueryExample& ex, const QueryOptions& options,
            std::vector<QueryHit>* hits, QueryStats* stats) {
   if (options.top_k == 0) return Status::InvalidArgument("top_k must be at least 1");
-  // Node's byte can hold any value; the engine indexes arrays by it.
-  if (static_cast<int>(options.node) >= kNodeCount)
-    return Status::InvalidArgument("node " + std::to_string(static_cast<int>(options.node)) + " is not one of the " +
-                                   std::to_string(kNodeCount) + " nodes");
+  MOTIONDB_RETURN_IF_ERROR(CheckNode(options.node));
   if (!(options.alpha >= 0 && options.alpha <= 1)) return Status::InvalidArgument("alpha must be in [0, 1]");
   std::unique_ptr<store::ReadTxn> txn;
   MOTIONDB_RETURN_IF_ERROR(impl.env->BeginRead(&txn));

@@ -232,6 +232,8 @@ TEST(Query, RefusesOutOfRangeOptions) {
   ASSERT_TRUE(db->List(&list).ok());
   std::vector<QueryHit> hits;
   for (int node : {kNodeCount, 255}) {
+    std::vector<SegmentInfo> segments;
+    EXPECT_TRUE(db->Segments(list[0].id, static_cast<Node>(node), &segments).IsInvalidArgument()) << node;
     QueryOptions q;
     q.node = static_cast<Node>(node);
     EXPECT_TRUE(db->QueryStored(list[0].id, 0, UINT32_MAX, q, &hits).IsInvalidArgument()) << node;
