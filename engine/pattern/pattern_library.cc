@@ -1,6 +1,8 @@
 #include "engine/pattern/pattern_library.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "engine/pattern/point_set.h"
@@ -91,6 +93,23 @@ PatternMatch PatternLibrary::Nearest(const Eigen::VectorXf& descriptor) const {
   match.index = best;
   match.distance = std::sqrt(best_d2);
   return match;
+}
+
+std::vector<std::pair<uint32_t, float>> PatternLibrary::Within(const Eigen::VectorXf& descriptor,
+                                                               float radius) const {
+  std::vector<std::pair<uint32_t, float>> out;
+  if (patterns_.empty() || descriptor.size() != dim_ || !(radius >= 0)) return out;
+  const std::vector<float> query = points_->Padded(descriptor);
+  const float radius2 = radius * radius;
+  const uint32_t indexed = tree_ ? tree_->size() : 0;
+  if (tree_) tree_->RadiusSearch(query.data(), radius2, std::numeric_limits<uint32_t>::max(), &out);
+  for (uint32_t p = indexed; p < size(); ++p) {
+    float d2;
+    if (SquaredDistanceWithin(query.data(), points_->row(p), points_->padded_dim(), radius2, &d2))
+      out.push_back({p, d2});
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 Status PatternLibrary::Assign(const Eigen::VectorXf& descriptor, float join_distance,

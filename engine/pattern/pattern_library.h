@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "engine/pattern/qt_cluster.h"
@@ -67,6 +68,11 @@ class PatternLibrary {
   // equals); index -1 when the library is empty or the descriptor has the wrong
   // length.
   PatternMatch Nearest(const Eigen::VectorXf& descriptor) const;
+
+  // Every pattern whose representative lies within `radius` of `descriptor`,
+  // as (id, squared distance), ascending id; empty for a descriptor of the
+  // wrong length.
+  std::vector<std::pair<uint32_t, float>> Within(const Eigen::VectorXf& descriptor, float radius) const;
 
   // Incremental use: the segment joins its nearest pattern when it is within
   // `join_distance` (count + 1, radius widened if needed) or founds a new

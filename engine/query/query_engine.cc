@@ -88,10 +88,8 @@ Status MotionStrings(const store::Txn& txn, index::LibraryCache& libraries, cons
 
 // Everything that scores one node of the query against stored pattern lists.
 struct NodeMatcher {
-  NodeMatcher(int n, std::shared_ptr<const pattern::PatternLibrary> lib, float diameter,
-              const NodeString& query)
-      : node(n), library(std::move(lib)), exact(query.view()), soft(query.view()),
-        affinity(*library, diameter, query.symbols) {}
+  NodeMatcher(int n, const pattern::PatternLibrary& library, float diameter, const NodeString& query)
+      : node(n), exact(query.view()), soft(query.view()), affinity(library, diameter, query.symbols) {}
 
   // The node's similarity (README.md, "Node score"): the mean of the exact
   // (KMP) similarity and the soft alignment — the same evidence read at two
@@ -104,16 +102,10 @@ struct NodeMatcher {
   }
 
   int node;
-  std::shared_ptr<const pattern::PatternLibrary> library;  // keeps `affinity`'s library alive
   QueryScorer exact;
   SoftAligner soft;
   PatternAffinity affinity;
 };
-
-// Below this affinity a library pattern is not a neighbour of a query pattern:
-// exp(-4), i.e. representatives more than two diameters apart, farther than
-// any two members of one pattern can be from each other's representatives.
-constexpr float kNeighbourAffinity = 0.0183156f;  // exp(-4)
 
 // Sequences sharing patterns with the query, best first. Every node the fused
 // score reads contributes (a walk with a different arm swing still shares its
@@ -122,25 +114,14 @@ constexpr float kNeighbourAffinity = 0.0183156f;  // exp(-4)
 // into the next pattern), weighted by affinity and rarity (idf), so a pattern
 // every sequence has (standing still) does not crowd out the telling ones.
 Status Candidates(const store::Txn& txn, const index::NodeMask& mask,
-                  const std::array<NodeString, kNodeCount>& query,
-                  std::array<PatternAffinity*, kNodeCount>& affinity, uint64_t total_sequences,
+                  const std::array<const PatternAffinity*, kNodeCount>& affinity, uint64_t total_sequences,
                   uint64_t exclude, size_t limit, std::vector<uint64_t>* out, size_t* found) {
   std::unordered_map<uint64_t, double> weight;
   std::vector<index::PostingEntry> entries;
   std::vector<uint64_t> ids;
   for (int n = 0; n < kNodeCount; ++n) {
     if (!mask[n]) continue;
-    // The best affinity of each library pattern to any query pattern.
-    std::unordered_map<Symbol, float> near;
-    for (size_t i = 0; i < query[n].symbols.size(); ++i) {
-      for (Symbol p = 0; p < affinity[n]->library_size(); ++p) {
-        const float a = affinity[n]->Of(i, p);
-        if (a < kNeighbourAffinity) continue;
-        float& best = near[p];
-        best = std::max(best, a);
-      }
-    }
-    for (const auto& [p, a] : near) {
+    for (const auto& [p, a] : affinity[n]->Neighbourhood()) {
       MOTIONDB_RETURN_IF_ERROR(index::LoadPosting(txn, static_cast<Node>(n), p, &entries));
       ids.clear();
       for (size_t i = 0; i < entries.size(); ++i)
@@ -201,19 +182,19 @@ Status RunQuery(const store::Txn& txn, index::LibraryCache& libraries, const Que
   stats->query_segments = query[qn].symbols.size();
 
   std::vector<std::unique_ptr<NodeMatcher>> matchers;
-  std::array<PatternAffinity*, kNodeCount> affinity_of{};
+  std::array<const PatternAffinity*, kNodeCount> affinity_of{};
   for (int n = 0; n < kNodeCount; ++n) {
     if (!mask[n]) continue;
     std::shared_ptr<const pattern::PatternLibrary> lib;
     MOTIONDB_RETURN_IF_ERROR(libraries.Get(txn, static_cast<Node>(n), meta, &lib));
-    matchers.push_back(std::make_unique<NodeMatcher>(n, std::move(lib), meta.params.max_diameter[n], query[n]));
+    matchers.push_back(std::make_unique<NodeMatcher>(n, *lib, meta.params.max_diameter[n], query[n]));
     affinity_of[n] = &matchers.back()->affinity;
   }
   MDB_stat st;
   MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSegments, &st));
   const uint64_t exclude = !ex.motion && options.exclude_self ? ex.sequence_id : 0;
   std::vector<uint64_t> candidates;
-  MOTIONDB_RETURN_IF_ERROR(Candidates(txn, mask, query, affinity_of, st.ms_entries, exclude,
+  MOTIONDB_RETURN_IF_ERROR(Candidates(txn, mask, affinity_of, st.ms_entries, exclude,
                                       std::max<size_t>(options.max_candidates, 1), &candidates, &stats->candidates));
 
   std::vector<Hit> ranked;

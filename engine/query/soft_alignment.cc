@@ -6,31 +6,42 @@
 namespace motiondb::query {
 
 PatternAffinity::PatternAffinity(const pattern::PatternLibrary& library, float diameter,
-                                 std::span<const Symbol> query_symbols)
-    : library_(library),
-      inverse_squared_diameter_(1.0f / (diameter * diameter)),
-      query_(query_symbols.begin(), query_symbols.end()) {
-  std::vector<Symbol> distinct = query_;
+                                 std::span<const Symbol> query_symbols) {
+  std::vector<Symbol> distinct(query_symbols.begin(), query_symbols.end());
   std::sort(distinct.begin(), distinct.end());
   distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-  distinct_of_.resize(query_.size());
-  for (size_t i = 0; i < query_.size(); ++i) {
+  distinct_of_.resize(query_symbols.size());
+  for (size_t i = 0; i < query_symbols.size(); ++i) {
     distinct_of_[i] = static_cast<uint32_t>(
-        std::lower_bound(distinct.begin(), distinct.end(), query_[i]) - distinct.begin());
+        std::lower_bound(distinct.begin(), distinct.end(), query_symbols[i]) - distinct.begin());
   }
-  cache_.assign(distinct.size(), std::vector<float>(library.size(), -1.0f));
+  const float inverse_squared_diameter = 1.0f / (diameter * diameter);
+  near_.resize(distinct.size());
+  for (size_t d = 0; d < distinct.size(); ++d) {
+    if (distinct[d] >= library.size()) continue;  // not a pattern of this library: no neighbours
+    for (const auto& [id, d2] :
+         library.Within(library.pattern(distinct[d]).representative, kNeighbourDiameters * diameter)) {
+      near_[d].push_back({id, std::exp(-d2 * inverse_squared_diameter)});
+    }
+  }
 }
 
-float PatternAffinity::Of(size_t q, Symbol stored) {
-  const Symbol p = query_[q];
-  if (p >= library_.size() || stored >= library_.size()) return 0.0f;
-  float& slot = cache_[distinct_of_[q]][stored];
-  if (slot < 0.0f) {
-    const float d2 = (library_.pattern(p).representative - library_.pattern(stored).representative)
-                         .squaredNorm();
-    slot = std::exp(-d2 * inverse_squared_diameter_);
-  }
-  return slot;
+float PatternAffinity::Of(size_t q, Symbol stored) const {
+  const auto& near = near_[distinct_of_[q]];
+  const auto it = std::lower_bound(near.begin(), near.end(), std::pair<Symbol, float>{stored, -1.0f});
+  return it != near.end() && it->first == stored ? it->second : 0.0f;
+}
+
+std::vector<std::pair<Symbol, float>> PatternAffinity::Neighbourhood() const {
+  std::vector<std::pair<Symbol, float>> all;
+  for (const auto& near : near_) all.insert(all.end(), near.begin(), near.end());
+  // Ascending id, and for each id its best affinity first.
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first < b.first : a.second > b.second;
+  });
+  all.erase(std::unique(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+            all.end());
+  return all;
 }
 
 SoftAligner::SoftAligner(PatternListView query) {
@@ -41,7 +52,7 @@ SoftAligner::SoftAligner(PatternListView query) {
   }
 }
 
-float SoftAligner::Score(PatternListView stored, PatternAffinity& affinity) {
+float SoftAligner::Score(PatternListView stored, const PatternAffinity& affinity) {
   const size_t m = weight_.size(), n = stored.size();
   if (m == 0 || n == 0) return 0.0f;
   // row_[j]: the best weighted sum over query symbols 0..i with symbol i at a

@@ -10,22 +10,27 @@
 // are barely more than D apart. SoftAligner scores how well the query's
 // symbols, in order, find close stored symbols:
 //
-//   affinity(p, r) = exp(-(d(p, r) / D)^2)      d = representative distance
+//   affinity(p, r) = exp(-(d(p, r) / D)^2)  for d <= 2D, else 0
 //   score = max over monotone assignments a(0) <= a(1) <= ... of stored
 //           positions to query symbols of  sum_i w_i affinity(q_i, s_a(i)) / W
 //
-// w_i = frames of query segment i, W = their sum. Monotone: the query's order
-// must be kept; equal positions are allowed so a segmenter that cut one
-// stored stretch where the query has two cuts costs nothing. A stored
-// string that contains the query's patterns in order scores 1; unrelated
-// patterns score ~0. Computed by dynamic programming in O(|Q| |S|).
+// d = distance of the representatives, w_i = frames of query segment i, W =
+// their sum. Beyond two diameters (affinity < e^-4 = 0.018) two patterns
+// cannot hold segments of one motion within QT's bound, so they count as
+// unrelated; this also keeps the work per query pattern to its neighbourhood
+// in the library, found by the library's ball tree. Monotone: the query's
+// order must be kept; equal positions are allowed so a segmenter that cut one
+// stored stretch where the query has two cuts costs nothing. A stored string
+// that contains the query's patterns in order scores 1; unrelated patterns
+// score 0. Computed by dynamic programming in O(|Q| |S| log k), k the largest
+// neighbourhood.
 //
-// PatternAffinity caches affinities between the query's patterns and library
-// patterns, computing each pair once on first use (a query touches few of a
-// large library's patterns). Not thread-safe: one per query.
+// Not thread-safe: one PatternAffinity and one SoftAligner per query.
 #pragma once
 
 #include <cstdint>
+#include <span>
+#include <utility>
 #include <vector>
 
 #include "engine/pattern/pattern_library.h"
@@ -33,23 +38,28 @@
 
 namespace motiondb::query {
 
+// Representatives farther apart than this many diameters have affinity 0.
+inline constexpr float kNeighbourDiameters = 2.0f;
+
 class PatternAffinity {
  public:
-  // `library` must outlive this object; `diameter` > 0 is the node's QT diameter.
+  // The neighbourhoods of the query's patterns in `library` (which need not
+  // outlive this object); `diameter` > 0 is the node's QT diameter.
   PatternAffinity(const pattern::PatternLibrary& library, float diameter,
                   std::span<const Symbol> query_symbols);
 
   // Affinity of query symbol number `q` (an index into the query string) to
-  // stored pattern `stored`; 0 for an id outside the library.
-  float Of(size_t q, Symbol stored);
-  uint32_t library_size() const { return library_.size(); }
+  // stored pattern `stored`; 0 outside its neighbourhood or the library.
+  float Of(size_t q, Symbol stored) const;
+
+  // The query's distinct patterns' neighbourhoods merged: each library
+  // pattern near any of them with its best affinity, ascending id.
+  std::vector<std::pair<Symbol, float>> Neighbourhood() const;
 
  private:
-  const pattern::PatternLibrary& library_;
-  float inverse_squared_diameter_;
-  std::vector<Symbol> query_;
-  std::vector<uint32_t> distinct_of_;          // query position -> row of cache_
-  std::vector<std::vector<float>> cache_;      // per distinct query symbol; < 0: not yet computed
+  // Per distinct query pattern: (library pattern, affinity), ascending id.
+  std::vector<std::vector<std::pair<Symbol, float>>> near_;
+  std::vector<uint32_t> distinct_of_;  // query position -> index into near_
 };
 
 class SoftAligner {
@@ -57,7 +67,7 @@ class SoftAligner {
   explicit SoftAligner(PatternListView query);
 
   // Score in [0, 1] of `stored` (0 when either string is empty).
-  float Score(PatternListView stored, PatternAffinity& affinity);
+  float Score(PatternListView stored, const PatternAffinity& affinity);
 
  private:
   std::vector<float> weight_;  // frames of each query symbol

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "engine/pattern/ball_tree.h"
@@ -53,6 +55,41 @@ TEST(PatternLibraryTest, NearestMatchesLinearScanWhileGrowing) {
       EXPECT_LE(self.index, int64_t{i});
     }
   }
+}
+
+// Within: the ball tree plus the unindexed tail give exactly a linear scan's set.
+TEST(PatternLibraryTest, WithinMatchesLinearScanWhileGrowing) {
+  SyntheticSpec spec;
+  spec.points = 1200;
+  spec.dim = 16;
+  spec.clusters = 20;
+  const Eigen::MatrixXf points = MakeSyntheticClusters(spec).points;
+  PatternLibrary library(spec.dim);
+  for (uint32_t i = 0; i < 1000; ++i) {
+    Pattern p;
+    p.representative = points.row(i).transpose();
+    ASSERT_TRUE(library.Add(p).ok());
+    if (i % 111 != 0 && i != 999) continue;
+    for (uint32_t q = 1000; q < 1040; ++q) {
+      const Eigen::VectorXf query = points.row(q).transpose();
+      std::vector<float> d(library.size());
+      for (uint32_t k = 0; k < library.size(); ++k) d[k] = (library.pattern(k).representative - query).norm();
+      std::vector<float> sorted = d;
+      std::sort(sorted.begin(), sorted.end());
+      const float radius = sorted[sorted.size() / 10];  // about a tenth of the library inside
+      // Points within rounding of the sphere may fall either way; all others must agree.
+      auto ambiguous = [&](uint32_t k) { return std::abs(d[k] - radius) <= 1e-4f * (1 + radius); };
+      std::vector<uint32_t> want, got;
+      for (uint32_t k = 0; k < library.size(); ++k)
+        if (d[k] <= radius && !ambiguous(k)) want.push_back(k);
+      for (const auto& [id, d2] : library.Within(query, radius)) {
+        EXPECT_NEAR(std::sqrt(d2), d[id], 1e-3f * (1 + d[id]));
+        if (!ambiguous(id)) got.push_back(id);
+      }
+      EXPECT_EQ(got, want);
+    }
+  }
+  EXPECT_TRUE(library.Within(Eigen::VectorXf::Zero(3), 1.0f).empty());  // wrong length
 }
 
 TEST(PatternLibraryTest, AssignJoinsOrFounds) {

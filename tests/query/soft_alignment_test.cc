@@ -36,20 +36,26 @@ float Score(const List& q, const List& s) {
   return SoftAligner(q.view()).Score(s.view(), affinity);
 }
 
-TEST(PatternAffinity, IsAGaussianOfTheRepresentativeDistance) {
+TEST(PatternAffinity, IsAGaussianOfTheRepresentativeDistanceWithinTwoDiameters) {
   const pattern::PatternLibrary lib = Library();
-  const std::vector<Symbol> q = {0, 2};
-  PatternAffinity a(lib, 1.0f, q);
+  const std::vector<Symbol> q = {0, 2, 9};
+  const PatternAffinity a(lib, 1.0f, q);
   EXPECT_FLOAT_EQ(a.Of(0, 0), 1.0f);
   EXPECT_NEAR(a.Of(0, 1), std::exp(-0.01f), 1e-6f);
-  EXPECT_NEAR(a.Of(1, 0), std::exp(-50.0f), 1e-20f);
+  EXPECT_EQ(a.Of(1, 0), 0.0f);  // 7.1 apart: beyond two diameters
   EXPECT_EQ(a.Of(0, 7), 0.0f);  // not in the library
-  EXPECT_EQ(a.library_size(), 3u);
+  EXPECT_EQ(a.Of(2, 0), 0.0f);  // the query symbol is not in the library
+  // The merged neighbourhood: 0 and 1 (near 0), 2 (itself), best affinity each.
+  const auto all = a.Neighbourhood();
+  ASSERT_EQ(all.size(), 3u);
+  EXPECT_EQ(all[0], (std::pair<Symbol, float>{0, 1.0f}));
+  EXPECT_EQ(all[1].first, 1u);
+  EXPECT_EQ(all[2], (std::pair<Symbol, float>{2, 1.0f}));
 }
 
-TEST(SoftAligner, ContainedQueryScoresOneAndUnrelatedNearZero) {
+TEST(SoftAligner, ContainedQueryScoresOneAndUnrelatedZero) {
   EXPECT_FLOAT_EQ(Score(List({0, 2}), List({2, 0, 2, 1})), 1.0f);
-  EXPECT_LT(Score(List({0, 0}), List({2, 2})), 1e-6f);
+  EXPECT_EQ(Score(List({0, 0}), List({2, 2})), 0.0f);
 }
 
 TEST(SoftAligner, NearPatternsCountAlmostFully) {
