@@ -141,20 +141,6 @@ Status Candidates(const store::Txn& txn, const index::NodeMask& mask,
   return Status::OK();
 }
 
-// The features of frames [begin, end) of stored sequence `id`.
-Status StoredFeatures(const store::Txn& txn, uint64_t id, uint32_t begin, uint32_t end,
-                      features::SequenceFeatures* out) {
-  store::SequenceRow row;
-  MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, id, &row));
-  end = std::min(end, row.info.frame_count);
-  begin = std::min(begin, end);
-  Motion motion;
-  MOTIONDB_RETURN_IF_ERROR(store::LoadMotion(txn, row, begin, end, &motion));
-  index::SequenceIndex si;
-  MOTIONDB_RETURN_IF_ERROR(index::LoadSequenceIndex(txn, id, &si));
-  return features::ComputeFeatures(motion, index::MapFromLandmarks(si.landmarks), out);
-}
-
 }  // namespace
 
 Status RunQuery(const store::Txn& txn, index::LibraryCache& libraries, const QueryExample& ex,

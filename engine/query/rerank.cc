@@ -51,17 +51,20 @@ void Window(const features::SequenceFeatures& f, const QueryHit& h, uint32_t que
   *begin = b, *end = std::min(e, f.frames);
 }
 
-Status HitFeatures(const store::Txn& txn, uint64_t id, features::SequenceFeatures* out) {
+}  // namespace
+
+Status StoredFeatures(const store::Txn& txn, uint64_t id, uint32_t begin, uint32_t end,
+                      features::SequenceFeatures* out) {
   store::SequenceRow row;
   MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, id, &row));
+  end = std::min(end, row.info.frame_count);
+  begin = std::min(begin, end);
   Motion motion;
-  MOTIONDB_RETURN_IF_ERROR(store::LoadMotion(txn, row, 0, row.info.frame_count, &motion));
+  MOTIONDB_RETURN_IF_ERROR(store::LoadMotion(txn, row, begin, end, &motion));
   index::SequenceIndex si;
   MOTIONDB_RETURN_IF_ERROR(index::LoadSequenceIndex(txn, id, &si));
   return features::ComputeFeatures(motion, index::MapFromLandmarks(si.landmarks), out);
 }
-
-}  // namespace
 
 std::vector<Node> RerankAspects(Node node) {
   if (node == Node::kBody) return {Node::kBody, Node::kTorso};
@@ -83,7 +86,7 @@ Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& query
   for (size_t i = 0; i < pool; ++i) {
     QueryHit& h = (*hits)[i];
     features::SequenceFeatures f;
-    MOTIONDB_RETURN_IF_ERROR(HitFeatures(txn, h.id, &f));
+    MOTIONDB_RETURN_IF_ERROR(StoredFeatures(txn, h.id, 0, UINT32_MAX, &f));
     if (f.frames == 0) continue;
     uint32_t b = 0, e = 0;
     Window(f, h, query.frames, &b, &e);

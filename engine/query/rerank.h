@@ -32,6 +32,12 @@ namespace motiondb::query {
 // wave), and 9x cheaper than aligning at the 30 fps analysis rate.
 inline constexpr double kRerankFps = 10.0;
 
+// The features of frames [begin, end) (clamped) of stored sequence `id`,
+// analysed with the landmarks it was indexed with: the query's own, for a
+// stored-sequence query, and each hit's.
+Status StoredFeatures(const store::Txn& txn, uint64_t id, uint32_t begin, uint32_t end,
+                      features::SequenceFeatures* out);
+
 // The nodes whose features a re-ranked query at `node` compares.
 std::vector<Node> RerankAspects(Node node);
 
