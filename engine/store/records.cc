@@ -20,12 +20,6 @@ namespace {
 
 std::string Str(const flatbuffers::String* s) { return s ? s->str() : std::string(); }
 
-bool Read3(const flatbuffers::Vector<double>* v, std::array<double, 3>* out) {
-  if (!v || v->size() != 3) return false;
-  for (int i = 0; i < 3; ++i) (*out)[i] = v->Get(i);
-  return true;
-}
-
 }  // namespace
 
 // ---- meta ----
@@ -120,8 +114,9 @@ Status DecodeSkeleton(std::string_view key, std::string_view value, uint64_t* id
     const int32_t index = static_cast<int32_t>(s.joints.size());
     if (j.parent < -1 || j.parent >= index || (index > 0 && j.parent < 0) || (index == 0 && j.parent != -1))
       return BadRecord(RecordType::kSkeleton, "joint " + std::to_string(index) + " has a bad parent");
-    if (!Read3(jr->offset(), &j.offset) || !Read3(jr->axis(), &j.axis))
-      return BadRecord(RecordType::kSkeleton, "joint " + std::to_string(index) + " lacks offset or axis");
+    if (!ReadArray(jr->offset(), &j.offset) || !ReadArray(jr->axis(), &j.axis))
+      return BadRecord(RecordType::kSkeleton,
+                       "joint " + std::to_string(index) + ": offset or axis missing, not 3 values or misaligned");
     if (jr->channels()) {
       for (uint8_t c : *jr->channels()) {
         if (c >= kChannelKinds) return BadRecord(RecordType::kSkeleton, "unknown channel " + std::to_string(c));
@@ -131,7 +126,8 @@ Status DecodeSkeleton(std::string_view key, std::string_view value, uint64_t* id
     j.axis_order = Str(jr->axis_order());
     if (jr->has_end_site()) {
       std::array<double, 3> e;
-      if (!Read3(jr->end_site(), &e)) return BadRecord(RecordType::kSkeleton, "bad end site");
+      if (!ReadArray(jr->end_site(), &e))
+        return BadRecord(RecordType::kSkeleton, "joint " + std::to_string(index) + ": bad end site");
       j.end_site = e;
     }
     s.joints.push_back(std::move(j));
