@@ -149,14 +149,14 @@ Status ChannelStreamReader::Open(std::string_view descriptors, std::string_view 
   return Status::OK();
 }
 
-Status ChannelStreamReader::DecodeChannel(float* out, size_t stride) {
+Status ChannelStreamReader::DecodeChannel(std::span<float> frames, size_t channel, size_t stride) {
   const auto mode = static_cast<ChannelMode>(descriptors_[0]);
   descriptors_.remove_prefix(1);
   if (mode == ChannelMode::kConstant) {
     uint32_t bits = 0;
     GetFixed32(&descriptors_, &bits);  // length checked by SplitDescriptors
     const float v = std::bit_cast<float>(bits);
-    for (uint32_t f = 0; f < frame_count_; ++f) out[f * stride] = v;
+    for (uint32_t f = 0; f < frame_count_; ++f) frames[channel + f * stride] = v;
     return Status::OK();
   }
   if (mode == ChannelMode::kDecimal) {
@@ -165,12 +165,13 @@ Status ChannelStreamReader::DecodeChannel(float* out, size_t stride) {
     if (order > DecimalPredictor::kMaxOrder) {
       return Status::Corruption("frame chunk: predictor order " + std::to_string(order));
     }
-    return DecodeDecimal(order, out, stride);
+    return DecodeDecimal(order, frames, channel, stride);
   }
-  return DecodeRaw(out, stride);
+  return DecodeRaw(frames, channel, stride);
 }
 
-Status ChannelStreamReader::DecodeDecimal(int order, float* out, size_t stride) {
+Status ChannelStreamReader::DecodeDecimal(int order, std::span<float> frames, size_t channel,
+                                          size_t stride) {
   DecimalPredictor predictor(order);
   BitReader bits(bits_);
   int d = 0;
@@ -181,7 +182,7 @@ Status ChannelStreamReader::DecodeDecimal(int order, float* out, size_t stride) 
       if (!GetFixed32(&escapes_, &raw_bits)) {
         return Status::Corruption("frame chunk: escapes truncated");
       }
-      out[f * stride] = std::bit_cast<float>(raw_bits);
+      frames[channel + f * stride] = std::bit_cast<float>(raw_bits);
       continue;
     }
     if (length > kMaxResidualBits) {
@@ -199,7 +200,7 @@ Status ChannelStreamReader::DecodeDecimal(int order, float* out, size_t stride) 
     }
     const int64_t k = static_cast<int64_t>(static_cast<uint64_t>(predictor.Predict(d)) +
                                            static_cast<uint64_t>(ZigZagDecode(z)));
-    if (!DecimalToFloat(k, d, &out[f * stride])) {
+    if (!DecimalToFloat(k, d, &frames[channel + f * stride])) {
       return Status::Corruption("frame chunk: decimal value out of float range");
     }
     predictor.Push(k, d);
@@ -211,7 +212,7 @@ Status ChannelStreamReader::DecodeDecimal(int order, float* out, size_t stride) 
   return Status::OK();
 }
 
-Status ChannelStreamReader::DecodeRaw(float* out, size_t stride) {
+Status ChannelStreamReader::DecodeRaw(std::span<float> frames, size_t channel, size_t stride) {
   // Open() sized the raw stream to 4 planes per raw channel.
   const auto* planes = reinterpret_cast<const uint8_t*>(raw_.data());
   uint32_t previous = 0;
@@ -221,7 +222,7 @@ Status ChannelStreamReader::DecodeRaw(float* out, size_t stride) {
       delta |= uint32_t{planes[plane * size_t{frame_count_} + f]} << (8 * plane);
     }
     previous ^= delta;
-    out[f * stride] = std::bit_cast<float>(previous);
+    frames[channel + f * stride] = std::bit_cast<float>(previous);
   }
   raw_.remove_prefix(size_t{frame_count_} * 4);
   return Status::OK();

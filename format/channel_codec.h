@@ -64,15 +64,17 @@ class ChannelStreamReader {
   static Status Open(std::string_view descriptors, std::string_view payload,
                      uint32_t frame_count, uint32_t channel_count, ChannelStreamReader* reader);
 
-  // Decodes the next channel into out[0], out[stride], ... out[(frames-1)*stride].
-  Status DecodeChannel(float* out, size_t stride);
+  // Decodes the next channel into frames[channel + f * stride] for every frame
+  // f. Indexes rather than offsets a pointer: with no frames `frames` may be
+  // empty (a null data()), where even forming data() + channel is undefined.
+  Status DecodeChannel(std::span<float> frames, size_t channel, size_t stride);
 
   // Corruption unless every stream has been read to its end.
   Status Finish() const;
 
  private:
-  Status DecodeDecimal(int order, float* out, size_t stride);
-  Status DecodeRaw(float* out, size_t stride);
+  Status DecodeDecimal(int order, std::span<float> frames, size_t channel, size_t stride);
+  Status DecodeRaw(std::span<float> frames, size_t channel, size_t stride);
 
   uint32_t frame_count_ = 0;
   std::string_view descriptors_;

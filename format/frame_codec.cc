@@ -86,7 +86,7 @@ Status DecodePayload(std::string_view payload, uint32_t frame_count, uint32_t ch
       ChannelStreamReader::Open(descriptors, streams, frame_count, channel_count, &reader));
   out->resize(size_t{frame_count} * channel_count);
   for (uint32_t c = 0; c < channel_count; ++c) {
-    MOTIONDB_RETURN_IF_ERROR(reader.DecodeChannel(out->data() + c, channel_count));
+    MOTIONDB_RETURN_IF_ERROR(reader.DecodeChannel(*out, c, channel_count));
   }
   return reader.Finish();
 }

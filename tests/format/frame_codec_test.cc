@@ -3,6 +3,8 @@
 #include "format/frame_codec.h"
 
 #include <gtest/gtest.h>
+#include <xxhash.h>
+#include <zstd.h>
 
 #include <bit>
 #include <cmath>
@@ -10,6 +12,9 @@
 #include <cstdlib>
 #include <limits>
 #include <random>
+
+#include "format/channel_codec.h"
+#include "format/varint.h"
 
 namespace motiondb::format {
 namespace {
@@ -76,6 +81,42 @@ TEST(FrameCodec, EmptyChunksRoundTrip) {
   ExpectRoundTrip({}, 0, 0);
   ExpectRoundTrip({}, 0, 7);
   ExpectRoundTrip({}, 9, 0);
+}
+
+// A chunk around a hand-made payload (format/FORMAT.md: version, frames,
+// channels and payload size as varints, the zstd frame, then the checksum:
+// the low 32 bits of XXH3-64 of every byte before it).
+std::string ChunkAround(const std::string& payload, uint32_t frames, uint32_t channels) {
+  std::string chunk(1, static_cast<char>(kFrameChunkVersion));
+  PutVarint64(&chunk, frames);
+  PutVarint64(&chunk, channels);
+  PutVarint64(&chunk, payload.size());
+  const size_t header = chunk.size();
+  chunk.resize(header + ZSTD_compressBound(payload.size()));
+  const size_t n = ZSTD_compress(chunk.data() + header, chunk.size() - header, payload.data(), payload.size(), 1);
+  EXPECT_FALSE(ZSTD_isError(n));
+  chunk.resize(header + n);
+  PutFixed32(&chunk, static_cast<uint32_t>(XXH3_64bits(chunk.data(), chunk.size())));
+  return chunk;
+}
+
+// frame_codec_fuzz: a chunk of 0 frames and several channels made the decoder
+// form data() + c on the empty output, a null pointer (clang's UBSan:
+// "applying non-zero offset 4 to null pointer"; g++'s does not report it).
+// The fuzzer's payload had two raw channels; here one channel of each mode.
+TEST(FrameCodec, ZeroFramesOfSeveralChannelsDecodeToNothing) {
+  std::string payload;
+  payload.push_back(static_cast<char>(ChannelMode::kConstant));
+  PutFixed32(&payload, 0x3f800000);  // its bits: 1.0f
+  payload.push_back(static_cast<char>(ChannelMode::kDecimal));
+  payload.push_back(0);  // predictor order
+  payload.push_back(static_cast<char>(ChannelMode::kRaw));
+  PutVarint64(&payload, 0);  // bits stream size; every other stream is empty at 0 frames
+  std::vector<float> out(3, 1.0f);
+  Status s = DecodeFrameChunk(ChunkAround(payload, 0, 3), 0, 3, &out);
+  ASSERT_TRUE(s.ok()) << s.ToString();
+  EXPECT_TRUE(out.empty());
+  ExpectRoundTrip({}, 0, 2);
 }
 
 TEST(FrameCodec, OneFrameRoundTrips) {
