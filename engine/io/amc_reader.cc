@@ -5,8 +5,8 @@
 // order. Values are stored raw (the AMC's own numbers and unit), each line
 // permuted into the skeleton's stored channel order (acclaim.h). Every frame
 // must give every such bone exactly once, and frame numbers must count up by
-// one. The value array grows as frames arrive and is checked against
-// ImportLimits::max_values.
+// one; a skeleton without any dof takes no frames. The value array grows as
+// frames arrive and is checked against ImportLimits::max_values.
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -110,6 +110,10 @@ class AmcParser {
   }
 
   Status StartFrame(uint64_t number) {
+    // A skeleton without a dof has no values to give per frame. ReadBvh
+    // refuses frames for a skeleton without channels, so the BVH export of
+    // such a motion would not read back: refuse it here the same way.
+    if (channels_ == 0) return Err("frame " + std::to_string(number) + " given but the ASF skeleton has no dof");
     if (frames_ > 0 && number != last_number_ + 1)
       return Err("frame " + std::to_string(number) + " follows frame " + std::to_string(last_number_));
     MOTIONDB_RETURN_IF_ERROR(FinishFrame());

@@ -190,6 +190,24 @@ TEST(AmcReader, Errors) {
   }
 }
 
+// asf_amc_fuzz: a skeleton of a bare :root (no dof) took frames of no values,
+// whose BVH export ReadBvh refuses ("frames given but the skeleton has no
+// channels"), so the target's round trip aborted. Such frames are now an error.
+TEST(AmcReader, FramesForASkeletonWithoutDofAreAnError) {
+  const Skeleton sk = MustReadAsf(":root\n:version \n TY \n");
+  ASSERT_EQ(sk.channel_count(), 0u);
+  Motion m;
+  Status s = ReadAmc("11", "t.amc", sk, ImportLimits(), &m);
+  EXPECT_TRUE(s.IsInvalidArgument());
+  EXPECT_EQ(s.message(), "t.amc:1: frame 11 given but the ASF skeleton has no dof");
+  // Without frames the motion is empty, as a BVH of no channels and 0 frames.
+  Motion empty = MustReadAmc(sk, ":FULLY-SPECIFIED\n:DEGREES\n");
+  EXPECT_EQ(empty.frame_count, 0u);
+  Motion bvh;
+  s = ReadBvh(WriteBvh(empty, 0, empty.frame_count), "x.bvh", ImportLimits(), &bvh);
+  EXPECT_TRUE(s.ok()) << s.ToString();
+}
+
 TEST(AsfAmcWriters, LosslessRoundTrip) {
   Skeleton sk = MustReadAsf(kAsf);
   Motion m = MustReadAmc(sk, kAmc);
