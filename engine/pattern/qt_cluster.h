@@ -47,6 +47,7 @@ struct QtStats {
   uint64_t abandoned = 0;         // growths stopped early (could not win yet)
   uint64_t growth_steps = 0;      // greedy picks over all growths
   uint64_t invalidations = 0;     // stored growths reset because a member was taken
+  uint64_t shared = 0;            // growths dropped for another's with the same members
   double graph_seconds = 0.0;     // building the threshold graph
   double cluster_seconds = 0.0;   // the heap loop and medoids
 };

@@ -25,6 +25,12 @@
 //     (complete or partial) is reset only when one of its own members is taken.
 //     (A reset candidate may then grow or shrink: greedy growth is not monotone,
 //     which is why the general bounds, not the old size, go back into the heap.)
+//  6. Seeds whose growths reach the same member set share one state from then
+//     on (qt_growth.h): the later one becomes a follower of the earlier, with
+//     its own heap entry (its key differs only in the seed) but the leader's
+//     state and bound. Every follower's set is a prefix of the leader's, so a
+//     take that resets the leader also concerns the followers, which are reset
+//     with it; when the leader's candidate is taken, they leave with it.
 // Bounds at the top of the heap are grown in batches across threads against the
 // best exact key known before the batch. Every bound is valid and every exact
 // size is exact whatever the batch, so the thread count changes the work done,
@@ -59,11 +65,12 @@ class FastQt {
          QtStats* stats)
       : points_(points), graph_(graph), threads_(threads), stats_(stats), n_(points.size()),
         pool_(n_, 1), neighbour_bound_(n_), core_bound_(CoreNumbers(graph)), version_(n_, 0),
-        growth_(n_),
-        context_{&points_, &graph_, &pool_, threshold2} {
+        leader_(n_), followers_(n_), growth_(n_),
+        context_{&points_, &graph_, &pool_, threshold2, &shared_, &version_} {
     for (uint32_t p = 0; p < n_; ++p) {
       neighbour_bound_[p] = static_cast<uint32_t>(graph.neighbors(p).size()) + 1;
       ++core_bound_[p];
+      leader_[p] = p;
       heap_.push({Bound(p), p, 0, false});
     }
   }
@@ -76,7 +83,7 @@ class FastQt {
       heap_.pop();
       if (Stale(top)) continue;
       if (top.exact) {
-        remaining -= static_cast<uint32_t>(growth_[top.seed].members.size());
+        remaining -= State(top.seed).size();
         out.push_back(Take(top.seed));
       } else if (Bound(top.seed) < top.size) {
         heap_.push({Bound(top.seed), top.seed, top.version, false});
@@ -90,11 +97,16 @@ class FastQt {
  private:
   bool Stale(const Entry& e) const { return !pool_[e.seed] || e.version != version_[e.seed]; }
 
+  // The growth state p's candidate is computed in: its own or its leader's.
+  QtGrowth& State(uint32_t p) { return growth_[leader_[p]]; }
+  const QtGrowth& State(uint32_t p) const { return growth_[leader_[p]]; }
+
   // The tightest upper bound known on p's candidate size (its exact size once
   // its growth is complete).
   uint32_t Bound(uint32_t p) const {
     const uint32_t general = std::min(neighbour_bound_[p], core_bound_[p]);
-    return growth_[p].started() ? std::min(general, growth_[p].bound()) : general;
+    const QtGrowth& g = State(p);
+    return g.started() ? std::min(general, g.bound()) : general;
   }
 
   // The key of the best exact candidate in the pool (size 0 when none).
@@ -125,25 +137,47 @@ class FastQt {
     return batch;
   }
 
-  // Grows the candidates of `batch` (in parallel) until each is complete or
-  // cannot beat the best exact candidate, and queues them again.
+  // One growth to run for a batch: a state and the lowest seed that uses it
+  // (the most permissive key to grow it for).
+  struct Job {
+    uint32_t leader;
+    uint32_t key_seed;
+    internal::GrowResult result;
+  };
+
+  // Grows the states of `batch` (in parallel, each once) until each is complete,
+  // cannot beat the best exact candidate, or meets another growth's set; then
+  // joins the ones that met, records the sets passed, and queues every seed again.
   void Evaluate(const std::vector<uint32_t>& batch) {
     const QtKey beat = BestExact();
-    std::vector<uint64_t> steps(batch.size(), 0);
+    std::vector<Job> jobs;
+    for (uint32_t s : batch) {
+      const uint32_t l = leader_[s];
+      auto it = std::find_if(jobs.begin(), jobs.end(), [&](const Job& j) { return j.leader == l; });
+      if (it == jobs.end()) jobs.push_back({l, s, {}});
+      else it->key_seed = std::min(it->key_seed, s);
+    }
+    const size_t workers = std::min<size_t>(threads_, jobs.size());
+    if (rows_.size() < workers) rows_.resize(workers, std::vector<float>(n_, internal::kNoEdge));
     auto work = [&](size_t first, size_t stride) {
-      for (size_t i = first; i < batch.size(); i += stride) {
-        steps[i] = internal::Grow(context_, batch[i], beat, &growth_[batch[i]]);
+      for (size_t i = first; i < jobs.size(); i += stride) {
+        internal::Grow(context_, jobs[i].leader, jobs[i].key_seed, beat, &growth_[jobs[i].leader],
+                       &rows_[first], &jobs[i].result);
       }
     };
-    const size_t workers = std::min<size_t>(threads_, batch.size());
     std::vector<std::thread> threads;
     for (size_t t = 1; t < workers; ++t) threads.emplace_back(work, t, workers);
     work(0, workers);
     for (std::thread& th : threads) th.join();
-    for (size_t i = 0; i < batch.size(); ++i) {
-      const uint32_t s = batch[i];
-      stats_->growth_steps += steps[i];
-      const bool complete = growth_[s].complete();
+    for (Job& job : jobs) {
+      stats_->growth_steps += job.result.steps;
+      if (job.result.met && Join(job.leader, job.result.other)) continue;
+      for (const auto& [hash, size] : job.result.passed) {
+        shared_[hash] = internal::SharedSet{job.leader, version_[job.leader], size};
+      }
+    }
+    for (uint32_t s : batch) {
+      const bool complete = State(s).complete();
       ++(complete ? stats_->evaluations : stats_->abandoned);
       const Entry entry{Bound(s), s, version_[s], complete};
       heap_.push(entry);
@@ -151,25 +185,65 @@ class FastQt {
     }
   }
 
+  // Makes `leader` and its followers followers of `other.owner` when the
+  // owner's first other.size picks are exactly leader's members (a hash match
+  // is only a hint). Returns whether it did.
+  bool Join(uint32_t leader, const internal::SharedSet& other) {
+    const uint32_t owner = other.owner;
+    if (!pool_[owner] || version_[owner] != other.version || leader_[owner] != owner ||
+        !internal::SamePrefix(growth_[owner], growth_[leader], other.size)) {
+      return false;
+    }
+    ++stats_->shared;
+    growth_[leader].Reset();
+    ++version_[leader];  // its table entries and heap entries described its own state
+    for (uint32_t f : followers_[leader]) {
+      leader_[f] = owner;
+      followers_[owner].push_back(f);
+    }
+    std::vector<uint32_t>().swap(followers_[leader]);
+    leader_[leader] = owner;
+    followers_[owner].push_back(leader);
+    return true;
+  }
+
+  // Back to its own (empty) state and the general bounds, in the heap again.
+  void Detach(uint32_t p, std::vector<uint32_t>* reset) {
+    leader_[p] = p;
+    ++version_[p];
+    reset->push_back(p);
+  }
+
   // Emits the candidate of `seed` and takes its points out of the pool.
   Cluster Take(uint32_t seed) {
     Cluster cluster;
-    cluster.members = std::move(growth_[seed].members);
+    const uint32_t leader = leader_[seed];
+    for (const internal::Member& m : growth_[leader].members) cluster.members.push_back(m.point);
     for (uint32_t x : cluster.members) pool_[x] = 0;
     std::vector<uint32_t> reset;
     for (uint32_t x : cluster.members) {
+      // x's state is gone; its followers outside the cluster lose it too.
       growth_[x].Reset();
+      leader_[x] = x;
+      for (uint32_t f : followers_[x]) {
+        if (pool_[f]) Detach(f, &reset);
+      }
+      std::vector<uint32_t>().swap(followers_[x]);
       for (uint32_t p : graph_.neighbors(x)) {
         if (!pool_[p]) continue;
         --neighbour_bound_[p];
         QtGrowth& g = growth_[p];
         if (!g.started()) continue;
-        if (std::binary_search(g.members.begin(), g.members.end(), x)) {
-          // A growth that picked x no longer holds: back to the general bounds.
+        if (g.Contains(x)) {
+          // A growth that picked x no longer holds, for its followers neither:
+          // back to the general bounds.
           g.Reset();
-          ++version_[p];
+          Detach(p, &reset);
+          for (uint32_t f : followers_[p]) {
+            if (pool_[f]) Detach(f, &reset);
+          }
+          std::vector<uint32_t>().swap(followers_[p]);
           ++stats_->invalidations;
-          reset.push_back(p);
         } else if (std::binary_search(g.alive.begin(), g.alive.end(), x,
                                       [](const auto& a, const auto& b) {
                                         return Point(a) < Point(b);
@@ -194,8 +268,12 @@ class FastQt {
   std::vector<char> pool_;                // 1 while a point is not yet in a cluster
   std::vector<uint32_t> neighbour_bound_;  // remaining neighbours + 1
   std::vector<uint32_t> core_bound_;       // core number in the full graph + 1
-  std::vector<uint32_t> version_;          // bumped when a seed's growth is reset
-  std::vector<QtGrowth> growth_;           // each seed's stored growth
+  std::vector<uint32_t> version_;          // bumped when a seed's state is reset or handed over
+  std::vector<uint32_t> leader_;           // whose state a seed's candidate is grown in
+  std::vector<std::vector<uint32_t>> followers_;  // of each leader
+  std::vector<QtGrowth> growth_;           // each leader's stored growth
+  internal::ShareTable shared_;            // member sets passed by live growths
+  std::vector<std::vector<float>> rows_;   // Grow's scratch row, one per worker
   internal::GrowContext context_;
   std::priority_queue<Entry> heap_;        // every seed in the pool, bound or exact
   std::priority_queue<Entry> exact_;       // the exact candidates

@@ -165,11 +165,11 @@ TEST(QtClusterTest, FastEqualsBruteForceOnRandomInputs) {
 }
 
 // Dense blobs, where most seeds have nearly the winner's size and growths are
-// abandoned, resumed and reset: a few tight Gaussian blobs (some points
+// abandoned, resumed, reset and shared: a few tight Gaussian blobs (some points
 // duplicated, some coordinates rounded to make ties), threshold near a blob's
 // diameter.
 TEST(QtClusterTest, FastEqualsBruteForceOnDenseBlobs) {
-  uint64_t abandoned = 0, invalidations = 0;
+  uint64_t abandoned = 0, invalidations = 0, shared = 0;
   for (uint64_t seed = 0; seed < 40; ++seed) {
     std::mt19937_64 rng(1000 + seed);
     std::normal_distribution<double> normal;
@@ -207,11 +207,13 @@ TEST(QtClusterTest, FastEqualsBruteForceOnDenseBlobs) {
       ExpectSameClusters(want, got, context + " threads " + std::to_string(threads));
       abandoned += stats.abandoned;
       invalidations += stats.invalidations;
+      shared += stats.shared;
     }
   }
   // The cases reach the paths they are meant to test.
   EXPECT_GT(abandoned, 0u);
   EXPECT_GT(invalidations, 0u);
+  EXPECT_GT(shared, 0u);
 }
 
 // Core numbers by peeling against the definition, checked on random graphs:
