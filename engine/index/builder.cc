@@ -1,7 +1,10 @@
 #include "engine/index/builder.h"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <map>
+#include <thread>
 
 #include "engine/body/body_map.h"
 #include "engine/index/analysis.h"
@@ -36,36 +39,73 @@ struct Plan {
   std::array<std::vector<uint32_t>, kNodeCount> assignment;
 };
 
+// One stored capture, loaded and mapped, waiting for its analysis.
+struct Loaded {
+  uint64_t id;
+  std::string name;
+  Motion motion;
+  body::BodyMap map;
+  Status status;  // of the mapping; not OK: skipped
+};
+
+Status LoadOne(const store::Txn& txn, const store::SequenceRow& row, Loaded* out) {
+  const SequenceInfo& info = row.info;
+  out->id = info.id;
+  out->name = info.name;
+  MOTIONDB_RETURN_IF_ERROR(store::LoadMotion(txn, row, 0, info.frame_count, &out->motion));
+  // The landmarks chosen at ingest (perhaps by a mapping file); captures from
+  // before they were stored are mapped by the built-in rules.
+  if (row.landmarks.size() == body::kLandmarkCount) {
+    std::array<int, body::kLandmarkCount> lm;
+    std::copy(row.landmarks.begin(), row.landmarks.end(), lm.begin());
+    out->map = MapFromLandmarks(lm);
+  } else {
+    out->status = body::MapSkeleton(out->motion.skeleton, nullptr, &out->map);
+  }
+  return Status::OK();
+}
+
+// Features and segmentation of every stored capture. Captures are read from the
+// snapshot in batches (so memory holds one batch of motions, not the database)
+// and each batch is analysed on all cores; results keep the stored order, so the
+// plan does not depend on the thread count.
 Status AnalyseAll(store::Env& env, const IndexParams& params, const BuildProgress& progress, Plan* plan,
                   BuildReport* report) {
   std::unique_ptr<store::ReadTxn> txn;
   MOTIONDB_RETURN_IF_ERROR(env.BeginRead(&txn));
   std::vector<store::SequenceRow> rows;
   MOTIONDB_RETURN_IF_ERROR(store::ListSequences(*txn, &rows));
-  for (size_t i = 0; i < rows.size(); ++i) {
-    const SequenceInfo& info = rows[i].info;
-    plan->ids.push_back(info.id);
-    Motion motion;
-    MOTIONDB_RETURN_IF_ERROR(store::LoadMotion(*txn, rows[i], 0, info.frame_count, &motion));
-    // The landmarks chosen at ingest (perhaps by a mapping file); captures from
-    // before they were stored are mapped by the built-in rules.
-    body::BodyMap map;
-    SequenceAnalysis analysis;
-    Status s;
-    if (rows[i].landmarks.size() == body::kLandmarkCount) {
-      std::array<int, body::kLandmarkCount> lm;
-      std::copy(rows[i].landmarks.begin(), rows[i].landmarks.end(), lm.begin());
-      map = MapFromLandmarks(lm);
-    } else {
-      s = body::MapSkeleton(motion.skeleton, nullptr, &map);
+  const size_t threads = std::max(1u, std::thread::hardware_concurrency());
+  // 8 captures per thread keep every core busy to the end of a batch while a
+  // batch of motions stays a few MB.
+  const size_t batch = 8 * threads;
+  for (size_t first = 0; first < rows.size(); first += batch) {
+    const size_t count = std::min(batch, rows.size() - first);
+    std::vector<Loaded> loaded(count);
+    for (size_t i = 0; i < count; ++i) MOTIONDB_RETURN_IF_ERROR(LoadOne(*txn, rows[first + i], &loaded[i]));
+    std::vector<SequenceAnalysis> analyses(count);
+    std::atomic<size_t> next{0};
+    auto work = [&] {
+      for (size_t i; (i = next.fetch_add(1)) < count;) {
+        if (loaded[i].status.ok()) {
+          loaded[i].status = AnalyzeMotion(loaded[i].motion, loaded[i].map, params, AllNodes(), &analyses[i]);
+        }
+      }
+    };
+    std::vector<std::thread> workers;
+    for (size_t t = 1; t < std::min(threads, count); ++t) workers.emplace_back(work);
+    work();
+    for (std::thread& w : workers) w.join();
+    for (size_t i = 0; i < count; ++i) {
+      plan->ids.push_back(loaded[i].id);
+      if (!loaded[i].status.ok()) {
+        report->skipped.push_back(loaded[i].name + ": " + loaded[i].status.message());
+      } else {
+        plan->sequences.push_back({loaded[i].id, loaded[i].map.landmarks, analyses[i].features.frames,
+                                   std::move(analyses[i].nodes)});
+      }
     }
-    if (s.ok()) s = AnalyzeMotion(motion, map, params, AllNodes(), &analysis);
-    if (!s.ok()) {
-      report->skipped.push_back(info.name + ": " + s.message());
-    } else {
-      plan->sequences.push_back({info.id, map.landmarks, analysis.features.frames, std::move(analysis.nodes)});
-    }
-    if (progress) progress(i + 1, rows.size(), "analyse");
+    if (progress) progress(first + count, rows.size(), "analyse");
   }
   return Status::OK();
 }
