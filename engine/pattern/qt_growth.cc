@@ -61,9 +61,20 @@ size_t AddMember(const GrowContext& c, uint32_t m, size_t picked, std::vector<Al
     // m is not in its own edge list, so its entry stays kNoEdge: it leaves alive.
     float* dense = row->data();
     for (size_t j = 0; j < nb.size(); ++j) dense[nb[j]] = d2[j];
+    // keep() without branches: whether a point stays and whether it is the new
+    // arg-min are data-dependent coin flips late in a growth, so both are
+    // selects; every entry is written, and `out` only advances past kept ones.
+    float best_key = kNoEdge;
     for (size_t i = 0; i < alive.size(); ++i) {
-      const float d = dense[alive[i].point];
-      if (d <= c.threshold2) keep(alive[i].point, std::max(alive[i].key, d));
+      const AlivePoint a = alive[i];
+      const float d = dense[a.point];
+      const float key = std::max(a.key, d);
+      const bool stays = d <= c.threshold2;
+      const bool better = stays & (key < best_key);  // strict: the lowest index wins ties
+      next = better ? out : next;
+      best_key = better ? key : best_key;
+      alive[out] = AlivePoint{a.point, key};
+      out += stays;
     }
     for (size_t j = 0; j < nb.size(); ++j) dense[nb[j]] = kNoEdge;
   }
