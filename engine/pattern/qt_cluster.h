@@ -17,7 +17,14 @@
 // neighbourhoods from a ball tree, candidates kept in a lazy max-heap keyed by an
 // upper bound on their size, and a candidate recomputed only when one of its own
 // members leaves the pool (removing a point the greedy growth never picked does
-// not change the growth). See qt_fast.cc.
+// not change the growth); seeds whose growths reach the same member set share
+// one growth from there on, and a growth whose points all lie within half the
+// diameter of its seed completes at once. See qt_fast.cc and qt_growth.h.
+//
+// Cost: about (points in a dense region)^2 greedy steps per region, each
+// linear in the alive list, so near-cliques (a region slightly wider than the
+// diameter, where every seed grows almost the whole region) stay superlinear;
+// measured figures are in tools/bench/qt_bench.cc's table and the README.
 //
 // Each cluster's representative is its medoid in the minimax sense: the member
 // whose largest distance to the other members is smallest (ties: lowest index),
