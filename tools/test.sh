@@ -12,6 +12,10 @@ ctest --test-dir build --output-on-failure -j "$JOBS"
 if [ "${1:-}" != "--no-sanitizers" ]; then
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DMOTIONDB_SANITIZE=ON >/dev/null
   cmake --build build-asan -j "$JOBS"
+  # The crash harness's 12 kills ran in the Release suite above; under the
+  # sanitizers each kill cycle costs ~20 s (an indexing ingest and the index
+  # checks at ASan speed), so 4 kills cover its code paths in a third of the time.
+  MOTIONDB_CRASH_KILLS="${MOTIONDB_CRASH_KILLS:-4}" \
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j "$JOBS"
 fi
