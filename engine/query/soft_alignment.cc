@@ -24,12 +24,21 @@ PatternAffinity::PatternAffinity(const pattern::PatternLibrary& library, float d
       near_[d].push_back({id, std::exp(-d2 * inverse_squared_diameter)});
     }
   }
+  column_of_.assign(library.size(), kNoColumn);
+  for (const auto& near : near_) {
+    for (const auto& [id, a] : near) {
+      if (column_of_[id] == kNoColumn) column_of_[id] = static_cast<uint32_t>(columns_++);
+    }
+  }
+  table_.assign(near_.size() * columns_, 0.0f);
+  for (size_t d = 0; d < near_.size(); ++d) {
+    for (const auto& [id, a] : near_[d]) table_[d * columns_ + column_of_[id]] = a;
+  }
 }
 
 float PatternAffinity::Of(size_t q, Symbol stored) const {
-  const auto& near = near_[distinct_of_[q]];
-  const auto it = std::lower_bound(near.begin(), near.end(), std::pair<Symbol, float>{stored, -1.0f});
-  return it != near.end() && it->first == stored ? it->second : 0.0f;
+  if (stored >= column_of_.size() || column_of_[stored] == kNoColumn) return 0.0f;
+  return table_[distinct_of_[q] * columns_ + column_of_[stored]];
 }
 
 std::vector<std::pair<Symbol, float>> PatternAffinity::Neighbourhood() const {

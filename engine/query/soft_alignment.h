@@ -22,8 +22,9 @@
 // order must be kept; equal positions are allowed so a segmenter that cut one
 // stored stretch where the query has two cuts costs nothing. A stored string
 // that contains the query's patterns in order scores 1; unrelated patterns
-// score 0. Computed by dynamic programming in O(|Q| |S| log k), k the largest
-// neighbourhood.
+// score 0. Computed by dynamic programming in O(|Q| |S|): affinities are looked
+// up in a table built once per query (distinct query patterns x the library
+// patterns near any of them), through a by-pattern column index.
 //
 // Not thread-safe: one PatternAffinity and one SoftAligner per query.
 #pragma once
@@ -57,9 +58,17 @@ class PatternAffinity {
   std::vector<std::pair<Symbol, float>> Neighbourhood() const;
 
  private:
+  static constexpr uint32_t kNoColumn = UINT32_MAX;
   // Per distinct query pattern: (library pattern, affinity), ascending id.
   std::vector<std::vector<std::pair<Symbol, float>>> near_;
   std::vector<uint32_t> distinct_of_;  // query position -> index into near_
+  // The same affinities as a dense table, for the DP's inner loop: a row per
+  // distinct query pattern, a column per library pattern in any neighbourhood
+  // (column_of_: library pattern -> column or kNoColumn; one entry per
+  // pattern, 4 bytes each, so its size follows the library, not the query).
+  std::vector<uint32_t> column_of_;
+  std::vector<float> table_;
+  size_t columns_ = 0;
 };
 
 class SoftAligner {
