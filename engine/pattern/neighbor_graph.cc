@@ -15,36 +15,37 @@ constexpr uint32_t kChunk = 256;
 
 }  // namespace
 
-NeighborGraph::NeighborGraph(const PointSet& points, float radius2, int threads) {
+NeighborGraph::NeighborGraph(const PointSet& points, float radius2, int threads)
+    : neighbor_(points.size()), distance2_(points.size()) {
   const uint32_t n = points.size();
   const BallTree tree(points, n);
-  std::vector<std::vector<std::pair<uint32_t, float>>> lists(n);
   std::atomic<uint32_t> next{0};
+  std::atomic<uint64_t> edges{0};
   auto work = [&] {
+    std::vector<std::pair<uint32_t, float>> found;  // one search result, reused
+    uint64_t mine = 0;
     for (;;) {
       const uint32_t begin = next.fetch_add(kChunk);
-      if (begin >= n) return;
+      if (begin >= n) break;
       const uint32_t end = std::min(n, begin + kChunk);
       for (uint32_t p = begin; p < end; ++p) {
-        tree.RadiusSearch(points.row(p), radius2, p, &lists[p]);
-        std::sort(lists[p].begin(), lists[p].end());
+        found.clear();
+        tree.RadiusSearch(points.row(p), radius2, p, &found);
+        std::sort(found.begin(), found.end());
+        // Sized exactly once: no growth slack in the lists that stay.
+        neighbor_[p].resize(found.size());
+        distance2_[p].resize(found.size());
+        for (size_t i = 0; i < found.size(); ++i) neighbor_[p][i] = found[i].first, distance2_[p][i] = found[i].second;
+        mine += found.size();
       }
     }
+    edges += mine;
   };
   std::vector<std::thread> workers;
   for (int t = 1; t < threads; ++t) workers.emplace_back(work);
   work();
   for (std::thread& w : workers) w.join();
-
-  offset_.assign(size_t{n} + 1, 0);
-  for (uint32_t p = 0; p < n; ++p) offset_[p + 1] = offset_[p] + lists[p].size();
-  neighbor_.resize(offset_[n]);
-  distance2_.resize(offset_[n]);
-  for (uint32_t p = 0; p < n; ++p) {
-    uint64_t at = offset_[p];
-    for (const auto& [q, d2] : lists[p]) neighbor_[at] = q, distance2_[at++] = d2;
-    std::vector<std::pair<uint32_t, float>>().swap(lists[p]);  // free as we go
-  }
+  edges_ = edges;
 }
 
 std::vector<uint32_t> CoreNumbers(const NeighborGraph& graph) {

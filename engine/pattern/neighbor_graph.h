@@ -7,7 +7,11 @@
 // threads; each list is sorted by point index, so the graph is deterministic.
 //
 // Memory: 8 bytes per directed edge (the caller chooses the radius; the edge
-// count is the sum of the neighbourhood sizes).
+// count is the sum of the neighbourhood sizes) plus 48 bytes per point. Each
+// point's lists are kept as they are found, not copied into one array at the
+// end, so building needs no second copy of the edges: the peak is the graph
+// plus one search result per worker (a dense region's graph is the largest
+// allocation of an index build).
 #pragma once
 
 #include <cstdint>
@@ -23,19 +27,15 @@ class NeighborGraph {
   // Edges between distinct points with squared distance <= radius2.
   NeighborGraph(const PointSet& points, float radius2, int threads);
 
-  uint32_t size() const { return static_cast<uint32_t>(offset_.size() - 1); }
-  uint64_t edge_count() const { return neighbor_.size(); }
-  std::span<const uint32_t> neighbors(uint32_t p) const {
-    return {neighbor_.data() + offset_[p], neighbor_.data() + offset_[p + 1]};
-  }
-  std::span<const float> squared_distances(uint32_t p) const {
-    return {distance2_.data() + offset_[p], distance2_.data() + offset_[p + 1]};
-  }
+  uint32_t size() const { return static_cast<uint32_t>(neighbor_.size()); }
+  uint64_t edge_count() const { return edges_; }
+  std::span<const uint32_t> neighbors(uint32_t p) const { return neighbor_[p]; }
+  std::span<const float> squared_distances(uint32_t p) const { return distance2_[p]; }
 
  private:
-  std::vector<uint64_t> offset_;
-  std::vector<uint32_t> neighbor_;
-  std::vector<float> distance2_;
+  std::vector<std::vector<uint32_t>> neighbor_;  // per point, ascending
+  std::vector<std::vector<float>> distance2_;    // aligned with neighbor_
+  uint64_t edges_ = 0;
 };
 
 // The core number of every vertex (the largest k such that the vertex lies in
