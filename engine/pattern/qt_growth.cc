@@ -154,10 +154,10 @@ uint64_t PointHash(uint32_t point) {
   return x ^ (x >> 31);
 }
 
-bool QtGrowth::Contains(uint32_t point) const {
+const Member* QtGrowth::Find(uint32_t point) const {
   const auto it = std::lower_bound(members.begin(), members.end(), point,
                                    [](const Member& m, uint32_t p) { return m.point < p; });
-  return it != members.end() && it->point == point;
+  return it != members.end() && it->point == point ? &*it : nullptr;
 }
 
 void Grow(const GrowContext& c, uint32_t seed, uint32_t key_seed, const QtKey& beat, QtGrowth* g,
@@ -203,9 +203,8 @@ bool SamePrefix(const QtGrowth& a, const QtGrowth& b, uint32_t size) {
   if (b.size() != size || a.size() < size) return false;
   // b's `size` distinct points all among a's first `size` picks: the same set.
   for (const Member& m : b.members) {
-    const auto it = std::lower_bound(a.members.begin(), a.members.end(), m.point,
-                                     [](const Member& x, uint32_t p) { return x.point < p; });
-    if (it == a.members.end() || it->point != m.point || it->step >= size) return false;
+    const Member* in_a = a.Find(m.point);
+    if (in_a == nullptr || in_a->step >= size) return false;
   }
   return true;
 }

@@ -67,7 +67,9 @@ struct QtGrowth {
   bool complete() const { return started() && alive_in_pool == 0; }
   uint32_t size() const { return static_cast<uint32_t>(members.size()); }
   uint32_t bound() const { return size() + alive_in_pool; }
-  bool Contains(uint32_t point) const;
+  // The member `point`, or nullptr (binary search: members are sorted by point).
+  const Member* Find(uint32_t point) const;
+  bool Contains(uint32_t point) const { return Find(point) != nullptr; }
   void Reset() {
     std::vector<Member>().swap(members);
     std::vector<AlivePoint>().swap(alive);
