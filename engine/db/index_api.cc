@@ -28,6 +28,7 @@ Status Database::BuildIndex(const std::function<void(size_t, size_t, const char*
       return Status::InvalidArgument("pattern angle must be in (0, 180] degrees");
     params = index::WithPatternAngle(params, options.pattern_angle_degrees);
   }
+  if (options.qt_exact_limit != 0) params.qt_exact_limit = options.qt_exact_limit;
   index::BuildReport r;
   Status s = index::BuildIndex(*impl_->env, params, progress, &r);
   {
@@ -35,8 +36,9 @@ Status Database::BuildIndex(const std::function<void(size_t, size_t, const char*
     impl_->writer_generation = 0;
   }
   MOTIONDB_RETURN_IF_ERROR(s);
-  *report = IndexBuildReport{r.sequences,        r.segments,      r.patterns, r.analysis_seconds,
-                             r.clustering_seconds, r.write_seconds, r.skipped};
+  *report = IndexBuildReport{r.sequences,        r.segments,       r.patterns,      r.exact_segments,
+                             r.analysis_seconds, r.clustering_seconds, r.assign_seconds, r.write_seconds,
+                             r.skipped};
   return Status::OK();
 }
 

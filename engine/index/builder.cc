@@ -11,6 +11,7 @@
 #include "engine/index/index_records.h"
 #include "engine/index/index_store.h"
 #include "engine/pattern/qt_cluster.h"
+#include "engine/pattern/qt_internal.h"
 #include "engine/store/catalog.h"
 #include "format/keys.h"
 
@@ -25,18 +26,23 @@ double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 struct Analysed {
   uint64_t id;
+  size_t stored;  // position in the stored order
   std::array<int, body::kLandmarkCount> landmarks;
   uint32_t analysis_frames;
-  std::array<NodeSegments, kNodeCount> nodes;
+  std::array<NodeSegments, kNodeCount> nodes;  // descriptors dropped once assigned
+  std::array<std::vector<uint32_t>, kNodeCount> patterns;  // per segment
 };
 
 // Everything the write transaction needs, computed on a snapshot.
 struct Plan {
   std::vector<uint64_t> ids;  // every stored sequence, indexed or skipped
-  std::vector<Analysed> sequences;
+  std::vector<Analysed> sequences;  // in sample order while planning, stored order after
   std::vector<pattern::PatternLibrary> libraries = EmptyLibraries();
-  // Per node, the pattern of every segment, in (sequence, segment) order.
-  std::array<std::vector<uint32_t>, kNodeCount> assignment;
+  // Per node, the sequences (positions in `sequences`) whose segments exact QT
+  // clusters: the longest prefix of the sample order within qt_exact_limit.
+  std::array<std::vector<size_t>, kNodeCount> exact;
+  std::array<size_t, kNodeCount> exact_segments{};
+  std::array<bool, kNodeCount> exact_full{};  // the prefix has ended
 };
 
 // One stored capture, loaded and mapped, waiting for its analysis.
@@ -65,71 +71,175 @@ Status LoadOne(const store::Txn& txn, const store::SequenceRow& row, Loaded* out
   return Status::OK();
 }
 
-// Features and segmentation of every stored capture. Captures are read from the
-// snapshot in batches (so memory holds one batch of motions, not the database)
-// and each batch is analysed on all cores; results keep the stored order, so the
-// plan does not depend on the thread count.
-Status AnalyseAll(store::Env& env, const IndexParams& params, const BuildProgress& progress, Plan* plan,
-                  BuildReport* report) {
-  std::unique_ptr<store::ReadTxn> txn;
-  MOTIONDB_RETURN_IF_ERROR(env.BeginRead(&txn));
-  std::vector<store::SequenceRow> rows;
-  MOTIONDB_RETURN_IF_ERROR(store::ListSequences(*txn, &rows));
-  const size_t threads = std::max(1u, std::thread::hardware_concurrency());
-  // 8 captures per thread keep every core busy to the end of a batch while a
-  // batch of motions stays a few MB.
-  const size_t batch = 8 * threads;
-  for (size_t first = 0; first < rows.size(); first += batch) {
-    const size_t count = std::min(batch, rows.size() - first);
-    std::vector<Loaded> loaded(count);
-    for (size_t i = 0; i < count; ++i) MOTIONDB_RETURN_IF_ERROR(LoadOne(*txn, rows[first + i], &loaded[i]));
-    std::vector<SequenceAnalysis> analyses(count);
-    std::atomic<size_t> next{0};
-    auto work = [&] {
-      for (size_t i; (i = next.fetch_add(1)) < count;) {
-        if (loaded[i].status.ok()) {
-          loaded[i].status = AnalyzeMotion(loaded[i].motion, loaded[i].map, params, AllNodes(), &analyses[i]);
-        }
-      }
-    };
-    std::vector<std::thread> workers;
-    for (size_t t = 1; t < std::min(threads, count); ++t) workers.emplace_back(work);
-    work();
-    for (std::thread& w : workers) w.join();
-    for (size_t i = 0; i < count; ++i) {
-      plan->ids.push_back(loaded[i].id);
-      if (!loaded[i].status.ok()) {
-        report->skipped.push_back(loaded[i].name + ": " + loaded[i].status.message());
-      } else {
-        plan->sequences.push_back({loaded[i].id, loaded[i].map.landmarks, analyses[i].features.frames,
-                                   std::move(analyses[i].nodes)});
+// The order captures are analysed and clustered in: the stored order permuted
+// by a hash of each id. Exact QT takes a prefix of it when a node has more
+// segments than qt_exact_limit, and a prefix of a hash order is a fair sample
+// of the collection whatever order it was ingested in (files ingested by name
+// are often sorted by content). It depends only on the ids, not on threads.
+// SplitMix64's finaliser: consecutive ids land far apart.
+uint64_t MixId(uint64_t x) {
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+std::vector<size_t> SampleOrder(const std::vector<store::SequenceRow>& rows) {
+  std::vector<std::pair<uint64_t, size_t>> keyed(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) keyed[i] = {MixId(rows[i].info.id), i};
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<size_t> order(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) order[i] = keyed[i].second;
+  return order;
+}
+
+// Features and segmentation of the captures rows[order[k]] for k in [first,
+// first + count), on all cores, appended to the plan in that order.
+Status AnalyseBatch(const store::Txn& txn, const std::vector<store::SequenceRow>& rows,
+                    const std::vector<size_t>& order, size_t first, size_t count, const IndexParams& params,
+                    Plan* plan, BuildReport* report) {
+  std::vector<Loaded> loaded(count);
+  for (size_t i = 0; i < count; ++i) MOTIONDB_RETURN_IF_ERROR(LoadOne(txn, rows[order[first + i]], &loaded[i]));
+  std::vector<SequenceAnalysis> analyses(count);
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < count;) {
+      if (loaded[i].status.ok()) {
+        loaded[i].status = AnalyzeMotion(loaded[i].motion, loaded[i].map, params, AllNodes(), &analyses[i]);
       }
     }
-    if (progress) progress(first + count, rows.size(), "analyse");
+  };
+  std::vector<std::thread> workers;
+  for (size_t t = 1; t < std::min<size_t>(static_cast<size_t>(pattern::internal::ThreadCount({})), count); ++t) workers.emplace_back(work);
+  work();
+  for (std::thread& w : workers) w.join();
+  for (size_t i = 0; i < count; ++i) {
+    if (!loaded[i].status.ok()) {
+      report->skipped.push_back(loaded[i].name + ": " + loaded[i].status.message());
+      continue;
+    }
+    Analysed a{loaded[i].id, order[first + i], loaded[i].map.landmarks, analyses[i].features.frames,
+               std::move(analyses[i].nodes), {}};
+    const size_t position = plan->sequences.size();
+    for (int n = 0; n < kNodeCount; ++n) {
+      // A node's exact set is a prefix of the sample order: the first capture
+      // that would pass the limit ends it (the first capture always joins).
+      const size_t segments = a.nodes[n].size();
+      if (plan->exact_full[n]) continue;
+      if (!plan->exact[n].empty() && plan->exact_segments[n] + segments > params.qt_exact_limit) {
+        plan->exact_full[n] = true;
+        continue;
+      }
+      plan->exact[n].push_back(position);
+      plan->exact_segments[n] += segments;
+    }
+    plan->sequences.push_back(std::move(a));
   }
   return Status::OK();
 }
 
-Status ClusterAll(const IndexParams& params, const BuildProgress& progress, Plan* plan) {
+// Exact QT over each node's exact set, in stored order (so a collection within
+// the limit is clustered exactly as a whole), and the library from it.
+Status ClusterExact(const IndexParams& params, const BuildProgress& progress, Plan* plan) {
   for (int n = 0; n < kNodeCount; ++n) {
-    Eigen::Index rows = 0, dim = 0;
-    for (const Analysed& a : plan->sequences) {
-      rows += a.nodes[n].descriptors.rows();
-      if (a.nodes[n].descriptors.rows()) dim = a.nodes[n].descriptors.cols();
+    std::vector<size_t> members = plan->exact[n];
+    std::sort(members.begin(), members.end(),
+              [&](size_t x, size_t y) { return plan->sequences[x].stored < plan->sequences[y].stored; });
+    Eigen::Index rows = 0, dim = 1;
+    for (size_t m : members) {
+      const Eigen::MatrixXf& d = plan->sequences[m].nodes[n].descriptors;
+      rows += d.rows();
+      if (d.rows()) dim = d.cols();
     }
-    Eigen::MatrixXf points(rows, std::max<Eigen::Index>(dim, 1));
+    Eigen::MatrixXf points(rows, dim);
     Eigen::Index r = 0;
-    for (const Analysed& a : plan->sequences)
-      for (Eigen::Index i = 0; i < a.nodes[n].descriptors.rows(); ++i) points.row(r++) = a.nodes[n].descriptors.row(i);
+    for (size_t m : members) {
+      const Eigen::MatrixXf& d = plan->sequences[m].nodes[n].descriptors;
+      if (d.rows()) points.middleRows(r, d.rows()) = d;
+      r += d.rows();
+    }
     std::vector<pattern::Cluster> clusters;
     MOTIONDB_RETURN_IF_ERROR(
         pattern::QtPatterns(points, params.max_diameter[n], params.merge_diameter[n], &clusters));
     MOTIONDB_RETURN_IF_ERROR(pattern::PatternLibrary::FromClusters(points, clusters, &plan->libraries[n]));
-    plan->assignment[n].assign(static_cast<size_t>(rows), 0);
+    std::vector<uint32_t> of_point(static_cast<size_t>(rows), 0);
     for (uint32_t c = 0; c < clusters.size(); ++c)
-      for (uint32_t m : clusters[c].members) plan->assignment[n][m] = c;
+      for (uint32_t p : clusters[c].members) of_point[p] = c;
+    size_t point = 0;
+    for (size_t m : members) {
+      std::vector<uint32_t>& out = plan->sequences[m].patterns[n];
+      out.assign(of_point.begin() + point, of_point.begin() + point + plan->sequences[m].nodes[n].size());
+      point += out.size();
+    }
     if (progress) progress(static_cast<size_t>(n + 1), kNodeCount, "cluster");
   }
+  return Status::OK();
+}
+
+// Segments outside the exact sets join or found patterns as at ingest, in
+// sample order; then the capture's descriptors are no longer needed.
+Status AssignRest(const IndexParams& params, size_t from, Plan* plan) {
+  for (size_t k = from; k < plan->sequences.size(); ++k) {
+    Analysed& a = plan->sequences[k];
+    for (int n = 0; n < kNodeCount; ++n) {
+      NodeSegments& segs = a.nodes[n];
+      if (a.patterns[n].size() != segs.size()) {
+        a.patterns[n].resize(segs.size());
+        for (Eigen::Index i = 0; i < segs.descriptors.rows(); ++i) {
+          bool founded = false;
+          MOTIONDB_RETURN_IF_ERROR(plan->libraries[n].Assign(segs.descriptors.row(i).transpose(),
+                                                             params.join_distance[n],
+                                                             &a.patterns[n][static_cast<size_t>(i)], &founded));
+        }
+      }
+      segs.descriptors.resize(0, 0);
+    }
+  }
+  return Status::OK();
+}
+
+// Analysis and pattern assignment of every stored capture. Captures are read
+// from the snapshot in batches, so memory holds one batch of motions plus the
+// descriptors of the exact sets, not the database's.
+Status PlanAll(store::Env& env, const IndexParams& params, const BuildProgress& progress, Plan* plan,
+               BuildReport* report) {
+  std::unique_ptr<store::ReadTxn> txn;
+  MOTIONDB_RETURN_IF_ERROR(env.BeginRead(&txn));
+  std::vector<store::SequenceRow> rows;
+  MOTIONDB_RETURN_IF_ERROR(store::ListSequences(*txn, &rows));
+  for (const store::SequenceRow& row : rows) plan->ids.push_back(row.info.id);
+  const std::vector<size_t> order = SampleOrder(rows);
+  // 8 captures per thread keep every core busy to the end of a batch while a
+  // batch of motions stays a few MB.
+  const size_t batch = 8 * static_cast<size_t>(pattern::internal::ThreadCount({}));
+  auto all_full = [&] { return std::all_of(plan->exact_full.begin(), plan->exact_full.end(), [](bool f) { return f; }); };
+  size_t first = 0;
+  auto t0 = Clock::now();
+  for (; first < rows.size() && !all_full(); first += batch) {
+    MOTIONDB_RETURN_IF_ERROR(
+        AnalyseBatch(*txn, rows, order, first, std::min(batch, rows.size() - first), params, plan, report));
+    if (progress) progress(std::min(first + batch, rows.size()), rows.size(), "analyse");
+  }
+  report->analysis_seconds += Since(t0);
+  t0 = Clock::now();
+  MOTIONDB_RETURN_IF_ERROR(ClusterExact(params, progress, plan));
+  for (int n = 0; n < kNodeCount; ++n) report->exact_segments += plan->exact_segments[n];
+  report->clustering_seconds += Since(t0);
+  t0 = Clock::now();
+  MOTIONDB_RETURN_IF_ERROR(AssignRest(params, 0, plan));
+  report->assign_seconds += Since(t0);
+  for (; first < rows.size(); first += batch) {
+    t0 = Clock::now();
+    const size_t from = plan->sequences.size();
+    MOTIONDB_RETURN_IF_ERROR(
+        AnalyseBatch(*txn, rows, order, first, std::min(batch, rows.size() - first), params, plan, report));
+    report->analysis_seconds += Since(t0);
+    t0 = Clock::now();
+    MOTIONDB_RETURN_IF_ERROR(AssignRest(params, from, plan));
+    report->assign_seconds += Since(t0);
+    if (progress) progress(std::min(first + batch, rows.size()), rows.size(), "analyse");
+  }
+  std::sort(plan->sequences.begin(), plan->sequences.end(),
+            [](const Analysed& x, const Analysed& y) { return x.stored < y.stored; });
   return Status::OK();
 }
 
@@ -160,7 +270,6 @@ Status WriteAll(store::WriteTxn& txn, const IndexParams& params, const Plan& pla
   meta.generation = (had_index ? old.generation : 0) + 1;
   meta.params = params;
   std::map<std::pair<int, uint32_t>, std::vector<PostingEntry>> postings;
-  std::array<size_t, kNodeCount> cursor{};
   for (const Analysed& a : plan.sequences) {
     const std::string key = format::IdKey(a.id);
     SequenceIndex si{a.id, a.landmarks, a.analysis_frames};
@@ -169,7 +278,7 @@ Status WriteAll(store::WriteTxn& txn, const IndexParams& params, const Plan& pla
       const NodeSegments& segs = a.nodes[n];
       PatternList list{a.id, static_cast<uint8_t>(n), {}, segs.begins, segs.ends, segs.cuts};
       for (size_t i = 0; i < segs.size(); ++i) {
-        const uint32_t p = plan.assignment[n][cursor[n]++];
+        const uint32_t p = a.patterns[n][i];
         list.patterns.push_back(p);
         postings[{n, p}].push_back({a.id, static_cast<uint32_t>(i)});
       }
@@ -203,22 +312,16 @@ Status BuildIndex(store::Env& env, const IndexParams& params, const BuildProgres
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
     *report = BuildReport();
     Plan plan;
+    MOTIONDB_RETURN_IF_ERROR(PlanAll(env, params, progress, &plan, report));
     auto t0 = Clock::now();
-    MOTIONDB_RETURN_IF_ERROR(AnalyseAll(env, params, progress, &plan, report));
-    report->analysis_seconds = Since(t0);
-    t0 = Clock::now();
-    MOTIONDB_RETURN_IF_ERROR(ClusterAll(params, progress, &plan));
-    report->clustering_seconds = Since(t0);
-    t0 = Clock::now();
     bool same = false;
     MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) { return WriteAll(txn, params, plan, &same); }));
     report->write_seconds = Since(t0);
     if (!same) continue;
     report->sequences = plan.sequences.size();
-    for (int n = 0; n < kNodeCount; ++n) {
-      report->segments += plan.assignment[n].size();
-      report->patterns += plan.libraries[n].size();
-    }
+    for (const Analysed& a : plan.sequences)
+      for (int n = 0; n < kNodeCount; ++n) report->segments += a.nodes[n].size();
+    for (int n = 0; n < kNodeCount; ++n) report->patterns += plan.libraries[n].size();
     if (progress) progress(1, 1, "write");
     return Status::OK();
   }

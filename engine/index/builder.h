@@ -21,8 +21,10 @@ struct BuildReport {
   uint64_t sequences = 0;
   uint64_t segments = 0;           // over all nodes
   uint64_t patterns = 0;           // over all nodes
+  uint64_t exact_segments = 0;     // clustered by exact QT; the rest joined as at ingest
   double analysis_seconds = 0;     // features + segmentation
   double clustering_seconds = 0;   // QT + merge
+  double assign_seconds = 0;       // segments outside the exact sets
   double write_seconds = 0;
   std::vector<std::string> skipped;  // sequences that could not be analysed, with why
 };

@@ -22,6 +22,7 @@ IndexParams WithPatternAngle(IndexParams p, double angle_degrees) {
 IndexParams DefaultIndexParams() {
   IndexParams p;
   p.segment.fps = features::kAnalysisFps;
+  p.qt_exact_limit = kDefaultQtExactLimit;
   // Every node's per-frame feature has unit scale: each leaf's terms are unit
   // vectors weighted 1/sqrt(terms) and an inner node divides its leaves by
   // sqrt(leaves) (features.h). So one chord serves all nodes: the threshold of
@@ -53,7 +54,8 @@ Tags ParamsToTags(const IndexParams& p) {
             {"segment.min_clip_seconds", Num(p.segment.min_clip_seconds)},
             {"segment.max_clip_seconds", Num(p.segment.max_clip_seconds)},
             {"segment.landmark_threshold", Num(p.segment.landmark_threshold)},
-            {"segment.landmarks", Num(p.segment.landmarks)}};
+            {"segment.landmarks", Num(p.segment.landmarks)},
+            {"qt.exact_limit", Num(p.qt_exact_limit)}};
   for (int n = 0; n < kNodeCount; ++n) {
     const std::string node(NodeName(static_cast<Node>(n)));
     t.emplace_back("qt.max_diameter." + node, Num(p.max_diameter[n]));
@@ -75,6 +77,11 @@ Status ParamsFromTags(const Tags& tags, IndexParams* out) {
     else if (key == "segment.max_clip_seconds") p.segment.max_clip_seconds = v;
     else if (key == "segment.landmark_threshold") p.segment.landmark_threshold = static_cast<uint32_t>(v);
     else if (key == "segment.landmarks") p.segment.landmarks = static_cast<uint32_t>(v);
+    else if (key == "qt.exact_limit") {
+      if (!(v >= 1 && v <= 4294967295.0 && v == static_cast<uint32_t>(v)))
+        return Status::Corruption("index parameter qt.exact_limit = '" + text + "'");
+      p.qt_exact_limit = static_cast<uint32_t>(v);
+    }
     else {
       bool known = false;
       for (int n = 0; n < kNodeCount && !known; ++n) {

@@ -53,9 +53,10 @@ void ExpectVerifies(const Database& db) {
   EXPECT_TRUE(report.ok()) << report.problems.front();
 }
 
-// Cuts of every node of every sequence, by name: segmentation does not depend
-// on the rest of the database, so a grown and a rebuilt index agree on them.
-std::map<std::string, std::vector<std::vector<SegmentInfo>>> AllCuts(const Database& db) {
+// Segments of every node of every sequence, by name, with their patterns or
+// (AllCuts) without: segmentation does not depend on the rest of the database,
+// so a grown and a rebuilt index agree on the cuts.
+std::map<std::string, std::vector<std::vector<SegmentInfo>>> AllSegments(const Database& db, bool with_patterns) {
   std::map<std::string, std::vector<std::vector<SegmentInfo>>> out;
   std::vector<SequenceInfo> list;
   EXPECT_TRUE(db.List(&list).ok());
@@ -63,10 +64,15 @@ std::map<std::string, std::vector<std::vector<SegmentInfo>>> AllCuts(const Datab
     for (int n = 0; n < kNodeCount; ++n) {
       std::vector<SegmentInfo> segs;
       EXPECT_TRUE(db.Segments(info.id, static_cast<Node>(n), &segs).ok());
-      for (auto& s : segs) s.pattern = 0;
+      if (!with_patterns)
+        for (auto& s : segs) s.pattern = 0;
       out[info.name].push_back(segs);
     }
   return out;
+}
+
+std::map<std::string, std::vector<std::vector<SegmentInfo>>> AllCuts(const Database& db) {
+  return AllSegments(db, false);
 }
 
 TEST(Index, BuildThenGrowIncrementallyStaysConsistent) {
@@ -99,6 +105,51 @@ TEST(Index, BuildThenGrowIncrementallyStaysConsistent) {
   ASSERT_TRUE(rebuilt->BuildIndex({}, &report).ok());
   ExpectVerifies(*rebuilt);
   EXPECT_EQ(AllCuts(*db), AllCuts(*rebuilt));
+}
+
+// Above qt_exact_limit a build clusters a sample by QT and assigns the rest as
+// at ingest: the index keeps every invariant, the limit is kept by a rebuild,
+// the result does not change between builds, and a limit above the segment
+// count is plain QT over everything.
+TEST(Index, BuildAboveTheExactLimitSamplesAndAssigns) {
+  TempDir dir;
+  auto exact = Open(dir.path() / "exact");
+  IngestRange(*exact, 0, 12);
+  IndexBuildReport report;
+  ASSERT_TRUE(exact->BuildIndex({}, &report).ok());
+  EXPECT_EQ(report.exact_segments, report.segments);  // far below the default limit
+  const auto exact_segments = AllSegments(*exact, true);
+  IndexBuildOptions high;
+  high.qt_exact_limit = 1000000;
+  ASSERT_TRUE(exact->BuildIndex({}, &report, high).ok());
+  EXPECT_EQ(AllSegments(*exact, true), exact_segments);
+
+  auto sampled = Open(dir.path() / "sampled");
+  IngestRange(*sampled, 0, 12);
+  IndexBuildOptions low;
+  low.qt_exact_limit = 20;
+  ASSERT_TRUE(sampled->BuildIndex({}, &report, low).ok());
+  EXPECT_EQ(report.sequences, 12u);
+  EXPECT_GT(report.exact_segments, 0u);
+  EXPECT_LE(report.exact_segments, 18u * low.qt_exact_limit);
+  EXPECT_LT(report.exact_segments, report.segments);
+  ExpectVerifies(*sampled);
+  IndexStats st;
+  ASSERT_TRUE(sampled->IndexStat(&st).ok());
+  for (const auto& n : st.nodes) EXPECT_EQ(n.segments, n.postings) << NodeName(n.node);
+  EXPECT_EQ(AllCuts(*sampled), AllCuts(*exact));
+
+  const auto first = AllSegments(*sampled, true);
+  ASSERT_TRUE(sampled->BuildIndex({}, &report).ok());  // keeps the stored limit
+  EXPECT_LE(report.exact_segments, 18u * low.qt_exact_limit);
+  EXPECT_EQ(AllSegments(*sampled, true), first);
+
+  QueryOptions q;
+  q.top_k = 3;
+  std::vector<QueryHit> hits;
+  Status s = sampled->QueryStored(3, 0, UINT32_MAX, q, &hits);
+  ASSERT_TRUE(s.ok()) << s.ToString();
+  ASSERT_FALSE(hits.empty());
 }
 
 TEST(Index, VerifyCatchesACorruptedPosting) {

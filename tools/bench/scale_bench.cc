@@ -46,6 +46,7 @@ struct PhaseResult {
   bool ok = false;
   char error[240] = {};
   uint64_t items = 0, frames = 0;
+  uint64_t exact = 0;        // build: segments clustered by exact QT
   double seconds = 0;        // of the measured calls only (generation excluded)
   double median_ms[4] = {}, p99_ms[4] = {};
   double extra_seconds = 0;  // phase-specific (brute: feature preparation)
@@ -140,6 +141,8 @@ void BuildPhase(const fs::path& dir, PhaseResult* r) {
   r->median_ms[0] = report.analysis_seconds;
   r->median_ms[1] = report.clustering_seconds;
   r->median_ms[2] = report.write_seconds;
+  r->median_ms[3] = report.assign_seconds;
+  r->exact = report.exact_segments;
   r->ok = true;
 }
 
@@ -280,10 +283,11 @@ Row RunRow(const Corpus& corpus, size_t stored, const Settings& set) {
   }
   const PhaseResult& build = row.build = RunInChild([&](PhaseResult* r) { BuildPhase(dir, r); });
   if (!Check("build", build)) return row;
-  std::printf("  build    %8.2f s wall %8.2f s cpu  peak %7.0f MiB  (analyse %.2f, cluster %.2f, write %.2f s; "
-              "%llu segments, %llu patterns)\n",
+  std::printf("  build    %8.2f s wall %8.2f s cpu  peak %7.0f MiB  (analyse %.2f, cluster %.2f, assign %.2f, "
+              "write %.2f s; %llu segments, %llu by exact QT, %llu patterns)\n",
               build.seconds, build.cpu_seconds, build.peak_rss_kb / 1024.0, build.median_ms[0], build.median_ms[1],
-              build.median_ms[2], (unsigned long long)build.frames, (unsigned long long)build.items);
+              build.median_ms[3], build.median_ms[2], (unsigned long long)build.frames,
+              (unsigned long long)build.exact, (unsigned long long)build.items);
   const uint64_t indexed_bytes = DataFileBytes(dir);
   const PhaseResult& grow = row.grow;
   if (extra > 0) {

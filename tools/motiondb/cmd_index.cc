@@ -15,6 +15,10 @@ void AddIndexBuild(CLI::App& parent, Outcome& out) {
   cmd->add_option("DB", *db_path, "Database directory")->required();
   cmd->add_option("--pattern-angle", options->pattern_angle_degrees,
                   "QT diameter as a per-bone angle in degrees (default 30; kept by later rebuilds)");
+  cmd->add_option("--exact-limit", options->qt_exact_limit,
+                  "Segments per node clustered by exact QT; above it a sample is, and the rest join "
+                  "as at ingest (default 8192; kept by later rebuilds)")
+      ->check(CLI::Range(1u, 4294967295u));
   cmd->callback([&out, db_path, options] {
     std::unique_ptr<Database> db;
     Status s = OpenDatabase(*db_path, false, &db);
@@ -26,10 +30,11 @@ void AddIndexBuild(CLI::App& parent, Outcome& out) {
     bar.Finish();
     if (!s.ok()) return void(out.exit_code = Report("index build", s));
     for (const auto& skipped : r.skipped) std::cerr << "motiondb index build: skipped " << skipped << "\n";
-    std::printf("indexed %llu sequences: %llu segments, %llu patterns over 18 nodes "
-                "(analysis %.2f s, clustering %.2f s, write %.2f s)\n",
-                (unsigned long long)r.sequences, (unsigned long long)r.segments, (unsigned long long)r.patterns,
-                r.analysis_seconds, r.clustering_seconds, r.write_seconds);
+    std::printf("indexed %llu sequences: %llu segments (%llu by exact QT), %llu patterns over 18 nodes "
+                "(analysis %.2f s, clustering %.2f s, assignment %.2f s, write %.2f s)\n",
+                (unsigned long long)r.sequences, (unsigned long long)r.segments,
+                (unsigned long long)r.exact_segments, (unsigned long long)r.patterns, r.analysis_seconds,
+                r.clustering_seconds, r.assign_seconds, r.write_seconds);
   });
 }
 
