@@ -36,7 +36,7 @@ Status Database::BuildIndex(const std::function<void(size_t, size_t, const char*
     impl_->writer_generation = 0;
   }
   MOTIONDB_RETURN_IF_ERROR(s);
-  *report = IndexBuildReport{r.sequences,        r.segments,       r.patterns,      r.exact_segments,
+  *report = IndexBuildReport{r.sequences,        r.segments,       r.patterns,      r.exact_segments, r.joined_segments,
                              r.analysis_seconds, r.clustering_seconds, r.assign_seconds, r.write_seconds,
                              r.skipped};
   return Status::OK();

@@ -175,9 +175,45 @@ Status ClusterExact(const IndexParams& params, const BuildProgress& progress, Pl
   return Status::OK();
 }
 
-// Segments outside the exact sets join or found patterns as at ingest, in
-// sample order; then the capture's descriptors are no longer needed.
-Status AssignRest(const IndexParams& params, size_t from, Plan* plan) {
+// Segments of one node that joined no pattern, waiting to be clustered by QT
+// together: founding a pattern per leftover, as ingest does, would cut the
+// collection into more and smaller patterns than QT (each joins only within
+// half a diameter of a representative).
+struct Pending {
+  std::vector<float> values;                      // one row of dim floats per segment
+  std::vector<std::pair<size_t, size_t>> where;  // (position in plan->sequences, segment)
+};
+
+// QT over a node's pending segments (in their arrival order); each cluster
+// becomes a new pattern of the node's library.
+Status FlushPending(const IndexParams& params, int n, Plan* plan, Pending* pending) {
+  if (pending->where.empty()) return Status::OK();
+  const Eigen::Index rows = static_cast<Eigen::Index>(pending->where.size());
+  const Eigen::Index dim = static_cast<Eigen::Index>(pending->values.size()) / rows;
+  const Eigen::MatrixXf points =
+      Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(pending->values.data(),
+                                                                                              rows, dim);
+  std::vector<pattern::Cluster> clusters;
+  MOTIONDB_RETURN_IF_ERROR(pattern::QtPatterns(points, params.max_diameter[n], params.merge_diameter[n], &clusters));
+  pattern::PatternLibrary& library = plan->libraries[n];
+  if (library.size() == 0) library = pattern::PatternLibrary(static_cast<int>(dim));
+  const uint32_t first_id = library.size();
+  MOTIONDB_RETURN_IF_ERROR(library.AddClusters(points, clusters));
+  for (uint32_t c = 0; c < clusters.size(); ++c)
+    for (uint32_t m : clusters[c].members) {
+      const auto [position, segment] = pending->where[m];
+      plan->sequences[position].patterns[n][segment] = first_id + c;
+    }
+  *pending = Pending();
+  return Status::OK();
+}
+
+// Segments outside the exact sets, in sample order: each joins its nearest
+// pattern within the join distance, as at ingest, or waits for the next QT
+// round of its node's leftovers (at most qt_exact_limit of them). The
+// capture's descriptors are dropped once its segments are placed.
+Status AssignRest(const IndexParams& params, size_t from, Plan* plan, std::array<Pending, kNodeCount>* pending,
+                  BuildReport* report) {
   for (size_t k = from; k < plan->sequences.size(); ++k) {
     Analysed& a = plan->sequences[k];
     for (int n = 0; n < kNodeCount; ++n) {
@@ -185,10 +221,19 @@ Status AssignRest(const IndexParams& params, size_t from, Plan* plan) {
       if (a.patterns[n].size() != segs.size()) {
         a.patterns[n].resize(segs.size());
         for (Eigen::Index i = 0; i < segs.descriptors.rows(); ++i) {
-          bool founded = false;
-          MOTIONDB_RETURN_IF_ERROR(plan->libraries[n].Assign(segs.descriptors.row(i).transpose(),
-                                                             params.join_distance[n],
-                                                             &a.patterns[n][static_cast<size_t>(i)], &founded));
+          const Eigen::VectorXf d = segs.descriptors.row(i).transpose();
+          bool joined = false;
+          if (plan->libraries[n].size() > 0)
+            MOTIONDB_RETURN_IF_ERROR(plan->libraries[n].Join(d, params.join_distance[n],
+                                                             &a.patterns[n][static_cast<size_t>(i)], &joined));
+          if (joined) {
+            ++report->joined_segments;
+            continue;
+          }
+          Pending& p = (*pending)[n];
+          p.values.insert(p.values.end(), d.data(), d.data() + d.size());
+          p.where.emplace_back(k, static_cast<size_t>(i));
+          if (p.where.size() >= params.qt_exact_limit) MOTIONDB_RETURN_IF_ERROR(FlushPending(params, n, plan, &p));
         }
       }
       segs.descriptors.resize(0, 0);
@@ -225,7 +270,8 @@ Status PlanAll(store::Env& env, const IndexParams& params, const BuildProgress& 
   for (int n = 0; n < kNodeCount; ++n) report->exact_segments += plan->exact_segments[n];
   report->clustering_seconds += Since(t0);
   t0 = Clock::now();
-  MOTIONDB_RETURN_IF_ERROR(AssignRest(params, 0, plan));
+  std::array<Pending, kNodeCount> pending;
+  MOTIONDB_RETURN_IF_ERROR(AssignRest(params, 0, plan, &pending, report));
   report->assign_seconds += Since(t0);
   for (; first < rows.size(); first += batch) {
     t0 = Clock::now();
@@ -234,10 +280,13 @@ Status PlanAll(store::Env& env, const IndexParams& params, const BuildProgress& 
         AnalyseBatch(*txn, rows, order, first, std::min(batch, rows.size() - first), params, plan, report));
     report->analysis_seconds += Since(t0);
     t0 = Clock::now();
-    MOTIONDB_RETURN_IF_ERROR(AssignRest(params, from, plan));
+    MOTIONDB_RETURN_IF_ERROR(AssignRest(params, from, plan, &pending, report));
     report->assign_seconds += Since(t0);
     if (progress) progress(std::min(first + batch, rows.size()), rows.size(), "analyse");
   }
+  t0 = Clock::now();
+  for (int n = 0; n < kNodeCount; ++n) MOTIONDB_RETURN_IF_ERROR(FlushPending(params, n, plan, &pending[n]));
+  report->assign_seconds += Since(t0);
   std::sort(plan->sequences.begin(), plan->sequences.end(),
             [](const Analysed& x, const Analysed& y) { return x.stored < y.stored; });
   return Status::OK();

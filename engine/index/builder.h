@@ -4,6 +4,14 @@
 // transaction replaces every index record. If captures were ingested or removed
 // in between, the build starts over (up to a few times), so the committed index
 // always describes exactly the sequences stored with it.
+//
+// Captures are analysed in a hash order of their ids. Each node's patterns come
+// from exact QT over the segments of the longest prefix of that order within
+// params.qt_exact_limit (all of them for most collections). Every segment
+// outside it then joins its nearest pattern within the join distance, as at
+// ingest, or waits with the other leftovers of its node for a QT round of at
+// most qt_exact_limit segments that adds their patterns. So the cost beyond
+// the limit is linear in the captures, and no pattern is looser than QT's.
 #pragma once
 
 #include <cstdint>
@@ -21,7 +29,8 @@ struct BuildReport {
   uint64_t sequences = 0;
   uint64_t segments = 0;           // over all nodes
   uint64_t patterns = 0;           // over all nodes
-  uint64_t exact_segments = 0;     // clustered by exact QT; the rest joined as at ingest
+  uint64_t exact_segments = 0;     // clustered by exact QT over the sample (all, within the limit)
+  uint64_t joined_segments = 0;    // outside it, joined a pattern as at ingest (the rest: QT rounds)
   double analysis_seconds = 0;     // features + segmentation
   double clustering_seconds = 0;   // QT + merge
   double assign_seconds = 0;       // segments outside the exact sets

@@ -17,19 +17,21 @@ struct IndexParams {
   std::array<float, kNodeCount> max_diameter{};
   std::array<float, kNodeCount> merge_diameter{};
   std::array<float, kNodeCount> join_distance{};
-  // A build clusters at most this many segments of a node by exact QT (a fair
-  // sample of the captures when there are more); every other segment then
-  // joins or founds a pattern as at ingest. See kDefaultQtExactLimit.
+  // One QT run of a build clusters at most this many segments of a node: a
+  // fair sample of the captures when there are more, after which the other
+  // segments join patterns as at ingest or are clustered in further rounds
+  // (builder.h). See kDefaultQtExactLimit.
   uint32_t qt_exact_limit = 0;
 };
 
 // Exact QT's cost grows faster than linearly in a node's segment count, and
 // most on near-duplicate data, where every segment is within the diameter of
 // most others: measured on the 2-core machine, 6,100 near-identical synthetic
-// segments of a node took ~10 s (scale_bench, 1,000 captures), while bandai's
-// ~1,750 real segments per node take ~0.5 s. 8,192 keeps the worst case near
-// half a minute per node, and is above every real dataset we hold (bandai
-// 1,750 per node), so indexes of real collections of that size are pure QT.
+// segments of a node took ~10 s (scale_bench, 1,000 captures) and 8,192 took
+// ~23 s (3,000 captures), while bandai's ~1,750 real segments per node take
+// ~0.5 s. 8,192 keeps the worst case under half a minute per node and run, and
+// is above every real dataset we hold (bandai: 1,750 per node), so indexes of
+// real collections of that size are pure QT.
 inline constexpr uint32_t kDefaultQtExactLimit = 8192;
 
 // The defaults (see params.cc for how each was chosen).

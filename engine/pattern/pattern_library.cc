@@ -32,18 +32,25 @@ Status PatternLibrary::FromClusters(const Eigen::MatrixXf& descriptors,
                                     const std::vector<Cluster>& clusters,
                                     PatternLibrary* out) {
   PatternLibrary library(static_cast<int>(descriptors.cols()));
+  MOTIONDB_RETURN_IF_ERROR(library.AddClusters(descriptors, clusters));
+  *out = std::move(library);
+  return Status::OK();
+}
+
+Status PatternLibrary::AddClusters(const Eigen::MatrixXf& descriptors, const std::vector<Cluster>& clusters) {
   for (const Cluster& c : clusters) {
     if (c.representative >= descriptors.rows()) {
       return Status::InvalidArgument("pattern library: representative " +
                                      std::to_string(c.representative) + " out of range");
     }
+  }
+  for (const Cluster& c : clusters) {
     Pattern p;
     p.representative = descriptors.row(c.representative).transpose();
     p.count = static_cast<uint32_t>(c.members.size());
     p.radius = c.radius;
-    MOTIONDB_RETURN_IF_ERROR(library.Add(std::move(p)));
+    MOTIONDB_RETURN_IF_ERROR(Add(std::move(p)));
   }
-  *out = std::move(library);
   return Status::OK();
 }
 
@@ -112,21 +119,27 @@ std::vector<std::pair<uint32_t, float>> PatternLibrary::Within(const Eigen::Vect
   return out;
 }
 
-Status PatternLibrary::Assign(const Eigen::VectorXf& descriptor, float join_distance,
-                              uint32_t* id, bool* founded) {
+Status PatternLibrary::Join(const Eigen::VectorXf& descriptor, float join_distance, uint32_t* id,
+                            bool* joined) {
   MOTIONDB_RETURN_IF_ERROR(Check(descriptor));
   const PatternMatch match = Nearest(descriptor);
-  if (match.index >= 0 && match.distance <= join_distance) {
-    Pattern& p = patterns_[match.index];
-    ++p.count;
-    p.radius = std::max(p.radius, match.distance);
-    *id = static_cast<uint32_t>(match.index);
-    *founded = false;
-    return Status::OK();
-  }
+  *joined = match.index >= 0 && match.distance <= join_distance;
+  if (!*joined) return Status::OK();
+  Pattern& p = patterns_[match.index];
+  ++p.count;
+  p.radius = std::max(p.radius, match.distance);
+  *id = static_cast<uint32_t>(match.index);
+  return Status::OK();
+}
+
+Status PatternLibrary::Assign(const Eigen::VectorXf& descriptor, float join_distance,
+                              uint32_t* id, bool* founded) {
+  bool joined = false;
+  MOTIONDB_RETURN_IF_ERROR(Join(descriptor, join_distance, id, &joined));
+  *founded = !joined;
+  if (joined) return Status::OK();
   Pattern p;
   p.representative = descriptor;
-  *founded = true;
   return Add(std::move(p), id);
 }
 

@@ -61,6 +61,10 @@ class PatternLibrary {
   uint32_t size() const { return static_cast<uint32_t>(patterns_.size()); }
   const Pattern& pattern(uint32_t id) const { return patterns_[id]; }
 
+  // Appends one pattern per cluster of rows of `descriptors`, in cluster order
+  // (ids size() onwards); nothing is added when a representative is out of range.
+  Status AddClusters(const Eigen::MatrixXf& descriptors, const std::vector<Cluster>& clusters);
+
   // Adds a pattern; *id (optional) receives its id.
   Status Add(Pattern pattern, uint32_t* id = nullptr);
 
@@ -73,6 +77,11 @@ class PatternLibrary {
   // as (id, squared distance), ascending id; empty for a descriptor of the
   // wrong length.
   std::vector<std::pair<uint32_t, float>> Within(const Eigen::VectorXf& descriptor, float radius) const;
+
+  // The segment joins its nearest pattern when it is within `join_distance`
+  // (count + 1, radius widened if needed; *joined true, *id the pattern);
+  // otherwise *joined is false and the library is unchanged.
+  Status Join(const Eigen::VectorXf& descriptor, float join_distance, uint32_t* id, bool* joined);
 
   // Incremental use: the segment joins its nearest pattern when it is within
   // `join_distance` (count + 1, radius widened if needed) or founds a new

@@ -64,7 +64,8 @@ struct VerifyReport {
 // The hierarchical motion index (DESIGN.md steps 2-5).
 struct IndexBuildReport {
   uint64_t sequences = 0, segments = 0, patterns = 0;
-  uint64_t exact_segments = 0;  // clustered by exact QT (the rest joined as at ingest)
+  uint64_t exact_segments = 0;   // clustered by exact QT over the sample (all within the limit)
+  uint64_t joined_segments = 0;  // outside it, joined a pattern as at ingest (the rest: QT rounds)
   double analysis_seconds = 0, clustering_seconds = 0, assign_seconds = 0, write_seconds = 0;
   std::vector<std::string> skipped;  // "name: why" for captures left out
 };
@@ -75,10 +76,11 @@ struct IndexBuildOptions {
   // see engine/pattern/threshold.h). Smaller gives more, finer patterns. Used
   // by the first build; a rebuild keeps the index's own parameters unless set.
   double pattern_angle_degrees = 0;
-  // At most this many segments of a node are clustered by exact QT; above it,
-  // QT runs on a fair sample of the captures (a prefix of a hash order of their
-  // ids) and every other segment joins its nearest pattern or founds one, as at
-  // ingest. 0: the index's own limit, or the default 8,192
+  // At most this many segments of a node are clustered by one exact QT run;
+  // above it, QT runs on a fair sample of the captures (a prefix of a hash
+  // order of their ids), every other segment joins its nearest pattern as at
+  // ingest, and those that join none are clustered by QT in rounds of at most
+  // this many. 0: the index's own limit, or the default 8,192
   // (engine/index/params.h says how it was chosen).
   uint32_t qt_exact_limit = 0;
 };
