@@ -107,6 +107,43 @@ struct NodeMatcher {
   PatternAffinity affinity;
 };
 
+// Candidate weights by sequence id. Ids are assigned in order, so they are
+// nearly dense: a plain array up to a bound (a hash map was the largest cost
+// of a query at 100,000 captures, where every sequence is a candidate), and a
+// map for any id above it, which a database with many removals may hold.
+class CandidateWeights {
+ public:
+  explicit CandidateWeights(uint64_t sequences) : dense_(4 * sequences + 4096, 0.0), seen_(dense_.size(), 0) {}
+
+  void Add(uint64_t id, double w) {
+    if (id >= dense_.size()) {
+      sparse_[id] += w;
+      return;
+    }
+    if (!seen_[id]) seen_[id] = 1, touched_.push_back(id);
+    dense_[id] += w;
+  }
+
+  size_t size() const { return touched_.size() + sparse_.size(); }
+
+  // (-weight, id) of every candidate but `exclude`.
+  std::vector<std::pair<double, uint64_t>> Ranked(uint64_t exclude) const {
+    std::vector<std::pair<double, uint64_t>> out;
+    out.reserve(size());
+    for (uint64_t id : touched_)
+      if (id != exclude) out.push_back({-dense_[id], id});
+    for (const auto& [id, w] : sparse_)
+      if (id != exclude) out.push_back({-w, id});
+    return out;
+  }
+
+ private:
+  std::vector<double> dense_;
+  std::vector<uint8_t> seen_;
+  std::vector<uint64_t> touched_;
+  std::unordered_map<uint64_t, double> sparse_;
+};
+
 // Sequences sharing patterns with the query, best first. Every node the fused
 // score reads contributes (a walk with a different arm swing still shares its
 // legs' patterns); each query pattern brings the postings of itself and of its
@@ -116,7 +153,7 @@ struct NodeMatcher {
 Status Candidates(const store::Txn& txn, const index::NodeMask& mask,
                   const std::array<const PatternAffinity*, kNodeCount>& affinity, uint64_t total_sequences,
                   uint64_t exclude, size_t limit, std::vector<uint64_t>* out, size_t* found) {
-  std::unordered_map<uint64_t, double> weight;
+  CandidateWeights weight(total_sequences);
   std::vector<index::PostingEntry> entries;
   std::vector<uint64_t> ids;
   for (int n = 0; n < kNodeCount; ++n) {
@@ -127,15 +164,17 @@ Status Candidates(const store::Txn& txn, const index::NodeMask& mask,
       for (size_t i = 0; i < entries.size(); ++i)
         if (i == 0 || entries[i].sequence_id != entries[i - 1].sequence_id) ids.push_back(entries[i].sequence_id);
       const double idf = std::log(1.0 + double(total_sequences) / std::max<size_t>(ids.size(), 1));
-      for (uint64_t id : ids) weight[id] += a * idf;
+      for (uint64_t id : ids) weight.Add(id, a * idf);
     }
   }
   *found = weight.size();
-  std::vector<std::pair<double, uint64_t>> ranked;
-  for (const auto& [id, w] : weight)
-    if (id != exclude) ranked.push_back({-w, id});
-  std::sort(ranked.begin(), ranked.end());
-  if (ranked.size() > limit) ranked.resize(limit);
+  std::vector<std::pair<double, uint64_t>> ranked = weight.Ranked(exclude);
+  if (ranked.size() > limit) {
+    std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(limit), ranked.end());
+    ranked.resize(limit);
+  } else {
+    std::sort(ranked.begin(), ranked.end());
+  }
   out->clear();
   for (const auto& r : ranked) out->push_back(r.second);
   return Status::OK();

@@ -17,6 +17,7 @@
 //
 //   scale_bench [--sizes 1000,10000,100000] [--extra 200] [--queries 100]
 //               [--brute-queries 5] [--bandai DIR | --no-bandai] [--tmp DIR] [--keep]
+//               [--reuse DIR]   (query and brute force on a --keep run's databases)
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -217,6 +218,9 @@ struct Settings {
   size_t index_max = SIZE_MAX;
   fs::path tmp;
   bool keep = false;
+  // Databases an earlier --keep run left (its motiondb-scale-bench-PID
+  // folder): only the query and brute-force phases run, on them.
+  fs::path reuse;
 };
 
 bool Check(const char* phase, const PhaseResult& r) {
@@ -257,6 +261,20 @@ void RunBrute(const fs::path& dir, size_t stored, const Settings& set, Row* row)
   std::printf("\n");
 }
 
+// The query phase, then brute force over the same database.
+void QueryAndBrute(const Corpus& corpus, const fs::path& dir, size_t stored, const Settings& set, Row* row) {
+  const std::vector<size_t> examples = Spread(stored, set.queries);
+  const PhaseResult& query = row->query =
+      RunInChild([&](PhaseResult* r) { QueryPhase(corpus, dir, examples, r); });
+  if (!Check("query", query)) return;
+  const char* names[4] = {"stored body", "stored left_arm_chain", "motion body", "motion left_arm_chain"};
+  for (int k = 0; k < 4; ++k)
+    std::printf("  query    %-22s median %8.2f ms  p99 %8.2f ms  (%llu queries)\n", names[k], query.median_ms[k],
+                query.p99_ms[k], (unsigned long long)query.items);
+  RunBrute(dir, stored, set, row);
+  std::fflush(stdout);
+}
+
 // One table row: the whole pipeline on `corpus` with `stored` captures before
 // the index and the next `extra` after it. Prints each phase as it ends.
 Row RunRow(const Corpus& corpus, size_t stored, const Settings& set) {
@@ -264,7 +282,13 @@ Row RunRow(const Corpus& corpus, size_t stored, const Settings& set) {
   row.data = corpus.label();
   row.stored = stored;
   const size_t extra = std::min(set.extra, corpus.size() - stored);
-  const fs::path dir = set.tmp / ("scale-" + corpus.label() + "-" + std::to_string(stored));
+  const std::string name = "scale-" + corpus.label() + "-" + std::to_string(stored);
+  if (!set.reuse.empty()) {
+    std::printf("== %s: %zu captures, reusing %s\n", corpus.label().c_str(), stored, (set.reuse / name).c_str());
+    QueryAndBrute(corpus, set.reuse / name, stored, set, &row);
+    return row;
+  }
+  const fs::path dir = set.tmp / name;
   fs::remove_all(dir);
   std::printf("== %s: %zu captures, then %zu incrementally\n", corpus.label().c_str(), stored, extra);
   const PhaseResult& ingest = row.ingest =
@@ -300,16 +324,7 @@ Row RunRow(const Corpus& corpus, size_t stored, const Settings& set) {
   row.bytes = DataFileBytes(dir);
   std::printf("  data.mdb %8.1f MB frames only, %8.1f MB indexed, %8.1f MB after grow\n", raw_bytes / 1e6,
               indexed_bytes / 1e6, row.bytes / 1e6);
-  const std::vector<size_t> examples = Spread(stored, set.queries);
-  const PhaseResult& query = row.query =
-      RunInChild([&](PhaseResult* r) { QueryPhase(corpus, dir, examples, r); });
-  if (!Check("query", query)) return row;
-  const char* names[4] = {"stored body", "stored left_arm_chain", "motion body", "motion left_arm_chain"};
-  for (int k = 0; k < 4; ++k)
-    std::printf("  query    %-22s median %8.2f ms  p99 %8.2f ms  (%llu queries)\n", names[k], query.median_ms[k],
-                query.p99_ms[k], (unsigned long long)query.items);
-  RunBrute(dir, stored, set, &row);
-  std::fflush(stdout);
+  QueryAndBrute(corpus, dir, stored, set, &row);
   if (!set.keep) fs::remove_all(dir);
   return row;
 }
@@ -358,7 +373,10 @@ int main(int argc, char** argv) {
   app.add_option("--tmp", tmp, "where the databases are made (removed afterwards)");
   app.add_flag("--keep", set.keep, "keep the databases");
   app.add_option("--index-max", set.index_max, "larger rows: ingest and brute force only");
+  std::string reuse;
+  app.add_option("--reuse", reuse, "query and brute force only, on the databases a --keep run left in this folder");
   CLI11_PARSE(app, argc, argv);
+  set.reuse = reuse;
   set.tmp = fs::path(tmp) / ("motiondb-scale-bench-" + std::to_string(getpid()));
   fs::create_directories(set.tmp);
 
