@@ -18,6 +18,7 @@ struct QueryArgs {
   size_t top = 10;
   float alpha = 2.0f / 3.0f;
   bool rerank = false, json = false;
+  size_t rerank_pool = QueryOptions().rerank_pool;
 };
 
 Status ParseNodeArg(const std::string& name, Node* out) {
@@ -47,6 +48,7 @@ int RunQueryCommand(const QueryArgs& a) {
   options.top_k = a.top;
   options.alpha = a.alpha;
   options.rerank = a.rerank;
+  options.rerank_pool = a.rerank_pool;
   std::unique_ptr<Database> db;
   s = OpenDatabase(a.db, true, &db);
   std::vector<QueryHit> hits;
@@ -93,6 +95,7 @@ struct EvalArgs {
   std::string db, labels, column = "content", exclude_column, node = "body";
   float alpha = 2.0f / 3.0f;
   bool rerank = false, json = false;
+  size_t rerank_pool = QueryOptions().rerank_pool;
   std::string baseline;  // empty: motiondb's own retrieval; "dtw": the DTW k-NN baseline
   bool root_motion = false;
 };
@@ -139,6 +142,7 @@ int RunEval(const EvalArgs& a) {
   options.column = a.column;
   options.exclude_column = a.exclude_column;
   options.query.rerank = a.rerank;
+  options.query.rerank_pool = a.rerank_pool;
   options.query.alpha = a.alpha;
   Status s = ParseNodeArg(a.node, &options.query.node);
   if (s.ok() && !a.baseline.empty() && a.baseline != "dtw")
@@ -201,6 +205,9 @@ void AddQuery(CLI::App& app, Outcome& out) {
   cmd->add_option("--top", a->top, "Number of hits")->capture_default_str();
   cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own score")->capture_default_str();
   cmd->add_flag("--rerank", a->rerank, "Re-rank the best candidates by DTW on the node's features");
+  cmd->add_option("--rerank-pool", a->rerank_pool, "How many of the best candidates --rerank re-scores")
+      ->capture_default_str()
+      ->check(CLI::Range(size_t{1}, size_t{1000000}));
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([&out, a] { out.exit_code = RunQueryCommand(*a); });
 }
@@ -216,6 +223,9 @@ void AddEval(CLI::App& app, Outcome& out) {
   cmd->add_option("--node", a->node, "Body node to match")->capture_default_str();
   cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own score")->capture_default_str();
   cmd->add_flag("--rerank", a->rerank, "Re-rank by DTW");
+  cmd->add_option("--rerank-pool", a->rerank_pool, "How many of the best candidates --rerank re-scores")
+      ->capture_default_str()
+      ->check(CLI::Range(size_t{1}, size_t{1000000}));
   cmd->add_option("--baseline", a->baseline,
                   "Evaluate a baseline instead: 'dtw' = brute-force DTW k-NN on joint positions at 10 fps");
   cmd->add_flag("--root-motion", a->root_motion, "With --baseline dtw: add root speed, turn rate and height");
