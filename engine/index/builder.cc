@@ -71,11 +71,6 @@ Status LoadOne(const store::Txn& txn, const store::SequenceRow& row, Loaded* out
   return Status::OK();
 }
 
-// The order captures are analysed and clustered in: the stored order permuted
-// by a hash of each id. Exact QT takes a prefix of it when a node has more
-// segments than qt_exact_limit, and a prefix of a hash order is a fair sample
-// of the collection whatever order it was ingested in (files ingested by name
-// are often sorted by content). It depends only on the ids, not on threads.
 // SplitMix64's finaliser: consecutive ids land far apart.
 uint64_t MixId(uint64_t x) {
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
@@ -83,6 +78,11 @@ uint64_t MixId(uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// The order captures are analysed and clustered in: the stored order permuted
+// by a hash of each id. Exact QT takes a prefix of it when a node has more
+// segments than qt_exact_limit, and a prefix of a hash order is a fair sample
+// of the collection whatever order it was ingested in (files ingested by name
+// are often sorted by content). It depends only on the ids, not on threads.
 std::vector<size_t> SampleOrder(const std::vector<store::SequenceRow>& rows) {
   std::vector<std::pair<uint64_t, size_t>> keyed(rows.size());
   for (size_t i = 0; i < rows.size(); ++i) keyed[i] = {MixId(rows[i].info.id), i};
@@ -109,7 +109,8 @@ Status AnalyseBatch(const store::Txn& txn, const std::vector<store::SequenceRow>
     }
   };
   std::vector<std::thread> workers;
-  for (size_t t = 1; t < std::min<size_t>(static_cast<size_t>(pattern::internal::ThreadCount({})), count); ++t) workers.emplace_back(work);
+  const size_t threads = static_cast<size_t>(pattern::internal::ThreadCount({}));
+  for (size_t t = 1; t < std::min(threads, count); ++t) workers.emplace_back(work);
   work();
   for (std::thread& w : workers) w.join();
   for (size_t i = 0; i < count; ++i) {
@@ -137,44 +138,6 @@ Status AnalyseBatch(const store::Txn& txn, const std::vector<store::SequenceRow>
   return Status::OK();
 }
 
-// Exact QT over each node's exact set, in stored order (so a collection within
-// the limit is clustered exactly as a whole), and the library from it.
-Status ClusterExact(const IndexParams& params, const BuildProgress& progress, Plan* plan) {
-  for (int n = 0; n < kNodeCount; ++n) {
-    std::vector<size_t> members = plan->exact[n];
-    std::sort(members.begin(), members.end(),
-              [&](size_t x, size_t y) { return plan->sequences[x].stored < plan->sequences[y].stored; });
-    Eigen::Index rows = 0, dim = 1;
-    for (size_t m : members) {
-      const Eigen::MatrixXf& d = plan->sequences[m].nodes[n].descriptors;
-      rows += d.rows();
-      if (d.rows()) dim = d.cols();
-    }
-    Eigen::MatrixXf points(rows, dim);
-    Eigen::Index r = 0;
-    for (size_t m : members) {
-      const Eigen::MatrixXf& d = plan->sequences[m].nodes[n].descriptors;
-      if (d.rows()) points.middleRows(r, d.rows()) = d;
-      r += d.rows();
-    }
-    std::vector<pattern::Cluster> clusters;
-    MOTIONDB_RETURN_IF_ERROR(
-        pattern::QtPatterns(points, params.max_diameter[n], params.merge_diameter[n], &clusters));
-    MOTIONDB_RETURN_IF_ERROR(pattern::PatternLibrary::FromClusters(points, clusters, &plan->libraries[n]));
-    std::vector<uint32_t> of_point(static_cast<size_t>(rows), 0);
-    for (uint32_t c = 0; c < clusters.size(); ++c)
-      for (uint32_t p : clusters[c].members) of_point[p] = c;
-    size_t point = 0;
-    for (size_t m : members) {
-      std::vector<uint32_t>& out = plan->sequences[m].patterns[n];
-      out.assign(of_point.begin() + point, of_point.begin() + point + plan->sequences[m].nodes[n].size());
-      point += out.size();
-    }
-    if (progress) progress(static_cast<size_t>(n + 1), kNodeCount, "cluster");
-  }
-  return Status::OK();
-}
-
 // Segments of one node that joined no pattern, waiting to be clustered by QT
 // together: founding a pattern per leftover, as ingest does, would cut the
 // collection into more and smaller patterns than QT (each joins only within
@@ -183,6 +146,14 @@ struct Pending {
   std::vector<float> values;                      // one row of dim floats per segment
   std::vector<std::pair<size_t, size_t>> where;  // (position in plan->sequences, segment)
 };
+
+// Queues every segment of `descriptors` (rows), from sequence `position`.
+void AddPending(const Eigen::MatrixXf& descriptors, size_t position, Pending* pending) {
+  for (Eigen::Index i = 0; i < descriptors.rows(); ++i) {
+    for (Eigen::Index c = 0; c < descriptors.cols(); ++c) pending->values.push_back(descriptors(i, c));
+    pending->where.emplace_back(position, static_cast<size_t>(i));
+  }
+}
 
 // QT over a node's pending segments (in their arrival order); each cluster
 // becomes a new pattern of the node's library.
@@ -205,6 +176,25 @@ Status FlushPending(const IndexParams& params, int n, Plan* plan, Pending* pendi
       plan->sequences[position].patterns[n][segment] = first_id + c;
     }
   *pending = Pending();
+  return Status::OK();
+}
+
+// Exact QT over each node's exact set, in stored order (so a collection within
+// the limit is clustered exactly as a whole), and the library from it.
+Status ClusterExact(const IndexParams& params, const BuildProgress& progress, Plan* plan) {
+  for (int n = 0; n < kNodeCount; ++n) {
+    std::vector<size_t> members = plan->exact[n];
+    std::sort(members.begin(), members.end(),
+              [&](size_t x, size_t y) { return plan->sequences[x].stored < plan->sequences[y].stored; });
+    Pending exact;
+    for (size_t m : members) {
+      Analysed& a = plan->sequences[m];
+      a.patterns[n].resize(a.nodes[n].size());
+      AddPending(a.nodes[n].descriptors, m, &exact);
+    }
+    MOTIONDB_RETURN_IF_ERROR(FlushPending(params, n, plan, &exact));
+    if (progress) progress(static_cast<size_t>(n + 1), kNodeCount, "cluster");
+  }
   return Status::OK();
 }
 
