@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <span>
 
 #include "engine/features/body_points.h"
@@ -183,6 +184,27 @@ void DtwBaseline::NeighborsOf(const Eigen::MatrixXf& query, uint64_t exclude_id,
   std::sort(out->begin(), out->end(), [](const Neighbor& a, const Neighbor& b) {
     return a.distance != b.distance ? a.distance < b.distance : a.id < b.id;
   });
+}
+
+Status EvaluateDtwBaseline(const Database& db, const ingest::LabelTable& labels, const EvalOptions& options,
+                           bool root_motion, EvalReport* report, BaselineRun* run) {
+  using Clock = std::chrono::steady_clock;
+  DtwBaseline baseline({.node = options.query.node, .root_motion = root_motion});
+  const auto start = Clock::now();
+  MOTIONDB_RETURN_IF_ERROR(baseline.Build(db));
+  run->feature_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  run->sequences = baseline.size();
+  run->skipped = baseline.skipped();
+  auto rank = [&](uint64_t id, std::vector<uint64_t>* ranked, double* seconds) {
+    if (!baseline.Holds(id)) return Status::OK();  // skipped: ranks nothing
+    std::vector<Neighbor> neighbors;
+    const auto t0 = Clock::now();
+    MOTIONDB_RETURN_IF_ERROR(baseline.Neighbors(id, &neighbors));
+    *seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    for (const Neighbor& n : neighbors) ranked->push_back(n.id);
+    return Status::OK();
+  };
+  return EvaluateRanker(db, labels, options, rank, report);
 }
 
 }  // namespace motiondb::eval

@@ -38,6 +38,8 @@
 #include <vector>
 
 #include "engine/body/body_map.h"
+#include "engine/eval/evaluate.h"
+#include "engine/ingest/labels.h"
 #include "motiondb/database.h"
 #include "motiondb/motion.h"
 #include "motiondb/status.h"
@@ -111,5 +113,20 @@ class DtwBaseline {
   std::unordered_map<uint64_t, size_t> row_of_;
   std::vector<std::string> skipped_;
 };
+
+// What EvaluateDtwBaseline did besides the report.
+struct BaselineRun {
+  size_t sequences = 0;               // featurised
+  double feature_seconds = 0;         // computing every sequence's features
+  std::vector<std::string> skipped;   // as DtwBaseline::skipped()
+};
+
+// evaluate.h's protocol and measures with the baseline as the method: the
+// features of every stored sequence (options.query.node's points, root motion
+// as asked), then one brute-force k-NN query per labelled sequence. Latency is
+// the k-NN search alone (the distances to every other sequence and the sort):
+// a stored query's features are computed beforehand, like an index.
+Status EvaluateDtwBaseline(const Database& db, const ingest::LabelTable& labels, const EvalOptions& options,
+                           bool root_motion, EvalReport* report, BaselineRun* run);
 
 }  // namespace motiondb::eval

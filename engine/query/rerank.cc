@@ -34,6 +34,24 @@ Eigen::MatrixXf Decimate(const Eigen::MatrixXf& frames, uint32_t begin, uint32_t
 // remainder, so KMP's stretch (widened to the query's length) is compared.
 constexpr uint32_t kWholeHitRatio = 4;
 
+// The stretch's mean frame is subtracted and what is left divided by its RMS
+// (per frame) plus this floor; see "Normalised aspects" in rerank.h. Features
+// are unit directions, so an RMS of 0.1 is a swing of ~6 degrees around the
+// mean pose: below it a stretch is essentially still and its jitter must not
+// be blown up to the scale of a real movement. On bandai dataset-2 floors of
+// 0.03, 0.1 and 0.3 give mAP 0.747, 0.764 and 0.754: the choice is not
+// sensitive, and 0.1 is the middle of that range, not a tuned optimum.
+constexpr float kStillnessFloor = 0.1f;
+
+// What DTW compares of a stretch (rows = frames): the movement around its
+// mean pose, in units of its own amplitude.
+Eigen::MatrixXf Normalise(Eigen::MatrixXf m) {
+  if (m.rows() == 0) return m;
+  m.rowwise() -= m.colwise().mean();
+  const float rms = std::sqrt(m.squaredNorm() / static_cast<float>(m.rows()));
+  return m / (rms + kStillnessFloor);
+}
+
 int DecimationStep(double fps) { return std::max(1, static_cast<int>(std::lround(fps / kRerankFps))); }
 
 // The analysis frames of a hit to compare: KMP's range, widened around its
@@ -79,7 +97,7 @@ Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& query
   const std::vector<Node> aspects = RerankAspects(node);
   const int step = DecimationStep(query.fps);
   std::vector<Eigen::MatrixXf> q;
-  for (Node a : aspects) q.push_back(Decimate(query.Node(a), 0, query.frames, step));
+  for (Node a : aspects) q.push_back(Normalise(Decimate(query.Node(a), 0, query.frames, step)));
 
   // cost[k][i]: aspect k of hit i, DTW cost per aligned frame pair.
   std::vector<std::vector<float>> cost(aspects.size(), std::vector<float>(pool, kNoAlignment));
@@ -92,7 +110,7 @@ Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& query
     Window(f, h, query.frames, &b, &e);
     if (f.frames <= kWholeHitRatio * query.frames) b = 0, e = f.frames;
     for (size_t k = 0; k < aspects.size(); ++k) {
-      const Eigen::MatrixXf w = Decimate(f.Node(aspects[k]), b, e, step);
+      const Eigen::MatrixXf w = Normalise(Decimate(f.Node(aspects[k]), b, e, step));
       if (w.rows() == 0 || q[k].rows() == 0) continue;
       cost[k][i] = DtwDistance(q[k], w) / static_cast<float>(q[k].rows() + w.rows());
     }

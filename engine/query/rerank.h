@@ -9,10 +9,20 @@
 // aspects of the motion, each DTW-aligned on its own: what the limbs do (the
 // body node's features) and where the body goes (the torso leaf, which carries
 // root travel: speed, turning, height). A part query compares its node. The
-// hits are sorted by the sum of the aspects' costs per aligned frame pair:
-// every node's features have norm ~1 by construction (features.h), so the
-// costs share one scale and are added as they are. Hits past the pool keep
-// their KMP order after the re-ranked ones.
+// hits are sorted by the sum of the aspects' costs per aligned frame pair.
+// Hits past the pool keep their KMP order after the re-ranked ones.
+//
+// Normalised aspects. Each stretch (the query's, a hit's) is compared as its
+// movement around its own mean pose, divided by that movement's RMS plus a
+// stillness floor (rerank.cc). The mean pose is where styles differ most and
+// contents least (an elderly actor's stoop, a proud one's raised chest, a tired
+// one's hanging arms), and so is the amplitude (an exhausted wave and an active
+// one); the shape of the movement in time is what an action is. Both are
+// removed per stretch, so a hit is judged on what it does, not on how its
+// actor stands. Normalised aspects have RMS ~1 whatever the node, so their
+// costs share one scale and are added as they are. On bandai dataset-2
+// (README numbers) this took re-ranked whole-body mAP from 0.649 to 0.764;
+// centring alone gives 0.718.
 //
 // Errors: those of reading a hit's frames or index records (Corruption, I/O);
 // *hits is then left partially re-scored and must be discarded.

@@ -3,3 +3,9 @@
 motiondb_test(eval_test
   SOURCES dtw_baseline_test.cc evaluate_test.cc ../features/humanoid_rig.cc
   DEPS motiondb_eval motiondb_synth)
+
+# Real captures (../shared/data/bandai): re-ranked retrieval against the DTW
+# baseline on a slice of dataset-2.
+motiondb_test(eval_data_test
+  SOURCES bandai_retrieval_test.cc
+  DEPS motiondb_eval motiondb_io)

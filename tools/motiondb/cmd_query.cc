@@ -1,5 +1,4 @@
 // motiondb query | eval: retrieval by example, and its evaluation.
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -100,38 +99,6 @@ struct EvalArgs {
   bool root_motion = false;
 };
 
-// What the DTW baseline adds to the report.
-struct BaselineInfo {
-  size_t sequences = 0;
-  double feature_seconds = 0;
-  std::vector<std::string> skipped;
-};
-
-// The baseline's features for every stored sequence, then the evaluation with
-// one brute-force k-NN query per labelled sequence. Latency is the k-NN search
-// alone (distances to every other sequence and the sort): the features of a
-// stored query are computed once beforehand, like an index.
-Status EvaluateDtwBaseline(const Database& db, const ingest::LabelTable& labels, const eval::EvalOptions& options,
-                           bool root_motion, eval::EvalReport* report, BaselineInfo* info) {
-  using Clock = std::chrono::steady_clock;
-  eval::DtwBaseline baseline({.node = options.query.node, .root_motion = root_motion});
-  const auto start = Clock::now();
-  MOTIONDB_RETURN_IF_ERROR(baseline.Build(db));
-  info->feature_seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  info->sequences = baseline.size();
-  info->skipped = baseline.skipped();
-  auto rank = [&](uint64_t id, std::vector<uint64_t>* ranked, double* seconds) {
-    if (!baseline.Holds(id)) return Status::OK();  // skipped: ranks nothing
-    std::vector<eval::Neighbor> neighbors;
-    const auto t0 = Clock::now();
-    MOTIONDB_RETURN_IF_ERROR(baseline.Neighbors(id, &neighbors));
-    *seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    for (const eval::Neighbor& n : neighbors) ranked->push_back(n.id);
-    return Status::OK();
-  };
-  return eval::EvaluateRanker(db, labels, options, rank, report);
-}
-
 nlohmann::json MeasuresJson(const eval::Measures& m) {
   return {{"queries", m.queries},   {"p_at_1", m.p_at_1},           {"p_at_10", m.p_at_10},
           {"recall_at_10", m.recall_at_10}, {"r_precision", m.r_precision}, {"map", m.map}};
@@ -152,11 +119,11 @@ int RunEval(const EvalArgs& a) {
   ingest::LabelTable labels;
   std::unique_ptr<Database> db;
   eval::EvalReport r;
-  BaselineInfo baseline;
+  eval::BaselineRun baseline;
   s = ingest::ReadLabels(a.labels, &labels);
   if (s.ok()) s = OpenDatabase(a.db, true, &db);
   if (s.ok() && a.baseline.empty()) s = eval::Evaluate(*db, labels, options, &r);
-  if (s.ok() && !a.baseline.empty()) s = EvaluateDtwBaseline(*db, labels, options, a.root_motion, &r, &baseline);
+  if (s.ok() && !a.baseline.empty()) s = eval::EvaluateDtwBaseline(*db, labels, options, a.root_motion, &r, &baseline);
   if (!s.ok()) return Report("eval", s);
   if (a.json) {
     nlohmann::json classes = nlohmann::json::object();
@@ -192,6 +159,14 @@ int RunEval(const EvalArgs& a) {
   return kExitOk;
 }
 
+// --rerank and --rerank-pool, the same for query and eval.
+void AddRerankOptions(CLI::App* cmd, bool* rerank, size_t* pool) {
+  cmd->add_flag("--rerank", *rerank, "Re-rank the best candidates by DTW on the node's features");
+  cmd->add_option("--rerank-pool", *pool, "How many of the best candidates --rerank re-scores")
+      ->capture_default_str()
+      ->check(CLI::Range(size_t{1}, size_t{1000000}));
+}
+
 }  // namespace
 
 void AddQuery(CLI::App& app, Outcome& out) {
@@ -204,10 +179,7 @@ void AddQuery(CLI::App& app, Outcome& out) {
   cmd->add_option("--node", a->node, "Body node to match (body, left_arm_chain, ...)")->capture_default_str();
   cmd->add_option("--top", a->top, "Number of hits")->capture_default_str();
   cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own score")->capture_default_str();
-  cmd->add_flag("--rerank", a->rerank, "Re-rank the best candidates by DTW on the node's features");
-  cmd->add_option("--rerank-pool", a->rerank_pool, "How many of the best candidates --rerank re-scores")
-      ->capture_default_str()
-      ->check(CLI::Range(size_t{1}, size_t{1000000}));
+  AddRerankOptions(cmd, &a->rerank, &a->rerank_pool);
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([&out, a] { out.exit_code = RunQueryCommand(*a); });
 }
@@ -222,10 +194,7 @@ void AddEval(CLI::App& app, Outcome& out) {
                   "Leave out items sharing the query's value in this column (e.g. style)");
   cmd->add_option("--node", a->node, "Body node to match")->capture_default_str();
   cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own score")->capture_default_str();
-  cmd->add_flag("--rerank", a->rerank, "Re-rank by DTW");
-  cmd->add_option("--rerank-pool", a->rerank_pool, "How many of the best candidates --rerank re-scores")
-      ->capture_default_str()
-      ->check(CLI::Range(size_t{1}, size_t{1000000}));
+  AddRerankOptions(cmd, &a->rerank, &a->rerank_pool);
   cmd->add_option("--baseline", a->baseline,
                   "Evaluate a baseline instead: 'dtw' = brute-force DTW k-NN on joint positions at 10 fps");
   cmd->add_flag("--root-motion", a->root_motion, "With --baseline dtw: add root speed, turn rate and height");

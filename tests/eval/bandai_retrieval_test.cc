@@ -1,0 +1,85 @@
+// Retrieval quality on real captures: a slice of bandai dataset-2 (every take of
+// three contents that only differ in one arm's action or in the path walked),
+// indexed, then evaluated leave-one-out on the content labels with DTW
+// re-ranking, against the brute-force DTW baseline with root motion on the
+// same database. The slice holds the two confusions that dominated before the
+// re-ranker normalised its aspects (rerank.h): raising a hand vs waving it, and
+// a walk that turns vs other walking; the style of a take (elderly, tired, ...)
+// must not outweigh what the take does.
+//
+// Measured when written (Release, deterministic: the index build and both
+// rankings do not depend on threads or timing): re-ranked mAP 0.905, baseline
+// 0.782; the re-ranker before normalisation scored 0.792. The bounds below sit
+// halfway, so they catch a regression to the old behaviour, not noise.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "engine/eval/dtw_baseline.h"
+#include "engine/eval/evaluate.h"
+#include "engine/ingest/labels.h"
+#include "engine/io/import.h"
+#include "motiondb/database.h"
+#include "testing/test_env.h"
+
+namespace motiondb::eval {
+namespace {
+
+constexpr const char* kContents[] = {"raise-up-left-hand", "wave-left-hand", "walk-turn-left"};
+
+bool InSlice(const std::string& file_name) {
+  for (const char* c : kContents) {
+    if (file_name.starts_with(std::string("dataset-2_") + c + "_")) return true;
+  }
+  return false;
+}
+
+TEST(BandaiRetrieval, ReRankedBeatsBruteForceDtwAcrossStyles) {
+  MOTIONDB_REQUIRE_DATA();
+  const std::filesystem::path bandai = testing::DataDir() / "bandai";
+  ingest::LabelTable labels;
+  ASSERT_TRUE(ingest::ReadLabels(bandai / "labels.tsv", &labels).ok());
+
+  testing::TempDir dir;
+  std::unique_ptr<Database> db;
+  ASSERT_TRUE(Database::Open(dir.path() / "db", {.create_if_missing = true}, &db).ok());
+  int stored = 0;
+  for (const auto& path : testing::FilesUnder(bandai / "dataset-2", {".bvh"})) {
+    if (!InSlice(path.filename().string())) continue;
+    Motion m;
+    const Status read = io::ImportFile(path, {}, &m);
+    ASSERT_TRUE(read.ok()) << read.ToString();
+    IngestOptions o;
+    o.name = "dataset-2/" + path.filename().string();  // as labels.tsv names it
+    IngestResult r;
+    const Status s = db->Ingest(m, o, &r);
+    ASSERT_TRUE(s.ok()) << s.ToString();
+    ++stored;
+  }
+  // 3 contents x 7 styles x 3 takes.
+  ASSERT_EQ(stored, 63);
+  IndexBuildReport built;
+  ASSERT_TRUE(db->BuildIndex({}, &built).ok());
+
+  EvalOptions options;
+  options.query.rerank = true;
+  EvalReport ours;
+  const Status s = Evaluate(*db, labels, options, &ours);
+  ASSERT_TRUE(s.ok()) << s.ToString();
+  EvalReport baseline;
+  BaselineRun run;
+  const Status b = EvaluateDtwBaseline(*db, labels, options, /*root_motion=*/true, &baseline, &run);
+  ASSERT_TRUE(b.ok()) << b.ToString();
+
+  ASSERT_EQ(ours.overall.queries, 63u);
+  ASSERT_EQ(baseline.overall.queries, 63u);
+  EXPECT_GE(ours.overall.map, 0.85);
+  EXPECT_GE(ours.overall.map, baseline.overall.map + 0.06)
+      << "re-ranked " << ours.overall.map << " vs DTW baseline " << baseline.overall.map;
+  EXPECT_GE(ours.overall.p_at_10, baseline.overall.p_at_10 + 0.06);
+  for (const char* c : kContents) EXPECT_GE(ours.classes[c].map, 0.75) << c;
+}
+
+}  // namespace
+}  // namespace motiondb::eval
