@@ -29,17 +29,12 @@ Status Database::BuildIndex(const std::function<void(size_t, size_t, const char*
     params = index::WithPatternAngle(params, options.pattern_angle_degrees);
   }
   if (options.qt_exact_limit != 0) params.qt_exact_limit = options.qt_exact_limit;
-  index::BuildReport r;
-  Status s = index::BuildIndex(*impl_->env, params, progress, &r);
+  Status s = index::BuildIndex(*impl_->env, params, progress, report);
   {
     std::lock_guard<std::mutex> lock(impl_->writer_mutex);
     impl_->writer_generation = 0;
   }
-  MOTIONDB_RETURN_IF_ERROR(s);
-  *report = IndexBuildReport{r.sequences,        r.segments,       r.patterns,      r.exact_segments, r.joined_segments,
-                             r.analysis_seconds, r.clustering_seconds, r.assign_seconds, r.write_seconds,
-                             r.skipped};
-  return Status::OK();
+  return s;
 }
 
 Status Database::IndexStat(IndexStats* out) const {

@@ -210,8 +210,9 @@ Status AssignRest(const IndexParams& params, size_t from, Plan* plan, std::array
       NodeSegments& segs = a.nodes[n];
       if (a.patterns[n].size() != segs.size()) {
         a.patterns[n].resize(segs.size());
+        Eigen::VectorXf d(segs.descriptors.cols());  // one buffer for the node's rows
         for (Eigen::Index i = 0; i < segs.descriptors.rows(); ++i) {
-          const Eigen::VectorXf d = segs.descriptors.row(i).transpose();
+          d = segs.descriptors.row(i).transpose();
           bool joined = false;
           if (plan->libraries[n].size() > 0)
             MOTIONDB_RETURN_IF_ERROR(plan->libraries[n].Join(d, params.join_distance[n],

@@ -21,22 +21,13 @@
 
 #include "engine/index/params.h"
 #include "engine/store/lmdb_env.h"
+#include "motiondb/database.h"
 #include "motiondb/status.h"
 
 namespace motiondb::index {
 
-struct BuildReport {
-  uint64_t sequences = 0;
-  uint64_t segments = 0;           // over all nodes
-  uint64_t patterns = 0;           // over all nodes
-  uint64_t exact_segments = 0;     // clustered by exact QT over the sample (all, within the limit)
-  uint64_t joined_segments = 0;    // outside it, joined a pattern as at ingest (the rest: QT rounds)
-  double analysis_seconds = 0;     // features + segmentation
-  double clustering_seconds = 0;   // QT + merge
-  double assign_seconds = 0;       // segments outside the exact sets
-  double write_seconds = 0;
-  std::vector<std::string> skipped;  // sequences that could not be analysed, with why
-};
+// What a build did: the public report (motiondb/database.h), filled here.
+using BuildReport = IndexBuildReport;
 
 // (done, total, stage) where stage is "analyse", "cluster" or "write".
 using BuildProgress = std::function<void(size_t, size_t, const char*)>;

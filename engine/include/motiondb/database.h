@@ -63,11 +63,16 @@ struct VerifyReport {
 
 // The hierarchical motion index (DESIGN.md steps 2-5).
 struct IndexBuildReport {
-  uint64_t sequences = 0, segments = 0, patterns = 0;
-  uint64_t exact_segments = 0;   // clustered by exact QT over the sample (all within the limit)
-  uint64_t joined_segments = 0;  // outside it, joined a pattern as at ingest (the rest: QT rounds)
-  double analysis_seconds = 0, clustering_seconds = 0, assign_seconds = 0, write_seconds = 0;
-  std::vector<std::string> skipped;  // "name: why" for captures left out
+  uint64_t sequences = 0;
+  uint64_t segments = 0;           // over all nodes
+  uint64_t patterns = 0;           // over all nodes
+  uint64_t exact_segments = 0;     // clustered by exact QT over the sample (all, within the limit)
+  uint64_t joined_segments = 0;    // outside it, joined a pattern as at ingest (the rest: QT rounds)
+  double analysis_seconds = 0;     // features + segmentation
+  double clustering_seconds = 0;   // QT + merge
+  double assign_seconds = 0;       // segments outside the exact sets
+  double write_seconds = 0;
+  std::vector<std::string> skipped;  // "name: why" for captures that could not be analysed
 };
 
 struct IndexBuildOptions {
