@@ -187,9 +187,9 @@ void DtwBaseline::NeighborsOf(const Eigen::MatrixXf& query, uint64_t exclude_id,
 }
 
 Status EvaluateDtwBaseline(const Database& db, const ingest::LabelTable& labels, const EvalOptions& options,
-                           bool root_motion, EvalReport* report, BaselineRun* run) {
+                           const BaselineOptions& method, EvalReport* report, BaselineRun* run) {
   using Clock = std::chrono::steady_clock;
-  DtwBaseline baseline({.node = options.query.node, .root_motion = root_motion});
+  DtwBaseline baseline(method);
   const auto start = Clock::now();
   MOTIONDB_RETURN_IF_ERROR(baseline.Build(db));
   run->feature_seconds = std::chrono::duration<double>(Clock::now() - start).count();

@@ -121,12 +121,12 @@ struct BaselineRun {
   std::vector<std::string> skipped;   // as DtwBaseline::skipped()
 };
 
-// evaluate.h's protocol and measures with the baseline as the method: the
-// features of every stored sequence (options.query.node's points, root motion
-// as asked), then one brute-force k-NN query per labelled sequence. Latency is
+// evaluate.h's protocol and measures (`options`; its query field is not used)
+// with the baseline of `baseline` as the method: the features of every stored
+// sequence, then one brute-force k-NN query per labelled sequence. Latency is
 // the k-NN search alone (the distances to every other sequence and the sort):
 // a stored query's features are computed beforehand, like an index.
 Status EvaluateDtwBaseline(const Database& db, const ingest::LabelTable& labels, const EvalOptions& options,
-                           bool root_motion, EvalReport* report, BaselineRun* run);
+                           const BaselineOptions& baseline, EvalReport* report, BaselineRun* run);
 
 }  // namespace motiondb::eval

@@ -5,7 +5,12 @@ motiondb_test(eval_test
   DEPS motiondb_eval motiondb_synth)
 
 # Real captures (../shared/data/bandai): re-ranked retrieval against the DTW
-# baseline on a slice of dataset-2.
-motiondb_test(eval_data_test
-  SOURCES bandai_retrieval_test.cc
-  DEPS motiondb_eval motiondb_io)
+# baseline on a slice of dataset-2. A measurement of quality, so Release only:
+# in the unoptimised sanitizer build it took 433 s (9 s in Release), and every
+# code path it runs (import, ingest, index build, re-ranked queries, the
+# baseline) runs under the sanitizers in the io, index, query and eval tests.
+if(NOT MOTIONDB_SANITIZE)
+  motiondb_test(eval_data_test
+    SOURCES bandai_retrieval_test.cc
+    DEPS motiondb_eval motiondb_io)
+endif()

@@ -69,7 +69,7 @@ TEST(BandaiRetrieval, ReRankedBeatsBruteForceDtwAcrossStyles) {
   ASSERT_TRUE(s.ok()) << s.ToString();
   EvalReport baseline;
   BaselineRun run;
-  const Status b = EvaluateDtwBaseline(*db, labels, options, /*root_motion=*/true, &baseline, &run);
+  const Status b = EvaluateDtwBaseline(*db, labels, options, {.root_motion = true}, &baseline, &run);
   ASSERT_TRUE(b.ok()) << b.ToString();
 
   ASSERT_EQ(ours.overall.queries, 63u);

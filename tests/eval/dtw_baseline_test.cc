@@ -193,19 +193,11 @@ class LeaveOneOut : public ::testing::Test {
   }
 
   EvalReport Evaluate(const BaselineOptions& options) {
-    DtwBaseline baseline(options);
-    EXPECT_TRUE(baseline.Build(*db_).ok());
-    EXPECT_EQ(baseline.size(), 12u);
-    EXPECT_TRUE(baseline.skipped().empty());
-    auto rank = [&](uint64_t id, std::vector<uint64_t>* ranked, double* seconds) {
-      std::vector<Neighbor> n;
-      MOTIONDB_RETURN_IF_ERROR(baseline.Neighbors(id, &n));
-      for (const Neighbor& x : n) ranked->push_back(x.id);
-      *seconds = 0;
-      return Status::OK();
-    };
     EvalReport report;
-    EXPECT_TRUE(EvaluateRanker(*db_, labels_, {}, rank, &report).ok());
+    BaselineRun run;
+    EXPECT_TRUE(EvaluateDtwBaseline(*db_, labels_, {}, options, &report, &run).ok());
+    EXPECT_EQ(run.sequences, 12u);
+    EXPECT_TRUE(run.skipped.empty());
     EXPECT_EQ(report.overall.queries, 12u);
     EXPECT_EQ(report.classes.size(), 4u);
     return report;
