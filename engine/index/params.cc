@@ -67,6 +67,7 @@ Tags ParamsToTags(const IndexParams& p) {
 
 Status ParamsFromTags(const Tags& tags, IndexParams* out) {
   IndexParams p = DefaultIndexParams();
+  p.qt_exact_limit = kUnrecordedQtExactLimit;  // unless the tags say otherwise
   for (const auto& [key, text] : tags) {
     double v = 0;
     if (!ParseNum(text, &v)) return Status::Corruption("index parameter " + key + " = '" + text + "'");

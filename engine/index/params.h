@@ -25,14 +25,22 @@ struct IndexParams {
 };
 
 // Exact QT's cost grows faster than linearly in a node's segment count, and
-// most on near-duplicate data, where every segment is within the diameter of
-// most others: measured on the 2-core machine, 6,100 near-identical synthetic
-// segments of a node took ~10 s (scale_bench, 1,000 captures) and 8,192 took
-// ~23 s (3,000 captures), while bandai's ~1,750 real segments per node take
-// ~0.5 s. 8,192 keeps the worst case under half a minute per node and run, and
-// is above every real dataset we hold (bandai: 1,750 per node), so indexes of
-// real collections of that size are pure QT.
-inline constexpr uint32_t kDefaultQtExactLimit = 8192;
+// most where segments crowd within one diameter of each other (a part that
+// barely moves: the head, the trunk). Measured one QT run per node on one
+// thread of the 2-core machine (`qt_bench --points`, descriptors exported by
+// segment_export):
+//   real, bandai + CMU (391 captures): head 4,190 segments 17 s, left_foot
+//     4,596 segments 8 s; bandai dataset-2's ~2,000 per node ~0.5 s;
+//   synthetic (`motiondb synth --count 3000`), head: 2,000 0.7 s, 3,000 21 s,
+//     4,000 73 s, 8,192 445 s; trunk 8,192: 145 s.
+// 4,096 keeps real nodes of that size at seconds to tens of seconds, and the
+// synthetic worst case near a minute instead of minutes; above it a build
+// samples (builder.h), which on bandai dataset-2 at a limit of 1,000 kept
+// re-ranked mAP at 0.756 against 0.764 for the exact build.
+inline constexpr uint32_t kDefaultQtExactLimit = 4096;
+// The limit of an index whose metadata has no qt.exact_limit (written before
+// the key existed): FORMAT.md fixes it at the default of that time.
+inline constexpr uint32_t kUnrecordedQtExactLimit = 8192;
 
 // The defaults (see params.cc for how each was chosen).
 IndexParams DefaultIndexParams();
