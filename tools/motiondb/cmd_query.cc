@@ -123,8 +123,10 @@ int RunEval(const EvalArgs& a) {
   s = ingest::ReadLabels(a.labels, &labels);
   if (s.ok()) s = OpenDatabase(a.db, true, &db);
   if (s.ok() && a.baseline.empty()) s = eval::Evaluate(*db, labels, options, &r);
-  if (s.ok() && !a.baseline.empty()) s = eval::EvaluateDtwBaseline(*db, labels, options, {.node = options.query.node, .root_motion = a.root_motion},
-                                  &r, &baseline);
+  if (s.ok() && !a.baseline.empty()) {
+    const eval::BaselineOptions method{.node = options.query.node, .root_motion = a.root_motion};
+    s = eval::EvaluateDtwBaseline(*db, labels, options, method, &r, &baseline);
+  }
   if (!s.ok()) return Report("eval", s);
   if (a.json) {
     nlohmann::json classes = nlohmann::json::object();
