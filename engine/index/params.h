@@ -29,7 +29,7 @@ struct IndexParams {
 // barely moves: the head, the trunk). Measured one QT run per node on one
 // thread of the 2-core machine (`qt_bench --points`, descriptors exported by
 // segment_export):
-//   real, bandai + CMU (391 captures): head 4,190 segments 17 s, left_foot
+//   real, bandai + CMU (391 captures): head 4,190 segments 12 s, left_foot
 //     4,596 segments 8 s; bandai dataset-2's ~2,000 per node ~0.5 s;
 //   synthetic (`motiondb synth --count 3000`), head: 2,000 0.7 s, 3,000 21 s,
 //     4,000 73 s, 8,192 445 s; trunk 8,192: 145 s.
