@@ -147,12 +147,10 @@ struct Pending {
   std::vector<std::pair<size_t, size_t>> where;  // (position in plan->sequences, segment)
 };
 
-// Queues every segment of `descriptors` (rows), from sequence `position`.
-void AddPending(const Eigen::MatrixXf& descriptors, size_t position, Pending* pending) {
-  for (Eigen::Index i = 0; i < descriptors.rows(); ++i) {
-    for (Eigen::Index c = 0; c < descriptors.cols(); ++c) pending->values.push_back(descriptors(i, c));
-    pending->where.emplace_back(position, static_cast<size_t>(i));
-  }
+// Queues segment `segment` of sequence `position`, with its descriptor.
+void AddPending(const Eigen::VectorXf& descriptor, size_t position, size_t segment, Pending* pending) {
+  pending->values.insert(pending->values.end(), descriptor.data(), descriptor.data() + descriptor.size());
+  pending->where.emplace_back(position, segment);
 }
 
 // QT over a node's pending segments (in their arrival order); each cluster
@@ -190,7 +188,8 @@ Status ClusterExact(const IndexParams& params, const BuildProgress& progress, Pl
     for (size_t m : members) {
       Analysed& a = plan->sequences[m];
       a.patterns[n].resize(a.nodes[n].size());
-      AddPending(a.nodes[n].descriptors, m, &exact);
+      const Eigen::MatrixXf& d = a.nodes[n].descriptors;
+      for (Eigen::Index i = 0; i < d.rows(); ++i) AddPending(d.row(i).transpose(), m, size_t(i), &exact);
     }
     MOTIONDB_RETURN_IF_ERROR(FlushPending(params, n, plan, &exact));
     if (progress) progress(static_cast<size_t>(n + 1), kNodeCount, "cluster");
@@ -222,8 +221,7 @@ Status AssignRest(const IndexParams& params, size_t from, Plan* plan, std::array
             continue;
           }
           Pending& p = (*pending)[n];
-          p.values.insert(p.values.end(), d.data(), d.data() + d.size());
-          p.where.emplace_back(k, static_cast<size_t>(i));
+          AddPending(d, k, static_cast<size_t>(i), &p);
           if (p.where.size() >= params.qt_exact_limit) MOTIONDB_RETURN_IF_ERROR(FlushPending(params, n, plan, &p));
         }
       }

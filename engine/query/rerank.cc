@@ -52,6 +52,12 @@ Eigen::MatrixXf Normalise(Eigen::MatrixXf m) {
   return m / (rms + kStillnessFloor);
 }
 
+// What DTW aligns of frames [begin, end) of a node's features: decimated to
+// kRerankFps by `step`, then normalised.
+Eigen::MatrixXf Stretch(const Eigen::MatrixXf& frames, uint32_t begin, uint32_t end, int step) {
+  return Normalise(Decimate(frames, begin, end, step));
+}
+
 int DecimationStep(double fps) { return std::max(1, static_cast<int>(std::lround(fps / kRerankFps))); }
 
 // The analysis frames of a hit to compare: KMP's range, widened around its
@@ -97,7 +103,7 @@ Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& query
   const std::vector<Node> aspects = RerankAspects(node);
   const int step = DecimationStep(query.fps);
   std::vector<Eigen::MatrixXf> q;
-  for (Node a : aspects) q.push_back(Normalise(Decimate(query.Node(a), 0, query.frames, step)));
+  for (Node a : aspects) q.push_back(Stretch(query.Node(a), 0, query.frames, step));
 
   // cost[k][i]: aspect k of hit i, DTW cost per aligned frame pair.
   std::vector<std::vector<float>> cost(aspects.size(), std::vector<float>(pool, kNoAlignment));
@@ -110,7 +116,7 @@ Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& query
     Window(f, h, query.frames, &b, &e);
     if (f.frames <= kWholeHitRatio * query.frames) b = 0, e = f.frames;
     for (size_t k = 0; k < aspects.size(); ++k) {
-      const Eigen::MatrixXf w = Normalise(Decimate(f.Node(aspects[k]), b, e, step));
+      const Eigen::MatrixXf w = Stretch(f.Node(aspects[k]), b, e, step);
       if (w.rows() == 0 || q[k].rows() == 0) continue;
       cost[k][i] = DtwDistance(q[k], w) / static_cast<float>(q[k].rows() + w.rows());
     }
