@@ -81,6 +81,25 @@ inline std::optional<PatternKeyParts> ParsePatternKey(std::string_view key) {
   return PatternKeyParts{static_cast<uint8_t>(key[0]), static_cast<uint32_t>(GetBigEndian(key, 1, 4))};
 }
 
+// postings/: a chunk of one pattern's posting, keyed by the pattern's key then
+// the chunk's first sequence id, so a pattern's chunks are contiguous and in
+// sequence order.
+inline std::string PostingChunkKey(uint8_t node, uint32_t pattern, uint64_t first_sequence) {
+  std::string k = PatternKey(node, pattern);
+  PutBigEndian64(&k, first_sequence);
+  return k;
+}
+struct PostingChunkKeyParts {
+  uint8_t node;
+  uint32_t pattern;
+  uint64_t first_sequence;
+};
+inline std::optional<PostingChunkKeyParts> ParsePostingChunkKey(std::string_view key) {
+  if (key.size() != 13) return std::nullopt;
+  return PostingChunkKeyParts{static_cast<uint8_t>(key[0]), static_cast<uint32_t>(GetBigEndian(key, 1, 4)),
+                              GetBigEndian(key, 5, 8)};
+}
+
 // pattern_lists/: sequence id then node (1 byte).
 inline std::string PatternListKey(uint64_t sequence_id, uint8_t node) {
   std::string k = IdKey(sequence_id);

@@ -68,6 +68,7 @@ Status Database::IndexStat(IndexStats* out) const {
     auto& node = out->nodes[static_cast<uint8_t>(k[0])];
     node.postings += entries.size();
     node.posting_bytes += v.size();
+    ++node.posting_chunks;
     return true;
   }));
   return inner;

@@ -70,12 +70,20 @@ Status VerifyIndex(const store::Txn& txn, const std::map<uint64_t, uint32_t>& se
   }));
   if (lists != indexed.size() * kNodeCount)
     problem(std::to_string(lists) + " pattern lists for " + std::to_string(indexed.size()) + " indexed sequences");
+  // A pattern's chunks come in key order, i.e. by first sequence; each must
+  // start after the last sequence of the chunk before it.
+  std::string previous_pattern;
+  uint64_t previous_last = 0;
   MOTIONDB_RETURN_IF_ERROR(txn.Scan(Table::kPostings, "", [&](std::string_view k, std::string_view v) {
     ++*records;
     std::vector<index::PostingEntry> entries;
     Status st = index::DecodePosting(k, v, &entries);
     if (!st.ok()) return problem(st.message()), true;
-    auto parts = format::ParsePatternKey(k);
+    auto parts = format::ParsePostingChunkKey(k);
+    const std::string pattern_key(k.substr(0, 5));
+    if (pattern_key == previous_pattern && entries.front().sequence_id <= previous_last)
+      problem("posting chunk " + format::HexBytes(k) + " overlaps the chunk before");
+    previous_pattern = pattern_key, previous_last = entries.back().sequence_id;
     for (const auto& e : entries) from_postings.insert({parts->node, parts->pattern, e.sequence_id, e.position});
     return true;
   }));

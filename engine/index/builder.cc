@@ -334,11 +334,8 @@ Status WriteAll(store::WriteTxn& txn, const IndexParams& params, const Plan& pla
       MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kPatterns, key, EncodePattern(row, key)));
     }
   }
-  for (const auto& [np, entries] : postings) {
-    const std::string key = format::PatternKey(static_cast<uint8_t>(np.first), np.second);
-    MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kPostings, key,
-                                     EncodePosting(static_cast<uint8_t>(np.first), np.second, entries, key)));
-  }
+  for (const auto& [np, entries] : postings)
+    MOTIONDB_RETURN_IF_ERROR(WritePosting(txn, static_cast<Node>(np.first), np.second, entries));
   return txn.Put(Table::kMeta, format::kIndexMetaKey, EncodeIndexMeta(meta));
 }
 

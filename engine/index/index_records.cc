@@ -162,9 +162,14 @@ Status DecodePosting(std::string_view key, std::string_view value, std::vector<P
   std::string scratch;
   const fb::PostingRecord* r = nullptr;
   MOTIONDB_RETURN_IF_ERROR(store::OpenTable(RecordType::kPosting, key, value, &scratch, &r));
-  auto parts = format::ParsePatternKey(key);
+  auto parts = format::ParsePostingChunkKey(key);
+  if (!parts && format::ParsePatternKey(key))
+    return Status::NotSupported("posting record " + format::HexBytes(key) +
+                                ": a whole posting of the layout before chunked postings; "
+                                "rebuild the index (motiondb index build)");
   if (!parts || parts->node != r->node() || parts->pattern != r->pattern())
     return store::BadRecord(RecordType::kPosting, "stored under another key");
+  if (r->entries() == 0) return store::BadRecord(RecordType::kPosting, "empty chunk");
   std::string_view data;
   if (r->data()) data = std::string_view(reinterpret_cast<const char*>(r->data()->data()), r->data()->size());
   // Each entry takes at least 2 bytes: bound the allocation by the input.
@@ -181,6 +186,8 @@ Status DecodePosting(std::string_view key, std::string_view value, std::vector<P
     out->push_back({seq, static_cast<uint32_t>(pos)});
   }
   if (!data.empty()) return store::BadRecord(RecordType::kPosting, "trailing bytes");
+  if (out->front().sequence_id != parts->first_sequence)
+    return store::BadRecord(RecordType::kPosting, "first entry is not the key's sequence");
   return Status::OK();
 }
 

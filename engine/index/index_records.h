@@ -62,7 +62,17 @@ Status DecodePattern(std::string_view key, std::string_view value, PatternRow* o
 std::string EncodePatternList(const PatternList& l, std::string_view key);
 Status DecodePatternList(std::string_view key, std::string_view value, PatternList* out);
 
-// Entries sorted by (sequence, position); delta + varint coded.
+// A pattern's posting is stored in chunks (FORMAT.md, PostingRecord): each
+// holds the entries of whole sequences, sorted by (sequence, position), delta +
+// varint coded, under the key of its first sequence id. A chunk is closed once
+// it holds this many entries, so an ingest rewrites one chunk per pattern it
+// touches, not the pattern's whole posting: ~3 bytes an entry keeps a chunk
+// near 1 KB, inline in one LMDB page (values over ~2 KB of a 4 KB page go to
+// overflow pages), while a posting of 100,000 sequences still reads as a few
+// hundred keys. Only a single sequence's entries can take a chunk past it.
+inline constexpr size_t kPostingChunkEntries = 256;
+
+// `entries` (non-empty) form the chunk stored under `key`.
 std::string EncodePosting(uint8_t node, uint32_t pattern, const std::vector<PostingEntry>& entries,
                           std::string_view key);
 Status DecodePosting(std::string_view key, std::string_view value, std::vector<PostingEntry>* out);

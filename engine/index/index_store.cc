@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 
+#include "engine/store/flatbuffer_record.h"
 #include "engine/store/records.h"
 #include "format/keys.h"
 
@@ -40,14 +41,36 @@ Status LoadPatternList(const store::Txn& txn, uint64_t sequence_id, Node node, P
 }
 
 Status LoadPosting(const store::Txn& txn, Node node, uint32_t pattern, std::vector<PostingEntry>* out) {
-  const std::string key = format::PatternKey(static_cast<uint8_t>(node), pattern);
-  std::string_view value;
-  Status s = txn.Get(Table::kPostings, key, &value);
-  if (s.IsNotFound()) return out->clear(), Status::OK();
-  MOTIONDB_RETURN_IF_ERROR(s);
-  return DecodePosting(key, value, out);
+  out->clear();
+  std::vector<PostingEntry> chunk;
+  Status inner;
+  MOTIONDB_RETURN_IF_ERROR(txn.Scan(Table::kPostings, format::PatternKey(static_cast<uint8_t>(node), pattern),
+                                    [&](std::string_view k, std::string_view v) {
+                                      inner = DecodePosting(k, v, &chunk);
+                                      if (inner.ok() && !out->empty() &&
+                                          chunk.front().sequence_id <= out->back().sequence_id)
+                                        inner = store::BadRecord(format::RecordType::kPosting,
+                                                                 format::HexBytes(k) + " overlaps the chunk before");
+                                      if (!inner.ok()) return false;
+                                      out->insert(out->end(), chunk.begin(), chunk.end());
+                                      return true;
+                                    }));
+  return inner;
 }
 
+Status WritePosting(store::WriteTxn& txn, Node node, uint32_t pattern, const std::vector<PostingEntry>& entries) {
+  const uint8_t n = static_cast<uint8_t>(node);
+  for (size_t begin = 0; begin < entries.size();) {
+    size_t end = std::min(entries.size(), begin + kPostingChunkEntries);
+    while (end < entries.size() && entries[end].sequence_id == entries[end - 1].sequence_id) ++end;
+    const std::vector<PostingEntry> chunk(entries.begin() + static_cast<std::ptrdiff_t>(begin),
+                                          entries.begin() + static_cast<std::ptrdiff_t>(end));
+    const std::string key = format::PostingChunkKey(n, pattern, chunk.front().sequence_id);
+    MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kPostings, key, EncodePosting(n, pattern, chunk, key)));
+    begin = end;
+  }
+  return Status::OK();
+}
 Status LoadLibrary(const store::Txn& txn, Node node, const IndexMeta& meta, pattern::PatternLibrary* out) {
   const uint8_t n = static_cast<uint8_t>(node);
   std::vector<PatternRow> rows;
@@ -118,6 +141,68 @@ Status LibraryCache::Get(const store::Txn& txn, Node node, const IndexMeta& meta
 
 namespace {
 
+// The chunk of a pattern's posting where `sequence_id`'s entries are or would
+// go: the one with the greatest first sequence <= sequence_id. *found = false
+// when every chunk starts after it (or there is none).
+struct PostingChunk {
+  std::string key;
+  std::vector<PostingEntry> entries;
+};
+Status FindPostingChunk(const store::Txn& txn, Node node, uint32_t pattern, uint64_t sequence_id,
+                        PostingChunk* chunk, bool* found) {
+  const uint8_t n = static_cast<uint8_t>(node);
+  std::string_view key, value;
+  Status s = txn.Floor(Table::kPostings, format::PatternKey(n, pattern),
+                       format::PostingChunkKey(n, pattern, sequence_id), &key, &value);
+  *found = s.ok();
+  if (s.IsNotFound()) return Status::OK();
+  MOTIONDB_RETURN_IF_ERROR(s);
+  chunk->key.assign(key);
+  return DecodePosting(chunk->key, value, &chunk->entries);
+}
+
+// Stores `entries` (sorted, non-empty) as the chunk that was under `old_key`
+// (empty: a new chunk): under the key of its first sequence, which changes
+// only when that sequence's entries were removed.
+Status PutPostingChunk(store::WriteTxn& txn, Node node, uint32_t pattern, const std::string& old_key,
+                       const std::vector<PostingEntry>& entries) {
+  const uint8_t n = static_cast<uint8_t>(node);
+  const std::string key = format::PostingChunkKey(n, pattern, entries.front().sequence_id);
+  if (!old_key.empty() && old_key != key) MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kPostings, old_key));
+  return txn.Put(Table::kPostings, key, EncodePosting(n, pattern, entries, key));
+}
+
+}  // namespace
+
+Status AddToPosting(store::WriteTxn& txn, Node node, uint32_t pattern, uint64_t sequence_id,
+                    const std::vector<uint32_t>& positions) {
+  if (positions.empty()) return Status::OK();
+  PostingChunk chunk;
+  bool found = false;
+  MOTIONDB_RETURN_IF_ERROR(FindPostingChunk(txn, node, pattern, sequence_id, &chunk, &found));
+  // A full chunk takes no new sequence after its last one; a chunk that already
+  // holds the sequence, or whose range it falls inside, must take it.
+  if (!found || (chunk.entries.size() >= kPostingChunkEntries && chunk.entries.back().sequence_id < sequence_id))
+    chunk = PostingChunk{};
+  for (uint32_t pos : positions) chunk.entries.push_back({sequence_id, pos});
+  std::sort(chunk.entries.begin(), chunk.entries.end());
+  chunk.entries.erase(std::unique(chunk.entries.begin(), chunk.entries.end()), chunk.entries.end());
+  return PutPostingChunk(txn, node, pattern, chunk.key, chunk.entries);
+}
+
+Status RemoveFromPosting(store::WriteTxn& txn, Node node, uint32_t pattern, uint64_t sequence_id) {
+  PostingChunk chunk;
+  bool found = false;
+  MOTIONDB_RETURN_IF_ERROR(FindPostingChunk(txn, node, pattern, sequence_id, &chunk, &found));
+  if (!found) return Status::OK();
+  const size_t removed = std::erase_if(chunk.entries, [&](const PostingEntry& e) { return e.sequence_id == sequence_id; });
+  if (removed == 0) return Status::OK();
+  if (chunk.entries.empty()) return txn.Delete(Table::kPostings, chunk.key);
+  return PutPostingChunk(txn, node, pattern, chunk.key, chunk.entries);
+}
+
+namespace {
+
 Status WritePattern(store::WriteTxn& txn, Node node, uint32_t id, const pattern::Pattern& p) {
   PatternRow row;
   row.node = static_cast<uint8_t>(node);
@@ -129,19 +214,13 @@ Status WritePattern(store::WriteTxn& txn, Node node, uint32_t id, const pattern:
   return txn.Put(Table::kPatterns, key, EncodePattern(row, key));
 }
 
+// Adds a sequence's positions in its `node` list to each pattern's posting.
 Status AppendPostings(store::WriteTxn& txn, Node node, uint64_t sequence_id,
                       const std::vector<uint32_t>& patterns) {
   std::map<uint32_t, std::vector<uint32_t>> positions;
   for (uint32_t i = 0; i < patterns.size(); ++i) positions[patterns[i]].push_back(i);
-  for (const auto& [pattern, where] : positions) {
-    std::vector<PostingEntry> entries;
-    MOTIONDB_RETURN_IF_ERROR(LoadPosting(txn, node, pattern, &entries));
-    for (uint32_t pos : where) entries.push_back({sequence_id, pos});
-    std::sort(entries.begin(), entries.end());
-    const std::string key = format::PatternKey(static_cast<uint8_t>(node), pattern);
-    MOTIONDB_RETURN_IF_ERROR(
-        txn.Put(Table::kPostings, key, EncodePosting(static_cast<uint8_t>(node), pattern, entries, key)));
-  }
+  for (const auto& [pattern, where] : positions)
+    MOTIONDB_RETURN_IF_ERROR(AddToPosting(txn, node, pattern, sequence_id, where));
   return Status::OK();
 }
 
@@ -190,14 +269,7 @@ Status UnindexSequence(store::WriteTxn& txn, uint64_t sequence_id) {
     Status s = LoadPatternList(txn, sequence_id, node, &list);
     if (!s.ok()) continue;  // not indexed (e.g. ingested before the index existed)
     std::set<uint32_t> patterns(list.patterns.begin(), list.patterns.end());
-    for (uint32_t p : patterns) {
-      std::vector<PostingEntry> entries;
-      MOTIONDB_RETURN_IF_ERROR(LoadPosting(txn, node, p, &entries));
-      std::erase_if(entries, [&](const PostingEntry& e) { return e.sequence_id == sequence_id; });
-      const std::string key = format::PatternKey(static_cast<uint8_t>(n), p);
-      if (entries.empty()) MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kPostings, key));
-      else MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kPostings, key, EncodePosting(static_cast<uint8_t>(n), p, entries, key)));
-    }
+    for (uint32_t p : patterns) MOTIONDB_RETURN_IF_ERROR(RemoveFromPosting(txn, node, p, sequence_id));
     MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kPatternLists, format::PatternListKey(sequence_id, list.node)));
   }
   Status s = txn.Delete(Table::kSegments, format::IdKey(sequence_id));

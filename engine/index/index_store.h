@@ -18,8 +18,12 @@ namespace motiondb::index {
 Status LoadIndexMeta(const store::Txn& txn, IndexMeta* meta, bool* exists);
 Status LoadSequenceIndex(const store::Txn& txn, uint64_t sequence_id, SequenceIndex* out);
 Status LoadPatternList(const store::Txn& txn, uint64_t sequence_id, Node node, PatternList* out);
-// An absent posting is an empty one.
+// A pattern's whole posting: its chunks, in order, concatenated. An absent
+// posting is an empty one; Corruption when two chunks overlap.
 Status LoadPosting(const store::Txn& txn, Node node, uint32_t pattern, std::vector<PostingEntry>* out);
+// Writes a pattern's posting (entries sorted, the pattern without a posting
+// yet) as chunks of kPostingChunkEntries, a sequence's entries never split.
+Status WritePosting(store::WriteTxn& txn, Node node, uint32_t pattern, const std::vector<PostingEntry>& entries);
 // Every pattern of `node`, in id order; Corruption when ids have gaps or the
 // count disagrees with the meta record.
 Status LoadLibrary(const store::Txn& txn, Node node, const IndexMeta& meta, pattern::PatternLibrary* out);
@@ -51,6 +55,16 @@ class LibraryCache {
 Status IndexSequence(store::WriteTxn& txn, IndexMeta& meta,
                      std::vector<pattern::PatternLibrary>& libraries, uint64_t sequence_id,
                      const body::BodyMap& map, const SequenceAnalysis& analysis);
+
+// Posting maintenance, one chunk read and written per call whatever the
+// posting's length (FORMAT.md, PostingRecord). AddToPosting puts a sequence's
+// positions into the chunk whose range holds the sequence; ids only grow, so a
+// new sequence goes to the last chunk, or starts a new one when that chunk is
+// full. RemoveFromPosting takes them out of that chunk (deleting an emptied
+// chunk, re-keying one whose first sequence left).
+Status AddToPosting(store::WriteTxn& txn, Node node, uint32_t pattern, uint64_t sequence_id,
+                    const std::vector<uint32_t>& positions);
+Status RemoveFromPosting(store::WriteTxn& txn, Node node, uint32_t pattern, uint64_t sequence_id);
 
 // Removes a sequence's index records and its postings. Patterns stay as they
 // are: the library is a vocabulary, and a rebuild recounts it.

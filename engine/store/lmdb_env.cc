@@ -70,6 +70,26 @@ Status Txn::Scan(Table t, std::string_view prefix,
   return Status::OK();
 }
 
+Status Txn::Floor(Table t, std::string_view prefix, std::string_view key, std::string_view* found_key,
+                  std::string_view* value) const {
+  MDB_cursor* cursor = nullptr;
+  int rc = mdb_cursor_open(txn_, env_->dbi(t), &cursor);
+  if (rc != MDB_SUCCESS) return LmdbStatus(rc, TableName(t));
+  MDB_val k = Val(key), v;
+  // The first key >= `key`; unless it is `key` itself, the floor is the one before.
+  rc = mdb_cursor_get(cursor, &k, &v, MDB_SET_RANGE);
+  if (rc == MDB_NOTFOUND) rc = mdb_cursor_get(cursor, &k, &v, MDB_LAST);
+  else if (rc == MDB_SUCCESS && View(k) != key) rc = mdb_cursor_get(cursor, &k, &v, MDB_PREV);
+  mdb_cursor_close(cursor);
+  if (rc == MDB_NOTFOUND) return Status::NotFound(std::string(TableName(t)) + ": no key at or below");
+  MOTIONDB_RETURN_IF_ERROR(LmdbStatus(rc, TableName(t)));
+  // MDB_LAST and MDB_PREV may land on a key that is <= `key` but outside the prefix.
+  if (View(k) > key || View(k).substr(0, prefix.size()) != prefix)
+    return Status::NotFound(std::string(TableName(t)) + ": no key at or below");
+  *found_key = View(k), *value = View(v);
+  return Status::OK();
+}
+
 Status Txn::TableStat(Table t, MDB_stat* out) const {
   return LmdbStatus(mdb_stat(txn_, env_->dbi(t), out), TableName(t));
 }

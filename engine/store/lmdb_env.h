@@ -61,6 +61,11 @@ class Txn {
   // in key order, until fn returns false or a non-OK status stops the walk.
   Status Scan(Table t, std::string_view prefix,
               const std::function<bool(std::string_view, std::string_view)>& fn) const;
+  // The record with the greatest key <= `key` among those starting with
+  // `prefix` (`key` itself must start with it): NotFound when there is none.
+  // The views are valid as for Get.
+  Status Floor(Table t, std::string_view prefix, std::string_view key, std::string_view* found_key,
+               std::string_view* value) const;
   // Records and bytes of a table (mdb_stat).
   Status TableStat(Table t, MDB_stat* out) const;
   MDB_txn* raw() const { return txn_; }

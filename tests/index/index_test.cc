@@ -3,7 +3,9 @@
 // corrupted posting.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <cstdint>
 
 #include "engine/index/index_records.h"
@@ -51,6 +53,35 @@ void ExpectVerifies(const Database& db) {
   VerifyReport report;
   ASSERT_TRUE(db.Verify(&report).ok());
   EXPECT_TRUE(report.ok()) << report.problems.front();
+}
+
+// A database at `path` holding the first `count` synthetic captures, indexed
+// and verified clean, then closed: ready for a test to damage its records.
+void MakeIndexedDatabase(const std::filesystem::path& path, uint64_t count) {
+  auto db = Open(path);
+  IngestRange(*db, 0, count);
+  IndexBuildReport report;
+  ASSERT_TRUE(db->BuildIndex({}, &report).ok());
+  ExpectVerifies(*db);
+}
+
+// Rewrites records of the database at `path` through the store, below the API.
+void Tamper(const std::filesystem::path& path, const std::function<Status(store::WriteTxn&)>& edit) {
+  std::unique_ptr<store::Env> env;
+  ASSERT_TRUE(store::Env::Open(path.string(), {}, &env).ok());
+  Status s = env->Write(edit);
+  ASSERT_TRUE(s.ok()) << s.ToString();
+}
+
+// What `verify` reports of the database at `path`, opened read-only.
+std::vector<std::string> VerifyProblems(const std::filesystem::path& path) {
+  std::unique_ptr<Database> db;
+  OpenOptions ro;
+  ro.read_only = true;
+  EXPECT_TRUE(Database::Open(path, ro, &db).ok());
+  VerifyReport report;
+  EXPECT_TRUE(db->Verify(&report).ok());
+  return report.problems;
 }
 
 // Segments of every node of every sequence, by name, with their patterns or
@@ -155,41 +186,53 @@ TEST(Index, BuildAboveTheExactLimitSamplesAndAssigns) {
 TEST(Index, VerifyCatchesACorruptedPosting) {
   TempDir dir;
   const auto path = dir.path() / "db";
-  {
-    auto db = Open(path);
-    IngestRange(*db, 0, 4);
-    IndexBuildReport report;
-    ASSERT_TRUE(db->BuildIndex({}, &report).ok());
-    ExpectVerifies(*db);
-  }
-  // Rewrite one posting with a valid envelope but a missing entry: only the
-  // cross-check of postings against pattern lists can see it.
-  std::unique_ptr<store::Env> env;
-  ASSERT_TRUE(store::Env::Open(path.string(), {}, &env).ok());
-  ASSERT_TRUE(env->Write([](store::WriteTxn& txn) {
-                   std::string key, value;
-                   MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kPostings, "", [&](std::string_view k, std::string_view v) {
-                     key = std::string(k);
-                     value = std::string(v);
-                     return false;
-                   }));
-                   std::vector<index::PostingEntry> entries;
-                   MOTIONDB_RETURN_IF_ERROR(index::DecodePosting(key, value, &entries));
-                   entries.pop_back();
-                   auto parts = format::ParsePatternKey(key);
-                   return txn.Put(store::Table::kPostings, key,
-                                  index::EncodePosting(parts->node, parts->pattern, entries, key));
-                 })
-                  .ok());
-  env.reset();
-  std::unique_ptr<Database> db;
-  OpenOptions ro;
-  ro.read_only = true;
-  ASSERT_TRUE(Database::Open(path, ro, &db).ok());
-  VerifyReport report;
-  ASSERT_TRUE(db->Verify(&report).ok());
-  ASSERT_FALSE(report.ok());
-  EXPECT_NE(report.problems[0].find("postings disagree"), std::string::npos) << report.problems[0];
+  MakeIndexedDatabase(path, 4);
+  // Rewrite one posting chunk with a valid envelope but a missing entry: only
+  // the cross-check of postings against pattern lists can see it.
+  Tamper(path, [](store::WriteTxn& txn) {
+    std::string key, value;
+    std::vector<index::PostingEntry> entries;
+    MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kPostings, "", [&](std::string_view k, std::string_view v) {
+      key = std::string(k);
+      value = std::string(v);
+      // A chunk of two or more entries, so one can go and the chunk stays valid.
+      return !index::DecodePosting(key, value, &entries).ok() || entries.size() < 2;
+    }));
+    if (entries.size() < 2) return Status::NotFound("no posting chunk of two entries");
+    entries.pop_back();
+    auto parts = format::ParsePostingChunkKey(key);
+    return txn.Put(store::Table::kPostings, key, index::EncodePosting(parts->node, parts->pattern, entries, key));
+  });
+  const std::vector<std::string> problems = VerifyProblems(path);
+  ASSERT_FALSE(problems.empty());
+  EXPECT_NE(problems[0].find("postings disagree"), std::string::npos) << problems[0];
+}
+
+TEST(Index, VerifyCatchesOverlappingPostingChunks) {
+  TempDir dir;
+  const auto path = dir.path() / "db";
+  MakeIndexedDatabase(path, 4);
+  // Copy the second sequence of a chunk into a chunk of its own beside it: the
+  // postings' entries are unchanged, but two chunks now claim that sequence.
+  Tamper(path, [](store::WriteTxn& txn) {
+    std::vector<index::PostingEntry> entries;
+    std::string key;
+    MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kPostings, "", [&](std::string_view k, std::string_view v) {
+      key = std::string(k);
+      return !index::DecodePosting(k, v, &entries).ok() || entries.front().sequence_id == entries.back().sequence_id;
+    }));
+    auto second = std::find_if(entries.begin(), entries.end(), [&](const index::PostingEntry& e) {
+      return e.sequence_id != entries.front().sequence_id;
+    });
+    if (second == entries.end()) return Status::NotFound("no chunk of two sequences");
+    auto parts = format::ParsePostingChunkKey(key);
+    const std::string copy_key = format::PostingChunkKey(parts->node, parts->pattern, second->sequence_id);
+    return txn.Put(store::Table::kPostings, copy_key,
+                   index::EncodePosting(parts->node, parts->pattern, {*second}, copy_key));
+  });
+  const std::vector<std::string> problems = VerifyProblems(path);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("overlaps the chunk before"), std::string::npos) << problems[0];
 }
 
 TEST(Query, FindsItselfAndItsClassAndPartsFindTheirAction) {

@@ -54,7 +54,8 @@ void AddIndexStat(CLI::App& parent, Outcome& out) {
       nlohmann::json nodes = nlohmann::json::object();
       for (const auto& n : st.nodes)
         nodes[std::string(NodeName(n.node))] = {{"patterns", n.patterns}, {"segments", n.segments},
-                                               {"postings", n.postings}, {"posting_bytes", n.posting_bytes}};
+                                               {"postings", n.postings}, {"posting_bytes", n.posting_bytes},
+                                               {"posting_chunks", n.posting_chunks}};
       std::cout << nlohmann::json{{"exists", st.exists}, {"generation", st.generation},
                                   {"sequences", st.sequences}, {"nodes", nodes}}
                        .dump(2)
@@ -64,12 +65,13 @@ void AddIndexStat(CLI::App& parent, Outcome& out) {
     if (!st.exists) return void(std::printf("no index (run `motiondb index build %s`)\n", db_path->c_str()));
     std::printf("index generation %llu, %llu sequences\n\n", (unsigned long long)st.generation,
                 (unsigned long long)st.sequences);
-    std::printf("%-16s %9s %10s %12s %10s %13s\n", "node", "patterns", "segments", "mean list", "postings",
-                "posting bytes");
+    std::printf("%-16s %9s %10s %12s %10s %13s %7s\n", "node", "patterns", "segments", "mean list", "postings",
+                "posting bytes", "chunks");
     for (const auto& n : st.nodes)
-      std::printf("%-16s %9u %10llu %12.1f %10llu %13llu\n", std::string(NodeName(n.node)).c_str(), n.patterns,
-                  (unsigned long long)n.segments, st.sequences ? double(n.segments) / st.sequences : 0.0,
-                  (unsigned long long)n.postings, (unsigned long long)n.posting_bytes);
+      std::printf("%-16s %9u %10llu %12.1f %10llu %13llu %7llu\n", std::string(NodeName(n.node)).c_str(),
+                  n.patterns, (unsigned long long)n.segments, st.sequences ? double(n.segments) / st.sequences : 0.0,
+                  (unsigned long long)n.postings, (unsigned long long)n.posting_bytes,
+                  (unsigned long long)n.posting_chunks);
   });
 }
 

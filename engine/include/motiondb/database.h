@@ -96,6 +96,7 @@ struct NodeIndexStats {
   uint64_t segments = 0;         // symbols over all pattern lists
   uint64_t postings = 0;         // (sequence, position) entries
   uint64_t posting_bytes = 0;    // stored posting records
+  uint64_t posting_chunks = 0;   // posting records (chunks of <= ~256 entries)
 };
 
 struct IndexStats {
