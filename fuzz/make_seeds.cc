@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/index/index_records.h"
 #include "engine/io/import.h"
 #include "engine/store/frame_store.h"
 #include "engine/store/records.h"
@@ -298,6 +299,47 @@ void WriteRecord(const fs::path& dir, const std::string& name, fuzz::RecordCase 
   Write(dir, name + "_payload", std::string(1, static_cast<char>(selector | fuzz::kSealFlag)) + payload);
 }
 
+// One valid record of each index type under its case's key, each checked to
+// decode so that the fuzzer starts from records the decoders accept.
+void IndexRecordSeeds(const fs::path& dir) {
+  using fuzz::KeyOf;
+  using fuzz::RecordCase;
+  index::IndexMeta meta;
+  meta.generation = 3;
+  meta.params = index::DefaultIndexParams();
+  for (int n = 0; n < kNodeCount; ++n) meta.pattern_count[n] = 10 + n;
+  std::string value = index::EncodeIndexMeta(meta);
+  Require(index::DecodeIndexMeta(value, &meta), "index meta seed");
+  WriteRecord(dir, "index_meta", RecordCase::kIndexMeta, value);
+
+  index::SequenceIndex si;
+  si.sequence_id = fuzz::kSequenceId;
+  for (int i = 0; i < body::kLandmarkCount; ++i) si.landmarks[i] = i % 4 == 3 ? -1 : i;
+  si.analysis_frames = fuzz::kSequenceFrames;
+  std::string key = KeyOf(RecordCase::kSequenceIndex);
+  value = index::EncodeSequenceIndex(si, key);
+  Require(index::DecodeSequenceIndex(key, value, &si), "sequence index seed");
+  WriteRecord(dir, "sequence_index", RecordCase::kSequenceIndex, value);
+
+  index::PatternRow pattern{fuzz::kNode, fuzz::kPatternId, 7, 0.25f, Eigen::VectorXf::LinSpaced(13, -1.0f, 1.0f)};
+  key = KeyOf(RecordCase::kPattern);
+  value = index::EncodePattern(pattern, key);
+  Require(index::DecodePattern(key, value, &pattern), "pattern seed");
+  WriteRecord(dir, "pattern", RecordCase::kPattern, value);
+
+  index::PatternList list{fuzz::kSequenceId, fuzz::kNode, {5, 2, 5}, {0, 30, 61}, {30, 61, 100}, {0, 10, 20, 33}};
+  key = KeyOf(RecordCase::kPatternList);
+  value = index::EncodePatternList(list, key);
+  Require(index::DecodePatternList(key, value, &list), "pattern list seed");
+  WriteRecord(dir, "pattern_list", RecordCase::kPatternList, value);
+
+  std::vector<index::PostingEntry> posting = {{fuzz::kSequenceId, 0}, {fuzz::kSequenceId, 2}, {4, 1}, {300, 0}};
+  key = KeyOf(RecordCase::kPosting);
+  value = index::EncodePosting(fuzz::kNode, fuzz::kPatternId, posting, key);
+  Require(index::DecodePosting(key, value, &posting), "posting seed");
+  WriteRecord(dir, "posting", RecordCase::kPosting, value);
+}
+
 void RecordSeeds(const fs::path& dir) {
   using fuzz::KeyOf;
   using fuzz::RecordCase;
@@ -343,6 +385,7 @@ void RecordSeeds(const fs::path& dir) {
   for (RecordCase c : {RecordCase::kNameRef, RecordCase::kHashRef, RecordCase::kSkeletonHashRef})
     WriteRecord(dir, "id_ref_" + std::to_string(static_cast<int>(c)), c,
                 store::EncodeIdRef(fuzz::TypeOf(c), 42, KeyOf(c)));
+  IndexRecordSeeds(dir);
 }
 
 // ---- queries (query_fuzz input: fuzz/query_input.h) ----

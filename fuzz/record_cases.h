@@ -3,8 +3,9 @@
 //
 //   input := selector:u8 rest:bytes
 //
-// selector & 0x07 picks the decoder (RecordCase below; 7 wraps to meta).
-// selector & 0x08 set: `rest` is a FlatBuffer payload, and the target seals it
+// selector & 0x0f picks the decoder (RecordCase below; 12-15 wrap to meta):
+// the store's records and the index's (engine/index/index_records.h).
+// selector & 0x10 set: `rest` is a FlatBuffer payload, and the target seals it
 // in a valid envelope (type, version, XXH3 checksum) under the case's fixed
 // key before decoding. Without it `rest` is the whole stored value, checksum
 // included. Sealing matters because a random mutation almost never keeps the
@@ -31,12 +32,17 @@ enum class RecordCase : uint8_t {
   kNameRef = 4,
   kHashRef = 5,
   kSkeletonHashRef = 6,
+  kIndexMeta = 7,
+  kSequenceIndex = 8,
+  kPattern = 9,
+  kPatternList = 10,
+  kPosting = 11,
 };
-inline constexpr int kRecordCaseCount = 7;
-inline constexpr uint8_t kSealFlag = 0x08;
+inline constexpr int kRecordCaseCount = 12;
+inline constexpr uint8_t kSealFlag = 0x10;
 
 inline RecordCase CaseOf(uint8_t selector) {
-  const int c = selector & 0x07;
+  const int c = selector & 0x0f;
   return static_cast<RecordCase>(c < kRecordCaseCount ? c : 0);
 }
 
@@ -51,6 +57,10 @@ inline constexpr uint32_t kChunkFirstFrame = kChunkIndex * kChunkFrames;
 inline constexpr uint32_t kChunkFrameCount = kSequenceFrames - kChunkFirstFrame;
 inline constexpr uint64_t kSkeletonId = 1;
 inline constexpr uint64_t kContentHash = 0x0123456789abcdefULL;
+// The index records' keys: node 3 (trunk; any node will do), pattern 5, and
+// the posting chunk that starts at kSequenceId.
+inline constexpr uint8_t kNode = 3;
+inline constexpr uint32_t kPatternId = 5;
 
 inline format::RecordType TypeOf(RecordCase c) {
   switch (c) {
@@ -61,6 +71,11 @@ inline format::RecordType TypeOf(RecordCase c) {
     case RecordCase::kNameRef: return format::RecordType::kNameRef;
     case RecordCase::kHashRef: return format::RecordType::kHashRef;
     case RecordCase::kSkeletonHashRef: return format::RecordType::kSkeletonHashRef;
+    case RecordCase::kIndexMeta: return format::RecordType::kIndexMeta;
+    case RecordCase::kSequenceIndex: return format::RecordType::kSegments;
+    case RecordCase::kPattern: return format::RecordType::kPattern;
+    case RecordCase::kPatternList: return format::RecordType::kPatternList;
+    case RecordCase::kPosting: return format::RecordType::kPosting;
   }
   return format::RecordType::kMeta;
 }
@@ -74,6 +89,11 @@ inline std::string KeyOf(RecordCase c) {
     case RecordCase::kNameRef: return "walk_01.bvh";
     case RecordCase::kHashRef: return format::IdKey(kContentHash);
     case RecordCase::kSkeletonHashRef: return format::IdKey(kContentHash);
+    case RecordCase::kIndexMeta: return std::string(format::kIndexMetaKey);
+    case RecordCase::kSequenceIndex: return format::IdKey(kSequenceId);
+    case RecordCase::kPattern: return format::PatternKey(kNode, kPatternId);
+    case RecordCase::kPatternList: return format::PatternListKey(kSequenceId, kNode);
+    case RecordCase::kPosting: return format::PostingChunkKey(kNode, kPatternId, kSequenceId);
   }
   return std::string();
 }

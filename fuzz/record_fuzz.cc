@@ -1,4 +1,5 @@
-// libFuzzer target for every store record decoder (engine/store/records.h):
+// libFuzzer target for every record decoder, the store's
+// (engine/store/records.h) and the index's (engine/index/index_records.h):
 // bytes as if read from LMDB must give a Status, never a crash, hang or leak.
 // Input layout and fixed keys: fuzz/record_cases.h.
 //
@@ -14,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/index/index_records.h"
 #include "engine/store/frame_store.h"
 #include "engine/store/records.h"
 #include "fuzz/record_cases.h"
@@ -131,6 +133,55 @@ void FuzzIdRef(RecordCase c, std::string_view key, std::string_view value) {
   Check(back == id);
 }
 
+// ---- index records (engine/index/index_records.h) ----
+
+void FuzzIndexMeta(std::string_view value) {
+  index::IndexMeta m;
+  if (!index::DecodeIndexMeta(value, &m).ok()) return;
+  index::IndexMeta back;
+  Check(index::DecodeIndexMeta(index::EncodeIndexMeta(m), &back).ok());
+  Check(back.generation == m.generation && back.pattern_count == m.pattern_count);
+  Check(index::ParamsToTags(back.params) == index::ParamsToTags(m.params));
+}
+
+void FuzzSequenceIndex(std::string_view key, std::string_view value) {
+  index::SequenceIndex s;
+  if (!index::DecodeSequenceIndex(key, value, &s).ok()) return;
+  index::SequenceIndex back;
+  Check(index::DecodeSequenceIndex(key, index::EncodeSequenceIndex(s, key), &back).ok());
+  Check(back.sequence_id == s.sequence_id && back.landmarks == s.landmarks &&
+        back.analysis_frames == s.analysis_frames);
+}
+
+void FuzzPattern(std::string_view key, std::string_view value) {
+  index::PatternRow p;
+  if (!index::DecodePattern(key, value, &p).ok()) return;
+  index::PatternRow back;
+  Check(index::DecodePattern(key, index::EncodePattern(p, key), &back).ok());
+  Check(back.node == p.node && back.id == p.id && back.count == p.count);
+  Check(std::memcmp(&back.radius, &p.radius, sizeof p.radius) == 0);
+  Check(back.representative.size() == p.representative.size() &&
+        std::memcmp(back.representative.data(), p.representative.data(),
+                    sizeof(float) * static_cast<size_t>(p.representative.size())) == 0);
+}
+
+void FuzzPatternList(std::string_view key, std::string_view value) {
+  index::PatternList l;
+  if (!index::DecodePatternList(key, value, &l).ok()) return;
+  index::PatternList back;
+  Check(index::DecodePatternList(key, index::EncodePatternList(l, key), &back).ok());
+  Check(back.sequence_id == l.sequence_id && back.node == l.node && back.patterns == l.patterns);
+  Check(back.begins == l.begins && back.ends == l.ends && back.cuts == l.cuts);
+}
+
+void FuzzPosting(std::string_view key, std::string_view value) {
+  std::vector<index::PostingEntry> entries;
+  if (!index::DecodePosting(key, value, &entries).ok()) return;
+  std::vector<index::PostingEntry> back;
+  Check(index::DecodePosting(key, index::EncodePosting(fuzz::kNode, fuzz::kPatternId, entries, key), &back).ok());
+  Check(back == entries);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -151,6 +202,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     case RecordCase::kNameRef:
     case RecordCase::kHashRef:
     case RecordCase::kSkeletonHashRef: FuzzIdRef(c, key, rest); break;
+    case RecordCase::kIndexMeta: FuzzIndexMeta(rest); break;
+    case RecordCase::kSequenceIndex: FuzzSequenceIndex(key, rest); break;
+    case RecordCase::kPattern: FuzzPattern(key, rest); break;
+    case RecordCase::kPatternList: FuzzPatternList(key, rest); break;
+    case RecordCase::kPosting: FuzzPosting(key, rest); break;
   }
   return 0;
 }
