@@ -265,9 +265,16 @@ Status IndexSequence(store::WriteTxn& txn, IndexMeta& meta,
 Status UnindexSequence(store::WriteTxn& txn, uint64_t sequence_id) {
   for (int n = 0; n < kNodeCount; ++n) {
     const Node node = static_cast<Node>(n);
+    // No list: not indexed (e.g. ingested before the index existed). A list that
+    // does not decode is an error: its postings could not be found, and
+    // removing the sequence without them would leave them dangling (a rebuild
+    // of the index, from the frames, repairs it).
+    std::string_view stored;
+    Status s = txn.Get(Table::kPatternLists, format::PatternListKey(sequence_id, static_cast<uint8_t>(n)), &stored);
+    if (s.IsNotFound()) continue;
+    MOTIONDB_RETURN_IF_ERROR(s);
     PatternList list;
-    Status s = LoadPatternList(txn, sequence_id, node, &list);
-    if (!s.ok()) continue;  // not indexed (e.g. ingested before the index existed)
+    MOTIONDB_RETURN_IF_ERROR(LoadPatternList(txn, sequence_id, node, &list));
     std::set<uint32_t> patterns(list.patterns.begin(), list.patterns.end());
     for (uint32_t p : patterns) MOTIONDB_RETURN_IF_ERROR(RemoveFromPosting(txn, node, p, sequence_id));
     MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kPatternLists, format::PatternListKey(sequence_id, list.node)));

@@ -235,6 +235,29 @@ TEST(Index, VerifyCatchesOverlappingPostingChunks) {
   EXPECT_NE(problems[0].find("overlaps the chunk before"), std::string::npos) << problems[0];
 }
 
+TEST(Index, RemovingASequenceWithACorruptPatternListChangesNothing) {
+  TempDir dir;
+  const auto path = dir.path() / "db";
+  MakeIndexedDatabase(path, 4);
+  Tamper(path, [](store::WriteTxn& txn) {
+    return txn.Put(store::Table::kPatternLists, format::PatternListKey(2, static_cast<uint8_t>(Node::kLeftHand)),
+                   "not a record");
+  });
+  std::unique_ptr<Database> db;
+  ASSERT_TRUE(Database::Open(path, {}, &db).ok());
+  // Its postings cannot be found without the list: refusing keeps the index
+  // whole (a rebuild repairs the list) instead of leaving them dangling.
+  Status s = db->Remove("2");
+  EXPECT_TRUE(s.IsCorruption()) << s.ToString();
+  std::vector<SequenceInfo> list;
+  ASSERT_TRUE(db->List(&list).ok());
+  EXPECT_EQ(list.size(), 4u);
+  IndexBuildReport report;
+  ASSERT_TRUE(db->BuildIndex({}, &report).ok());
+  ASSERT_TRUE(db->Remove("2").ok());
+  ExpectVerifies(*db);
+}
+
 TEST(Query, FindsItselfAndItsClassAndPartsFindTheirAction) {
   TempDir dir;
   auto db = Open(dir.path() / "db");
