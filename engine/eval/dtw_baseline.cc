@@ -138,17 +138,9 @@ Status DtwBaseline::Build(const Database& db) {
   for (const store::SequenceRow& row : rows) {
     Motion motion;
     MOTIONDB_RETURN_IF_ERROR(store::LoadMotion(snapshot->txn(), row, 0, row.info.frame_count, &motion));
-    // The landmarks chosen at ingest, as the index uses them; captures stored
-    // before landmarks were recorded are mapped by the built-in rules.
+    // Mapped as the index maps it.
     body::BodyMap map;
-    Status s;
-    if (row.landmarks.size() == body::kLandmarkCount) {
-      std::array<int, body::kLandmarkCount> landmarks;
-      std::copy(row.landmarks.begin(), row.landmarks.end(), landmarks.begin());
-      map = index::MapFromLandmarks(landmarks);
-    } else {
-      s = body::MapSkeleton(motion.skeleton, nullptr, &map);
-    }
+    Status s = index::StoredBodyMap(row, motion.skeleton, &map);
     Eigen::MatrixXf f;
     if (s.ok()) s = BaselineFeatures(motion, map, options_, &f);
     if (s.ok())

@@ -59,15 +59,7 @@ Status LoadOne(const store::Txn& txn, const store::SequenceRow& row, Loaded* out
   out->id = info.id;
   out->name = info.name;
   MOTIONDB_RETURN_IF_ERROR(store::LoadMotion(txn, row, 0, info.frame_count, &out->motion));
-  // The landmarks chosen at ingest (perhaps by a mapping file); captures from
-  // before they were stored are mapped by the built-in rules.
-  if (row.landmarks.size() == body::kLandmarkCount) {
-    std::array<int, body::kLandmarkCount> lm;
-    std::copy(row.landmarks.begin(), row.landmarks.end(), lm.begin());
-    out->map = MapFromLandmarks(lm);
-  } else {
-    out->status = body::MapSkeleton(out->motion.skeleton, nullptr, &out->map);
-  }
+  out->status = StoredBodyMap(row, out->motion.skeleton, &out->map);
   return Status::OK();
 }
 

@@ -118,6 +118,14 @@ body::BodyMap MapFromLandmarks(const std::array<int, body::kLandmarkCount>& land
   return map;
 }
 
+Status StoredBodyMap(const store::SequenceRow& row, const Skeleton& skeleton, body::BodyMap* out) {
+  if (row.landmarks.size() != body::kLandmarkCount) return body::MapSkeleton(skeleton, nullptr, out);
+  std::array<int, body::kLandmarkCount> landmarks;
+  std::copy(row.landmarks.begin(), row.landmarks.end(), landmarks.begin());
+  *out = MapFromLandmarks(landmarks);
+  return Status::OK();
+}
+
 Status LibraryCache::Get(const store::Txn& txn, Node node, const IndexMeta& meta,
                          std::shared_ptr<const pattern::PatternLibrary>* out) {
   const int n = static_cast<int>(node);

@@ -11,6 +11,7 @@
 #include "engine/index/index_records.h"
 #include "engine/pattern/pattern_library.h"
 #include "engine/store/lmdb_env.h"
+#include "engine/store/records.h"
 
 namespace motiondb::index {
 
@@ -33,6 +34,10 @@ std::vector<pattern::PatternLibrary> EmptyLibraries();
 
 // The body map an indexed sequence was analysed with (its landmarks).
 body::BodyMap MapFromLandmarks(const std::array<int, body::kLandmarkCount>& landmarks);
+// The body map a stored capture is analysed with: the landmarks chosen at
+// ingest (perhaps by a mapping file), or, for captures stored before landmarks
+// were recorded, the built-in rules applied to its skeleton (their error).
+Status StoredBodyMap(const store::SequenceRow& row, const Skeleton& skeleton, body::BodyMap* out);
 
 // Pattern libraries by (node, index generation), shared by readers. A library
 // is immutable once cached; a new generation loads a new one.
