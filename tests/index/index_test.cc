@@ -183,6 +183,18 @@ TEST(Index, BuildAboveTheExactLimitSamplesAndAssigns) {
   ASSERT_FALSE(hits.empty());
 }
 
+// The first posting chunk `wanted` accepts: *key and *entries.
+Status FindChunk(const store::Txn& txn, const std::function<bool(const std::vector<index::PostingEntry>&)>& wanted,
+                 std::string* key, std::vector<index::PostingEntry>* entries) {
+  bool found = false;
+  MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kPostings, "", [&](std::string_view k, std::string_view v) {
+    *key = std::string(k);
+    found = index::DecodePosting(k, v, entries).ok() && wanted(*entries);
+    return !found;
+  }));
+  return found ? Status::OK() : Status::NotFound("no posting chunk as wanted");
+}
+
 TEST(Index, VerifyCatchesACorruptedPosting) {
   TempDir dir;
   const auto path = dir.path() / "db";
@@ -190,15 +202,10 @@ TEST(Index, VerifyCatchesACorruptedPosting) {
   // Rewrite one posting chunk with a valid envelope but a missing entry: only
   // the cross-check of postings against pattern lists can see it.
   Tamper(path, [](store::WriteTxn& txn) {
-    std::string key, value;
+    std::string key;
     std::vector<index::PostingEntry> entries;
-    MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kPostings, "", [&](std::string_view k, std::string_view v) {
-      key = std::string(k);
-      value = std::string(v);
-      // A chunk of two or more entries, so one can go and the chunk stays valid.
-      return !index::DecodePosting(key, value, &entries).ok() || entries.size() < 2;
-    }));
-    if (entries.size() < 2) return Status::NotFound("no posting chunk of two entries");
+    // A chunk of two or more entries, so one can go and the chunk stays valid.
+    MOTIONDB_RETURN_IF_ERROR(FindChunk(txn, [](const auto& e) { return e.size() >= 2; }, &key, &entries));
     entries.pop_back();
     auto parts = format::ParsePostingChunkKey(key);
     return txn.Put(store::Table::kPostings, key, index::EncodePosting(parts->node, parts->pattern, entries, key));
@@ -212,23 +219,18 @@ TEST(Index, VerifyCatchesOverlappingPostingChunks) {
   TempDir dir;
   const auto path = dir.path() / "db";
   MakeIndexedDatabase(path, 4);
-  // Copy the second sequence of a chunk into a chunk of its own beside it: the
-  // postings' entries are unchanged, but two chunks now claim that sequence.
+  // Copy the last entry of a chunk of two or more sequences into a chunk of
+  // its own beside it: the postings' entries are unchanged, but two chunks now
+  // claim that sequence.
   Tamper(path, [](store::WriteTxn& txn) {
-    std::vector<index::PostingEntry> entries;
     std::string key;
-    MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kPostings, "", [&](std::string_view k, std::string_view v) {
-      key = std::string(k);
-      return !index::DecodePosting(k, v, &entries).ok() || entries.front().sequence_id == entries.back().sequence_id;
-    }));
-    auto second = std::find_if(entries.begin(), entries.end(), [&](const index::PostingEntry& e) {
-      return e.sequence_id != entries.front().sequence_id;
-    });
-    if (second == entries.end()) return Status::NotFound("no chunk of two sequences");
+    std::vector<index::PostingEntry> entries;
+    MOTIONDB_RETURN_IF_ERROR(FindChunk(
+        txn, [](const auto& e) { return e.front().sequence_id != e.back().sequence_id; }, &key, &entries));
     auto parts = format::ParsePostingChunkKey(key);
-    const std::string copy_key = format::PostingChunkKey(parts->node, parts->pattern, second->sequence_id);
-    return txn.Put(store::Table::kPostings, copy_key,
-                   index::EncodePosting(parts->node, parts->pattern, {*second}, copy_key));
+    const index::PostingEntry last = entries.back();
+    const std::string copy_key = format::PostingChunkKey(parts->node, parts->pattern, last.sequence_id);
+    return txn.Put(store::Table::kPostings, copy_key, index::EncodePosting(parts->node, parts->pattern, {last}, copy_key));
   });
   const std::vector<std::string> problems = VerifyProblems(path);
   ASSERT_EQ(problems.size(), 1u);
