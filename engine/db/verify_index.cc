@@ -72,12 +72,15 @@ Status VerifyIndex(const store::Txn& txn, const std::map<uint64_t, uint32_t>& se
     problem(std::to_string(lists) + " pattern lists for " + std::to_string(indexed.size()) + " indexed sequences");
   // A pattern's chunks come in key order, i.e. by first sequence; each must
   // start after the last sequence of the chunk before it.
+  bool old_layout = false;
   std::string previous_pattern;
   uint64_t previous_last = 0;
   MOTIONDB_RETURN_IF_ERROR(txn.Scan(Table::kPostings, "", [&](std::string_view k, std::string_view v) {
     ++*records;
     std::vector<index::PostingEntry> entries;
     Status st = index::DecodePosting(k, v, &entries);
+    // An index of an older layout is one problem (rebuild it), not one per record.
+    if (st.IsNotSupported()) return old_layout = true, problem(st.message()), false;
     if (!st.ok()) return problem(st.message()), true;
     auto parts = format::ParsePostingChunkKey(k);
     const std::string pattern_key(k.substr(0, 5));
@@ -87,7 +90,7 @@ Status VerifyIndex(const store::Txn& txn, const std::map<uint64_t, uint32_t>& se
     for (const auto& e : entries) from_postings.insert({parts->node, parts->pattern, e.sequence_id, e.position});
     return true;
   }));
-  if (from_lists != from_postings) {
+  if (!old_layout && from_lists != from_postings) {
     size_t missing = 0, extra = 0;
     for (const Symbol& x : from_lists) missing += !from_postings.count(x);
     for (const Symbol& x : from_postings) extra += !from_lists.count(x);

@@ -237,6 +237,23 @@ TEST(Index, VerifyCatchesOverlappingPostingChunks) {
   EXPECT_NE(problems[0].find("overlaps the chunk before"), std::string::npos) << problems[0];
 }
 
+TEST(Index, VerifyReportsAnOldPostingLayoutOnce) {
+  TempDir dir;
+  const auto path = dir.path() / "db";
+  MakeIndexedDatabase(path, 4);
+  // Two whole postings under the 5-byte pattern keys of the layout before chunks.
+  Tamper(path, [](store::WriteTxn& txn) {
+    for (uint32_t pattern : {0u, 1u}) {
+      const std::string key = format::PatternKey(0, pattern);
+      MOTIONDB_RETURN_IF_ERROR(txn.Put(store::Table::kPostings, key, index::EncodePosting(0, pattern, {{1, 0}}, key)));
+    }
+    return Status::OK();
+  });
+  const std::vector<std::string> problems = VerifyProblems(path);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("rebuild the index"), std::string::npos) << problems[0];
+}
+
 TEST(Index, RemovingASequenceWithACorruptPatternListChangesNothing) {
   TempDir dir;
   const auto path = dir.path() / "db";
