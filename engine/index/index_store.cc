@@ -71,6 +71,7 @@ Status WritePosting(store::WriteTxn& txn, Node node, uint32_t pattern, const std
   }
   return Status::OK();
 }
+
 Status LoadLibrary(const store::Txn& txn, Node node, const IndexMeta& meta, pattern::PatternLibrary* out) {
   const uint8_t n = static_cast<uint8_t>(node);
   std::vector<PatternRow> rows;
