@@ -75,10 +75,12 @@ Status EvaluateRanker(const Database& db, const ingest::LabelTable& labels, cons
     items[info.id] = {info.id, label, group};
   }
   if (items.empty()) return Status::InvalidArgument("no stored sequence has a '" + options.column + "' label");
+  if (options.every == 0) return Status::InvalidArgument("every must be at least 1");
   std::vector<double> latencies;
+  size_t labelled = 0;  // labelled sequences met so far, queried or not
   for (const SequenceInfo& info : list) {
     auto q = items.find(info.id);
-    if (q == items.end()) continue;
+    if (q == items.end() || labelled++ % options.every != 0) continue;
     auto eligible = [&](const Item& it) {
       return it.id != q->second.id && (options.exclude_column.empty() || it.group != q->second.group);
     };
@@ -115,9 +117,9 @@ Status Evaluate(const Database& db, const ingest::LabelTable& labels, const Eval
   MOTIONDB_RETURN_IF_ERROR(db.List(&list));
   QueryOptions qo = options.query;
   qo.exclude_self = true;
-  // Every stored sequence is ranked, so AP sees the whole list.
+  // Every scored sequence is ranked, so AP sees the whole list.
   qo.top_k = list.size();
-  qo.max_candidates = std::max(qo.max_candidates, list.size());
+  qo.max_candidates = options.max_candidates ? options.max_candidates : std::max<size_t>(list.size(), 1);
   auto rank = [&](uint64_t id, std::vector<uint64_t>* ranked, double* seconds) {
     std::vector<QueryHit> hits;
     QueryStats stats;

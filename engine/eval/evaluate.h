@@ -2,8 +2,8 @@
 // labelled database, scored per class as in the paper's Table 2 plus the
 // standard ranking measures.
 //
-// Every labelled sequence is a query (QueryStored over all its frames, itself
-// left out). The relevant items are the other sequences with the same label.
+// Every labelled sequence (or every `every`-th, EvalOptions) is a query
+// (QueryStored over all its frames, itself left out). The relevant items are the other sequences with the same label.
 // With `exclude_column` set (e.g. "style"), items sharing the query's value in
 // that column are left out of both the ranking and the relevant set — the
 // cross-style protocol, which hides near-duplicate takes.
@@ -29,7 +29,17 @@ namespace motiondb::eval {
 struct EvalOptions {
   std::string column = "content";
   std::string exclude_column;  // empty: none
-  QueryOptions query;          // node, alpha, rerank; top_k is set by the evaluation
+  QueryOptions query;          // node, alpha, rerank; top_k and max_candidates are set below
+  // Query only every `every`-th labelled sequence (in id order, starting with
+  // the first; 1 = all): a fixed sample for a database too large to query
+  // whole (at 100,000 captures a leave-one-out pass is ~7 hours). Every
+  // labelled sequence still competes and counts as relevant.
+  uint32_t every = 1;
+  // Score at most this many candidates per query, as a plain query does
+  // (QueryOptions::max_candidates); relevant items left unscored count as
+  // ranked last. 0: every stored sequence is scored, so AP sees the whole
+  // ranking. Not used by EvaluateRanker's other methods.
+  size_t max_candidates = 0;
 };
 
 struct Measures {

@@ -107,6 +107,17 @@ TEST_F(EvaluateRankerTest, ExcludedGroupAndMissingItems) {
   EXPECT_DOUBLE_EQ(r.overall.map, 1.0);
 }
 
+TEST_F(EvaluateRankerTest, EveryKthLabelledSequenceIsAQuery) {
+  EvalOptions o;
+  o.every = 5;  // labelled sequences 0, 5 and 10 of the 12
+  EvalReport r;
+  ASSERT_TRUE(EvaluateRanker(*db_, labels_, o, Ordered(true), &r).ok());
+  EXPECT_EQ(r.overall.queries, 3u);
+  EXPECT_DOUBLE_EQ(r.overall.map, 1.0);  // every labelled item still counts as relevant
+  o.every = 0;
+  EXPECT_TRUE(EvaluateRanker(*db_, labels_, o, Ordered(true), &r).IsInvalidArgument());
+}
+
 TEST_F(EvaluateRankerTest, RankerErrorsAreReturned) {
   auto failing = [](uint64_t, std::vector<uint64_t>*, double*) { return Status::IOError("disk gone"); };
   EvalReport r;

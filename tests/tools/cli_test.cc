@@ -112,5 +112,31 @@ TEST_F(CliTest, ShowStatVerifyDumpRemove) {
   EXPECT_EQ(RunMotiondb({"verify", db_}).exit_code, 0);
 }
 
+TEST_F(CliTest, EvalSamplesQueriesAndCapsCandidates) {
+  ASSERT_EQ(RunMotiondb({"ingest", db_, caps_}).exit_code, 0);
+  ASSERT_EQ(RunMotiondb({"index", "build", db_}).exit_code, 0);
+  // Two classes of three, alternating, over the six captures synth wrote.
+  std::ifstream in(caps_ + "/labels.tsv");
+  const std::string labels = (dir_.path() / "ab.tsv").string();
+  std::ofstream out(labels);
+  out << "file\tclass\n";
+  std::string line;
+  std::getline(in, line);  // header
+  for (int i = 0; std::getline(in, line); ++i) out << line.substr(0, line.find('\t')) << "\t" << "ab"[i % 2] << "\n";
+  out.close();
+  auto queries = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"eval", db_, "--labels", labels, "--column", "class", "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    auto r = RunMotiondb(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? nlohmann::json::parse(r.out)["overall"]["queries"].get<int>() : -1;
+  };
+  EXPECT_EQ(queries({}), 6);
+  EXPECT_EQ(queries({"--every", "2"}), 3);
+  EXPECT_EQ(queries({"--every", "4", "--max-candidates", "1"}), 2);
+  EXPECT_EQ(RunMotiondb({"eval", db_, "--labels", labels, "--every", "0"}).exit_code, 2);
+  EXPECT_EQ(RunMotiondb({"eval", db_, "--labels", labels, "--baseline", "dtw", "--max-candidates", "5"}).exit_code, 2);
+}
+
 }  // namespace
 }  // namespace motiondb

@@ -18,6 +18,7 @@ struct QueryArgs {
   float alpha = 2.0f / 3.0f;
   bool rerank = false, json = false;
   size_t rerank_pool = QueryOptions().rerank_pool;
+  size_t max_candidates = QueryOptions().max_candidates;
 };
 
 Status ParseNodeArg(const std::string& name, Node* out) {
@@ -48,6 +49,7 @@ int RunQueryCommand(const QueryArgs& a) {
   options.alpha = a.alpha;
   options.rerank = a.rerank;
   options.rerank_pool = a.rerank_pool;
+  options.max_candidates = a.max_candidates;
   std::unique_ptr<Database> db;
   s = OpenDatabase(a.db, true, &db);
   std::vector<QueryHit> hits;
@@ -97,6 +99,8 @@ struct EvalArgs {
   size_t rerank_pool = QueryOptions().rerank_pool;
   std::string baseline;  // empty: motiondb's own retrieval; "dtw": the DTW k-NN baseline
   bool root_motion = false;
+  uint32_t every = 1;
+  size_t max_candidates = 0;  // 0: score every sequence
 };
 
 nlohmann::json MeasuresJson(const eval::Measures& m) {
@@ -110,11 +114,15 @@ int RunEval(const EvalArgs& a) {
   options.exclude_column = a.exclude_column;
   options.query.rerank = a.rerank;
   options.query.rerank_pool = a.rerank_pool;
+  options.every = a.every;
+  options.max_candidates = a.max_candidates;
   options.query.alpha = a.alpha;
   Status s = ParseNodeArg(a.node, &options.query.node);
   if (s.ok() && !a.baseline.empty() && a.baseline != "dtw")
     s = Status::InvalidArgument("unknown --baseline '" + a.baseline + "' (the one baseline is 'dtw')");
   if (s.ok() && a.root_motion && a.baseline.empty()) s = Status::InvalidArgument("--root-motion needs --baseline dtw");
+  if (s.ok() && a.max_candidates && !a.baseline.empty())
+    s = Status::InvalidArgument("--max-candidates applies to motiondb's retrieval; the baseline ranks every sequence");
   if (!s.ok()) return Report("eval", s), kExitUsage;
   ingest::LabelTable labels;
   std::unique_ptr<Database> db;
@@ -183,6 +191,10 @@ void AddQuery(CLI::App& app, Outcome& out) {
   cmd->add_option("--top", a->top, "Number of hits")->capture_default_str();
   cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own score")->capture_default_str();
   AddRerankOptions(cmd, &a->rerank, &a->rerank_pool);
+  cmd->add_option("--max-candidates", a->max_candidates,
+                  "Score at most this many candidates (those sharing the most rare patterns with the example)")
+      ->capture_default_str()
+      ->check(CLI::Range(size_t{1}, size_t{100000000}));
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([&out, a] { out.exit_code = RunQueryCommand(*a); });
 }
@@ -201,6 +213,13 @@ void AddEval(CLI::App& app, Outcome& out) {
   cmd->add_option("--baseline", a->baseline,
                   "Evaluate a baseline instead: 'dtw' = brute-force DTW k-NN on joint positions at 10 fps");
   cmd->add_flag("--root-motion", a->root_motion, "With --baseline dtw: add root speed, turn rate and height");
+  cmd->add_option("--every", a->every,
+                  "Query only every K-th labelled sequence (a sample of a large database; all stay candidates)")
+      ->capture_default_str()
+      ->check(CLI::Range(uint32_t{1}, uint32_t{1000000}));
+  cmd->add_option("--max-candidates", a->max_candidates,
+                  "Score at most N candidates per query, as `query` does (default: all, so AP sees the whole ranking)")
+      ->check(CLI::Range(size_t{1}, size_t{100000000}));
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([&out, a] { out.exit_code = RunEval(*a); });
 }
