@@ -135,15 +135,9 @@ Status Isomap(const Eigen::MatrixXf& frames, int neighbors, int dims, Eigen::Mat
   }
   NeighborGraph graph;
   BuildNeighborGraph(FramesAsColumns(frames), neighbors, &graph);
-  Eigen::MatrixXd geodesic(n, n);
-  std::vector<double> distances;
-  for (Eigen::Index s = 0; s < n; ++s) {
-    ShortestPaths(graph, static_cast<uint32_t>(s), &distances);
-    geodesic.col(s) = Eigen::Map<const Eigen::VectorXd>(distances.data(), n);
-  }
   // Paths summed in different orders differ in the last bits; the eigensolver
   // wants an exactly symmetric matrix.
-  Eigen::MatrixXd squared = geodesic.cwiseAbs2();
+  Eigen::MatrixXd squared = AllPairsShortestPaths(graph).cwiseAbs2();
   squared = 0.5 * (squared + squared.transpose()).eval();
   Eigen::MatrixXd coords = ClassicalMds(squared, dims);
   CanonicalizeSigns(&coords);

@@ -21,9 +21,11 @@
 // fixed landmark choice, Spectra's fixed starting vector).
 //
 // Cost, n frames of dim values, k neighbours: the neighbour search is
-// O(n^2 dim) by matrix products. Isomap() then runs Dijkstra from every frame,
-// O(n^2 k log n), and needs an n x n matrix (n = 600: 2.9 MB); LandmarkIsomap()
-// runs it from m landmarks only, O(m n k log n), with O(m n) memory.
+// O(n^2 dim) by matrix products. Isomap() then takes every geodesic at once by
+// Floyd-Warshall, O(n^3) in vectorised column loops (faster than n Dijkstras
+// at the sizes it serves, SegmentOptions::landmark_threshold), and needs an
+// n x n matrix (n = 600: 2.9 MB); LandmarkIsomap() runs Dijkstra from m
+// landmarks only, O(m n k log n), with O(m n) memory.
 #pragma once
 
 #include <Eigen/Core>

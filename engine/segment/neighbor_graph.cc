@@ -177,6 +177,28 @@ int BuildNeighborGraph(const Eigen::MatrixXd& points, int neighbors, NeighborGra
   return components;
 }
 
+Eigen::MatrixXd AllPairsShortestPaths(const NeighborGraph& graph) {
+  const Eigen::Index n = graph.node_count();
+  Eigen::MatrixXd d = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
+  for (Eigen::Index v = 0; v < n; ++v) {
+    d(v, v) = 0.0;
+    for (uint32_t e = graph.offsets[v]; e < graph.offsets[v + 1]; ++e) d(graph.targets[e], v) = graph.weights[e];
+  }
+  // Column j through k: d(i, j) = min(d(i, j), d(i, k) + d(k, j)) for every i.
+  // Column k itself does not change in round k (d(k, k) = 0), so it is skipped
+  // and the two columns never alias.
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double* __restrict through = d.col(k).data();
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double via = d(k, j);
+      if (j == k || via == std::numeric_limits<double>::infinity()) continue;
+      double* __restrict column = d.col(j).data();
+      for (Eigen::Index i = 0; i < n; ++i) column[i] = std::min(column[i], through[i] + via);
+    }
+  }
+  return d;
+}
+
 void ShortestPaths(const NeighborGraph& graph, uint32_t source, std::vector<double>* distances) {
   const uint32_t n = graph.node_count();
   distances->assign(n, std::numeric_limits<double>::infinity());

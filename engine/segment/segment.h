@@ -50,11 +50,11 @@ struct SegmentOptions {
   double min_clip_seconds = 0.25;
   double max_clip_seconds = 2.0;
   // Full ISOMAP up to this many frames, landmark ISOMAP above. All-pairs
-  // Dijkstra costs O(n^2 k log n), landmarks O(m n k log n): measured (CPU time,
-  // tools/bench/segment_bench), full ISOMAP takes ~14 ms at 200 frames, ~54 ms at
-  // 400 and ~126 ms at 600, while the landmark variant stays under ~20 ms up to
-  // 1000 frames. 300 keeps every length up to 1000 frames within the same budget
-  // and uses the exact method where it is cheap.
+  // geodesics cost O(n^3) (Floyd-Warshall), landmarks O(m n k log n):
+  // measured (CPU time, tools/bench/segment_bench), full ISOMAP takes ~7 ms at
+  // 200 frames, ~41 ms at 400 and ~123 ms at 600, while the landmark variant
+  // stays under ~20 ms up to 1000 frames. 300 keeps every length up to 1000
+  // frames within the same budget and uses the exact method where it is cheap.
   uint32_t landmark_threshold = 300;
   // Landmarks for long sequences: triangulating into dims axes needs at least
   // dims + 1 of them (de Silva & Tenenbaum); a few times dims makes it stable

@@ -50,6 +50,23 @@ TEST(NeighborGraph, DisconnectedComponentsAreBridged) {
   EXPECT_NEAR(d[5], 50.2, 1e-9);  // through the shortest bridge 0.2 -> 50
 }
 
+TEST(NeighborGraph, AllPairsShortestPathsEqualDijkstraFromEverySource) {
+  // A helix whose last 10 points are moved far off: paths of many hops, and
+  // the bridge edge BuildNeighborGraph adds between the two parts.
+  Eigen::MatrixXd points = Helix(120, 2).transpose().cast<double>();
+  points.rightCols(10).array() += 40.0;
+  NeighborGraph graph;
+  BuildNeighborGraph(points, 4, &graph);
+  const Eigen::MatrixXd all = AllPairsShortestPaths(graph);
+  ASSERT_EQ(all.rows(), 120);
+  EXPECT_EQ(all, all.transpose());  // exactly: a + b == b + a in floats
+  std::vector<double> d;
+  for (uint32_t s = 0; s < 120; ++s) {
+    ShortestPaths(graph, s, &d);
+    for (uint32_t t = 0; t < 120; ++t) EXPECT_NEAR(all(t, s), d[t], 1e-12 * (1.0 + d[t])) << s << " -> " << t;
+  }
+}
+
 TEST(Isomap, RejectsBadArguments) {
   Eigen::MatrixXf frames = Helix(20, 1), out;
   EXPECT_TRUE(Isomap(frames, 0, 2, &out).IsInvalidArgument());
