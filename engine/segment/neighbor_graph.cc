@@ -177,6 +177,18 @@ int BuildNeighborGraph(const Eigen::MatrixXd& points, int neighbors, NeighborGra
   return components;
 }
 
+// Floyd-Warshall's column loop is the hottest loop of ingest and index builds.
+// With AVX2 it takes 4 doubles a step instead of SSE2's 2: full ISOMAP of 200
+// frames 6.6 -> 4.3 ms CPU (segment_bench). GCC's target_clones compiles both
+// and picks one by CPUID when the program loads, so the binary still runs on
+// any x86-64; other compilers and targets get the portable loop.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define MOTIONDB_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
+#else
+#define MOTIONDB_AVX2_CLONE
+#endif
+
+MOTIONDB_AVX2_CLONE
 Eigen::MatrixXd AllPairsShortestPaths(const NeighborGraph& graph) {
   const Eigen::Index n = graph.node_count();
   Eigen::MatrixXd d = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
