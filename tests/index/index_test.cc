@@ -84,6 +84,16 @@ std::vector<std::string> VerifyProblems(const std::filesystem::path& path) {
   return report.problems;
 }
 
+// What `verify` reports of an indexed database of 4 synthetic captures after
+// `edit` rewrote some of its records below the API.
+std::vector<std::string> ProblemsAfter(const std::function<Status(store::WriteTxn&)>& edit) {
+  TempDir dir;
+  const auto path = dir.path() / "db";
+  MakeIndexedDatabase(path, 4);
+  Tamper(path, edit);
+  return VerifyProblems(path);
+}
+
 // Segments of every node of every sequence, by name, with their patterns or
 // (AllCuts) without: segmentation does not depend on the rest of the database,
 // so a grown and a rebuilt index agree on the cuts.
@@ -196,12 +206,9 @@ Status FindChunk(const store::Txn& txn, const std::function<bool(const std::vect
 }
 
 TEST(Index, VerifyCatchesACorruptedPosting) {
-  TempDir dir;
-  const auto path = dir.path() / "db";
-  MakeIndexedDatabase(path, 4);
   // Rewrite one posting chunk with a valid envelope but a missing entry: only
   // the cross-check of postings against pattern lists can see it.
-  Tamper(path, [](store::WriteTxn& txn) {
+  const std::vector<std::string> problems = ProblemsAfter([](store::WriteTxn& txn) {
     std::string key;
     std::vector<index::PostingEntry> entries;
     // A chunk of two or more entries, so one can go and the chunk stays valid.
@@ -210,19 +217,15 @@ TEST(Index, VerifyCatchesACorruptedPosting) {
     auto parts = format::ParsePostingChunkKey(key);
     return txn.Put(store::Table::kPostings, key, index::EncodePosting(parts->node, parts->pattern, entries, key));
   });
-  const std::vector<std::string> problems = VerifyProblems(path);
   ASSERT_FALSE(problems.empty());
   EXPECT_NE(problems[0].find("postings disagree"), std::string::npos) << problems[0];
 }
 
 TEST(Index, VerifyCatchesOverlappingPostingChunks) {
-  TempDir dir;
-  const auto path = dir.path() / "db";
-  MakeIndexedDatabase(path, 4);
   // Copy the last entry of a chunk of two or more sequences into a chunk of
   // its own beside it: the postings' entries are unchanged, but two chunks now
   // claim that sequence.
-  Tamper(path, [](store::WriteTxn& txn) {
+  const std::vector<std::string> problems = ProblemsAfter([](store::WriteTxn& txn) {
     std::string key;
     std::vector<index::PostingEntry> entries;
     MOTIONDB_RETURN_IF_ERROR(FindChunk(
@@ -232,24 +235,19 @@ TEST(Index, VerifyCatchesOverlappingPostingChunks) {
     const std::string copy_key = format::PostingChunkKey(parts->node, parts->pattern, last.sequence_id);
     return txn.Put(store::Table::kPostings, copy_key, index::EncodePosting(parts->node, parts->pattern, {last}, copy_key));
   });
-  const std::vector<std::string> problems = VerifyProblems(path);
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_NE(problems[0].find("overlaps the chunk before"), std::string::npos) << problems[0];
 }
 
 TEST(Index, VerifyReportsAnOldPostingLayoutOnce) {
-  TempDir dir;
-  const auto path = dir.path() / "db";
-  MakeIndexedDatabase(path, 4);
   // Two whole postings under the 5-byte pattern keys of the layout before chunks.
-  Tamper(path, [](store::WriteTxn& txn) {
+  const std::vector<std::string> problems = ProblemsAfter([](store::WriteTxn& txn) {
     for (uint32_t pattern : {0u, 1u}) {
       const std::string key = format::PatternKey(0, pattern);
       MOTIONDB_RETURN_IF_ERROR(txn.Put(store::Table::kPostings, key, index::EncodePosting(0, pattern, {{1, 0}}, key)));
     }
     return Status::OK();
   });
-  const std::vector<std::string> problems = VerifyProblems(path);
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_NE(problems[0].find("rebuild the index"), std::string::npos) << problems[0];
 }
