@@ -1,5 +1,6 @@
 // NeighborGraph: the symmetric k-nearest-neighbour graph that ISOMAP walks on,
-// and single-source shortest paths (Dijkstra) over it.
+// and shortest paths over it: from one source (Dijkstra, for landmark ISOMAP)
+// and between all pairs (Floyd-Warshall, for full ISOMAP).
 //
 // The graph has one node per frame. Frames i and j are joined when either is
 // among the other's k nearest frames (Euclidean; a frame is not its own
@@ -17,7 +18,8 @@
 // everything built on it) is a deterministic function of the input.
 //
 // Cost: the neighbour search is brute force, O(n^2 * dim) time in blocks of
-// bounded memory (a few MiB); Dijkstra is O(E log n) per source.
+// bounded memory (a few MiB); Dijkstra is O(E log n) per source and
+// Floyd-Warshall O(n^3) for all of them.
 //
 // Thread safety: plain values and pure functions.
 #pragma once

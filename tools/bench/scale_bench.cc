@@ -284,6 +284,11 @@ Row RunRow(const Corpus& corpus, size_t stored, const Settings& set) {
   const size_t extra = std::min(set.extra, corpus.size() - stored);
   const std::string name = "scale-" + corpus.label() + "-" + std::to_string(stored);
   if (!set.reuse.empty()) {
+    if (!fs::exists(set.reuse / name / "data.mdb")) {
+      std::printf("== %s: no database at %s (--reuse takes the folder a --keep run printed)\n",
+                  corpus.label().c_str(), (set.reuse / name).c_str());
+      return row;
+    }
     std::printf("== %s: %zu captures, reusing %s\n", corpus.label().c_str(), stored, (set.reuse / name).c_str());
     QueryAndBrute(corpus, set.reuse / name, stored, set, &row);
     return row;
@@ -397,6 +402,7 @@ int main(int argc, char** argv) {
     rows.push_back(RunRow(*corpus, n, set));
   }
   PrintSummary(rows);
-  if (!set.keep) fs::remove_all(set.tmp);
+  if (set.keep) std::printf("databases kept in %s (for --reuse)\n", set.tmp.c_str());
+  else fs::remove_all(set.tmp);
   return EXIT_SUCCESS;
 }
