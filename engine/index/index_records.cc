@@ -104,6 +104,10 @@ Status DecodePattern(std::string_view key, std::string_view value, PatternRow* o
     if (!std::isfinite(p.representative[i])) return store::BadRecord(RecordType::kPattern, "non-finite representative");
   }
   if (!std::isfinite(p.radius) || p.radius < 0) return store::BadRecord(RecordType::kPattern, "bad radius");
+  // A radius of -0 reads as 0: FlatBuffers leaves out a field equal to its
+  // default, and -0 == 0, so a rewrite would not keep the sign (record_fuzz's
+  // round trip found it).
+  if (p.radius == 0) p.radius = 0;
   *out = std::move(p);
   return Status::OK();
 }
