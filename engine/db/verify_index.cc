@@ -70,8 +70,6 @@ Status VerifyIndex(const store::Txn& txn, const std::map<uint64_t, uint32_t>& se
   }));
   if (lists != indexed.size() * kNodeCount)
     problem(std::to_string(lists) + " pattern lists for " + std::to_string(indexed.size()) + " indexed sequences");
-  // A pattern's chunks come in key order, i.e. by first sequence; each must
-  // start after the last sequence of the chunk before it.
   bool old_layout = false;
   std::string previous_pattern;
   uint64_t previous_last = 0;
@@ -84,8 +82,8 @@ Status VerifyIndex(const store::Txn& txn, const std::map<uint64_t, uint32_t>& se
     if (!st.ok()) return problem(st.message()), true;
     auto parts = format::ParsePostingChunkKey(k);
     const std::string pattern_key(k.substr(0, 5));
-    if (pattern_key == previous_pattern && entries.front().sequence_id <= previous_last)
-      problem("posting chunk " + format::HexBytes(k) + " overlaps the chunk before");
+    st = index::ChunkFollows(k, entries, pattern_key == previous_pattern ? previous_last : 0);
+    if (!st.ok()) problem(st.message());
     previous_pattern = pattern_key, previous_last = entries.back().sequence_id;
     for (const auto& e : entries) from_postings.insert({parts->node, parts->pattern, e.sequence_id, e.position});
     return true;

@@ -3,7 +3,8 @@
 // standard ranking measures.
 //
 // Every labelled sequence (or every `every`-th, EvalOptions) is a query
-// (QueryStored over all its frames, itself left out). The relevant items are the other sequences with the same label.
+// (QueryStored over all its frames, itself left out). The relevant items are
+// the other sequences with the same label.
 // With `exclude_column` set (e.g. "style"), items sharing the query's value in
 // that column are left out of both the ranking and the relevant set — the
 // cross-style protocol, which hides near-duplicate takes.

@@ -47,15 +47,18 @@ Status LoadPosting(const store::Txn& txn, Node node, uint32_t pattern, std::vect
   MOTIONDB_RETURN_IF_ERROR(txn.Scan(Table::kPostings, format::PatternKey(static_cast<uint8_t>(node), pattern),
                                     [&](std::string_view k, std::string_view v) {
                                       inner = DecodePosting(k, v, &chunk);
-                                      if (inner.ok() && !out->empty() &&
-                                          chunk.front().sequence_id <= out->back().sequence_id)
-                                        inner = store::BadRecord(format::RecordType::kPosting,
-                                                                 format::HexBytes(k) + " overlaps the chunk before");
+                                      if (inner.ok())
+                                        inner = ChunkFollows(k, chunk, out->empty() ? 0 : out->back().sequence_id);
                                       if (!inner.ok()) return false;
                                       out->insert(out->end(), chunk.begin(), chunk.end());
                                       return true;
                                     }));
   return inner;
+}
+
+Status ChunkFollows(std::string_view key, const std::vector<PostingEntry>& chunk, uint64_t previous_last) {
+  if (chunk.front().sequence_id > previous_last) return Status::OK();
+  return store::BadRecord(format::RecordType::kPosting, format::HexBytes(key) + " overlaps the chunk before");
 }
 
 Status WritePosting(store::WriteTxn& txn, Node node, uint32_t pattern, const std::vector<PostingEntry>& entries) {
@@ -278,15 +281,16 @@ Status UnindexSequence(store::WriteTxn& txn, uint64_t sequence_id) {
     // does not decode is an error: its postings could not be found, and
     // removing the sequence without them would leave them dangling (a rebuild
     // of the index, from the frames, repairs it).
+    const std::string list_key = format::PatternListKey(sequence_id, static_cast<uint8_t>(n));
     std::string_view stored;
-    Status s = txn.Get(Table::kPatternLists, format::PatternListKey(sequence_id, static_cast<uint8_t>(n)), &stored);
+    Status s = txn.Get(Table::kPatternLists, list_key, &stored);
     if (s.IsNotFound()) continue;
     MOTIONDB_RETURN_IF_ERROR(s);
     PatternList list;
-    MOTIONDB_RETURN_IF_ERROR(LoadPatternList(txn, sequence_id, node, &list));
+    MOTIONDB_RETURN_IF_ERROR(DecodePatternList(list_key, stored, &list));
     std::set<uint32_t> patterns(list.patterns.begin(), list.patterns.end());
     for (uint32_t p : patterns) MOTIONDB_RETURN_IF_ERROR(RemoveFromPosting(txn, node, p, sequence_id));
-    MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kPatternLists, format::PatternListKey(sequence_id, list.node)));
+    MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kPatternLists, list_key));
   }
   Status s = txn.Delete(Table::kSegments, format::IdKey(sequence_id));
   return s.IsNotFound() ? Status::OK() : s;

@@ -22,6 +22,11 @@ Status LoadPatternList(const store::Txn& txn, uint64_t sequence_id, Node node, P
 // A pattern's whole posting: its chunks, in order, concatenated. An absent
 // posting is an empty one; Corruption when two chunks overlap.
 Status LoadPosting(const store::Txn& txn, Node node, uint32_t pattern, std::vector<PostingEntry>* out);
+// A pattern's chunks come in key order, i.e. by first sequence: chunk (key,
+// entries) must start after `previous_last`, the last sequence of the chunk
+// before it (0 for the first: ids start at 1). Corruption naming the key when
+// it overlaps. LoadPosting and verify both read postings by this rule.
+Status ChunkFollows(std::string_view key, const std::vector<PostingEntry>& chunk, uint64_t previous_last);
 // Writes a pattern's posting (entries sorted, the pattern without a posting
 // yet) as chunks of kPostingChunkEntries, a sequence's entries never split.
 Status WritePosting(store::WriteTxn& txn, Node node, uint32_t pattern, const std::vector<PostingEntry>& entries);
