@@ -12,6 +12,7 @@
 #include <zstd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -317,6 +318,21 @@ void IndexRecordSeeds(const fs::path& dir) {
   for (int i = 0; i < body::kLandmarkCount; ++i) si.landmarks[i] = i % 4 == 3 ? -1 : i;
   si.analysis_frames = fuzz::kSequenceFrames;
   std::string key = KeyOf(RecordCase::kSequenceIndex);
+  value = index::EncodeSequenceIndex(si, key);  // as written before coarse features
+  Require(index::DecodeSequenceIndex(key, value, &si), "sequence index seed");
+  WriteRecord(dir, "sequence_index_without_coarse", RecordCase::kSequenceIndex, value);
+  features::SequenceFeatures analysed;
+  analysed.frames = si.analysis_frames;
+  analysed.source_fps = 30;
+  analysed.source_frames = si.analysis_frames;
+  for (size_t l = 0; l < analysed.leaf.size(); ++l) {
+    Eigen::MatrixXf& leaf = analysed.leaf[l];
+    leaf.resize(analysed.frames, features::kLeafDims[l]);
+    for (Eigen::Index i = 0; i < leaf.rows(); ++i)
+      for (Eigen::Index j = 0; j < leaf.cols(); ++j) leaf(i, j) = std::sin(0.1f * float(i) + float(j + l));
+  }
+  si.coarse = features::Coarsen(analysed);
+  si.has_coarse = true;
   value = index::EncodeSequenceIndex(si, key);
   Require(index::DecodeSequenceIndex(key, value, &si), "sequence index seed");
   WriteRecord(dir, "sequence_index", RecordCase::kSequenceIndex, value);

@@ -150,7 +150,15 @@ void FuzzSequenceIndex(std::string_view key, std::string_view value) {
   index::SequenceIndex back;
   Check(index::DecodeSequenceIndex(key, index::EncodeSequenceIndex(s, key), &back).ok());
   Check(back.sequence_id == s.sequence_id && back.landmarks == s.landmarks &&
-        back.analysis_frames == s.analysis_frames);
+        back.analysis_frames == s.analysis_frames && back.has_coarse == s.has_coarse);
+  const features::SequenceFeatures &c = s.coarse, &bc = back.coarse;
+  Check(std::memcmp(&c.fps, &bc.fps, sizeof c.fps) == 0 &&
+        std::memcmp(&c.source_fps, &bc.source_fps, sizeof c.source_fps) == 0 && c.frames == bc.frames &&
+        c.source_frames == bc.source_frames);
+  for (size_t l = 0; l < c.leaf.size(); ++l) {
+    Check(c.leaf[l].size() == bc.leaf[l].size() &&
+          std::memcmp(c.leaf[l].data(), bc.leaf[l].data(), sizeof(float) * size_t(c.leaf[l].size())) == 0);
+  }
 }
 
 void FuzzPattern(std::string_view key, std::string_view value) {

@@ -39,15 +39,26 @@ Status VerifyIndex(const store::Txn& txn, const std::map<uint64_t, uint32_t>& se
   }
   std::set<Symbol> from_lists, from_postings;
   std::set<uint64_t> indexed;
+  size_t without_coarse = 0;
   MOTIONDB_RETURN_IF_ERROR(txn.Scan(Table::kSegments, "", [&](std::string_view k, std::string_view v) {
     ++*records;
     index::SequenceIndex si;
     Status st = index::DecodeSequenceIndex(k, v, &si);
     if (!st.ok()) return problem(st.message()), true;
-    if (!sequences.count(si.sequence_id)) problem("index record of missing sequence " + std::to_string(si.sequence_id));
+    const auto seq = sequences.find(si.sequence_id);
+    const std::string what = "index record of sequence " + std::to_string(si.sequence_id);
+    if (seq == sequences.end()) problem(what + ", which is missing");
+    else if (si.has_coarse && si.coarse.source_frames != seq->second)
+      problem(what + ": coarse features of " + std::to_string(si.coarse.source_frames) + " frames for " +
+              std::to_string(seq->second));
+    without_coarse += !si.has_coarse;
     indexed.insert(si.sequence_id);
     return true;
   }));
+  // An index older than stored coarse features is one problem (rebuild it).
+  if (without_coarse)
+    problem(std::to_string(without_coarse) + " index records predate stored re-ranking features; "
+            "rebuild the index (motiondb index build)");
   for (const auto& [id, frames] : sequences)
     if (!indexed.count(id)) problem("sequence " + std::to_string(id) + " is not indexed");
   size_t lists = 0;

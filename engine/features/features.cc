@@ -1,5 +1,6 @@
 #include "engine/features/features.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -129,6 +130,31 @@ Eigen::MatrixXf SequenceFeatures::Node(motiondb::Node n) const {
   }
   // Divided by sqrt(#leaves) so every node's vectors have norm ~1 (features.h).
   out /= std::sqrt(static_cast<float>(leaves.size()));
+  return out;
+}
+
+float RoundToHalf(float v) {
+  // Saturate: half's largest finite value is 65504; features are ~1.
+  constexpr float kHalfMax = 65504.0f;
+  return static_cast<float>(Eigen::half(std::clamp(v, -kHalfMax, kHalfMax)));
+}
+
+SequenceFeatures Coarsen(const SequenceFeatures& f, int step) {
+  SequenceFeatures out;
+  out.frames = (f.frames + static_cast<uint32_t>(step) - 1) / static_cast<uint32_t>(step);
+  out.fps = f.fps / step;
+  out.source_fps = f.source_fps;
+  out.source_frames = f.source_frames;
+  for (size_t l = 0; l < f.leaf.size(); ++l) {
+    const Eigen::MatrixXf& x = f.leaf[l];
+    Eigen::MatrixXf& y = out.leaf[l];
+    y.resize(out.frames, x.cols());
+    for (Eigen::Index i = 0; i < y.rows(); ++i) {
+      const Eigen::Index b = i * step, e = std::min<Eigen::Index>(b + step, x.rows());
+      y.row(i) = x.middleRows(b, e - b).colwise().mean();
+    }
+    y = y.unaryExpr([](float v) { return RoundToHalf(v); });
+  }
   return out;
 }
 

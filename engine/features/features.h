@@ -54,6 +54,17 @@
 // after averaging); root velocity and turn rate are then central differences
 // at the analysis rate. SourceFrame() maps analysis frames back.
 //
+// Coarse features. DTW re-ranking (engine/query/rerank.h) compares features at
+// kCoarseFps, and the index stores every sequence's at that rate so a query
+// need not decode and analyse each hit again (FORMAT.md, SequenceIndexRecord).
+// Coarsen() makes them: each coarse frame is the mean of kCoarseStep
+// consecutive analysis frames (a box filter before decimation, so the samples
+// do not alias), the last one the mean of what is left, each value rounded to
+// half precision (saturating at +-65504) as the index stores it: a query's
+// coarse features are then made exactly like a stored hit's. Half precision
+// (relative error 2^-11, ~3e-4 on these ~unit values, far below the ~6 degree
+// stillness floor of re-ranking) halves what the index stores.
+//
 // Failure: ComputeFeatures returns InvalidArgument for a motion whose values do
 // not match its skeleton, a frame time outside (0, 1] s, a BodyMap whose
 // landmarks do not fit the skeleton, or zero-length limbs; *out is then left
@@ -76,6 +87,13 @@ inline constexpr double kAnalysisFps = 30.0;
 // ~110-120 steps/min), so a walk's speed reads as its step length in leg
 // lengths (~0.8-1), and a 90-degree turn over two steps reads ~0.8.
 inline constexpr double kStepSeconds = 0.5;
+
+// The re-ranking rate: that of the DTW baselines re-ranking is measured
+// against, well above the ~2-3 Hz of the primitives being compared (a step, a
+// wave), and 9x cheaper to align than the analysis rate. An exact divisor of
+// kAnalysisFps, so a coarse frame is a whole number of analysis frames.
+inline constexpr int kCoarseStep = 3;
+inline constexpr double kCoarseFps = kAnalysisFps / kCoarseStep;
 
 // Width of each leaf's vector, indexed by leaf - kFirstLeaf.
 inline constexpr std::array<int, kLeafCount> kLeafDims = {6, 11, 6, 6, 6, 6, 3, 6, 3, 6};
@@ -117,5 +135,12 @@ struct SequenceFeatures {
 
 // Computes the features of `motion`, whose skeleton `map` describes.
 Status ComputeFeatures(const Motion& motion, const body::BodyMap& map, SequenceFeatures* out);
+
+// `f` at 1/step of its rate (see "Coarse features" above): ceil(frames / step)
+// frames at fps / step, the same source capture (so SourceFrame and
+// AnalysisFrame map coarse frames). step >= 1.
+SequenceFeatures Coarsen(const SequenceFeatures& f, int step = kCoarseStep);
+// The half-precision value nearest v (v saturated to half's finite range).
+float RoundToHalf(float v);
 
 }  // namespace motiondb::features

@@ -301,9 +301,14 @@ Status WriteAll(store::WriteTxn& txn, const IndexParams& params, const Plan& pla
   meta.params = params;
   std::map<std::pair<int, uint32_t>, std::vector<PostingEntry>> postings;
   for (const Analysed& a : plan.sequences) {
-    const std::string key = format::IdKey(a.id);
-    SequenceIndex si{a.id, a.landmarks, a.analysis_frames};
-    MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kSegments, key, EncodeSequenceIndex(si, key)));
+    // The features again, for the record's coarse copy: keeping every
+    // sequence's from the analysis would hold them all in memory at once.
+    features::SequenceFeatures f;
+    MOTIONDB_RETURN_IF_ERROR(ComputeStoredFeatures(txn, a.id, MapFromLandmarks(a.landmarks), 0, UINT32_MAX, &f));
+    // Stored frames never change, and features are a pure function of them.
+    if (f.frames != a.analysis_frames)
+      return Status::Corruption("index build: sequence " + std::to_string(a.id) + " analysed twice to different lengths");
+    MOTIONDB_RETURN_IF_ERROR(WriteSequenceIndex(txn, a.id, a.landmarks, f));
     for (int n = 0; n < kNodeCount; ++n) {
       const NodeSegments& segs = a.nodes[n];
       PatternList list{a.id, static_cast<uint8_t>(n), {}, segs.begins, segs.ends, segs.cuts};

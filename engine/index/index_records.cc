@@ -54,10 +54,65 @@ Status DecodeIndexMeta(std::string_view value, IndexMeta* out) {
 
 // ---- per-sequence index record ----
 
+namespace {
+
+// Columns of all leaves side by side, kLeafDims order.
+constexpr int CoarseWidth() {
+  int w = 0;
+  for (int d : features::kLeafDims) w += d;
+  return w;
+}
+
+flatbuffers::Offset<fb::CoarseFeaturesRecord> BuildCoarse(flatbuffers::FlatBufferBuilder& b,
+                                                          const features::SequenceFeatures& c) {
+  std::vector<uint16_t> values;
+  values.reserve(size_t{c.frames} * CoarseWidth());
+  for (uint32_t i = 0; i < c.frames; ++i)
+    for (const Eigen::MatrixXf& leaf : c.leaf)
+      for (Eigen::Index j = 0; j < leaf.cols(); ++j)
+        values.push_back(Eigen::numext::bit_cast<uint16_t>(Eigen::half(features::RoundToHalf(leaf(i, j)))));
+  auto v = b.CreateVector(values);
+  return fb::CreateCoarseFeaturesRecord(b, c.fps, c.frames, c.source_fps, c.source_frames, v);
+}
+
+Status ReadCoarse(const fb::CoarseFeaturesRecord& r, uint32_t analysis_frames,
+                  features::SequenceFeatures* out) {
+  auto bad = [](const std::string& what) { return store::BadRecord(RecordType::kSegments, "coarse features: " + what); };
+  // Written at this rate from the analysis frames (features::Coarsen).
+  if (r.fps() != features::kCoarseFps) return bad("rate " + std::to_string(r.fps()) + " fps");
+  const uint64_t frames = (uint64_t{analysis_frames} + features::kCoarseStep - 1) / features::kCoarseStep;
+  if (r.frames() != frames) return bad(std::to_string(r.frames()) + " frames for " +
+                                       std::to_string(analysis_frames) + " analysis frames");
+  if (!std::isfinite(r.source_fps()) || !(r.source_fps() > 0)) return bad("source rate");
+  if (!r.values() || r.values()->size() != frames * CoarseWidth()) return bad("value count");
+  features::SequenceFeatures c;
+  c.frames = r.frames();
+  c.fps = r.fps();
+  c.source_fps = r.source_fps();
+  c.source_frames = r.source_frames();
+  size_t k = 0;
+  for (size_t l = 0; l < c.leaf.size(); ++l) c.leaf[l].resize(c.frames, features::kLeafDims[l]);
+  for (uint32_t i = 0; i < c.frames; ++i) {
+    for (Eigen::MatrixXf& leaf : c.leaf) {
+      for (Eigen::Index j = 0; j < leaf.cols(); ++j) {
+        const float x = static_cast<float>(
+            Eigen::numext::bit_cast<Eigen::half>(r.values()->Get(static_cast<flatbuffers::uoffset_t>(k++))));
+        if (!std::isfinite(x)) return bad("non-finite value");
+        leaf(i, j) = x;
+      }
+    }
+  }
+  *out = std::move(c);
+  return Status::OK();
+}
+
+}  // namespace
+
 std::string EncodeSequenceIndex(const SequenceIndex& s, std::string_view key) {
   flatbuffers::FlatBufferBuilder b;
+  auto coarse = s.has_coarse ? BuildCoarse(b, s.coarse) : flatbuffers::Offset<fb::CoarseFeaturesRecord>();
   auto lm = b.CreateVector(s.landmarks.data(), s.landmarks.size());
-  b.Finish(fb::CreateSequenceIndexRecord(b, s.sequence_id, lm, s.analysis_frames));
+  b.Finish(fb::CreateSequenceIndexRecord(b, s.sequence_id, lm, s.analysis_frames, coarse));
   return store::SealBuilder(b, RecordType::kSegments, key);
 }
 
@@ -72,7 +127,11 @@ Status DecodeSequenceIndex(std::string_view key, std::string_view value, Sequenc
   for (int i = 0; i < body::kLandmarkCount; ++i) s.landmarks[i] = r->landmarks()->Get(i);
   s.analysis_frames = r->analysis_frames();
   if (format::ParseIdKey(key) != s.sequence_id) return store::BadRecord(RecordType::kSegments, "stored under another key");
-  *out = s;
+  if (r->coarse()) {
+    MOTIONDB_RETURN_IF_ERROR(ReadCoarse(*r->coarse(), s.analysis_frames, &s.coarse));
+    s.has_coarse = true;
+  }
+  *out = std::move(s);
   return Status::OK();
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/body/body_map.h"
+#include "engine/features/features.h"
 #include "engine/index/params.h"
 #include "motiondb/motion.h"
 #include "motiondb/status.h"
@@ -27,6 +28,10 @@ struct SequenceIndex {
   uint64_t sequence_id = 0;
   std::array<int, body::kLandmarkCount> landmarks{};
   uint32_t analysis_frames = 0;
+  // The sequence's features at the re-ranking rate (features::Coarsen).
+  // Indexes written before these were stored lack them: has_coarse = false.
+  bool has_coarse = false;
+  features::SequenceFeatures coarse;
 };
 
 struct PatternRow {

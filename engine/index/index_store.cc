@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 
+#include "engine/store/catalog.h"
 #include "engine/store/flatbuffer_record.h"
 #include "engine/store/records.h"
 #include "format/keys.h"
@@ -238,15 +239,34 @@ Status AppendPostings(store::WriteTxn& txn, Node node, uint64_t sequence_id,
 
 }  // namespace
 
+Status WriteSequenceIndex(store::WriteTxn& txn, uint64_t sequence_id,
+                          const std::array<int, body::kLandmarkCount>& landmarks,
+                          const features::SequenceFeatures& features) {
+  SequenceIndex si;
+  si.sequence_id = sequence_id;
+  si.landmarks = landmarks;
+  si.analysis_frames = features.frames;
+  si.has_coarse = true;
+  si.coarse = features::Coarsen(features);
+  const std::string key = format::IdKey(sequence_id);
+  return txn.Put(Table::kSegments, key, EncodeSequenceIndex(si, key));
+}
+
+Status ComputeStoredFeatures(const store::Txn& txn, uint64_t id, const body::BodyMap& map,
+                             uint32_t begin, uint32_t end, features::SequenceFeatures* out) {
+  store::SequenceRow row;
+  MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, id, &row));
+  end = std::min(end, row.info.frame_count);
+  begin = std::min(begin, end);
+  Motion motion;
+  MOTIONDB_RETURN_IF_ERROR(store::LoadMotion(txn, row, begin, end, &motion));
+  return features::ComputeFeatures(motion, map, out);
+}
+
 Status IndexSequence(store::WriteTxn& txn, IndexMeta& meta,
                      std::vector<pattern::PatternLibrary>& libraries, uint64_t sequence_id,
                      const body::BodyMap& map, const SequenceAnalysis& analysis) {
-  SequenceIndex si;
-  si.sequence_id = sequence_id;
-  si.landmarks = map.landmarks;
-  si.analysis_frames = analysis.features.frames;
-  const std::string key = format::IdKey(sequence_id);
-  MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kSegments, key, EncodeSequenceIndex(si, key)));
+  MOTIONDB_RETURN_IF_ERROR(WriteSequenceIndex(txn, sequence_id, map.landmarks, analysis.features));
   for (int n = 0; n < kNodeCount; ++n) {
     const Node node = static_cast<Node>(n);
     const NodeSegments& segs = analysis.nodes[n];

@@ -44,6 +44,18 @@ body::BodyMap MapFromLandmarks(const std::array<int, body::kLandmarkCount>& land
 // were recorded, the built-in rules applied to its skeleton (their error).
 Status StoredBodyMap(const store::SequenceRow& row, const Skeleton& skeleton, body::BodyMap* out);
 
+// Writes the SequenceIndexRecord of a sequence analysed with `landmarks` into
+// `features` (its analysis-rate features; the record keeps their frame count
+// and their coarse version, features::Coarsen).
+Status WriteSequenceIndex(store::WriteTxn& txn, uint64_t sequence_id,
+                          const std::array<int, body::kLandmarkCount>& landmarks,
+                          const features::SequenceFeatures& features);
+
+// The features of frames [begin, end) (clamped) of stored sequence `id`,
+// analysed with `map`.
+Status ComputeStoredFeatures(const store::Txn& txn, uint64_t id, const body::BodyMap& map,
+                             uint32_t begin, uint32_t end, features::SequenceFeatures* out);
+
 // Pattern libraries by (node, index generation), shared by readers. A library
 // is immutable once cached; a new generation loads a new one.
 class LibraryCache {

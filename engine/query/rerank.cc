@@ -11,20 +11,6 @@ namespace motiondb::query {
 
 namespace {
 
-// Frames [begin, end) of a node's features, averaged in blocks of `step` frames
-// (a box filter before decimation, so the 10 fps samples do not alias).
-Eigen::MatrixXf Decimate(const Eigen::MatrixXf& frames, uint32_t begin, uint32_t end, int step) {
-  end = std::min<uint32_t>(end, static_cast<uint32_t>(frames.rows()));
-  begin = std::min(begin, end);
-  const Eigen::Index n = (end - begin + step - 1) / step;
-  Eigen::MatrixXf out(n, frames.cols());
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Index b = begin + i * step, e = std::min<Eigen::Index>(b + step, end);
-    out.row(i) = frames.middleRows(b, e - b).colwise().mean();
-  }
-  return out;
-}
-
 // A hit at most this many times longer than the query is compared whole.
 // Performances of one action differ in length by 2-3x (a tired walk and an
 // active one, one cycle more or less), and whole-to-whole DTW absorbs that
@@ -52,16 +38,8 @@ Eigen::MatrixXf Normalise(Eigen::MatrixXf m) {
   return m / (rms + kStillnessFloor);
 }
 
-// What DTW aligns of frames [begin, end) of a node's features: decimated to
-// kRerankFps by `step`, then normalised.
-Eigen::MatrixXf Stretch(const Eigen::MatrixXf& frames, uint32_t begin, uint32_t end, int step) {
-  return Normalise(Decimate(frames, begin, end, step));
-}
-
-int DecimationStep(double fps) { return std::max(1, static_cast<int>(std::lround(fps / kRerankFps))); }
-
-// The analysis frames of a hit to compare: KMP's range, widened around its
-// centre to the query's length (clamped to the sequence).
+// The frames of a hit to compare, in coarse frames: KMP's range, widened
+// around its centre to the query's length (clamped to the sequence).
 void Window(const features::SequenceFeatures& f, const QueryHit& h, uint32_t query_frames,
             uint32_t* begin, uint32_t* end) {
   uint32_t b = 0, e = f.frames;
@@ -75,19 +53,25 @@ void Window(const features::SequenceFeatures& f, const QueryHit& h, uint32_t que
   *begin = b, *end = std::min(e, f.frames);
 }
 
+// A hit's coarse features, as its index record stores them.
+Status HitFeatures(const store::Txn& txn, uint64_t id, features::SequenceFeatures* out) {
+  index::SequenceIndex si;
+  MOTIONDB_RETURN_IF_ERROR(index::LoadSequenceIndex(txn, id, &si));
+  if (!si.has_coarse)
+    return Status::NotSupported("sequence " + std::to_string(id) +
+                                ": the index predates stored re-ranking features; rebuild the index "
+                                "(motiondb index build)");
+  *out = std::move(si.coarse);
+  return Status::OK();
+}
+
 }  // namespace
 
 Status StoredFeatures(const store::Txn& txn, uint64_t id, uint32_t begin, uint32_t end,
                       features::SequenceFeatures* out) {
-  store::SequenceRow row;
-  MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, id, &row));
-  end = std::min(end, row.info.frame_count);
-  begin = std::min(begin, end);
-  Motion motion;
-  MOTIONDB_RETURN_IF_ERROR(store::LoadMotion(txn, row, begin, end, &motion));
   index::SequenceIndex si;
   MOTIONDB_RETURN_IF_ERROR(index::LoadSequenceIndex(txn, id, &si));
-  return features::ComputeFeatures(motion, index::MapFromLandmarks(si.landmarks), out);
+  return index::ComputeStoredFeatures(txn, id, index::MapFromLandmarks(si.landmarks), begin, end, out);
 }
 
 std::vector<Node> RerankAspects(Node node) {
@@ -101,22 +85,23 @@ Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& query
 
   if (pool == 0 || query.frames == 0) return Status::OK();
   const std::vector<Node> aspects = RerankAspects(node);
-  const int step = DecimationStep(query.fps);
+  const features::SequenceFeatures coarse_query = features::Coarsen(query);
   std::vector<Eigen::MatrixXf> q;
-  for (Node a : aspects) q.push_back(Stretch(query.Node(a), 0, query.frames, step));
+  for (Node a : aspects) q.push_back(Normalise(coarse_query.Node(a)));
+  const uint32_t query_frames = coarse_query.frames;
 
   // cost[k][i]: aspect k of hit i, DTW cost per aligned frame pair.
   std::vector<std::vector<float>> cost(aspects.size(), std::vector<float>(pool, kNoAlignment));
   for (size_t i = 0; i < pool; ++i) {
     QueryHit& h = (*hits)[i];
     features::SequenceFeatures f;
-    MOTIONDB_RETURN_IF_ERROR(StoredFeatures(txn, h.id, 0, UINT32_MAX, &f));
+    MOTIONDB_RETURN_IF_ERROR(HitFeatures(txn, h.id, &f));
     if (f.frames == 0) continue;
     uint32_t b = 0, e = 0;
-    Window(f, h, query.frames, &b, &e);
-    if (f.frames <= kWholeHitRatio * query.frames) b = 0, e = f.frames;
+    Window(f, h, query_frames, &b, &e);
+    if (f.frames <= kWholeHitRatio * query_frames) b = 0, e = f.frames;
     for (size_t k = 0; k < aspects.size(); ++k) {
-      const Eigen::MatrixXf w = Stretch(f.Node(aspects[k]), b, e, step);
+      const Eigen::MatrixXf w = Normalise(f.Node(aspects[k]).middleRows(b, e - b));
       if (w.rows() == 0 || q[k].rows() == 0) continue;
       cost[k][i] = DtwDistance(q[k], w) / static_cast<float>(q[k].rows() + w.rows());
     }

@@ -5,7 +5,10 @@
 // back to the frames. For each of the first `pool` hits, the query's features
 // are aligned by DTW with the hit's features over the stretch KMP matched
 // (widened to the query's length when shorter, so a hit is judged on as much
-// motion as the query shows), at kRerankFps. A whole-body query compares two
+// motion as the query shows), at features::kCoarseFps (10 fps; features.h
+// says why). A hit's coarse features are read from its index record, so a hit
+// costs one record read and its DTW, not a decode and an analysis of its
+// frames; the query's are coarsened from its analysis. A whole-body query compares two
 // aspects of the motion, each DTW-aligned on its own: what the limbs do (the
 // body node's features) and where the body goes (the torso leaf, which carries
 // root travel: speed, turning, height). A part query compares its node. The
@@ -24,7 +27,8 @@
 // (README numbers) this took re-ranked whole-body mAP from 0.649 to 0.764;
 // centring alone gives 0.718.
 //
-// Errors: those of reading a hit's frames or index records (Corruption, I/O);
+// Errors: those of reading a hit's index record (Corruption, I/O), and
+// NotSupported for an index written before records held coarse features;
 // *hits is then left partially re-scored and must be discarded.
 #pragma once
 
@@ -37,14 +41,9 @@
 
 namespace motiondb::query {
 
-// DTW runs at 10 fps: the rate of the DTW baselines this stage is measured
-// against, well above the ~2-3 Hz of the primitives being compared (a step, a
-// wave), and 9x cheaper than aligning at the 30 fps analysis rate.
-inline constexpr double kRerankFps = 10.0;
-
 // The features of frames [begin, end) (clamped) of stored sequence `id`,
 // analysed with the landmarks it was indexed with: the query's own, for a
-// stored-sequence query, and each hit's.
+// stored-sequence query.
 Status StoredFeatures(const store::Txn& txn, uint64_t id, uint32_t begin, uint32_t end,
                       features::SequenceFeatures* out);
 

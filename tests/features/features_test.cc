@@ -72,6 +72,35 @@ TEST(FeaturesTest, ShapesAndNodeConcatenation) {
   EXPECT_EQ(NodeDim(Node::kBody), 59);
 }
 
+// 61 analysis frames -> 21 coarse frames at 10 fps: 20 means of 3 frames and
+// the last frame alone, in half precision, mapped to the same source frames.
+TEST(FeaturesTest, CoarsenAveragesBlocksOfThreeFrames) {
+  const Humanoid rig = MakeHumanoid(RigStyle::kTPose);
+  const SequenceFeatures f = Compute(rig, MakeMotion(rig, 60, 2, TurningWalk));
+  ASSERT_EQ(f.frames, 61u);
+  const SequenceFeatures c = Coarsen(f);
+  EXPECT_EQ(c.frames, 21u);
+  EXPECT_DOUBLE_EQ(c.fps, kCoarseFps);
+  EXPECT_EQ(c.source_frames, f.source_frames);
+  for (size_t l = 0; l < f.leaf.size(); ++l) {
+    ASSERT_EQ(c.leaf[l].rows(), 21);
+    ASSERT_EQ(c.leaf[l].cols(), f.leaf[l].cols());
+    // Half precision: within 2^-11 of each value (all below 2 here).
+    const Eigen::RowVectorXf mean4 = f.leaf[l].middleRows(12, 3).colwise().mean();
+    EXPECT_LT((c.leaf[l].row(4) - mean4).cwiseAbs().maxCoeff(), 1e-3f);
+    EXPECT_LT((c.leaf[l].row(20) - f.leaf[l].row(60)).cwiseAbs().maxCoeff(), 1e-3f);
+    EXPECT_EQ(c.leaf[l].row(4)(0), RoundToHalf(mean4(0)));
+  }
+  // Coarse frame 4 starts at analysis frame 12, 0.4 s in: source frame 24 at 60 fps.
+  EXPECT_EQ(c.SourceFrame(4), 24u);
+  EXPECT_EQ(c.AnalysisFrame(24), 4u);
+  EXPECT_EQ(Coarsen(f, 1).leaf[3], f.leaf[3].unaryExpr([](float v) { return RoundToHalf(v); }));
+  SequenceFeatures empty = f;
+  empty.frames = 0;
+  for (auto& leaf : empty.leaf) leaf.resize(0, leaf.cols());
+  EXPECT_EQ(Coarsen(empty).frames, 0u);
+}
+
 TEST(FeaturesTest, TranslationDoesNotMatter) {
   const Humanoid rig = MakeHumanoid(RigStyle::kTPose);
   const SequenceFeatures base = Compute(rig, MakeMotion(rig, 30, 3, TurningWalk));

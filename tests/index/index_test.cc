@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "engine/index/index_records.h"
+#include "engine/index/index_store.h"
 #include "engine/store/lmdb_env.h"
 #include "format/keys.h"
 #include "motiondb/database.h"
@@ -273,6 +274,88 @@ TEST(Index, RemovingASequenceWithACorruptPatternListChangesNothing) {
   ASSERT_TRUE(db->BuildIndex({}, &report).ok());
   ASSERT_TRUE(db->Remove("2").ok());
   ExpectVerifies(*db);
+}
+
+// Rewrites every SequenceIndexRecord through `edit`.
+Status EditSequenceIndexes(store::WriteTxn& txn, const std::function<void(index::SequenceIndex*)>& edit) {
+  std::vector<std::pair<std::string, std::string>> rewritten;
+  MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kSegments, "", [&](std::string_view k, std::string_view v) {
+    index::SequenceIndex si;
+    EXPECT_TRUE(index::DecodeSequenceIndex(k, v, &si).ok());
+    edit(&si);
+    rewritten.emplace_back(std::string(k), index::EncodeSequenceIndex(si, k));
+    return true;
+  }));
+  for (const auto& [k, v] : rewritten) MOTIONDB_RETURN_IF_ERROR(txn.Put(store::Table::kSegments, k, v));
+  return Status::OK();
+}
+
+// A build and an indexing ingest both store each sequence's features at the
+// re-ranking rate exactly as re-ranking would compute them from the frames.
+TEST(Index, RecordsKeepTheCoarseFeaturesOfTheirFrames) {
+  TempDir dir;
+  const auto path = dir.path() / "db";
+  {
+    auto db = Open(path);
+    IngestRange(*db, 0, 3);
+    IndexBuildReport report;
+    ASSERT_TRUE(db->BuildIndex({}, &report).ok());
+    IngestRange(*db, 3, 5);
+  }
+  std::unique_ptr<store::Env> env;
+  ASSERT_TRUE(store::Env::Open(path.string(), {}, &env).ok());
+  std::unique_ptr<store::ReadTxn> txn;
+  ASSERT_TRUE(env->BeginRead(&txn).ok());
+  for (uint64_t id = 1; id <= 5; ++id) {
+    index::SequenceIndex si;
+    ASSERT_TRUE(index::LoadSequenceIndex(*txn, id, &si).ok());
+    ASSERT_TRUE(si.has_coarse) << id;
+    features::SequenceFeatures f;
+    ASSERT_TRUE(index::ComputeStoredFeatures(*txn, id, index::MapFromLandmarks(si.landmarks), 0, UINT32_MAX, &f).ok());
+    const features::SequenceFeatures expected = features::Coarsen(f);
+    EXPECT_EQ(si.coarse.frames, expected.frames) << id;
+    EXPECT_EQ(si.coarse.source_frames, f.source_frames) << id;
+    for (size_t l = 0; l < expected.leaf.size(); ++l) EXPECT_EQ(si.coarse.leaf[l], expected.leaf[l]) << id;
+  }
+}
+
+// An index written before records held coarse features: verify says so once,
+// re-ranking refuses it, plain queries still work, and a rebuild mends it.
+TEST(Index, AnIndexWithoutCoarseFeaturesAsksForARebuild) {
+  TempDir dir;
+  const auto path = dir.path() / "db";
+  MakeIndexedDatabase(path, 4);
+  Tamper(path, [](store::WriteTxn& txn) {
+    return EditSequenceIndexes(txn, [](index::SequenceIndex* si) { si->has_coarse = false; });
+  });
+  const std::vector<std::string> problems = VerifyProblems(path);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("rebuild the index"), std::string::npos) << problems[0];
+
+  auto db = Open(path);
+  QueryOptions q;
+  std::vector<QueryHit> hits;
+  ASSERT_TRUE(db->QueryStored(1, 0, UINT32_MAX, q, &hits).ok());
+  q.rerank = true;
+  const Status s = db->QueryStored(1, 0, UINT32_MAX, q, &hits);
+  EXPECT_TRUE(s.IsNotSupported()) << s.ToString();
+  EXPECT_NE(s.message().find("motiondb index build"), std::string::npos) << s.message();
+  IndexBuildReport report;
+  ASSERT_TRUE(db->BuildIndex({}, &report).ok());
+  ExpectVerifies(*db);
+  ASSERT_TRUE(db->QueryStored(1, 0, UINT32_MAX, q, &hits).ok());
+  ASSERT_FALSE(hits.empty());
+  EXPECT_EQ(hits[0].id, 1u);
+}
+
+TEST(Index, VerifyCatchesCoarseFeaturesOfAnotherLength) {
+  const std::vector<std::string> problems = ProblemsAfter([](store::WriteTxn& txn) {
+    return EditSequenceIndexes(txn, [](index::SequenceIndex* si) {
+      if (si->sequence_id == 2) ++si->coarse.source_frames;
+    });
+  });
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("sequence 2: coarse features of"), std::string::npos) << problems[0];
 }
 
 TEST(Query, FindsItselfAndItsClassAndPartsFindTheirAction) {

@@ -26,8 +26,9 @@ struct QueryOptions {
   float alpha = 2.0f / 3.0f;      // fusion weight of a node's own score
   // Re-rank the best `rerank_pool` hits by DTW on the features at 10 fps (the
   // body's and the root travel's for a whole-body query, the node's for a
-  // part): exact and better, ~2 ms per re-ranked hit. The hits after the pool
-  // keep their KMP order. engine/query/README.md has the definition.
+  // part): exact and better, a few hundredths of a millisecond per re-ranked
+  // hit (its features are read from its index record). The hits after the
+  // pool keep their KMP order. engine/query/README.md has the definition.
   bool rerank = false;
   size_t rerank_pool = 50;
   // Leave the query's own sequence out of the hits (for stored-sequence queries).
