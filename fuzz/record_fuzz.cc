@@ -156,8 +156,10 @@ void FuzzSequenceIndex(std::string_view key, std::string_view value) {
         std::memcmp(&c.source_fps, &bc.source_fps, sizeof c.source_fps) == 0 && c.frames == bc.frames &&
         c.source_frames == bc.source_frames);
   for (size_t l = 0; l < c.leaf.size(); ++l) {
-    Check(c.leaf[l].size() == bc.leaf[l].size() &&
-          std::memcmp(c.leaf[l].data(), bc.leaf[l].data(), sizeof(float) * size_t(c.leaf[l].size())) == 0);
+    Check(c.leaf[l].rows() == bc.leaf[l].rows() && c.leaf[l].cols() == bc.leaf[l].cols());
+    // Bit for bit (an empty matrix has no data pointer to compare).
+    if (c.leaf[l].size() > 0)
+      Check(std::memcmp(c.leaf[l].data(), bc.leaf[l].data(), sizeof(float) * size_t(c.leaf[l].size())) == 0);
   }
 }
 

@@ -23,6 +23,6 @@ echo "== part query: a left-hand wave on the left arm chain, from the file (top 
 $BIN query "$WORK/db" "$WORK/captures/synth_000003_wave_left_crouched.bvh" --node left_arm_chain --top 5
 echo
 $BIN eval "$WORK/db" --labels "$WORK/captures/labels.tsv"
-echo "== the same with DTW re-ranking of the best 50, and the brute-force DTW baseline"
-$BIN eval "$WORK/db" --labels "$WORK/captures/labels.tsv" --rerank | tail -3
+echo "== the same without DTW re-ranking (KMP + soft alignment alone), and the brute-force DTW baseline"
+$BIN eval "$WORK/db" --labels "$WORK/captures/labels.tsv" --no-rerank | tail -3
 $BIN eval "$WORK/db" --labels "$WORK/captures/labels.tsv" --baseline dtw | tail -3

@@ -334,6 +334,7 @@ TEST(Index, AnIndexWithoutCoarseFeaturesAsksForARebuild) {
 
   auto db = Open(path);
   QueryOptions q;
+  q.rerank = false;
   std::vector<QueryHit> hits;
   ASSERT_TRUE(db->QueryStored(1, 0, UINT32_MAX, q, &hits).ok());
   q.rerank = true;
@@ -377,8 +378,10 @@ TEST(Query, FindsItselfAndItsClassAndPartsFindTheirAction) {
   std::vector<SequenceInfo> list;
   ASSERT_TRUE(db->List(&list).ok());
 
-  // A stored sequence queried by itself is its own best hit.
+  // A stored sequence queried by itself is its own best hit, by KMP and soft
+  // alignment alone (re-ranking, the default, is checked below).
   QueryOptions q;
+  q.rerank = false;
   q.top_k = 3;
   std::vector<QueryHit> hits;
   QueryStats stats;
@@ -402,9 +405,9 @@ TEST(Query, FindsItselfAndItsClassAndPartsFindTheirAction) {
     EXPECT_FALSE(std::isnan(hits[0].node_scores[static_cast<int>(Node::kLeftArmChain)]));
     break;
   }
-  // Re-ranking keeps the query's own sequence first.
+  // Re-ranking (the default) keeps the query's own sequence first.
   q = QueryOptions();
-  q.rerank = true;
+  ASSERT_TRUE(q.rerank);
   q.top_k = 3;
   ASSERT_TRUE(db->QueryStored(list[1].id, 0, UINT32_MAX, q, &hits, &stats).ok());
   ASSERT_FALSE(hits.empty());

@@ -138,5 +138,30 @@ TEST_F(CliTest, EvalSamplesQueriesAndCapsCandidates) {
   EXPECT_EQ(RunMotiondb({"eval", db_, "--labels", labels, "--baseline", "dtw", "--max-candidates", "5"}).exit_code, 2);
 }
 
+// Queries re-rank by DTW unless told not to: re-ranked hits carry a DTW cost.
+// (A stored-sequence query leaves its own sequence out.)
+TEST_F(CliTest, QueryReRanksByDefaultAndNoRerankTurnsItOff) {
+  ASSERT_EQ(RunMotiondb({"ingest", db_, caps_}).exit_code, 0);
+  ASSERT_EQ(RunMotiondb({"index", "build", db_}).exit_code, 0);
+  auto hits = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"query", db_, "--seq", "1", "--top", "3", "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    auto r = RunMotiondb(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? nlohmann::json::parse(r.out)["hits"] : nlohmann::json::array();
+  };
+  for (const auto& extra : std::vector<std::vector<std::string>>{{}, {"--rerank"}}) {
+    const nlohmann::json h = hits(extra);
+    ASSERT_EQ(h.size(), 3u);
+    for (const auto& hit : h) EXPECT_TRUE(hit.contains("dtw_cost") && hit["id"] != 1);
+  }
+  const nlohmann::json pool2 = hits({"--rerank-pool", "2"});  // the third keeps its KMP place
+  ASSERT_EQ(pool2.size(), 3u);
+  EXPECT_TRUE(pool2[0].contains("dtw_cost") && pool2[1].contains("dtw_cost") && !pool2[2].contains("dtw_cost"));
+  const nlohmann::json plain = hits({"--no-rerank"});
+  ASSERT_EQ(plain.size(), 3u);
+  for (const auto& h : plain) EXPECT_FALSE(h.contains("dtw_cost") || h["id"] == 1);
+}
+
 }  // namespace
 }  // namespace motiondb

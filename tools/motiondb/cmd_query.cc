@@ -16,7 +16,7 @@ struct QueryArgs {
   std::string db, file, seq, frames, node = "body";
   size_t top = 10;
   float alpha = 2.0f / 3.0f;
-  bool rerank = false, json = false;
+  bool rerank = QueryOptions().rerank, json = false;
   size_t rerank_pool = QueryOptions().rerank_pool;
   size_t max_candidates = QueryOptions().max_candidates;
 };
@@ -95,7 +95,7 @@ int RunQueryCommand(const QueryArgs& a) {
 struct EvalArgs {
   std::string db, labels, column = "content", exclude_column, node = "body";
   float alpha = 2.0f / 3.0f;
-  bool rerank = false, json = false;
+  bool rerank = QueryOptions().rerank, json = false;
   size_t rerank_pool = QueryOptions().rerank_pool;
   std::string baseline;  // empty: motiondb's own retrieval; "dtw": the DTW k-NN baseline
   bool root_motion = false;
@@ -172,8 +172,10 @@ int RunEval(const EvalArgs& a) {
 
 // --rerank and --rerank-pool, the same for query and eval.
 void AddRerankOptions(CLI::App* cmd, bool* rerank, size_t* pool) {
-  cmd->add_flag("--rerank", *rerank, "Re-rank the best candidates by DTW on the node's features");
-  cmd->add_option("--rerank-pool", *pool, "How many of the best candidates --rerank re-scores")
+  cmd->add_flag("--rerank,!--no-rerank", *rerank,
+                "Re-rank the best candidates by DTW on the node's features (the default); "
+                "--no-rerank ranks by KMP and soft alignment alone");
+  cmd->add_option("--rerank-pool", *pool, "How many of the best candidates re-ranking re-scores")
       ->capture_default_str()
       ->check(CLI::Range(size_t{1}, size_t{1000000}));
 }

@@ -26,11 +26,15 @@ struct QueryOptions {
   float alpha = 2.0f / 3.0f;      // fusion weight of a node's own score
   // Re-rank the best `rerank_pool` hits by DTW on the features at 10 fps (the
   // body's and the root travel's for a whole-body query, the node's for a
-  // part): exact and better, a few hundredths of a millisecond per re-ranked
-  // hit (its features are read from its index record). The hits after the
-  // pool keep their KMP order. engine/query/README.md has the definition.
-  bool rerank = false;
-  size_t rerank_pool = 50;
+  // part): exact and much better (README numbers), a few hundredths of a
+  // millisecond per re-ranked hit (its features are read from its index
+  // record), so it is on by default. The hits after the pool keep their KMP
+  // order. engine/query/README.md has the definition.
+  bool rerank = true;
+  // On bandai dataset-2 re-ranking 100 instead of 50 took mAP from 0.764 to
+  // 0.789 for 1.3 ms more, and re-ranking all 210 captures gave no more:
+  // 100 holds what the KMP stage ranks high enough to matter.
+  size_t rerank_pool = 100;
   // Leave the query's own sequence out of the hits (for stored-sequence queries).
   bool exclude_self = false;
   // Score at most this many candidates: those sharing the most (rare) patterns
