@@ -245,13 +245,10 @@ Status RunQuery(const store::Txn& txn, index::LibraryCache& libraries, const Que
   for (const Hit& r : ranked) hits->push_back(details[r.id]);
 
   if (options.rerank) {
-    features::SequenceFeatures stored_features;
-    const features::SequenceFeatures* qf = &analysis.features;
-    if (!ex.motion) {
-      MOTIONDB_RETURN_IF_ERROR(StoredFeatures(txn, ex.sequence_id, ex.begin, ex.end, &stored_features));
-      qf = &stored_features;
-    }
-    MOTIONDB_RETURN_IF_ERROR(RerankHits(txn, *qf, node, options.rerank_pool, hits));
+    features::SequenceFeatures coarse;
+    if (ex.motion) coarse = features::Coarsen(analysis.features);
+    else MOTIONDB_RETURN_IF_ERROR(StoredCoarseFeatures(txn, ex.sequence_id, ex.begin, ex.end, &coarse));
+    MOTIONDB_RETURN_IF_ERROR(RerankHits(txn, coarse, node, options.rerank_pool, hits));
     if (hits->size() > options.top_k) hits->resize(options.top_k);
   }
   for (QueryHit& h : *hits) {

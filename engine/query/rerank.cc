@@ -5,7 +5,6 @@
 
 #include "engine/index/index_store.h"
 #include "engine/query/dtw.h"
-#include "engine/store/catalog.h"
 
 namespace motiondb::query {
 
@@ -67,11 +66,18 @@ Status HitFeatures(const store::Txn& txn, uint64_t id, features::SequenceFeature
 
 }  // namespace
 
-Status StoredFeatures(const store::Txn& txn, uint64_t id, uint32_t begin, uint32_t end,
-                      features::SequenceFeatures* out) {
+Status StoredCoarseFeatures(const store::Txn& txn, uint64_t id, uint32_t begin, uint32_t end,
+                            features::SequenceFeatures* out) {
   index::SequenceIndex si;
   MOTIONDB_RETURN_IF_ERROR(index::LoadSequenceIndex(txn, id, &si));
-  return index::ComputeStoredFeatures(txn, id, index::MapFromLandmarks(si.landmarks), begin, end, out);
+  if (si.has_coarse && begin == 0 && end >= si.coarse.source_frames) {
+    *out = std::move(si.coarse);
+    return Status::OK();
+  }
+  features::SequenceFeatures f;
+  MOTIONDB_RETURN_IF_ERROR(index::ComputeStoredFeatures(txn, id, index::MapFromLandmarks(si.landmarks), begin, end, &f));
+  *out = features::Coarsen(f);
+  return Status::OK();
 }
 
 std::vector<Node> RerankAspects(Node node) {
@@ -79,13 +85,12 @@ std::vector<Node> RerankAspects(Node node) {
   return {node};
 }
 
-Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& query, Node node,
+Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& coarse_query, Node node,
                   size_t pool, std::vector<QueryHit>* hits) {
   pool = std::min(pool, hits->size());
 
-  if (pool == 0 || query.frames == 0) return Status::OK();
+  if (pool == 0 || coarse_query.frames == 0) return Status::OK();
   const std::vector<Node> aspects = RerankAspects(node);
-  const features::SequenceFeatures coarse_query = features::Coarsen(query);
   std::vector<Eigen::MatrixXf> q;
   for (Node a : aspects) q.push_back(Normalise(coarse_query.Node(a)));
   const uint32_t query_frames = coarse_query.frames;

@@ -8,7 +8,8 @@
 // motion as the query shows), at features::kCoarseFps (10 fps; features.h
 // says why). A hit's coarse features are read from its index record, so a hit
 // costs one record read and its DTW, not a decode and an analysis of its
-// frames; the query's are coarsened from its analysis. A whole-body query compares two
+// frames; the query's are coarsened from its analysis (or, for a whole stored
+// sequence, read from its record too). A whole-body query compares two
 // aspects of the motion, each DTW-aligned on its own: what the limbs do (the
 // body node's features) and where the body goes (the torso leaf, which carries
 // root travel: speed, turning, height). A part query compares its node. The
@@ -41,18 +42,19 @@
 
 namespace motiondb::query {
 
-// The features of frames [begin, end) (clamped) of stored sequence `id`,
-// analysed with the landmarks it was indexed with: the query's own, for a
-// stored-sequence query.
-Status StoredFeatures(const store::Txn& txn, uint64_t id, uint32_t begin, uint32_t end,
-                      features::SequenceFeatures* out);
+// The coarse features (features::Coarsen) of frames [begin, end) (clamped) of
+// stored sequence `id`, the example of a stored-sequence query: its index
+// record's for the whole sequence, else computed from those frames with the
+// landmarks it was indexed with (the same values the record would give).
+Status StoredCoarseFeatures(const store::Txn& txn, uint64_t id, uint32_t begin, uint32_t end,
+                            features::SequenceFeatures* out);
 
 // The nodes whose features a re-ranked query at `node` compares.
 std::vector<Node> RerankAspects(Node node);
 
 // Re-scores and re-sorts the first `pool` of *hits (see above) against the
-// query's features `query` (all nodes, from ComputeFeatures).
-Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& query, Node node,
+// query's coarse features `coarse_query` (all nodes, from features::Coarsen).
+Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& coarse_query, Node node,
                   size_t pool, std::vector<QueryHit>* hits);
 
 }  // namespace motiondb::query

@@ -10,6 +10,7 @@
 
 #include "engine/index/index_records.h"
 #include "engine/index/index_store.h"
+#include "engine/query/rerank.h"
 #include "engine/store/lmdb_env.h"
 #include "format/keys.h"
 #include "motiondb/database.h"
@@ -316,6 +317,15 @@ TEST(Index, RecordsKeepTheCoarseFeaturesOfTheirFrames) {
     EXPECT_EQ(si.coarse.frames, expected.frames) << id;
     EXPECT_EQ(si.coarse.source_frames, f.source_frames) << id;
     for (size_t l = 0; l < expected.leaf.size(); ++l) EXPECT_EQ(si.coarse.leaf[l], expected.leaf[l]) << id;
+    // A stored-sequence query's example: the record's when whole, computed
+    // from the frames of a range.
+    features::SequenceFeatures whole, part, part_frames;
+    ASSERT_TRUE(query::StoredCoarseFeatures(*txn, id, 0, UINT32_MAX, &whole).ok());
+    for (size_t l = 0; l < expected.leaf.size(); ++l) EXPECT_EQ(whole.leaf[l], expected.leaf[l]) << id;
+    ASSERT_TRUE(query::StoredCoarseFeatures(*txn, id, 10, 40, &part).ok());
+    ASSERT_TRUE(index::ComputeStoredFeatures(*txn, id, index::MapFromLandmarks(si.landmarks), 10, 40, &part_frames).ok());
+    EXPECT_EQ(part.frames, 10u) << id;  // 30 source frames at 30 fps
+    for (size_t l = 0; l < expected.leaf.size(); ++l) EXPECT_EQ(part.leaf[l], features::Coarsen(part_frames).leaf[l]) << id;
   }
 }
 
