@@ -33,11 +33,23 @@ struct IndexParams {
 //     4,596 segments 8 s; bandai dataset-2's ~2,000 per node ~0.5 s;
 //   synthetic (`motiondb synth --count 3000`), head: 2,000 0.7 s, 3,000 21 s,
 //     4,000 73 s, 8,192 445 s; trunk 8,192: 145 s.
-// 4,096 keeps real nodes of that size at seconds to tens of seconds, and the
-// synthetic worst case near a minute instead of minutes; above it a build
-// samples (builder.h), which on bandai dataset-2 at a limit of 1,000 kept
-// re-ranked mAP at 0.756 against 0.764 for the exact build.
-inline constexpr uint32_t kDefaultQtExactLimit = 4096;
+// Above the limit a build samples (builder.h). What sampling costs, measured
+// with re-ranking as the default ranking (`index build --exact-limit L`, then
+// `eval`):
+//   bandai dataset-2 (~2,000 segments per node): limits 4,096 / 2,048 / 1,024
+//     give re-ranked mAP 0.789 / 0.789 / 0.788 and cross-style 0.806 / 0.807
+//     / 0.806; KMP alone 0.540 / 0.540 / 0.507; clustering 12.2 / 11.2 /
+//     2.9 s;
+//   synthetic, 700 captures (~10,800 segments per node): clustering 119 /
+//     17.8 / 3.0 s, re-ranked mAP 0.857 / 0.875 / 0.890 (every 5th capture
+//     queried), KMP alone 0.794 / 0.803 / 0.816: on crowded nodes exact QT
+//     makes a few huge patterns that tell little apart, and joining within
+//     half a diameter makes finer ones.
+// 2,048 keeps the worst case (a crowded node) near a second, where 4,096
+// took over a minute, without costing retrieval on either set, and leaves a
+// collection the size of bandai dataset-2 clustered exactly (35,764 of its
+// 36,616 segments). It was 4,096 until re-ranking became the default.
+inline constexpr uint32_t kDefaultQtExactLimit = 2048;
 // The limit of an index whose metadata has no qt.exact_limit (written before
 // the key existed): FORMAT.md fixes it at the default of that time.
 inline constexpr uint32_t kUnrecordedQtExactLimit = 8192;

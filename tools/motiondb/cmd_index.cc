@@ -17,7 +17,7 @@ void AddIndexBuild(CLI::App& parent, Outcome& out) {
                   "QT diameter as a per-bone angle in degrees (default 30; kept by later rebuilds)");
   cmd->add_option("--exact-limit", options->qt_exact_limit,
                   "Segments per node clustered by exact QT; above it a sample is, and the rest join "
-                  "as at ingest (default 4096; kept by later rebuilds)")
+                  "as at ingest (default 2048; kept by later rebuilds)")
       ->check(CLI::Range(1u, 4294967295u));
   cmd->callback([&out, db_path, options] {
     std::unique_ptr<Database> db;

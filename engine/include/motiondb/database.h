@@ -85,7 +85,7 @@ struct IndexBuildOptions {
   // above it, QT runs on a fair sample of the captures (a prefix of a hash
   // order of their ids), every other segment joins its nearest pattern as at
   // ingest, and those that join none are clustered by QT in rounds of at most
-  // this many. 0: the index's own limit, or the default 4,096
+  // this many. 0: the index's own limit, or the default 2,048
   // (engine/index/params.h says how it was chosen).
   uint32_t qt_exact_limit = 0;
 };
