@@ -57,8 +57,8 @@ Status VerifyIndex(const store::Txn& txn, const std::map<uint64_t, uint32_t>& se
   }));
   // An index older than stored coarse features is one problem (rebuild it).
   if (without_coarse)
-    problem(std::to_string(without_coarse) + " index records predate stored re-ranking features; "
-            "rebuild the index (motiondb index build)");
+    problem(std::to_string(without_coarse) + " index records predate stored re-ranking features; " +
+            std::string(index::kRebuildIndex));
   for (const auto& [id, frames] : sequences)
     if (!indexed.count(id)) problem("sequence " + std::to_string(id) + " is not indexed");
   size_t lists = 0;

@@ -28,7 +28,6 @@ struct Analysed {
   uint64_t id;
   size_t stored;  // position in the stored order
   std::array<int, body::kLandmarkCount> landmarks;
-  uint32_t analysis_frames;
   std::array<NodeSegments, kNodeCount> nodes;  // descriptors dropped once assigned
   std::array<std::vector<uint32_t>, kNodeCount> patterns;  // per segment
 };
@@ -110,7 +109,7 @@ Status AnalyseBatch(const store::Txn& txn, const std::vector<store::SequenceRow>
       report->skipped.push_back(loaded[i].name + ": " + loaded[i].status.message());
       continue;
     }
-    Analysed a{loaded[i].id, order[first + i], loaded[i].map.landmarks, analyses[i].features.frames,
+    Analysed a{loaded[i].id, order[first + i], loaded[i].map.landmarks,
                std::move(analyses[i].nodes), {}};
     const size_t position = plan->sequences.size();
     for (int n = 0; n < kNodeCount; ++n) {
@@ -305,9 +304,6 @@ Status WriteAll(store::WriteTxn& txn, const IndexParams& params, const Plan& pla
     // sequence's from the analysis would hold them all in memory at once.
     features::SequenceFeatures f;
     MOTIONDB_RETURN_IF_ERROR(ComputeStoredFeatures(txn, a.id, MapFromLandmarks(a.landmarks), 0, UINT32_MAX, &f));
-    // Stored frames never change, and features are a pure function of them.
-    if (f.frames != a.analysis_frames)
-      return Status::Corruption("index build: sequence " + std::to_string(a.id) + " analysed twice to different lengths");
     MOTIONDB_RETURN_IF_ERROR(WriteSequenceIndex(txn, a.id, a.landmarks, f));
     for (int n = 0; n < kNodeCount; ++n) {
       const NodeSegments& segs = a.nodes[n];

@@ -56,12 +56,8 @@ Status DecodeIndexMeta(std::string_view value, IndexMeta* out) {
 
 namespace {
 
-// Columns of all leaves side by side, kLeafDims order.
-constexpr int CoarseWidth() {
-  int w = 0;
-  for (int d : features::kLeafDims) w += d;
-  return w;
-}
+// Columns of all leaves side by side, kLeafDims order: the body node's width.
+size_t CoarseWidth() { return static_cast<size_t>(features::NodeDim(Node::kBody)); }
 
 flatbuffers::Offset<fb::CoarseFeaturesRecord> BuildCoarse(flatbuffers::FlatBufferBuilder& b,
                                                           const features::SequenceFeatures& c) {
@@ -228,8 +224,8 @@ Status DecodePosting(std::string_view key, std::string_view value, std::vector<P
   auto parts = format::ParsePostingChunkKey(key);
   if (!parts && format::ParsePatternKey(key))
     return Status::NotSupported("posting record " + format::HexBytes(key) +
-                                ": a whole posting of the layout before chunked postings; "
-                                "rebuild the index (motiondb index build)");
+                                ": a whole posting of the layout before chunked postings; " +
+                                std::string(kRebuildIndex));
   if (!parts || parts->node != r->node() || parts->pattern != r->pattern())
     return store::BadRecord(RecordType::kPosting, "stored under another key");
   if (r->entries() == 0) return store::BadRecord(RecordType::kPosting, "empty chunk");

@@ -55,6 +55,10 @@ struct PostingEntry {
   auto operator<=>(const PostingEntry&) const = default;
 };
 
+// The end of the message of every reader that refuses an index written in a
+// layout this motiondb no longer reads (NotSupported; verify reports it once).
+inline constexpr std::string_view kRebuildIndex = "rebuild the index (motiondb index build)";
+
 std::string EncodeIndexMeta(const IndexMeta& meta);
 Status DecodeIndexMeta(std::string_view value, IndexMeta* out);
 

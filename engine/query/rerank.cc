@@ -58,8 +58,7 @@ Status HitFeatures(const store::Txn& txn, uint64_t id, features::SequenceFeature
   MOTIONDB_RETURN_IF_ERROR(index::LoadSequenceIndex(txn, id, &si));
   if (!si.has_coarse)
     return Status::NotSupported("sequence " + std::to_string(id) +
-                                ": the index predates stored re-ranking features; rebuild the index "
-                                "(motiondb index build)");
+                                ": the index predates stored re-ranking features; " + std::string(index::kRebuildIndex));
   *out = std::move(si.coarse);
   return Status::OK();
 }
