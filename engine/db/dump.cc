@@ -1,26 +1,22 @@
-// Database::Dump: every record as one JSON object per line (`motiondb dump`).
+// Database::Dump: every record as one JSON object per line (`motiondb dump`):
+// the store's tables, then the index's when there is one (dump_index.cc).
 // The first line is a header naming the dump version; a record that fails to
 // decode is dumped as {"table", "key_hex", "error"} and the dump goes on.
 #include <charconv>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
-#include "engine/store/catalog.h"
 #include "engine/db/database_impl.h"
+#include "engine/db/dump_json.h"
+#include "engine/store/catalog.h"
 #include "engine/store/frame_store.h"
 #include "format/keys.h"
 #include "motiondb/database.h"
 
 namespace motiondb {
 
-namespace {
+namespace dump {
 
-using format::RecordType;
-using json = nlohmann::json;
-using store::Table;
-
-// The double whose shortest decimal form is the float's shortest form, so the
-// JSON shows "93.984", not "93.98400115966797", and reads back as the same float.
 double ShortestAsDouble(float v) {
   char buf[32];
   auto r = std::to_chars(buf, buf + sizeof buf, v);
@@ -28,11 +24,21 @@ double ShortestAsDouble(float v) {
   return std::strtod(buf, nullptr);
 }
 
-json TagsJson(const Tags& tags) {
-  json out = json::object();
+nlohmann::json TagsJson(const Tags& tags) {
+  nlohmann::json out = nlohmann::json::object();
   for (const auto& [k, v] : tags) out[k] = v;
   return out;
 }
+
+}  // namespace dump
+
+namespace {
+
+using dump::ShortestAsDouble;
+using dump::TagsJson;
+using format::RecordType;
+using json = nlohmann::json;
+using store::Table;
 
 json SkeletonJson(uint64_t id, const Skeleton& s) {
   json joints = json::array();
@@ -92,7 +98,8 @@ class Dumper {
     }));
     MOTIONDB_RETURN_IF_ERROR(Refs(Table::kNames, RecordType::kNameRef));
     MOTIONDB_RETURN_IF_ERROR(Refs(Table::kHashes, RecordType::kHashRef));
-    return Each(Table::kFrames, [&](std::string_view k, std::string_view v) { return Chunk(k, v); });
+    MOTIONDB_RETURN_IF_ERROR(Each(Table::kFrames, [&](std::string_view k, std::string_view v) { return Chunk(k, v); }));
+    return Index();
   }
 
  private:
@@ -118,6 +125,39 @@ class Dumper {
         line_(j.dump());
       }
       return s;
+    });
+  }
+
+  // The index's records, when the database has an index.
+  Status Index() {
+    std::string_view value;
+    Status s = txn_.Get(Table::kMeta, format::kIndexMetaKey, &value);
+    if (s.IsNotFound()) return Status::OK();
+    MOTIONDB_RETURN_IF_ERROR(s);
+    index::IndexMeta meta;
+    s = index::DecodeIndexMeta(value, &meta);
+    if (s.ok()) line_(dump::IndexMetaJson(meta).dump()); else Error(Table::kMeta, format::kIndexMetaKey, s);
+    MOTIONDB_RETURN_IF_ERROR(Each(Table::kSegments, [&](std::string_view k, std::string_view v) {
+      index::SequenceIndex si;
+      Status st = index::DecodeSequenceIndex(k, v, &si);
+      return st.ok() ? (line_(dump::SequenceIndexJson(si).dump()), st) : st;
+    }));
+    MOTIONDB_RETURN_IF_ERROR(Each(Table::kPatterns, [&](std::string_view k, std::string_view v) {
+      index::PatternRow p;
+      Status st = index::DecodePattern(k, v, &p);
+      return st.ok() ? (line_(dump::PatternJson(p).dump()), st) : st;
+    }));
+    MOTIONDB_RETURN_IF_ERROR(Each(Table::kPatternLists, [&](std::string_view k, std::string_view v) {
+      index::PatternList l;
+      Status st = index::DecodePatternList(k, v, &l);
+      return st.ok() ? (line_(dump::PatternListJson(l).dump()), st) : st;
+    }));
+    return Each(Table::kPostings, [&](std::string_view k, std::string_view v) {
+      std::vector<index::PostingEntry> entries;
+      Status st = index::DecodePosting(k, v, &entries);
+      const auto key = format::ParsePostingChunkKey(k);
+      if (st.ok() && !key) st = Status::Corruption("posting chunk key of " + std::to_string(k.size()) + " bytes");
+      return st.ok() ? (line_(dump::PostingJson(*key, entries).dump()), st) : st;
     });
   }
 

@@ -146,7 +146,13 @@ class Database {
   // Checks every record: envelopes, checksums, schemas, references and counts
   // (`motiondb verify`). Returns OK when it could run; findings are in *report.
   Status Verify(VerifyReport* report) const;
-  // Calls `line` with every record as one JSON object per line (`motiondb dump`).
+  // Calls `line` with every record as one JSON object per line (`motiondb dump`):
+  // a header {"motiondb_dump": 1, "format_version"}, then the store's records
+  // (meta, skeletons, sequences, their name and hash references, frame chunks)
+  // and, when the database has an index, the index's (its metadata, segments,
+  // patterns, pattern lists, posting chunks). Each object's "table" names its
+  // sub-database. A record that fails to decode becomes {"table", "key_hex",
+  // "error"} and the dump goes on; a failed read of the store is the error.
   Status Dump(const std::function<void(const std::string&)>& line) const;
 
   // Builds (or rebuilds) the whole index in one transaction. Once an index
