@@ -28,6 +28,16 @@ constexpr uint32_t kWholeHitRatio = 4;
 // sensitive, and 0.1 is the middle of that range, not a tuned optimum.
 constexpr float kStillnessFloor = 0.1f;
 
+// The weight of the tempo term (TempoCost, rerank.h). ln(ratio)^2 is ~0 for
+// the +-20 % by which performances of one action differ (0.003 at 1.2x), 0.05
+// at 2x and 0.12 at 3x, against ~0.2-0.3 for a good match's DTW cost and ~2
+// for unrelated normalised movements. On bandai dataset-2 weights 0.05, 0.07,
+// 0.1, 0.14, 0.2 and 0.4 give whole-body mAP 0.805, 0.807, 0.807, 0.806,
+// 0.802 and 0.784 (0.789 without): flat from 0.05 to 0.2, and 0.1 is the
+// middle of that range, not a tuned optimum. |ln ratio| instead of its square
+// (charging small differences more) gave 0.801-0.802.
+constexpr float kTempoWeight = 0.1f;
+
 // What DTW compares of a stretch (rows = frames): the movement around its
 // mean pose, in units of its own amplitude.
 Eigen::MatrixXf Normalise(Eigen::MatrixXf m) {
@@ -35,6 +45,18 @@ Eigen::MatrixXf Normalise(Eigen::MatrixXf m) {
   m.rowwise() -= m.colwise().mean();
   const float rms = std::sqrt(m.squaredNorm() / static_cast<float>(m.rows()));
   return m / (rms + kStillnessFloor);
+}
+
+// StretchCost of stretches already normalised.
+float NormalisedCost(const std::vector<Eigen::MatrixXf>& q, const std::vector<Eigen::MatrixXf>& hit) {
+  if (q.size() != hit.size() || q.empty()) return kNoAlignment;
+  float total = 0;
+  for (size_t k = 0; k < q.size(); ++k) {
+    if (q[k].rows() == 0 || hit[k].rows() == 0) return kNoAlignment;
+    total += DtwDistance(q[k], hit[k]) / static_cast<float>(q[k].rows() + hit[k].rows());
+  }
+  if (!std::isfinite(total)) return kNoAlignment;
+  return total + TempoCost(static_cast<uint32_t>(q[0].rows()), static_cast<uint32_t>(hit[0].rows()));
 }
 
 // The frames of a hit to compare, in coarse frames: KMP's range, widened
@@ -79,6 +101,19 @@ Status StoredCoarseFeatures(const store::Txn& txn, uint64_t id, uint32_t begin, 
   return Status::OK();
 }
 
+float TempoCost(uint32_t query_frames, uint32_t hit_frames) {
+  if (query_frames == 0 || hit_frames == 0) return kNoAlignment;
+  const float log_ratio = std::log(static_cast<float>(hit_frames) / static_cast<float>(query_frames));
+  return kTempoWeight * log_ratio * log_ratio;
+}
+
+float StretchCost(const std::vector<Eigen::MatrixXf>& query, const std::vector<Eigen::MatrixXf>& hit) {
+  std::vector<Eigen::MatrixXf> q, w;
+  for (const auto& m : query) q.push_back(Normalise(m));
+  for (const auto& m : hit) w.push_back(Normalise(m));
+  return NormalisedCost(q, w);
+}
+
 std::vector<Node> RerankAspects(Node node) {
   if (node == Node::kBody) return {Node::kBody, Node::kTorso};
   return {node};
@@ -94,30 +129,22 @@ Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& coars
   for (Node a : aspects) q.push_back(Normalise(coarse_query.Node(a)));
   const uint32_t query_frames = coarse_query.frames;
 
-  // cost[k][i]: aspect k of hit i, DTW cost per aligned frame pair.
-  std::vector<std::vector<float>> cost(aspects.size(), std::vector<float>(pool, kNoAlignment));
   for (size_t i = 0; i < pool; ++i) {
     QueryHit& h = (*hits)[i];
     features::SequenceFeatures f;
     MOTIONDB_RETURN_IF_ERROR(HitFeatures(txn, h.id, &f));
+    h.dtw_cost = kNoAlignment;
+    h.score = 0;
     if (f.frames == 0) continue;
     uint32_t b = 0, e = 0;
     Window(f, h, query_frames, &b, &e);
     if (f.frames <= kWholeHitRatio * query_frames) b = 0, e = f.frames;
-    for (size_t k = 0; k < aspects.size(); ++k) {
-      const Eigen::MatrixXf w = Normalise(f.Node(aspects[k]).middleRows(b, e - b));
-      if (w.rows() == 0 || q[k].rows() == 0) continue;
-      cost[k][i] = DtwDistance(q[k], w) / static_cast<float>(q[k].rows() + w.rows());
-    }
+    std::vector<Eigen::MatrixXf> w;
+    for (Node a : aspects) w.push_back(Normalise(f.Node(a).middleRows(b, e - b)));
+    h.dtw_cost = NormalisedCost(q, w);
+    if (std::isfinite(h.dtw_cost)) h.score = 1.0f / (1.0f + h.dtw_cost);
     h.begin = f.SourceFrame(b);
     h.end = e >= f.frames ? f.source_frames : f.SourceFrame(e);
-  }
-  for (size_t i = 0; i < pool; ++i) {
-    float total = 0;
-    for (size_t k = 0; k < aspects.size(); ++k) total += cost[k][i];
-    QueryHit& h = (*hits)[i];
-    h.dtw_cost = total;
-    h.score = std::isfinite(total) ? 1.0f / (1.0f + total) : 0.0f;
   }
   std::stable_sort(hits->begin(), hits->begin() + static_cast<std::ptrdiff_t>(pool),
                    [](const QueryHit& a, const QueryHit& b) {

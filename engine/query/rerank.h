@@ -13,7 +13,8 @@
 // aspects of the motion, each DTW-aligned on its own: what the limbs do (the
 // body node's features) and where the body goes (the torso leaf, which carries
 // root travel: speed, turning, height). A part query compares its node. The
-// hits are sorted by the sum of the aspects' costs per aligned frame pair.
+// hits are sorted by StretchCost: the sum of the aspects' costs per aligned
+// frame pair, plus a tempo term (below).
 // Hits past the pool keep their KMP order after the re-ranked ones.
 //
 // Normalised aspects. Each stretch (the query's, a hit's) is compared as its
@@ -28,11 +29,26 @@
 // (README numbers) this took re-ranked whole-body mAP from 0.649 to 0.764;
 // centring alone gives 0.718.
 //
+// Tempo. DTW's band follows the scaled diagonal (dtw.h), so a stretch and a
+// copy of it played three times slower align at no cost: by DTW alone a
+// 2-second raise of the arm and a 7-second one, in which the hand has time to
+// wave, are the same movement, and so are a run's few quick strides and a
+// walk's many. Duration is part of what a movement is, so the cost adds
+// TempoCost of the two stretches' lengths: kTempoWeight (rerank.cc says how it
+// was chosen) times the squared log of their ratio, symmetric (twice as fast
+// costs what twice as slow does) and near zero for the small tempo
+// differences between performances of one action. On bandai dataset-2 it took
+// whole-body mAP from 0.789 to 0.807 and cross-style from 0.806 to 0.832; on
+// 700 synthetic captures, whose lengths do not depend on their action, it
+// changed nothing (0.890).
+//
 // Errors: those of reading a hit's index record (Corruption, I/O), and
 // NotSupported for an index written before records held coarse features;
 // *hits is then left partially re-scored and must be discarded.
 #pragma once
 
+#include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "engine/features/features.h"
@@ -48,6 +64,17 @@ namespace motiondb::query {
 // landmarks it was indexed with (the same values the record would give).
 Status StoredCoarseFeatures(const store::Txn& txn, uint64_t id, uint32_t begin, uint32_t end,
                             features::SequenceFeatures* out);
+
+// The tempo term of a stretch of `hit_frames` against `query_frames` (see
+// above); +infinity when either is 0.
+float TempoCost(uint32_t query_frames, uint32_t hit_frames);
+
+// The re-ranking cost of one hit stretch against the query's, each given as
+// its aspects' feature matrices (rows = coarse frames, same aspects in the
+// same order): the sum over aspects of the normalised stretches' DTW cost per
+// aligned frame pair, plus the tempo term. +infinity when there is nothing to
+// align (no aspects, different counts, an empty or mismatched matrix).
+float StretchCost(const std::vector<Eigen::MatrixXf>& query, const std::vector<Eigen::MatrixXf>& hit);
 
 // The nodes whose features a re-ranked query at `node` compares.
 std::vector<Node> RerankAspects(Node node);

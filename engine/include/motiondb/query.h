@@ -49,7 +49,9 @@ struct QueryHit {
   // Raw KMP score of every node that was scored (NaN for the others).
   std::array<float, kNodeCount> node_scores{};
   uint32_t begin = 0, end = 0;  // best-matching frames [begin, end) in the hit
-  float dtw_cost = std::numeric_limits<float>::quiet_NaN();  // when re-ranked
+  // When re-ranked: the DTW cost per aligned frame pair summed over the
+  // compared aspects, plus the tempo term (engine/query/README.md).
+  float dtw_cost = std::numeric_limits<float>::quiet_NaN();
 };
 
 struct QueryStats {
