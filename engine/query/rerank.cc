@@ -12,9 +12,10 @@ namespace {
 
 // A hit at most this many times longer than the query is compared whole.
 // Performances of one action differ in length by 2-3x (a tired walk and an
-// active one, one cycle more or less), and whole-to-whole DTW absorbs that
-// within its band, while KMP's range, made of whole segments, can miss part
-// of a segment at either end. A hit longer than that holds much more than the
+// active one, one cycle more or less), and whole-to-whole DTW aligns them
+// within its band (the tempo term, below, charges a modest price for the
+// difference), while KMP's range, made of whole segments, can miss part of a
+// segment at either end. A hit longer than that holds much more than the
 // query's motion; whole-to-whole DTW would charge the query for the unrelated
 // remainder, so KMP's stretch (widened to the query's length) is compared.
 constexpr uint32_t kWholeHitRatio = 4;
@@ -29,9 +30,11 @@ constexpr uint32_t kWholeHitRatio = 4;
 constexpr float kStillnessFloor = 0.1f;
 
 // The weight of the tempo term (TempoCost, rerank.h). ln(ratio)^2 is ~0 for
-// the +-20 % by which performances of one action differ (0.003 at 1.2x), 0.05
-// at 2x and 0.12 at 3x, against ~0.2-0.3 for a good match's DTW cost and ~2
-// for unrelated normalised movements. On bandai dataset-2 weights 0.05, 0.07,
+// the +-20 % between repeated takes (0.003 at 1.2x), 0.05 at 2x and 0.12 at
+// 3x (bandai's styles stretch one action by up to 3.6x, elderly against
+// active), against bandai DTW costs (both aspects) of 0-0.25
+// for a query's best hit, 0.2-0.95 for its 20th and 0.8-1.5 for its 100th
+// (four queries, one per kind of action). On bandai dataset-2 weights 0.05, 0.07,
 // 0.1, 0.14, 0.2 and 0.4 give whole-body mAP 0.805, 0.807, 0.807, 0.806,
 // 0.802 and 0.784 (0.789 without): flat from 0.05 to 0.2, and 0.1 is the
 // middle of that range, not a tuned optimum. |ln ratio| instead of its square

@@ -37,7 +37,7 @@
 // TempoCost of the two stretches' lengths: kTempoWeight (rerank.cc says how it
 // was chosen) times the squared log of their ratio, symmetric (twice as fast
 // costs what twice as slow does) and near zero for the small tempo
-// differences between performances of one action. On bandai dataset-2 it took
+// differences between repeated takes. On bandai dataset-2 it took
 // whole-body mAP from 0.789 to 0.807 and cross-style from 0.806 to 0.832; on
 // 700 synthetic captures, whose lengths do not depend on their action, it
 // changed nothing (0.890).

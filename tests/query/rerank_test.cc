@@ -33,7 +33,7 @@ TEST(RerankTest, TempoCostIsSymmetricInTheRatioAndGrowsWithIt) {
   EXPECT_EQ(TempoCost(30, 30), 0.0f);
   EXPECT_FLOAT_EQ(TempoCost(20, 40), TempoCost(40, 20));
   EXPECT_GT(TempoCost(20, 60), TempoCost(20, 40));
-  EXPECT_LT(TempoCost(50, 60), 0.01f);  // performances a fifth apart pay ~nothing
+  EXPECT_LT(TempoCost(50, 60), 0.01f);  // takes a fifth apart in length pay ~nothing
   EXPECT_EQ(TempoCost(0, 10), kNoAlignment);
   EXPECT_EQ(TempoCost(10, 0), kNoAlignment);
 }
