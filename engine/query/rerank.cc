@@ -18,6 +18,14 @@ namespace {
 // segment at either end. A hit longer than that holds much more than the
 // query's motion; whole-to-whole DTW would charge the query for the unrelated
 // remainder, so KMP's stretch (widened to the query's length) is compared.
+// Measured both ways: 6 or 8 instead of 4 give bandai dataset-2's whole takes
+// mAP 0.818 instead of 0.807 (its quick raises then meet the wave takes
+// whole, tempo term and all), but 1.5 s stretches of multi-action takes
+// (tools/containment_eval.py, 700 synthetic captures indexed with
+// --exact-limit 1024) find the captures that contain their action with P@10
+// 0.943 / 0.935 instead of 0.966 (jumps 0.69 / 0.49 instead of 0.88): a
+// short example inside longer takes is the case this boundary is for, so it
+// stays at 4.
 constexpr uint32_t kWholeHitRatio = 4;
 
 // The stretch's mean frame is subtracted and what is left divided by its RMS

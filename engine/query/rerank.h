@@ -40,7 +40,8 @@
 // differences between repeated takes. On bandai dataset-2 it took
 // whole-body mAP from 0.789 to 0.807 and cross-style from 0.806 to 0.832; on
 // synthetic captures, whose lengths (4-10 s) do not depend on their action,
-// it is noise: 700 captures unchanged (0.890), the demo's 64 0.838 -> 0.830.
+// it is noise: 700 captures (indexed with --exact-limit 1024) unchanged
+// (0.890), the demo's 64 0.838 -> 0.830.
 //
 // Errors: those of reading a hit's index record (Corruption, I/O), and
 // NotSupported for an index written before records held coarse features;

@@ -1,0 +1,88 @@
+#!/usr/bin/env python3
+"""Retrieval of a short stretch of a multi-action take (`motiondb query --frames`).
+
+`motiondb eval` queries whole captures. This script measures the other case
+a motion database meets: the example is a short stretch of a longer take, and
+what it should find are the captures that contain that action somewhere. It
+reads labels with a `segments` column ("FRAME:ACTION,FRAME:ACTION,...", as
+`motiondb synth` writes them). Every capture with two or more segments gives
+one query per segment: the `--seconds` around the segment's middle
+(`query --seq NAME --frames A:B`). The relevant items are the other captures
+whose segments include that action. It prints P@10 per action and overall.
+
+Usage: tools/containment_eval.py DB LABELS [--seconds S] [--motiondb PATH]
+       [-- extra query options, e.g. --no-rerank]
+Standard library only; the database is opened read-only by each query.
+"""
+import argparse
+import collections
+import json
+import subprocess
+import sys
+
+
+def run_json(cmd):
+    out = subprocess.run(cmd, capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(f"containment_eval: {' '.join(cmd[:3])}...: {out.stderr.strip()}")
+    return json.loads(out.stdout)
+
+
+def read_segments(path):
+    """name -> [(first frame, action)], from the labels' segments column."""
+    with open(path, encoding="utf-8") as f:
+        header = f.readline().rstrip("\n").split("\t")
+        if "segments" not in header:
+            sys.exit(f"containment_eval: {path}: no 'segments' column")
+        col = header.index("segments")
+        out = {}
+        for number, line in enumerate(f, start=2):
+            fields = line.rstrip("\n").split("\t")
+            if len(fields) <= col or not fields[col]:
+                continue
+            try:
+                out[fields[0]] = [(int(s.split(":", 1)[0]), s.split(":", 1)[1]) for s in fields[col].split(",")]
+            except (ValueError, IndexError):
+                sys.exit(f"containment_eval: {path}:{number}: bad segments '{fields[col]}'")
+        return out
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("db")
+    p.add_argument("labels")
+    p.add_argument("--seconds", type=float, default=1.5, help="query length (default 1.5 s)")
+    p.add_argument("--motiondb", default="build/tools/motiondb/motiondb")
+    p.add_argument("query_options", nargs="*", help="passed to motiondb query (after --)")
+    a = p.parse_args()
+
+    segments = read_segments(a.labels)
+    stored = {s["name"]: s for s in run_json([a.motiondb, "ls", a.db, "--json"])}
+    actions = {name: {act for _, act in segs} for name, segs in segments.items()}
+    precision = collections.defaultdict(list)
+    for name in sorted(segments):
+        segs = segments[name]
+        if len(segs) < 2 or name not in stored:
+            continue
+        fps = stored[name]["fps"]
+        half = max(1, int(a.seconds * fps / 2))
+        bounds = [first for first, _ in segs] + [stored[name]["frames"]]
+        for (first, act), end in zip(segs, bounds[1:]):
+            mid = (first + end) // 2
+            lo, hi = max(first, mid - half), min(end, mid + half)
+            result = run_json([a.motiondb, "query", a.db, "--seq", name, "--frames", f"{lo}:{hi}",
+                               "--top", "11", "--json", *a.query_options])
+            hits = [h["name"] for h in result["hits"] if h["name"] != name][:10]
+            if hits:
+                precision[act].append(sum(act in actions.get(h, ()) for h in hits) / len(hits))
+    if not precision:
+        sys.exit("containment_eval: no capture with two or more labelled segments")
+    every = [v for vs in precision.values() for v in vs]
+    print(f"{'action':<16}{'queries':>8}{'P@10':>8}")
+    for act, vs in sorted(precision.items()):
+        print(f"{act:<16}{len(vs):>8}{sum(vs) / len(vs):>8.3f}")
+    print(f"{'all':<16}{len(every):>8}{sum(every) / len(every):>8.3f}")
+
+
+if __name__ == "__main__":
+    main()
