@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "engine/index/index_records.h"
@@ -18,6 +19,13 @@ namespace motiondb::dump {
 double ShortestAsDouble(float v);
 
 nlohmann::json TagsJson(const Tags& tags);
+
+// `j` as JSON text (compact, or indented by `indent` spaces). Names and tags
+// are stored as the bytes the capture gave (a Latin-1 joint name of an old
+// rig stays as it was), but JSON text must be UTF-8: bytes that are not valid
+// UTF-8 are written as U+FFFD instead of failing. Only the text shown is
+// affected; the record and `export` keep the bytes.
+std::string JsonText(const nlohmann::json& j, int indent = -1);
 
 // Index records (FORMAT.md "Index"), decoded and verified by index_records.h.
 nlohmann::json IndexMetaJson(const index::IndexMeta& meta);

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "engine/io/import.h"
@@ -70,6 +72,34 @@ TEST_F(CliTest, IngestTakesAMappingFileAndReportsItsErrors) {
   r = RunMotiondb({"ingest", db_, caps_, "--map", good});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(RunMotiondb({"verify", db_}).exit_code, 0);
+}
+
+TEST_F(CliTest, NamesThatAreNotUtf8AreShownAndKept) {
+  // A joint name and a file name in Latin-1, as an old rig or file system may
+  // give them: JSON output must not fail on them, and export keeps the bytes.
+  std::ifstream in(testing::FilesUnder(caps_, {".bvh"}).front());
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(text.empty());
+  const size_t joint = text.find("JOINT ");
+  ASSERT_NE(joint, std::string::npos);
+  text.insert(joint + 6, "H\xfc" "fte_");
+  const std::string latin1 = (dir_.path() / "H\xfc" "fte.bvh").string();
+  std::ofstream(latin1, std::ios::binary) << text;
+  ASSERT_EQ(RunMotiondb({"ingest", db_, latin1}).exit_code, 0);
+  for (const std::vector<std::string>& cmd : {std::vector<std::string>{"ls", db_, "--json"},
+                                              {"show", db_, "1", "--json"}}) {
+    auto r = RunMotiondb(cmd);
+    ASSERT_EQ(r.exit_code, 0) << cmd[0] << ": " << r.err;
+    EXPECT_TRUE(nlohmann::json::accept(r.out)) << cmd[0];
+    EXPECT_NE(r.out.find("H\xef\xbf\xbd"), std::string::npos) << cmd[0] << " shows U+FFFD";
+  }
+  auto dump = RunMotiondb({"dump", db_});
+  ASSERT_EQ(dump.exit_code, 0) << dump.err;
+  std::istringstream lines(dump.out);
+  for (std::string line; std::getline(lines, line);) EXPECT_TRUE(nlohmann::json::accept(line)) << line.substr(0, 80);
+  auto exported = RunMotiondb({"export", db_, "1"});
+  ASSERT_EQ(exported.exit_code, 0);
+  EXPECT_NE(exported.out.find("JOINT H\xfc" "fte_"), std::string::npos);
 }
 
 TEST_F(CliTest, ExportGivesBackTheIngestedValues) {

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include "engine/db/dump_json.h"
+
 namespace motiondb::cli {
 
 int Report(std::string_view command, const Status& status) {
@@ -59,6 +61,8 @@ void ProgressBar::Finish() {
   if (drawn_) std::fprintf(stderr, "\r\033[K");
   drawn_ = false;
 }
+
+void PrintJson(const nlohmann::json& j) { std::cout << dump::JsonText(j, 2) << "\n"; }
 
 nlohmann::json SequenceJson(const SequenceInfo& info) {
   nlohmann::json tags = nlohmann::json::object();

@@ -67,6 +67,10 @@ void AddSegments(CLI::App& app, Outcome& out);
 void AddQuery(CLI::App& app, Outcome& out);
 void AddEval(CLI::App& app, Outcome& out);
 
+// Writes `j` to stdout, indented, and a newline (dump::JsonText: bytes that
+// are not UTF-8, in a name or a tag, are shown as U+FFFD).
+void PrintJson(const nlohmann::json& j);
+
 // JSON of a sequence, shared by ls/show.
 nlohmann::json SequenceJson(const SequenceInfo& info);
 

@@ -36,14 +36,12 @@ void AddStat(CLI::App& app, Outcome& out) {
     if (*as_json) {
       nlohmann::json tables = nlohmann::json::object();
       for (const auto& t : st.tables) tables[t.name] = {{"entries", t.entries}, {"bytes", t.bytes}};
-      std::cout << nlohmann::json{{"format_version", st.format_version}, {"sequences", st.sequences},
-                                  {"skeletons", st.skeletons}, {"frames", st.frames},
-                                  {"raw_frame_bytes", st.raw_frame_bytes},
-                                  {"stored_frame_bytes", st.stored_frame_bytes},
-                                  {"compression_ratio", ratio}, {"file_bytes", st.file_bytes},
-                                  {"map_bytes", st.map_bytes}, {"tables", tables}}
-                       .dump(2)
-                << "\n";
+      PrintJson(nlohmann::json{{"format_version", st.format_version}, {"sequences", st.sequences},
+                               {"skeletons", st.skeletons}, {"frames", st.frames},
+                               {"raw_frame_bytes", st.raw_frame_bytes},
+                               {"stored_frame_bytes", st.stored_frame_bytes},
+                               {"compression_ratio", ratio}, {"file_bytes", st.file_bytes},
+                               {"map_bytes", st.map_bytes}, {"tables", tables}});
       return;
     }
     std::printf("database     %s (format %u)\n", db_path->c_str(), st.format_version);

@@ -56,10 +56,8 @@ void AddIndexStat(CLI::App& parent, Outcome& out) {
         nodes[std::string(NodeName(n.node))] = {{"patterns", n.patterns}, {"segments", n.segments},
                                                {"postings", n.postings}, {"posting_bytes", n.posting_bytes},
                                                {"posting_chunks", n.posting_chunks}};
-      std::cout << nlohmann::json{{"exists", st.exists}, {"generation", st.generation},
-                                  {"sequences", st.sequences}, {"nodes", nodes}}
-                       .dump(2)
-                << "\n";
+      PrintJson(nlohmann::json{{"exists", st.exists}, {"generation", st.generation},
+                               {"sequences", st.sequences}, {"nodes", nodes}});
       return;
     }
     if (!st.exists) return void(std::printf("no index (run `motiondb index build %s`)\n", db_path->c_str()));
@@ -122,7 +120,7 @@ void AddSegments(CLI::App& app, Outcome& out) {
       std::printf("\n");
     }
     if (!s.ok()) return void(out.exit_code = Report("segments", s));
-    if (*as_json) std::cout << nlohmann::json{{"id", info.id}, {"name", info.name}, {"nodes", all}}.dump(2) << "\n";
+    if (*as_json) PrintJson({{"id", info.id}, {"name", info.name}, {"nodes", all}});
   });
 }
 

@@ -77,10 +77,8 @@ int RunQueryCommand(const QueryArgs& a) {
   if (a.json) {
     nlohmann::json arr = nlohmann::json::array();
     for (const auto& h : hits) arr.push_back(HitJson(h));
-    std::cout << nlohmann::json{{"node", a.node}, {"candidates", stats.candidates}, {"scored", stats.scored},
-                                {"seconds", stats.seconds}, {"hits", arr}}
-                     .dump(2)
-              << "\n";
+    PrintJson(nlohmann::json{{"node", a.node}, {"candidates", stats.candidates}, {"scored", stats.scored},
+                             {"seconds", stats.seconds}, {"hits", arr}});
     return kExitOk;
   }
   std::printf("%zu candidates, %zu scored, %.1f ms (node %s)\n", stats.candidates, stats.scored,
@@ -146,7 +144,7 @@ int RunEval(const EvalArgs& a) {
       j["baseline"] = {{"method", a.baseline}, {"root_motion", a.root_motion}, {"fps", eval::kBaselineFps},
                        {"sequences", baseline.sequences}, {"feature_seconds", baseline.feature_seconds},
                        {"skipped", baseline.skipped}};
-    std::cout << j.dump(2) << "\n";
+    PrintJson(j);
     return kExitOk;
   }
   std::printf("leave-one-out on '%s'%s%s, node %s\n", a.column.c_str(),

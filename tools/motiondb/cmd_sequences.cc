@@ -33,7 +33,7 @@ void AddList(CLI::App& app, Outcome& out) {
     if (*as_json) {
       nlohmann::json arr = nlohmann::json::array();
       for (const auto& i : list) arr.push_back(SequenceJson(i));
-      std::cout << arr.dump(2) << "\n";
+      PrintJson(arr);
       return;
     }
     std::printf("%6s  %-48s %8s %7s %8s  %s\n", "id", "name", "frames", "fps", "skeleton", "tags");
@@ -63,7 +63,7 @@ void AddShow(CLI::App& app, Outcome& out) {
     nlohmann::json joints = nlohmann::json::array();
     for (const Joint& jt : motion.skeleton.joints) joints.push_back(jt.name);
     j["joint_names"] = joints;
-    if (*as_json) return void(std::cout << j.dump(2) << "\n");
+    if (*as_json) return PrintJson(j);
     std::printf("id          %llu\nname        %s\nframes      %u (%.3f s at %.3f fps)\n",
                 (unsigned long long)info.id, info.name.c_str(), info.frame_count,
                 info.frame_count * info.frame_time, info.fps());
