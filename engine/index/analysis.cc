@@ -7,6 +7,8 @@
 
 namespace motiondb::index {
 
+int NodeDescriptorDim(Node node) { return pattern::DescriptorDim(features::NodeDim(node)); }
+
 NodeMask AllNodes() {
   NodeMask m;
   m.fill(true);

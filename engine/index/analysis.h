@@ -32,6 +32,11 @@ struct SequenceAnalysis {
   std::array<bool, kNodeCount> analysed{};  // which nodes were computed
 };
 
+// The length of `node`'s segment descriptors (pattern::DescriptorDim of its
+// features' width): what every pattern of the node has, even before the
+// node has any.
+int NodeDescriptorDim(Node node);
+
 // Which nodes to analyse (index = Node value).
 using NodeMask = std::array<bool, kNodeCount>;
 NodeMask AllNodes();

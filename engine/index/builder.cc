@@ -156,7 +156,6 @@ Status FlushPending(const IndexParams& params, int n, Plan* plan, Pending* pendi
   std::vector<pattern::Cluster> clusters;
   MOTIONDB_RETURN_IF_ERROR(pattern::QtPatterns(points, params.max_diameter[n], params.merge_diameter[n], &clusters));
   pattern::PatternLibrary& library = plan->libraries[n];
-  if (library.size() == 0) library = pattern::PatternLibrary(static_cast<int>(dim));
   const uint32_t first_id = library.size();
   MOTIONDB_RETURN_IF_ERROR(library.AddClusters(points, clusters));
   for (uint32_t c = 0; c < clusters.size(); ++c)

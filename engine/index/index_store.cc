@@ -92,7 +92,9 @@ Status LoadLibrary(const store::Txn& txn, Node node, const IndexMeta& meta, patt
   if (rows.size() != meta.pattern_count[n])
     return Status::Corruption(std::string(NodeName(node)) + ": " + std::to_string(rows.size()) +
                               " pattern records, the index says " + std::to_string(meta.pattern_count[n]));
-  const int dim = rows.empty() ? 1 : static_cast<int>(rows[0].representative.size());
+  // The node's width, not the first row's: an index built over no captures
+  // has no rows, and its first ingest must still find the right width.
+  const int dim = NodeDescriptorDim(node);
   pattern::PatternLibrary lib(dim);
   for (uint32_t i = 0; i < rows.size(); ++i) {
     if (rows[i].id != i || rows[i].representative.size() != dim)
@@ -110,7 +112,7 @@ Status LoadLibrary(const store::Txn& txn, Node node, const IndexMeta& meta, patt
 std::vector<pattern::PatternLibrary> EmptyLibraries() {
   std::vector<pattern::PatternLibrary> libs;
   libs.reserve(kNodeCount);
-  for (int n = 0; n < kNodeCount; ++n) libs.emplace_back(1);
+  for (int n = 0; n < kNodeCount; ++n) libs.emplace_back(NodeDescriptorDim(static_cast<Node>(n)));
   return libs;
 }
 

@@ -139,6 +139,31 @@ TEST(Index, BuildAboveTheExactLimitSamplesAndAssigns) {
   ASSERT_FALSE(hits.empty());
 }
 
+TEST(Index, AnIndexBuiltOverNoCapturesIndexesTheFirstOnes) {
+  // `init`, `index build`, then `ingest`: the first patterns of every node are
+  // founded by ingest, into libraries that were stored empty.
+  TempDir dir;
+  auto db = Open(dir.path() / "db");
+  IndexBuildReport report;
+  ASSERT_TRUE(db->BuildIndex({}, &report).ok());
+  EXPECT_EQ(report.patterns, 0u);
+  IngestRange(*db, 0, 3);
+  ExpectVerifies(*db);
+  IndexStats st;
+  ASSERT_TRUE(db->IndexStat(&st).ok());
+  EXPECT_EQ(st.sequences, 3u);
+  for (const auto& n : st.nodes) {
+    EXPECT_GT(n.patterns, 0u) << NodeName(n.node);
+    EXPECT_EQ(n.segments, n.postings) << NodeName(n.node);
+  }
+  QueryOptions q;
+  q.exclude_self = true;
+  std::vector<QueryHit> hits;
+  Status s = db->QueryStored(1, 0, UINT32_MAX, q, &hits);
+  ASSERT_TRUE(s.ok()) << s.ToString();
+  EXPECT_FALSE(hits.empty());
+}
+
 // The first posting chunk `wanted` accepts: *key and *entries.
 Status FindChunk(const store::Txn& txn, const std::function<bool(const std::vector<index::PostingEntry>&)>& wanted,
                  std::string* key, std::vector<index::PostingEntry>* entries) {
