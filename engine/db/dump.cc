@@ -77,24 +77,24 @@ class Dumper {
   Status Run() {
     store::Meta meta;
     Status s = store::LoadMeta(txn_, &meta);
-    line_(dump::JsonText(json{{"motiondb_dump", 1}, {"format_version", s.ok() ? meta.format_version : 0}}));
+    Emit(json{{"motiondb_dump", 1}, {"format_version", s.ok() ? meta.format_version : 0}});
     if (!s.ok()) return Error(Table::kMeta, format::kMetaKey, s), Status::OK();
-    line_(dump::JsonText(json{{"table", "meta"}, {"magic", store::kMagic}, {"format_version", meta.format_version},
-                              {"library_version", meta.library_version}, {"created_unix_ms", meta.created_unix_ms},
-                              {"next_sequence_id", meta.next_sequence_id}, {"next_skeleton_id", meta.next_skeleton_id},
-                              {"chunk_frames", meta.chunk_frames}, {"params", TagsJson(meta.params)}}));
+    Emit(json{{"table", "meta"}, {"magic", store::kMagic}, {"format_version", meta.format_version},
+              {"library_version", meta.library_version}, {"created_unix_ms", meta.created_unix_ms},
+              {"next_sequence_id", meta.next_sequence_id}, {"next_skeleton_id", meta.next_skeleton_id},
+              {"chunk_frames", meta.chunk_frames}, {"params", TagsJson(meta.params)}});
     MOTIONDB_RETURN_IF_ERROR(Each(Table::kSkeletons, [&](std::string_view k, std::string_view v) {
       uint64_t id;
       Skeleton sk;
       Status st = store::DecodeSkeleton(k, v, &id, &sk);
-      return st.ok() ? (line_(dump::JsonText(SkeletonJson(id, sk))), st) : st;
+      return st.ok() ? (Emit(SkeletonJson(id, sk)), st) : st;
     }));
     MOTIONDB_RETURN_IF_ERROR(Refs(Table::kSkeletonHashes, RecordType::kSkeletonHashRef));
     MOTIONDB_RETURN_IF_ERROR(Each(Table::kSequences, [&](std::string_view k, std::string_view v) {
       store::SequenceRow row;
       Status st = store::DecodeSequence(k, v, &row);
       if (st.ok()) {
-        line_(dump::JsonText(SequenceJson(row)));
+        Emit(SequenceJson(row));
         sequences_[row.info.id] = row;
       }
       return st;
@@ -106,8 +106,10 @@ class Dumper {
   }
 
  private:
+  void Emit(const json& record) { line_(dump::JsonText(record)); }
+
   void Error(Table t, std::string_view key, const Status& s) {
-    line_(dump::JsonText(json{{"table", store::TableName(t)}, {"key_hex", format::HexBytes(key)}, {"error", s.message()}}));
+    Emit(json{{"table", store::TableName(t)}, {"key_hex", format::HexBytes(key)}, {"error", s.message()}});
   }
 
   Status Each(Table t, const std::function<Status(std::string_view, std::string_view)>& fn) {
@@ -125,7 +127,7 @@ class Dumper {
       if (s.ok()) {
         json j = {{"table", store::TableName(t)}, {"id", id}};
         if (t == Table::kNames) j["name"] = std::string(k); else j["key_hex"] = format::HexBytes(k);
-        line_(dump::JsonText(j));
+        Emit(j);
       }
       return s;
     });
@@ -139,28 +141,28 @@ class Dumper {
     MOTIONDB_RETURN_IF_ERROR(s);
     index::IndexMeta meta;
     s = index::DecodeIndexMeta(value, &meta);
-    if (s.ok()) line_(dump::JsonText(dump::IndexMetaJson(meta))); else Error(Table::kMeta, format::kIndexMetaKey, s);
+    if (s.ok()) Emit(dump::IndexMetaJson(meta)); else Error(Table::kMeta, format::kIndexMetaKey, s);
     MOTIONDB_RETURN_IF_ERROR(Each(Table::kSegments, [&](std::string_view k, std::string_view v) {
       index::SequenceIndex si;
       Status st = index::DecodeSequenceIndex(k, v, &si);
-      return st.ok() ? (line_(dump::JsonText(dump::SequenceIndexJson(si))), st) : st;
+      return st.ok() ? (Emit(dump::SequenceIndexJson(si)), st) : st;
     }));
     MOTIONDB_RETURN_IF_ERROR(Each(Table::kPatterns, [&](std::string_view k, std::string_view v) {
       index::PatternRow p;
       Status st = index::DecodePattern(k, v, &p);
-      return st.ok() ? (line_(dump::JsonText(dump::PatternJson(p))), st) : st;
+      return st.ok() ? (Emit(dump::PatternJson(p)), st) : st;
     }));
     MOTIONDB_RETURN_IF_ERROR(Each(Table::kPatternLists, [&](std::string_view k, std::string_view v) {
       index::PatternList l;
       Status st = index::DecodePatternList(k, v, &l);
-      return st.ok() ? (line_(dump::JsonText(dump::PatternListJson(l))), st) : st;
+      return st.ok() ? (Emit(dump::PatternListJson(l)), st) : st;
     }));
     return Each(Table::kPostings, [&](std::string_view k, std::string_view v) {
       std::vector<index::PostingEntry> entries;
       Status st = index::DecodePosting(k, v, &entries);
       const auto key = format::ParsePostingChunkKey(k);
       if (st.ok() && !key) st = Status::Corruption("posting chunk key of " + std::to_string(k.size()) + " bytes");
-      return st.ok() ? (line_(dump::JsonText(dump::PostingJson(*key, entries))), st) : st;
+      return st.ok() ? (Emit(dump::PostingJson(*key, entries)), st) : st;
     });
   }
 
@@ -178,8 +180,8 @@ class Dumper {
         row.push_back(ShortestAsDouble(values[static_cast<size_t>(f) * chunk.channel_count + c]));
       frames.push_back(std::move(row));
     }
-    line_(dump::JsonText(json{{"table", "frames"}, {"sequence", chunk.sequence_id}, {"chunk", chunk.chunk_index},
-                              {"first_frame", chunk.first_frame}, {"values", frames}}));
+    Emit(json{{"table", "frames"}, {"sequence", chunk.sequence_id}, {"chunk", chunk.chunk_index},
+              {"first_frame", chunk.first_frame}, {"values", frames}});
     return Status::OK();
   }
 

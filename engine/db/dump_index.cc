@@ -2,7 +2,7 @@
 // field of a record is printed, so a dump shows all that the index holds.
 #include "engine/db/dump_json.h"
 
-#include <type_traits>
+#include <array>
 
 namespace motiondb::dump {
 
@@ -12,13 +12,9 @@ namespace {
 
 std::string_view NodeNameOf(uint8_t node) { return NodeName(static_cast<Node>(node)); }
 
-json PerNode(const auto& values) {
+json PerNode(const std::array<uint32_t, kNodeCount>& values) {
   json out = json::object();
-  for (int n = 0; n < kNodeCount; ++n) {
-    json& v = out[std::string(NodeName(static_cast<Node>(n)))];
-    if constexpr (std::is_floating_point_v<std::decay_t<decltype(values[n])>>) v = ShortestAsDouble(values[n]);
-    else v = values[n];
-  }
+  for (int n = 0; n < kNodeCount; ++n) out[std::string(NodeName(static_cast<Node>(n)))] = values[n];
   return out;
 }
 
@@ -46,8 +42,7 @@ json CoarseJson(const features::SequenceFeatures& f) {
 
 json IndexMetaJson(const index::IndexMeta& m) {
   return {{"table", "meta"}, {"key", format::kIndexMetaKey}, {"generation", m.generation},
-          {"params", TagsJson(index::ParamsToTags(m.params))},
-          {"max_diameter", PerNode(m.params.max_diameter)}, {"join_distance", PerNode(m.params.join_distance)},
+          {"params", TagsJson(index::ParamsToTags(m.params))},  // holds every node's diameters too
           {"pattern_count", PerNode(m.pattern_count)}};
 }
 

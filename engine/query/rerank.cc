@@ -147,9 +147,8 @@ Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& coars
     h.dtw_cost = kNoAlignment;
     h.score = 0;
     if (f.frames == 0) continue;
-    uint32_t b = 0, e = 0;
-    Window(f, h, query_frames, &b, &e);
-    if (f.frames <= kWholeHitRatio * query_frames) b = 0, e = f.frames;
+    uint32_t b = 0, e = f.frames;
+    if (f.frames > kWholeHitRatio * query_frames) Window(f, h, query_frames, &b, &e);
     std::vector<Eigen::MatrixXf> w;
     for (Node a : aspects) w.push_back(Normalise(f.Node(a).middleRows(b, e - b)));
     h.dtw_cost = NormalisedCost(q, w);
