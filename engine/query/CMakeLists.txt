@@ -8,5 +8,6 @@ motiondb_stage(motiondb_query
     fusion.cc
     dtw.cc
     rerank.cc
+    travel.cc
     query_engine.cc
   DEPS motiondb_index motiondb_store motiondb_core Eigen3::Eigen)

@@ -5,6 +5,7 @@
 
 #include "engine/index/index_store.h"
 #include "engine/query/dtw.h"
+#include "engine/query/travel.h"
 
 namespace motiondb::query {
 
@@ -139,6 +140,9 @@ Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& coars
   std::vector<Eigen::MatrixXf> q;
   for (Node a : aspects) q.push_back(Normalise(coarse_query.Node(a)));
   const uint32_t query_frames = coarse_query.frames;
+  // Travel belongs to the whole body (travel.h): a part query leaves it out.
+  const bool travel = node == Node::kBody;
+  const TravelSignature query_travel = TravelOf(coarse_query, 0, query_frames);
 
   for (size_t i = 0; i < pool; ++i) {
     QueryHit& h = (*hits)[i];
@@ -152,6 +156,7 @@ Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& coars
     std::vector<Eigen::MatrixXf> w;
     for (Node a : aspects) w.push_back(Normalise(f.Node(a).middleRows(b, e - b)));
     h.dtw_cost = NormalisedCost(q, w);
+    if (travel) h.dtw_cost += TravelCost(query_travel, TravelOf(f, b, e));
     if (std::isfinite(h.dtw_cost)) h.score = 1.0f / (1.0f + h.dtw_cost);
     h.begin = f.SourceFrame(b);
     h.end = e >= f.frames ? f.source_frames : f.SourceFrame(e);

@@ -14,7 +14,8 @@
 // body node's features) and where the body goes (the torso leaf, which carries
 // root travel: speed, turning, height). A part query compares its node. The
 // hits are sorted by StretchCost: the sum of the aspects' costs per aligned
-// frame pair, plus a tempo term (below).
+// frame pair, plus a tempo term (below); a whole-body query adds the travel
+// term (below).
 // Hits past the pool keep their KMP order after the re-ranked ones.
 //
 // Normalised aspects. Each stretch (the query's, a hit's) is compared as its
@@ -42,6 +43,19 @@
 // synthetic captures, whose lengths (4-10 s) do not depend on their action,
 // it is noise: 700 captures (indexed with --exact-limit 1024) unchanged
 // (0.890), the demo's 64 0.838 -> 0.830.
+//
+// Travel. Normalising the torso aspect also removes the mean of its root
+// travel, and with it what a walk backwards, sideways or turning does
+// differently from one straight ahead; and a walk and a run differ in when
+// the pelvis is high against the legs' stride, across two aspects that DTW
+// aligns separately. A whole-body query therefore adds TravelCost (travel.h)
+// of the two stretches' TravelOf: gait (walk or run, by that timing),
+// direction of travel relative to facing, and turn rate. On bandai
+// dataset-2 whole-body mAP 0.807 -> 0.867 (run 0.572 -> 0.822, walk 0.779
+// -> 0.915) and cross-style 0.832 -> 0.892; on dataset-1 (walking backwards and
+// sideways, running, dashing, not used to build any of the rest) 0.482 ->
+// 0.548. A part query's node does not carry the body's travel and leaves it
+// out.
 //
 // Errors: those of reading a hit's index record (Corruption, I/O), and
 // NotSupported for an index written before records held coarse features;

@@ -1,3 +1,9 @@
 motiondb_test(query_test
-  SOURCES kmp_test.cc similarity_test.cc soft_alignment_test.cc fusion_test.cc dtw_test.cc rerank_test.cc
+  SOURCES kmp_test.cc similarity_test.cc soft_alignment_test.cc fusion_test.cc dtw_test.cc rerank_test.cc travel_test.cc
   DEPS motiondb_query)
+
+# Real captures (../shared/data/bandai): the travel signature of walks, runs,
+# turning, backward and sideways walks and standing takes.
+motiondb_test(query_data_test
+  SOURCES travel_data_test.cc
+  DEPS motiondb_query motiondb_features motiondb_io motiondb_body)

@@ -50,7 +50,8 @@ struct QueryHit {
   std::array<float, kNodeCount> node_scores{};
   uint32_t begin = 0, end = 0;  // best-matching frames [begin, end) in the hit
   // When re-ranked: the DTW cost per aligned frame pair summed over the
-  // compared aspects, plus the tempo term (engine/query/README.md).
+  // compared aspects, plus the tempo term and, for a whole-body query, the
+  // travel term (engine/query/README.md).
   float dtw_cost = std::numeric_limits<float>::quiet_NaN();
 };
 
