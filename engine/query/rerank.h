@@ -49,12 +49,12 @@
 // differently from one straight ahead; and a walk and a run differ in when
 // the pelvis is high against the legs' stride, across two aspects that DTW
 // aligns separately. A whole-body query therefore adds TravelCost (travel.h)
-// of the two stretches' TravelOf: gait (walk or run, by that timing),
-// direction of travel relative to facing, and turn rate. On bandai
-// dataset-2 whole-body mAP 0.807 -> 0.867 (run 0.572 -> 0.822, walk 0.779
-// -> 0.915) and cross-style 0.832 -> 0.892; on dataset-1 (walking backwards and
-// sideways, running, dashing, not used to build any of the rest) 0.482 ->
-// 0.548. A part query's node does not carry the body's travel and leaves it
+// of the two stretches' TravelOf: whether it travels at all, gait (walk or
+// run, by that timing), direction of travel relative to facing, and turn
+// rate. On bandai dataset-2 whole-body mAP 0.807 -> 0.878 (run 0.572 ->
+// 0.931, walk 0.779 -> 0.922) and cross-style 0.832 -> 0.905; on dataset-1
+// (walking backwards and sideways, running, dashing; not used to build any
+// of the rest) 0.482 -> 0.624. A part query's node does not carry the body's travel and leaves it
 // out.
 //
 // Errors: those of reading a hit's index record (Corruption, I/O), and

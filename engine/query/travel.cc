@@ -24,31 +24,37 @@ constexpr float kStrideSwing = 0.1f;
 constexpr float kPhaseScale = 0.15f;
 
 // The weights, measured on bandai dataset-2 (whole body, mAP; cross-style in
-// brackets) and dataset-1 (every take, whole body), with the other two parts
+// brackets) and dataset-1 (every take, whole body), each with the other parts
 // at their chosen weights. Bandai's DTW costs (rerank.cc) are 0.2-0.95 for a
-// query's 20th hit and 0.8-1.5 for its 100th.
-//  * gait 0, 0.25, 0.5, 1, 2: dataset-2 0.846, 0.864, 0.867, 0.869, 0.868
-//    (0.868, 0.889, 0.891, 0.894, 0.893); dataset-1 0.555, 0.551, 0.541,
-//    0.527, 0.516: the gait helps dataset-2's runs (AP 0.57 -> 0.8) and costs
+// query's 20th hit and 0.8-1.5 for its 100th. Synthetic: the demo's 64
+// captures (tools/demo.sh) and 700 (`eval --every 5`, indexed with
+// --exact-limit 1024). With every part at 0: 0.807 (0.832), 0.482, 0.830,
+// 0.890; with the chosen weights 0.878 (0.905), 0.624, 0.843, 0.892.
+//  * travelling 0, 0.5, 1, 2: dataset-2 0.867, 0.878, 0.878, 0.878;
+//    dataset-1 0.546, 0.613, 0.624, 0.627; demo 0.822, 0.840, 0.843,
+//    0.843. Without it a standing take paid nothing against a run: slow
+//    runs found standing waves among their first ten. 1 is the middle.
+//  * gait 0, 0.25, 0.5, 1, 2: dataset-2 0.849, 0.872, 0.878, 0.885, 0.885
+//    (0.872, 0.897, 0.905, 0.913, 0.912); dataset-1 0.619, 0.626, 0.624,
+//    0.618, 0.604: it takes dataset-2's runs from AP 0.57 to 0.8 and costs
 //    dataset-1's four shuffling walks (travel.h), more as it grows; 0.5, the
 //    middle of 0.25-1, keeps most of the one and little of the other.
-//  * direction 2, 4, 8 (1 - cos: 0.38 at 25 degrees, 8 for opposite ways):
-//    dataset-1 0.535, 0.541, 0.539; dataset-2 0.867 for all three (it only
-//    walks forwards): flat, 4 is the middle.
-//  * turn 3, 5, 8 (a walk against one turning at 0.2 rad/step: 0.12, 0.2,
-//    0.32): dataset-2 0.862, 0.867, 0.871 (0.887, 0.891, 0.896); with 10 and
-//    20 (and direction 4, gait 1) 0.871 and 0.866. Synthetic captures curve
-//    at random (tools/synth: radius >= 5 m, so a run turns at up to ~0.4
-//    rad/step) and are labelled by their action alone, so the term charges
-//    runs of one class: turn 2, 3, 5, 10 give the demo's 64 captures
-//    (tools/demo.sh) mAP 0.834, 0.829, 0.820, 0.815 (0.841 without) and 700
-//    synthetic captures 0.891, 0.891, 0.890, 0.887 (0.892). 5 is the low
-//    end of the range where dataset-2 is flat: turning is part of what
-//    Bandai's takes are (walk, walk-turn-left), as it is of CMU's trial
-//    descriptions, while a collection that files curved runs as runs pays a
-//    little for it.
+//  * direction 0, 4, 8, 16 (1 - cos: 0.09 at 25 degrees, 2 for opposite
+//    ways): dataset-1 0.508, 0.611, 0.624, 0.624; dataset-2 0.877-0.878 (it
+//    only walks forwards): 8 is the middle of the flat 4-16.
+//  * turn 0, 3, 5, 8, 10 (a walk against one turning at 0.2 rad/step: 0,
+//    0.12, 0.2, 0.32, 0.4): dataset-2 0.852, 0.873, 0.878, 0.883, 0.885
+//    (0.885, 0.901, 0.905, 0.909, 0.911); demo 0.849, 0.849, 0.843, 0.840,
+//    0.834; 700 synthetic 0.894, 0.893, 0.892, 0.890, 0.889. Synthetic
+//    captures curve at random (tools/synth: radius >= 5 m, so a run turns at
+//    up to ~0.4 rad/step) and are labelled by their action alone, so the
+//    part charges runs of one class. Turning is part of what Bandai's takes
+//    are (walk, walk-turn-left), as of CMU's trial descriptions; 5 takes most
+//    of dataset-2's gain, and a collection that files curved runs as runs
+//    pays a little for it.
+constexpr float kTravellingWeight = 1.0f;
 constexpr float kGaitWeight = 0.5f;
-constexpr float kDirectionWeight = 4.0f;
+constexpr float kDirectionWeight = 8.0f;
 constexpr float kTurnWeight = 5.0f;
 
 float Ramp(float x, float zero, float one) { return std::clamp((x - zero) / (one - zero), 0.0f, 1.0f); }
@@ -100,10 +106,12 @@ TravelSignature TravelOf(const features::SequenceFeatures& f, uint32_t begin, ui
 }
 
 float TravelCost(const TravelSignature& query, const TravelSignature& hit) {
+  const float travelling = query.moving - hit.moving;
   const float half_gait = 0.5f * (query.gait - hit.gait);
   const float cosine = query.forward * hit.forward + query.left * hit.left;
   const float turn = query.turn - hit.turn;
-  return kGaitWeight * query.stepping * hit.stepping * half_gait * half_gait +
+  return kTravellingWeight * travelling * travelling +
+         kGaitWeight * query.stepping * hit.stepping * half_gait * half_gait +
          kDirectionWeight * query.moving * hit.moving * std::max(0.0f, 1.0f - cosine) + kTurnWeight * turn * turn;
 }
 

@@ -1,16 +1,20 @@
-// Travel: how a whole-body stretch moves through space (whether it walks or
-// runs, which way it goes relative to its facing, how it turns), compared as
-// a term of whole-body re-ranking (rerank.h).
+// Travel: how a whole-body stretch moves through space (whether it travels at
+// all, whether it walks or runs, which way it goes relative to its facing,
+// how it turns), compared as a term of whole-body re-ranking (rerank.h).
 //
 // Why a term of its own. Re-ranking compares each aspect as its movement
 // around its own mean, in units of its own amplitude (rerank.h), because the
 // mean pose and the amplitude are where styles differ. For root travel that
-// also removes what the body does: the mean velocity (walking forwards,
-// backwards or sideways) and the mean turn rate (a walk that turns left, one
-// that turns right, one that goes straight). And a walk and a run differ in a
-// timing that lies across two aspects (below), which DTW aligns separately.
-// TravelOf measures the three from a stretch's coarse features, and
+// also removes what the body does: the mean velocity (standing or going;
+// forwards, backwards or sideways) and the mean turn rate (a walk that turns
+// left, one that turns right, one that goes straight). And a walk and a run
+// differ in a timing that lies across two aspects (below), which DTW aligns
+// separately. TravelOf measures these from a stretch's coarse features, and
 // TravelCost charges their differences.
+//
+// Travelling: `moving` (below), how much the stretch gets anywhere. A slow
+// run against a take that stands and waves differs in nothing else that
+// re-ranking sees once each aspect is normalised.
 //
 // Gait: walk or run, by mechanics, not speed. A walk vaults over a stiff
 // stance leg like an inverted pendulum: the pelvis is highest at mid-stance,
@@ -40,9 +44,9 @@
 // Turn: the mean turn rate, radians per step (features.h). Bandai dataset-2:
 // walks within +-0.03, walks turning left +0.11..+0.27, right -0.10..-0.24.
 //
-// Weights of each part, in [0, 1]: gait and direction are only read when the
-// body travels, so a wave, a kick or a squat (whose pelvis and legs move too)
-// is not given a gait or a direction:
+// Weights in [0, 1]: gait and direction are only read when the body travels,
+// so a wave, a kick or a squat (whose pelvis and legs move too) is not given a
+// gait or a direction:
 //   moving:   0 at or below 0.1 leg lengths per step of net travel (swaying or
 //             shifting weight in place, ~0.15 m/s), 1 at or above 0.3 (a very
 //             slow walk, ~0.5 m/s), linear between;
@@ -50,7 +54,8 @@
 //             spread RMS around its mean over 0.1, capped at 1 (a stride swings
 //             it by 0.2-0.6; standing jitter by under 0.02): travel without
 //             strides (gliding) has no gait.
-// TravelCost = kGaitWeight * stepping(q) * stepping(h) * ((gait(q) - gait(h)) / 2)^2
+// TravelCost = kTravellingWeight * (moving(q) - moving(h))^2
+//            + kGaitWeight * stepping(q) * stepping(h) * ((gait(q) - gait(h)) / 2)^2
 //            + kDirectionWeight * moving(q) * moving(h) * (1 - cos(angle between directions))
 //            + kTurnWeight * (turn(q) - turn(h))^2.
 // travel.cc says how each constant was chosen.
@@ -67,7 +72,7 @@ namespace motiondb::query {
 struct TravelSignature {
   float gait = 0;      // ~-1 walk, ~+1 run (0: no evidence)
   float stepping = 0;  // weight of `gait`, 0..1
-  float moving = 0;    // weight of the direction, 0..1
+  float moving = 0;    // how much it travels, 0..1; the weight of the direction
   float forward = 1, left = 0;  // unit direction of the mean travel (heading frame)
   float turn = 0;      // mean turn rate, radians per step, + = left
 };

@@ -125,8 +125,16 @@ TEST(TravelTest, StandingStillOrNotSteppingHasNoGaitOrDirection) {
   const TravelSignature in_place = Whole(Stepping(60, 11.0f, 0.45f, 0.0f, Bounce::kHighWithLegsApart));
   EXPECT_FLOAT_EQ(in_place.stepping, 0.0f);
   EXPECT_FLOAT_EQ(in_place.moving, 0.0f);
-  EXPECT_FLOAT_EQ(TravelCost(in_place, Whole(Walking())), 0.0f);
-  EXPECT_FLOAT_EQ(TravelCost(in_place, Whole(Stepping(60, 11.0f, 0.45f, 0.8f, Bounce::kLevel, 0.0f, 3.0f))), 0.0f);
+  const TravelSignature still = Whole(Stepping(60, 11.0f, 0.0f, 0.0f, Bounce::kLevel));
+  EXPECT_FLOAT_EQ(TravelCost(in_place, still), 0.0f);
+  // Travelling against standing is a difference of its own, the same for a
+  // walk, a run or a walk backwards: what is not read for the standing take
+  // (gait, direction) adds nothing.
+  const float against_walk = TravelCost(in_place, Whole(Walking()));
+  EXPECT_GT(against_walk, kClearlyDifferent);
+  EXPECT_FLOAT_EQ(TravelCost(in_place, Whole(Running())), against_walk);
+  EXPECT_FLOAT_EQ(TravelCost(in_place, Whole(Stepping(60, 11.0f, 0.45f, 0.8f, Bounce::kLevel, 0.0f, 3.0f))),
+                  against_walk);
   // Gliding: travelling without striding has a direction but no gait.
   const TravelSignature glide = Whole(Stepping(60, 11.0f, 0.0f, 1.0f, Bounce::kHighWithLegsApart));
   EXPECT_FLOAT_EQ(glide.stepping, 0.0f);
