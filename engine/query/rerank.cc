@@ -26,7 +26,11 @@ namespace {
 // --exact-limit 1024) find the captures that contain their action with P@10
 // 0.943 / 0.935 instead of 0.966 (jumps 0.69 / 0.49 instead of 0.88): a
 // short example inside longer takes is the case this boundary is for, so it
-// stays at 4.
+// stays at 4. A windowed hit's tempo term is that of a hit 4x the query's
+// length (RerankHits), so a hit just past the boundary does not undercut
+// one just short of it: that took bandai dataset-2's mAP from 0.878 to
+// 0.887 (cross-style 0.905 to 0.916) and the 1.5 s stretches from P@10
+// 0.983 to 0.985; the demo's 64 and 700 synthetic captures did not change.
 constexpr uint32_t kWholeHitRatio = 4;
 
 // The stretch's mean frame is subtracted and what is left divided by its RMS
@@ -59,8 +63,11 @@ Eigen::MatrixXf Normalise(Eigen::MatrixXf m) {
   return m / (rms + kStillnessFloor);
 }
 
-// StretchCost of stretches already normalised.
-float NormalisedCost(const std::vector<Eigen::MatrixXf>& q, const std::vector<Eigen::MatrixXf>& hit) {
+// StretchCost of stretches already normalised, its tempo term charged as for
+// a hit stretch of `tempo_frames` (the compared stretch's own length unless
+// the caller says otherwise).
+float NormalisedCost(const std::vector<Eigen::MatrixXf>& q, const std::vector<Eigen::MatrixXf>& hit,
+                     uint32_t tempo_frames) {
   if (q.size() != hit.size() || q.empty()) return kNoAlignment;
   float total = 0;
   for (size_t k = 0; k < q.size(); ++k) {
@@ -68,7 +75,7 @@ float NormalisedCost(const std::vector<Eigen::MatrixXf>& q, const std::vector<Ei
     total += DtwDistance(q[k], hit[k]) / static_cast<float>(q[k].rows() + hit[k].rows());
   }
   if (!std::isfinite(total)) return kNoAlignment;
-  return total + TempoCost(static_cast<uint32_t>(q[0].rows()), static_cast<uint32_t>(hit[0].rows()));
+  return total + TempoCost(static_cast<uint32_t>(q[0].rows()), tempo_frames);
 }
 
 // The frames of a hit to compare, in coarse frames: KMP's range, widened
@@ -123,7 +130,7 @@ float StretchCost(const std::vector<Eigen::MatrixXf>& query, const std::vector<E
   std::vector<Eigen::MatrixXf> q, w;
   for (const auto& m : query) q.push_back(Normalise(m));
   for (const auto& m : hit) w.push_back(Normalise(m));
-  return NormalisedCost(q, w);
+  return NormalisedCost(q, w, w.empty() ? 0 : static_cast<uint32_t>(w[0].rows()));
 }
 
 std::vector<Node> RerankAspects(Node node) {
@@ -152,10 +159,14 @@ Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& coars
     h.score = 0;
     if (f.frames == 0) continue;
     uint32_t b = 0, e = f.frames;
-    if (f.frames > kWholeHitRatio * query_frames) Window(f, h, query_frames, &b, &e);
+    const bool windowed = f.frames > kWholeHitRatio * query_frames;
+    if (windowed) Window(f, h, query_frames, &b, &e);
     std::vector<Eigen::MatrixXf> w;
     for (Node a : aspects) w.push_back(Normalise(f.Node(a).middleRows(b, e - b)));
-    h.dtw_cost = NormalisedCost(q, w);
+    // A hit compared on a window pays at least the tempo term of the longest
+    // hit compared whole: crossing kWholeHitRatio never makes a hit cheaper.
+    const uint32_t tempo_frames = windowed ? std::max(e - b, kWholeHitRatio * query_frames) : e - b;
+    h.dtw_cost = NormalisedCost(q, w, tempo_frames);
     if (travel) h.dtw_cost += TravelCost(query_travel, TravelOf(f, b, e));
     if (std::isfinite(h.dtw_cost)) h.score = 1.0f / (1.0f + h.dtw_cost);
     h.begin = f.SourceFrame(b);

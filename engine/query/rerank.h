@@ -42,7 +42,10 @@
 // whole-body mAP from 0.789 to 0.807 and cross-style from 0.806 to 0.832; on
 // synthetic captures, whose lengths (4-10 s) do not depend on their action,
 // it is noise: 700 captures (indexed with --exact-limit 1024) unchanged
-// (0.890), the demo's 64 0.838 -> 0.830.
+// (0.890), the demo's 64 0.838 -> 0.830. A hit more than kWholeHitRatio (4)
+// times the query's length is compared on a window of about the query's
+// length, and pays at least the tempo term of a hit 4x the query's length,
+// so that being longer never makes a hit cheaper (rerank.cc).
 //
 // Travel. Normalising the torso aspect also removes the mean of its root
 // travel, and with it what a walk backwards, sideways or turning does

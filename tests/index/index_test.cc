@@ -419,6 +419,39 @@ TEST(Query, FindsItselfAndItsClassAndPartsFindTheirAction) {
   }
 }
 
+// A hit more than 4x the query's length is compared on a window as long as
+// the query, but pays the tempo term of a hit 4x the query's length
+// (rerank.cc): being longer never makes a hit cheaper. Half a second of a
+// 3-5 s capture finds every capture, its own too, at that cost or more.
+TEST(Query, AHitComparedOnAWindowPaysTheTempoOfTheLongestComparedWhole) {
+  TempDir dir;
+  auto db = Open(dir.path() / "db");
+  IngestRange(*db, 0, 6);
+  IndexBuildReport report;
+  ASSERT_TRUE(db->BuildIndex({}, &report).ok());
+  std::vector<SequenceInfo> list;
+  ASSERT_TRUE(db->List(&list).ok());
+  ASSERT_EQ(list.size(), 6u);
+  QueryOptions q;
+  q.top_k = 6;
+  q.exclude_self = false;
+  std::vector<QueryHit> hits;
+  QueryStats stats;
+  const uint32_t source_frames = 15, coarse_frames = 5;  // 0.5 s at 30 fps
+  ASSERT_NEAR(list[0].fps(), 30.0, 1e-6);
+  ASSERT_TRUE(db->QueryStored(list[0].id, 0, source_frames, q, &hits, &stats).ok());
+  ASSERT_FALSE(hits.empty());
+  bool found_self = false;
+  for (const QueryHit& h : hits) {
+    SequenceInfo info;
+    ASSERT_TRUE(db->Find(std::to_string(h.id), &info).ok());
+    ASSERT_GT(info.frame_count, 4 * source_frames);
+    EXPECT_GE(h.dtw_cost, query::TempoCost(coarse_frames, 4 * coarse_frames) - 1e-6f) << info.name;
+    found_self |= h.id == list[0].id;
+  }
+  EXPECT_TRUE(found_self);
+}
+
 // Found by fuzz/query_fuzz: a node byte past the last node indexed the
 // query's node arrays out of bounds; it must be refused like any bad option.
 TEST(Query, RefusesOutOfRangeOptions) {
