@@ -9,5 +9,6 @@ motiondb_stage(motiondb_query
     dtw.cc
     rerank.cc
     travel.cc
+    movement_shares.cc
     query_engine.cc
   DEPS motiondb_index motiondb_store motiondb_core Eigen3::Eigen)

@@ -5,6 +5,7 @@
 
 #include "engine/index/index_store.h"
 #include "engine/query/dtw.h"
+#include "engine/query/movement_shares.h"
 #include "engine/query/travel.h"
 
 namespace motiondb::query {
@@ -150,6 +151,7 @@ Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& coars
   // Travel belongs to the whole body (travel.h): a part query leaves it out.
   const bool travel = node == Node::kBody;
   const TravelSignature query_travel = TravelOf(coarse_query, 0, query_frames);
+  const Eigen::VectorXf query_shares = MovementShares(coarse_query, node, 0, query_frames);
 
   for (size_t i = 0; i < pool; ++i) {
     QueryHit& h = (*hits)[i];
@@ -167,6 +169,7 @@ Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& coars
     // hit compared whole: crossing kWholeHitRatio never makes a hit cheaper.
     const uint32_t tempo_frames = windowed ? std::max(e - b, kWholeHitRatio * query_frames) : e - b;
     h.dtw_cost = NormalisedCost(q, w, tempo_frames);
+    h.dtw_cost += SharesCost(query_shares, MovementShares(f, node, b, e));
     if (travel) h.dtw_cost += TravelCost(query_travel, TravelOf(f, b, e));
     if (std::isfinite(h.dtw_cost)) h.score = 1.0f / (1.0f + h.dtw_cost);
     h.begin = f.SourceFrame(b);

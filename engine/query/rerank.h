@@ -14,8 +14,8 @@
 // body node's features) and where the body goes (the torso leaf, which carries
 // root travel: speed, turning, height). A part query compares its node. The
 // hits are sorted by StretchCost: the sum of the aspects' costs per aligned
-// frame pair, plus a tempo term (below); a whole-body query adds the travel
-// term (below).
+// frame pair, plus a tempo term and a movement-shares term (below); a
+// whole-body query adds the travel term (below).
 // Hits past the pool keep their KMP order after the re-ranked ones.
 //
 // Normalised aspects. Each stretch (the query's, a hit's) is compared as its
@@ -59,6 +59,15 @@
 // (walking backwards and sideways, running, dashing; not used to build any
 // of the rest) 0.482 -> 0.624. A part query's node does not carry the body's travel and leaves it
 // out.
+//
+// Movement shares. One RMS per aspect and DTW's frame-by-frame sum leave
+// which parts carry the movement thinly weighed: a wave of one hand against
+// a wave of both differs by the other arm's share of each frame. The cost
+// adds SharesCost (movement_shares.h) of the two stretches' MovementShares
+// over the query node's leaves (0 for a leaf). On bandai dataset-2
+// whole-body mAP 0.887 -> 0.906 (raise-up-both-hands 0.802 -> 0.842,
+// wave-both-hands 0.815 -> 0.884), cross-style 0.916 -> 0.924; dataset-1
+// 0.626 -> 0.647; the left-arm part query 0.819 either way.
 //
 // Errors: those of reading a hit's index record (Corruption, I/O), and
 // NotSupported for an index written before records held coarse features;

@@ -81,5 +81,50 @@ TEST(BandaiRetrieval, ReRankedBeatsBruteForceDtwAcrossStyles) {
   for (const char* c : kContents) EXPECT_GE(ours.classes[c].map, 0.75) << c;
 }
 
+// The whole of dataset-2 (10 contents x 7 styles x 3 takes), indexed with the
+// defaults: the figures the README reports, and the paper's precision of
+// 87-93 % (its Table 2). Measured when written: P@1 1.000, P@10 0.956,
+// R-precision 0.838, mAP 0.906; cross-style P@10 0.970, mAP 0.924. Before
+// the travel and movement-share terms (engine/query/travel.h,
+// movement_shares.h) P@10 0.885 and mAP 0.807, cross-style mAP 0.832. The
+// bounds sit halfway, so they catch a regression to that, not noise.
+TEST(BandaiRetrieval, WholeDataset2AcrossStyles) {
+  MOTIONDB_REQUIRE_DATA();
+  const std::filesystem::path bandai = testing::DataDir() / "bandai";
+  ingest::LabelTable labels;
+  ASSERT_TRUE(ingest::ReadLabels(bandai / "labels.tsv", &labels).ok());
+  testing::TempDir dir;
+  std::unique_ptr<Database> db;
+  ASSERT_TRUE(Database::Open(dir.path() / "db", {.create_if_missing = true}, &db).ok());
+  int stored = 0;
+  for (const auto& path : testing::FilesUnder(bandai / "dataset-2", {".bvh"})) {
+    Motion m;
+    const Status read = io::ImportFile(path, {}, &m);
+    ASSERT_TRUE(read.ok()) << read.ToString();
+    IngestOptions o;
+    o.name = "dataset-2/" + path.filename().string();
+    IngestResult r;
+    ASSERT_TRUE(db->Ingest(m, o, &r).ok());
+    ++stored;
+  }
+  ASSERT_EQ(stored, 210);
+  IndexBuildReport built;
+  ASSERT_TRUE(db->BuildIndex({}, &built).ok());
+
+  EvalOptions options;
+  EvalReport all;
+  ASSERT_TRUE(Evaluate(*db, labels, options, &all).ok());
+  ASSERT_EQ(all.overall.queries, 210u);
+  EXPECT_GE(all.overall.p_at_10, 0.92);
+  EXPECT_GE(all.overall.map, 0.855);
+  for (const auto& [content, m] : all.classes) EXPECT_GE(m.map, 0.75) << content;
+
+  options.exclude_column = "style";
+  EvalReport cross;
+  ASSERT_TRUE(Evaluate(*db, labels, options, &cross).ok());
+  EXPECT_GE(cross.overall.p_at_10, 0.93);
+  EXPECT_GE(cross.overall.map, 0.878);
+}
+
 }  // namespace
 }  // namespace motiondb::eval
