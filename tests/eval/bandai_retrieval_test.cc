@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "engine/eval/dtw_baseline.h"
@@ -35,32 +36,39 @@ bool InSlice(const std::string& file_name) {
   return false;
 }
 
-TEST(BandaiRetrieval, ReRankedBeatsBruteForceDtwAcrossStyles) {
-  MOTIONDB_REQUIRE_DATA();
-  const std::filesystem::path bandai = testing::DataDir() / "bandai";
-  ingest::LabelTable labels;
-  ASSERT_TRUE(ingest::ReadLabels(bandai / "labels.tsv", &labels).ok());
-
-  testing::TempDir dir;
-  std::unique_ptr<Database> db;
-  ASSERT_TRUE(Database::Open(dir.path() / "db", {.create_if_missing = true}, &db).ok());
+// Ingests the dataset-2 takes that `keep` accepts (by file name) into a new
+// database at `dir`, named as labels.tsv names them, and builds the index.
+// Returns the number stored (0 and a test failure on any error).
+int IngestAndIndex(const std::filesystem::path& dir, const std::function<bool(const std::string&)>& keep,
+                   std::unique_ptr<Database>* db) {
+  if (!Database::Open(dir / "db", {.create_if_missing = true}, db).ok()) return 0;
   int stored = 0;
-  for (const auto& path : testing::FilesUnder(bandai / "dataset-2", {".bvh"})) {
-    if (!InSlice(path.filename().string())) continue;
+  for (const auto& path : testing::FilesUnder(testing::DataDir() / "bandai" / "dataset-2", {".bvh"})) {
+    if (!keep(path.filename().string())) continue;
     Motion m;
-    const Status read = io::ImportFile(path, {}, &m);
-    ASSERT_TRUE(read.ok()) << read.ToString();
+    Status s = io::ImportFile(path, {}, &m);
     IngestOptions o;
-    o.name = "dataset-2/" + path.filename().string();  // as labels.tsv names it
+    o.name = "dataset-2/" + path.filename().string();
     IngestResult r;
-    const Status s = db->Ingest(m, o, &r);
-    ASSERT_TRUE(s.ok()) << s.ToString();
+    if (s.ok()) s = (*db)->Ingest(m, o, &r);
+    EXPECT_TRUE(s.ok()) << path << ": " << s.ToString();
+    if (!s.ok()) return 0;
     ++stored;
   }
-  // 3 contents x 7 styles x 3 takes.
-  ASSERT_EQ(stored, 63);
   IndexBuildReport built;
-  ASSERT_TRUE(db->BuildIndex({}, &built).ok());
+  const Status s = (*db)->BuildIndex({}, &built);
+  EXPECT_TRUE(s.ok()) << s.ToString();
+  return s.ok() ? stored : 0;
+}
+
+TEST(BandaiRetrieval, ReRankedBeatsBruteForceDtwAcrossStyles) {
+  MOTIONDB_REQUIRE_DATA();
+  ingest::LabelTable labels;
+  ASSERT_TRUE(ingest::ReadLabels(testing::DataDir() / "bandai" / "labels.tsv", &labels).ok());
+  testing::TempDir dir;
+  std::unique_ptr<Database> db;
+  // 3 contents x 7 styles x 3 takes.
+  ASSERT_EQ(IngestAndIndex(dir.path(), InSlice, &db), 63);
 
   EvalOptions options;
   options.query.rerank = true;
@@ -90,26 +98,11 @@ TEST(BandaiRetrieval, ReRankedBeatsBruteForceDtwAcrossStyles) {
 // bounds sit halfway, so they catch a regression to that, not noise.
 TEST(BandaiRetrieval, WholeDataset2AcrossStyles) {
   MOTIONDB_REQUIRE_DATA();
-  const std::filesystem::path bandai = testing::DataDir() / "bandai";
   ingest::LabelTable labels;
-  ASSERT_TRUE(ingest::ReadLabels(bandai / "labels.tsv", &labels).ok());
+  ASSERT_TRUE(ingest::ReadLabels(testing::DataDir() / "bandai" / "labels.tsv", &labels).ok());
   testing::TempDir dir;
   std::unique_ptr<Database> db;
-  ASSERT_TRUE(Database::Open(dir.path() / "db", {.create_if_missing = true}, &db).ok());
-  int stored = 0;
-  for (const auto& path : testing::FilesUnder(bandai / "dataset-2", {".bvh"})) {
-    Motion m;
-    const Status read = io::ImportFile(path, {}, &m);
-    ASSERT_TRUE(read.ok()) << read.ToString();
-    IngestOptions o;
-    o.name = "dataset-2/" + path.filename().string();
-    IngestResult r;
-    ASSERT_TRUE(db->Ingest(m, o, &r).ok());
-    ++stored;
-  }
-  ASSERT_EQ(stored, 210);
-  IndexBuildReport built;
-  ASSERT_TRUE(db->BuildIndex({}, &built).ok());
+  ASSERT_EQ(IngestAndIndex(dir.path(), [](const std::string&) { return true; }, &db), 210);
 
   EvalOptions options;
   EvalReport all;
