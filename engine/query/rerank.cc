@@ -31,7 +31,7 @@ namespace {
 // length (RerankHits), so a hit just past the boundary does not undercut
 // one just short of it: that took bandai dataset-2's mAP from 0.878 to
 // 0.887 (cross-style 0.905 to 0.916) and the 1.5 s stretches from P@10
-// 0.983 to 0.985; the demo's 64 and 700 synthetic captures did not change.
+// 0.983 to 0.986; the demo's 64 and 700 synthetic captures did not change.
 constexpr uint32_t kWholeHitRatio = 4;
 
 // The stretch's mean frame is subtracted and what is left divided by its RMS
@@ -150,7 +150,7 @@ Status RerankHits(const store::Txn& txn, const features::SequenceFeatures& coars
   const uint32_t query_frames = coarse_query.frames;
   // Travel belongs to the whole body (travel.h): a part query leaves it out.
   const bool travel = node == Node::kBody;
-  const TravelSignature query_travel = TravelOf(coarse_query, 0, query_frames);
+  const TravelSignature query_travel = travel ? TravelOf(coarse_query, 0, query_frames) : TravelSignature{};
   const Eigen::VectorXf query_shares = MovementShares(coarse_query, node, 0, query_frames);
 
   for (size_t i = 0; i < pool; ++i) {
