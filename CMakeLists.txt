@@ -17,6 +17,7 @@ endif()
 option(MOTIONDB_SANITIZE "Build everything with ASan + UBSan" OFF)
 option(MOTIONDB_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 option(MOTIONDB_TESTS "Build the tests" ON)
+option(MOTIONDB_BENCH "Build the benchmarks in tools/bench (not run by ctest)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(MOTIONDB_SANITIZE)

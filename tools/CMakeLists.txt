@@ -1,4 +1,7 @@
 foreach(tool synth motiondb bench)
+  if(tool STREQUAL "bench" AND NOT MOTIONDB_BENCH)
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
     add_subdirectory(${tool})
   endif()

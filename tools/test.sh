@@ -10,7 +10,10 @@ cmake --build build -j "$JOBS"
 ctest --test-dir build --output-on-failure -j "$JOBS"
 
 if [ "${1:-}" != "--no-sanitizers" ]; then
-  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DMOTIONDB_SANITIZE=ON >/dev/null
+  # The benchmarks are not tests and already compiled warning-free above: the
+  # sanitizer tree skips them (a minute of its build).
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DMOTIONDB_SANITIZE=ON \
+    -DMOTIONDB_BENCH=OFF >/dev/null
   cmake --build build-asan -j "$JOBS"
   # The crash harness's 12 kills ran in the Release suite above; under the
   # sanitizers each kill cycle costs ~20 s (an indexing ingest and the index

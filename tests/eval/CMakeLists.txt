@@ -1,8 +1,8 @@
 # The evaluation's shared metric path and the brute-force DTW baseline, on
 # motions built in code (tests/features/humanoid_rig) and synthetic datasets.
 motiondb_test(eval_test
-  SOURCES dtw_baseline_test.cc evaluate_test.cc ../features/humanoid_rig.cc
-  DEPS motiondb_eval motiondb_synth)
+  SOURCES dtw_baseline_test.cc evaluate_test.cc
+  DEPS motiondb_eval motiondb_synth motiondb_test_rig)
 
 # Real captures (../shared/data/bandai): re-ranked retrieval against the DTW
 # baseline on a slice of dataset-2. A measurement of quality, so Release only:
