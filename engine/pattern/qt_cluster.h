@@ -23,8 +23,10 @@
 //
 // Cost: about (points in a dense region)^2 greedy steps per region, each
 // linear in the alive list, so near-cliques (a region slightly wider than the
-// diameter, where every seed grows almost the whole region) stay superlinear;
-// measured figures are in tools/bench/qt_bench.cc's table and the README.
+// diameter, where every seed grows almost the whole region) stay superlinear:
+// there a losing seed's bound stays above the winner until ~98 % of its
+// growth, so a region of n points costs ~n^3 / 4 key updates
+// (tools/qt_crowding.py measures it). Figures: qt_bench's table, the README.
 //
 // Each cluster's representative is its medoid in the minimax sense: the member
 // whose largest distance to the other members is smallest (ties: lowest index),
