@@ -1,6 +1,7 @@
 // Database::BuildIndex, IndexStat, Segments: the index through the public API.
 #include "engine/db/database_impl.h"
 #include "engine/index/builder.h"
+#include "engine/features/features.h"
 #include "engine/index/index_store.h"
 #include "engine/store/catalog.h"
 #include "format/keys.h"
@@ -29,6 +30,7 @@ Status Database::BuildIndex(const std::function<void(size_t, size_t, const char*
     params = index::WithPatternAngle(params, options.pattern_angle_degrees);
   }
   if (options.qt_exact_limit != 0) params.qt_exact_limit = options.qt_exact_limit;
+  params.features_version = features::kFeaturesVersion;  // a build computes every feature anew
   Status s = index::BuildIndex(*impl_->env, params, progress, report);
   {
     std::lock_guard<std::mutex> lock(impl_->writer_mutex);

@@ -70,6 +70,7 @@ Status IndexInTxn(Database::Impl& impl, store::WriteTxn& txn, uint64_t id, const
   bool exists = false;
   MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(txn, &meta, &exists));
   if (!exists) return Status::OK();
+  MOTIONDB_RETURN_IF_ERROR(index::CheckFeaturesVersion(meta.params));
   if (!*analysed || index::ParamsToTags(meta.params) != index::ParamsToTags(analysed_with)) {
     MOTIONDB_RETURN_IF_ERROR(index::AnalyzeMotion(motion, map, meta.params, index::AllNodes(), analysis));
     *analysed = true;

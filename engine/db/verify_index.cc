@@ -31,6 +31,7 @@ Status VerifyIndex(const store::Txn& txn, const std::map<uint64_t, uint32_t>& se
     return Status::OK();
   }
   ++*records;
+  if (Status v = index::CheckFeaturesVersion(meta.params); !v.ok()) problem(v.message());
   for (int n = 0; n < kNodeCount; ++n) {
     pattern::PatternLibrary lib(1);
     Status ls = index::LoadLibrary(txn, static_cast<Node>(n), meta, &lib);

@@ -83,6 +83,16 @@
 namespace motiondb::features {
 
 inline constexpr double kAnalysisFps = 30.0;
+
+// The version of the feature definition, recorded with an index: features of
+// another version are not comparable with this motiondb's, so an index built
+// from them must be rebuilt (index/params.h). Bump it with every change that
+// alters a feature value.
+//   1: the first definition.
+//   2: the travel heading's first and last half stride follow the trend of the
+//      nearest whole strides instead of reflecting the end samples, so a
+//      capture that starts or ends mid-stride no longer reads as turning.
+inline constexpr uint32_t kFeaturesVersion = 2;
 // The time unit of the root-travel terms: one step of a natural walk (cadence
 // ~110-120 steps/min), so a walk's speed reads as its step length in leg
 // lengths (~0.8-1), and a 90-degree turn over two steps reads ~0.8.

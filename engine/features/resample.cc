@@ -73,12 +73,25 @@ Eigen::VectorXd MovingAverage(const Eigen::VectorXd& x, int half) {
   const Eigen::Index n = x.size();
   Eigen::VectorXd out = Eigen::VectorXd::Zero(n);
   if (n == 0) return out;
-  const RowMatrix column = x;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    for (Eigen::Index i = k - half; i <= k + half; ++i)
-      AddExtendedRow(column, i, 1.0, out.segment<1>(k));
-    out[k] /= static_cast<double>(2 * half + 1);
-  }
+  // At least two whole windows, so that the ends have a slope to follow.
+  const Eigen::Index h = std::min<Eigen::Index>(std::max(half, 0), std::max<Eigen::Index>(n - 2, 0) / 2);
+  const Eigen::Index width = 2 * h + 1;
+  Eigen::VectorXd prefix(n + 1);  // prefix[i]: the sum of x[0, i)
+  prefix[0] = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + x[i];
+  const auto centred = [&](Eigen::Index k) {
+    return (prefix[k + h + 1] - prefix[k - h]) / static_cast<double>(width);
+  };
+  const Eigen::Index first = h, last = n - 1 - h;  // the centres of whole windows
+  for (Eigen::Index k = first; k <= last; ++k) out[k] = centred(k);
+  // The ends follow the line through two whole windows' averages, `span` apart:
+  // disjoint windows when the series holds two, so neither carries the
+  // oscillation the window cancels.
+  const Eigen::Index span = std::min(width, last - first);
+  const double start_slope = span > 0 ? (centred(first + span) - centred(first)) / span : 0.0;
+  const double end_slope = span > 0 ? (centred(last) - centred(last - span)) / span : 0.0;
+  for (Eigen::Index k = 0; k < first; ++k) out[k] = out[first] + (k - first) * start_slope;
+  for (Eigen::Index k = last + 1; k < n; ++k) out[k] = out[last] + (k - last) * end_slope;
   return out;
 }
 

@@ -39,8 +39,15 @@ uint32_t NearestSourceFrame(uint32_t k, uint32_t source_frames, double source_fp
 RowMatrix ResampleRows(const RowMatrix& source, double source_fps, double analysis_fps,
                        uint32_t frames);
 
-// Centred moving average of `x` over 2 * half + 1 samples, extended past the
-// ends by point reflection like ResampleRows (a linear trend passes unchanged).
+// Centred moving average of `x` over 2 * half + 1 samples (fewer when x is
+// shorter: the longest with two whole positions). Within `half` samples of an
+// end, where the window would leave the series, the average continues along
+// the line through the nearest whole windows' averages (one window apart when
+// the series holds two): a linear trend passes unchanged, and an oscillation
+// of the window's period, the reason to average, stays out of the ends. A
+// point reflection at the ends (ResampleRows') would not do here: the
+// average at an end sample would be that sample, oscillation and all — a
+// capture that starts mid-stride read as turning.
 Eigen::VectorXd MovingAverage(const Eigen::VectorXd& x, int half);
 
 }  // namespace motiondb::features

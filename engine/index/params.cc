@@ -4,6 +4,7 @@
 #include <string>
 
 #include "engine/features/features.h"
+#include "engine/index/index_records.h"
 #include "engine/pattern/pattern_library.h"
 #include "engine/pattern/threshold.h"
 
@@ -23,6 +24,7 @@ IndexParams DefaultIndexParams() {
   IndexParams p;
   p.segment.fps = features::kAnalysisFps;
   p.qt_exact_limit = kDefaultQtExactLimit;
+  p.features_version = features::kFeaturesVersion;
   // Every node's per-frame feature has unit scale: each leaf's terms are unit
   // vectors weighted 1/sqrt(terms) and an inner node divides its leaves by
   // sqrt(leaves) (features.h). So one chord serves all nodes: the threshold of
@@ -55,7 +57,8 @@ Tags ParamsToTags(const IndexParams& p) {
             {"segment.max_clip_seconds", Num(p.segment.max_clip_seconds)},
             {"segment.landmark_threshold", Num(p.segment.landmark_threshold)},
             {"segment.landmarks", Num(p.segment.landmarks)},
-            {"qt.exact_limit", Num(p.qt_exact_limit)}};
+            {"qt.exact_limit", Num(p.qt_exact_limit)},
+            {"features.version", Num(p.features_version)}};
   for (int n = 0; n < kNodeCount; ++n) {
     const std::string node(NodeName(static_cast<Node>(n)));
     t.emplace_back("qt.max_diameter." + node, Num(p.max_diameter[n]));
@@ -68,6 +71,7 @@ Tags ParamsToTags(const IndexParams& p) {
 Status ParamsFromTags(const Tags& tags, IndexParams* out) {
   IndexParams p = DefaultIndexParams();
   p.qt_exact_limit = kUnrecordedQtExactLimit;  // unless the tags say otherwise
+  p.features_version = kUnrecordedFeaturesVersion;
   for (const auto& [key, text] : tags) {
     double v = 0;
     if (!ParseNum(text, &v)) return Status::Corruption("index parameter " + key + " = '" + text + "'");
@@ -83,6 +87,11 @@ Status ParamsFromTags(const Tags& tags, IndexParams* out) {
         return Status::Corruption("index parameter qt.exact_limit = '" + text + "'");
       p.qt_exact_limit = static_cast<uint32_t>(v);
     }
+    else if (key == "features.version") {
+      if (!(v >= 1 && v <= 4294967295.0 && v == static_cast<uint32_t>(v)))
+        return Status::Corruption("index parameter features.version = '" + text + "'");
+      p.features_version = static_cast<uint32_t>(v);
+    }
     else {
       bool known = false;
       for (int n = 0; n < kNodeCount && !known; ++n) {
@@ -97,6 +106,13 @@ Status ParamsFromTags(const Tags& tags, IndexParams* out) {
   MOTIONDB_RETURN_IF_ERROR(segment::ValidateOptions(p.segment));
   *out = p;
   return Status::OK();
+}
+
+Status CheckFeaturesVersion(const IndexParams& params) {
+  if (params.features_version == features::kFeaturesVersion) return Status::OK();
+  return Status::NotSupported("the index was computed from features of version " +
+                              std::to_string(params.features_version) + ", this motiondb computes version " +
+                              std::to_string(features::kFeaturesVersion) + "; " + std::string(kRebuildIndex));
 }
 
 }  // namespace motiondb::index

@@ -22,6 +22,9 @@ struct IndexParams {
   // segments join patterns as at ingest or are clustered in further rounds
   // (builder.h). See kDefaultQtExactLimit.
   uint32_t qt_exact_limit = 0;
+  // The feature definition the index was computed from (features.h's
+  // kFeaturesVersion when built by this motiondb).
+  uint32_t features_version = 0;
 };
 
 // Exact QT's cost grows faster than linearly in a node's segment count, and
@@ -53,6 +56,14 @@ inline constexpr uint32_t kDefaultQtExactLimit = 2048;
 // The limit of an index whose metadata has no qt.exact_limit (written before
 // the key existed): FORMAT.md fixes it at the default of that time.
 inline constexpr uint32_t kUnrecordedQtExactLimit = 8192;
+// The feature version of an index whose metadata has none (written before the
+// key existed).
+inline constexpr uint32_t kUnrecordedFeaturesVersion = 1;
+
+// NotSupported, asking for a rebuild, unless the index was computed from this
+// motiondb's features: comparing stored patterns and features with features of
+// another definition would rank by the difference between the definitions.
+Status CheckFeaturesVersion(const IndexParams& params);
 
 // The defaults (see params.cc for how each was chosen).
 IndexParams DefaultIndexParams();

@@ -191,6 +191,7 @@ Status RunQuery(const store::Txn& txn, index::LibraryCache& libraries, const Que
   bool exists = false;
   MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(txn, &meta, &exists));
   if (!exists) return Status::NotFound("the database has no index (run `motiondb index build`)");
+  MOTIONDB_RETURN_IF_ERROR(index::CheckFeaturesVersion(meta.params));
   const Node node = options.node;
   const int qn = static_cast<int>(node);
   const index::NodeMask mask = NeededNodes(node);

@@ -42,7 +42,9 @@
 // -11..-36 (actors turn their hips toward where they go).
 //
 // Turn: the mean turn rate, radians per step (features.h). Bandai dataset-2:
-// walks within +-0.03, walks turning left +0.11..+0.27, right -0.10..-0.24.
+// walks within +-0.012, walks turning left +0.11..+0.34, right -0.10..-0.35
+// (features version 2; before it, a take's first and last half stride read
+// its hips' swing as turning: walks within +-0.03, CMU's 02_01 walk +0.14).
 //
 // Weights in [0, 1]: gait and direction are only read when the body travels,
 // so a wave, a kick or a squat (whose pelvis and legs move too) is not given a

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "engine/features/resample.h"
 #include "humanoid_rig.h"
 
 namespace motiondb::features {
@@ -228,6 +229,38 @@ TEST(FeaturesTest, RootTravelSigns) {
   EXPECT_NEAR(mean_col(left, kTorsoTurnCol), 0.8 * kStepSeconds, 0.01);
   EXPECT_NEAR(mean_col(right, kTorsoTurnCol), -0.8 * kStepSeconds, 0.01);
   EXPECT_GT(mean_col(left, kTorsoVelocityCol), 0.5);
+}
+
+TEST(FeaturesTest, ACaptureThatStartsMidStrideDoesNotReadAsTurning) {
+  // Trimmed captures (CMU's among them) start and end mid-walk. Here both ends
+  // fall at the hips' largest yaw swing (+-6 degrees, once per stride): the
+  // stride-averaged heading must not carry that swing into the ends' turn
+  // rate. It read -0.1 rad/step there when the average reflected the ends.
+  const Humanoid rig = MakeHumanoid(RigStyle::kTPose);
+  const float w = TermWeight(Node::kTorso);
+  for (double turn_rate : {0.0, 0.8}) {
+    const SequenceFeatures f = Compute(rig, MakeMotion(rig, 30, 2.5, [&](double t) {
+      return WalkPose(t + 0.25, 120, turn_rate, 1.0);
+    }));
+    const Eigen::MatrixXf& torso = f.Leaf(Node::kTorso);
+    for (Eigen::Index k = 0; k < torso.rows(); ++k)
+      ASSERT_NEAR(torso(k, kTorsoTurnCol) / w, turn_rate * kStepSeconds, 0.02) << turn_rate << " " << k;
+  }
+}
+
+TEST(FeaturesTest, MovingAverageKeepsTrendsAndCancelsItsPeriodToTheEnds) {
+  const int half = 15;
+  Eigen::VectorXd line(100), wave(100);
+  for (int i = 0; i < 100; ++i) {
+    line[i] = 0.3 * i - 2.0;
+    wave[i] = line[i] + std::sin(2 * kPi * (i + 7) / (2 * half + 1));  // one period per window
+  }
+  EXPECT_LT((MovingAverage(line, half) - line).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((MovingAverage(wave, half) - line).cwiseAbs().maxCoeff(), 1e-9);
+  // Shorter than a window: the longest window that fits twice; a line stays exact.
+  EXPECT_LT((MovingAverage(line.head(9), half) - line.head(9)).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_EQ(MovingAverage(line.head(1), half)[0], line[0]);
+  EXPECT_EQ(MovingAverage(Eigen::VectorXd(), half).size(), 0);
 }
 
 TEST(FeaturesTest, RefusesBadInput) {

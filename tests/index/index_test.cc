@@ -328,6 +328,49 @@ TEST(Index, AnIndexWithoutCoarseFeaturesAsksForARebuild) {
   EXPECT_EQ(hits[0].id, 1u);
 }
 
+TEST(Index, AnIndexFromAnotherFeatureDefinitionAsksForARebuild) {
+  // An index computed before the last change to the features: comparing its
+  // patterns with features computed now would be stale, so queries and
+  // indexing ingests refuse (changing nothing) until `index build`.
+  TempDir dir;
+  const auto path = dir.path() / "db";
+  MakeIndexedDatabase(path, 4);
+  Tamper(path, [](store::WriteTxn& txn) {
+    index::IndexMeta meta;
+    bool exists = false;
+    MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(txn, &meta, &exists));
+    meta.params.features_version = 1;
+    return txn.Put(store::Table::kMeta, format::kIndexMetaKey, index::EncodeIndexMeta(meta));
+  });
+  const std::vector<std::string> problems = VerifyProblems(path);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("features of version 1"), std::string::npos) << problems[0];
+
+  auto db = Open(path);
+  QueryOptions q;
+  std::vector<QueryHit> hits;
+  Status s = db->QueryStored(1, 0, UINT32_MAX, q, &hits);
+  EXPECT_TRUE(s.IsNotSupported()) << s.ToString();
+  EXPECT_NE(s.message().find("motiondb index build"), std::string::npos) << s.message();
+  const synth::SynthSequence extra = synth::Generate(4, Small());
+  IngestOptions io;
+  io.name = extra.name;
+  IngestResult r;
+  s = db->Ingest(extra.motion, io, &r);
+  EXPECT_TRUE(s.IsNotSupported()) << s.ToString();
+  std::vector<SequenceInfo> list;
+  ASSERT_TRUE(db->List(&list).ok());
+  EXPECT_EQ(list.size(), 4u);
+
+  IndexBuildReport report;
+  ASSERT_TRUE(db->BuildIndex({}, &report).ok());
+  ExpectVerifies(*db);
+  ASSERT_TRUE(db->Ingest(extra.motion, io, &r).ok());
+  ASSERT_TRUE(db->QueryStored(1, 0, UINT32_MAX, q, &hits).ok());
+  ASSERT_FALSE(hits.empty());
+  EXPECT_EQ(hits[0].id, 1u);
+}
+
 TEST(Index, VerifyCatchesCoarseFeaturesOfAnotherLength) {
   const std::vector<std::string> problems = ProblemsAfter([](store::WriteTxn& txn) {
     return EditSequenceIndexes(txn, [](index::SequenceIndex* si) {

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 
+#include "engine/features/features.h"
+
 namespace motiondb::index {
 namespace {
 
@@ -33,6 +35,18 @@ TEST(IndexParams, RoundTripThroughTags) {
   EXPECT_EQ(back.join_distance, p.join_distance);
   EXPECT_EQ(back.segment.neighbors, p.segment.neighbors);
   EXPECT_EQ(ParamsToTags(back), ParamsToTags(p));
+  EXPECT_EQ(back.features_version, features::kFeaturesVersion);
+}
+
+TEST(IndexParams, AnIndexWithoutAFeaturesVersionIsOfTheFirstAndAsksForARebuild) {
+  IndexParams back;
+  ASSERT_TRUE(ParamsFromTags(Without(ParamsToTags(DefaultIndexParams()), "features.version"), &back).ok());
+  EXPECT_EQ(back.features_version, 1u);
+  const Status s = CheckFeaturesVersion(back);
+  EXPECT_TRUE(s.IsNotSupported()) << s.ToString();
+  EXPECT_NE(s.message().find("version 1, this motiondb computes version"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("motiondb index build"), std::string::npos) << s.message();
+  EXPECT_TRUE(CheckFeaturesVersion(DefaultIndexParams()).ok());
 }
 
 TEST(IndexParams, NewBuildsRecordTheDefaultLimit) {
@@ -53,6 +67,7 @@ TEST(IndexParams, BadValuesAndUnknownKeysAreRefused) {
   IndexParams out;
   for (const char* bad : {"0", "-3", "1.5", "x", "4294967296"}) {
     EXPECT_TRUE(ParamsFromTags(With(tags, "qt.exact_limit", bad), &out).IsCorruption()) << bad;
+    EXPECT_TRUE(ParamsFromTags(With(tags, "features.version", bad), &out).IsCorruption()) << bad;
   }
   Tags unknown = tags;
   unknown.emplace_back("qt.future_knob", "1");
