@@ -1,7 +1,7 @@
 // Database::BuildIndex, IndexStat, Segments: the index through the public API.
 #include "engine/db/database_impl.h"
-#include "engine/index/builder.h"
 #include "engine/features/features.h"
+#include "engine/index/builder.h"
 #include "engine/index/index_store.h"
 #include "engine/store/catalog.h"
 #include "format/keys.h"

@@ -108,7 +108,8 @@ Status Database::Ingest(const Motion& motion, const IngestOptions& options, Inge
   bool indexed = false, analysed = false;
   index::SequenceAnalysis analysis;
   MOTIONDB_RETURN_IF_ERROR(PeekIndex(*impl_->env, &index_meta, &indexed));
-  if (indexed) {
+  // An index of other features refuses in IndexInTxn: no analysis for it.
+  if (indexed && index::CheckFeaturesVersion(index_meta.params).ok()) {
     MOTIONDB_RETURN_IF_ERROR(
         index::AnalyzeMotion(motion, map, index_meta.params, index::AllNodes(), &analysis).WithContext(options.name));
     analysed = true;

@@ -93,6 +93,7 @@ inline constexpr double kAnalysisFps = 30.0;
 //      nearest whole strides instead of reflecting the end samples, so a
 //      capture that starts or ends mid-stride no longer reads as turning.
 inline constexpr uint32_t kFeaturesVersion = 2;
+
 // The time unit of the root-travel terms: one step of a natural walk (cadence
 // ~110-120 steps/min), so a walk's speed reads as its step length in leg
 // lengths (~0.8-1), and a 90-degree turn over two steps reads ~0.8.

@@ -47,6 +47,14 @@ bool ParseNum(const std::string& s, double* v) {
   return r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
+// `v`, parsed from `text`, as a uint32 count >= 1, or Corruption.
+Status PositiveCount(const std::string& key, const std::string& text, double v, uint32_t* out) {
+  if (!(v >= 1 && v <= 4294967295.0 && v == static_cast<uint32_t>(v)))
+    return Status::Corruption("index parameter " + key + " = '" + text + "'");
+  *out = static_cast<uint32_t>(v);
+  return Status::OK();
+}
+
 }  // namespace
 
 Tags ParamsToTags(const IndexParams& p) {
@@ -82,16 +90,8 @@ Status ParamsFromTags(const Tags& tags, IndexParams* out) {
     else if (key == "segment.max_clip_seconds") p.segment.max_clip_seconds = v;
     else if (key == "segment.landmark_threshold") p.segment.landmark_threshold = static_cast<uint32_t>(v);
     else if (key == "segment.landmarks") p.segment.landmarks = static_cast<uint32_t>(v);
-    else if (key == "qt.exact_limit") {
-      if (!(v >= 1 && v <= 4294967295.0 && v == static_cast<uint32_t>(v)))
-        return Status::Corruption("index parameter qt.exact_limit = '" + text + "'");
-      p.qt_exact_limit = static_cast<uint32_t>(v);
-    }
-    else if (key == "features.version") {
-      if (!(v >= 1 && v <= 4294967295.0 && v == static_cast<uint32_t>(v)))
-        return Status::Corruption("index parameter features.version = '" + text + "'");
-      p.features_version = static_cast<uint32_t>(v);
-    }
+    else if (key == "qt.exact_limit") MOTIONDB_RETURN_IF_ERROR(PositiveCount(key, text, v, &p.qt_exact_limit));
+    else if (key == "features.version") MOTIONDB_RETURN_IF_ERROR(PositiveCount(key, text, v, &p.features_version));
     else {
       bool known = false;
       for (int n = 0; n < kNodeCount && !known; ++n) {
