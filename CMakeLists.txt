@@ -14,6 +14,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# ccache, where installed, makes rebuilds of other trees of the same sources cheap.
+find_program(MOTIONDB_CCACHE ccache)
+if(MOTIONDB_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${MOTIONDB_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${MOTIONDB_CCACHE})
+endif()
+
 option(MOTIONDB_SANITIZE "Build everything with ASan + UBSan" OFF)
 option(MOTIONDB_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 option(MOTIONDB_TESTS "Build the tests" ON)
