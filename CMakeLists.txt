@@ -3,16 +3,30 @@ project(motiondb VERSION 0.1.0 LANGUAGES C CXX)
 
 # motiondb: an embedded database for human motion capture.
 # One build makes the library (engine/ + format/), the `motiondb` CLI (tools/),
-# the tests (tests/) and, with clang and MOTIONDB_FUZZ=ON, the fuzz targets (fuzz/).
+# the tests (tests/), the examples (examples/) and, with clang and
+# MOTIONDB_FUZZ=ON, the fuzz targets (fuzz/). `cmake --install` installs the
+# library as one archive with its headers, the CLI, a CMake package
+# (find_package(motiondb) -> motiondb::motiondb) and motiondb.pc
+# (cmake/motiondb_package.cmake). A parent project may add_subdirectory() this
+# folder instead: it gets the same motiondb::motiondb, and none of the tests,
+# benchmarks or fuzzers unless it asks for them.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# Top level: this folder is the project being built, not a parent's subdirectory.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(MOTIONDB_TOP_LEVEL ON)
+else()
+  set(MOTIONDB_TOP_LEVEL OFF)
+endif()
+# A build type is the parent's choice when motiondb is a subproject.
+if(MOTIONDB_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)  # FindLMDB, Findxxhash
 
 # ccache, where installed, makes rebuilds of other trees of the same sources cheap.
 find_program(MOTIONDB_CCACHE ccache)
@@ -23,8 +37,12 @@ endif()
 
 option(MOTIONDB_SANITIZE "Build everything with ASan + UBSan" OFF)
 option(MOTIONDB_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
-option(MOTIONDB_TESTS "Build the tests" ON)
-option(MOTIONDB_BENCH "Build the benchmarks in tools/bench (not run by ctest)" ON)
+# What a subproject does not need defaults to OFF there.
+option(MOTIONDB_TESTS "Build the tests" ${MOTIONDB_TOP_LEVEL})
+option(MOTIONDB_BENCH "Build the benchmarks in tools/bench (not run by ctest)" ${MOTIONDB_TOP_LEVEL})
+option(MOTIONDB_CLI "Build the motiondb command-line tool" ${MOTIONDB_TOP_LEVEL})
+option(MOTIONDB_EXAMPLES "Build the programs in examples/" ${MOTIONDB_TOP_LEVEL})
+option(MOTIONDB_INSTALL "Generate the install rules (cmake --install)" ${MOTIONDB_TOP_LEVEL})
 
 add_compile_options(-Wall -Wextra)
 if(MOTIONDB_SANITIZE)
@@ -37,22 +55,30 @@ if(MOTIONDB_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The library's dependencies; motiondbConfig.cmake.in finds the ones its users
+# link the same way (keep the two lists in step).
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(LMDB REQUIRED IMPORTED_TARGET lmdb)
-pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+find_package(LMDB REQUIRED)
+find_package(xxhash REQUIRED)
 find_package(FlatBuffers CONFIG REQUIRED)
 find_package(Eigen3 3.4 CONFIG REQUIRED)
 find_package(Spectra CONFIG REQUIRED)
 find_package(zstd CONFIG REQUIRED)
-find_package(CLI11 CONFIG REQUIRED)
+if(MOTIONDB_CLI OR MOTIONDB_TESTS)
+  find_package(CLI11 CONFIG REQUIRED)
+endif()
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
 include(cmake/motiondb_helpers.cmake)
 
+# motiondb/version.h, from the project version.
+configure_file(engine/include/motiondb/version.h.in ${PROJECT_BINARY_DIR}/include/motiondb/version.h @ONLY)
+
 add_subdirectory(fbs)
 add_subdirectory(format)
 add_subdirectory(engine)
+include(cmake/motiondb_package.cmake)  # the one library, motiondb::motiondb, install rules
 add_subdirectory(tools)
 
 if(MOTIONDB_TESTS)
@@ -60,6 +86,10 @@ if(MOTIONDB_TESTS)
   include(GoogleTest)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(MOTIONDB_EXAMPLES)
+  add_subdirectory(examples)
 endif()
 
 if(MOTIONDB_FUZZ)

@@ -3,13 +3,20 @@
 # motiondb_stage(NAME SOURCES ... DEPS ...)
 # One static library per pipeline stage (engine/io, engine/body, ...). A stage links
 # only the stages before it, so the dependency direction is enforced by the linker.
+# Every stage under engine/ and format/ is also part of the one library that is
+# installed (cmake/motiondb_package.cmake collects them from the global property
+# MOTIONDB_LIBRARY_STAGES); a stage under tools/ (the synthetic generator) is not.
 function(motiondb_stage name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
   target_include_directories(${name}
-    PUBLIC ${PROJECT_SOURCE_DIR}/engine/include
+    PUBLIC ${PROJECT_SOURCE_DIR}/engine/include ${PROJECT_BINARY_DIR}/include
     PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+  file(RELATIVE_PATH where ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  if(where MATCHES "^(engine|format)(/|$)")
+    set_property(GLOBAL APPEND PROPERTY MOTIONDB_LIBRARY_STAGES ${name})
+  endif()
 endfunction()
 
 # motiondb_test(NAME SOURCES ... DEPS ...)

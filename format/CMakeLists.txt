@@ -3,4 +3,4 @@
 file(GLOB MOTIONDB_FORMAT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 motiondb_stage(motiondb_format
   SOURCES ${MOTIONDB_FORMAT_SOURCES}
-  DEPS motiondb_core motiondb_fbs zstd::libzstd_shared PkgConfig::XXHASH)
+  DEPS motiondb_core motiondb_fbs zstd::libzstd_shared xxhash::xxhash)

@@ -42,8 +42,11 @@ inline constexpr uint32_t kSizeMax = 0xffffffff;  // encodes SIZE_MAX
 struct QueryInput {
   uint8_t flags = 0;
   uint8_t node = 0;
-  uint32_t top_k = 10, rerank_pool = 50, max_candidates = 4000;
-  float alpha = 2.0f / 3.0f;
+  // The library's defaults, but for a re-ranking pool of 50 instead of
+  // QueryOptions' 100.
+  uint32_t top_k = static_cast<uint32_t>(QueryOptions{}.top_k), rerank_pool = 50,
+           max_candidates = static_cast<uint32_t>(QueryOptions{}.max_candidates);
+  float alpha = kDefaultFusionAlpha;
   uint8_t sequence = 0;
   uint32_t begin = 0, end = 0xffffffff;
   std::string_view bvh;

@@ -3,4 +3,3 @@
 motiondb_stage(motiondb_db
   SOURCES database.cc ingest.cc index_api.cc query_api.cc stat.cc verify.cc verify_index.cc dump.cc dump_index.cc
   DEPS motiondb_query motiondb_index motiondb_store nlohmann_json::nlohmann_json)
-target_compile_definitions(motiondb_db PRIVATE MOTIONDB_VERSION_STRING="${PROJECT_VERSION}")

@@ -7,7 +7,9 @@
 #include "engine/store/catalog.h"
 #include "engine/db/database_impl.h"
 #include "engine/store/frame_store.h"
+#include "format/frame_codec.h"
 #include "format/keys.h"
+#include "motiondb/version.h"
 
 namespace motiondb {
 
@@ -30,7 +32,7 @@ Status InitializeIfEmpty(store::Env& env, bool* created) {
     store::Meta meta;
     meta.library_version = MOTIONDB_VERSION_STRING;
     meta.created_unix_ms = NowUnixMs();
-    meta.chunk_frames = store::kDefaultChunkFrames;
+    meta.chunk_frames = format::kDefaultChunkFrames;
     return txn.Put(store::Table::kMeta, format::kMetaKey, store::EncodeMeta(meta));
   });
 }
@@ -87,7 +89,10 @@ Status Database::Open(const std::filesystem::path& path, const OpenOptions& opti
 Status Database::BeginSnapshot(std::unique_ptr<Snapshot>* out) const {
   std::unique_ptr<store::ReadTxn> txn;
   MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
-  out->reset(new Snapshot(this, std::move(txn)));
+  auto impl = std::make_unique<Snapshot::Impl>();
+  impl->db = this;
+  impl->txn = std::move(txn);
+  out->reset(new Snapshot(std::move(impl)));
   return Status::OK();
 }
 
@@ -111,13 +116,14 @@ Status Database::ReadMotion(uint64_t id, uint32_t begin, uint32_t end, Motion* o
 
 // ---- Snapshot ----
 
-Snapshot::Snapshot(const Database* db, std::unique_ptr<store::ReadTxn> txn)
-    : db_(db), txn_(std::move(txn)) {}
+Snapshot::Snapshot(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Snapshot::~Snapshot() = default;
+
+const Database& Snapshot::database() const { return *impl_->db; }
 
 Status Snapshot::List(std::vector<SequenceInfo>* out) const {
   std::vector<store::SequenceRow> rows;
-  MOTIONDB_RETURN_IF_ERROR(store::ListSequences(*txn_, &rows));
+  MOTIONDB_RETURN_IF_ERROR(store::ListSequences(*impl_->txn, &rows));
   out->clear();
   for (auto& r : rows) out->push_back(std::move(r.info));
   return Status::OK();
@@ -125,20 +131,20 @@ Status Snapshot::List(std::vector<SequenceInfo>* out) const {
 
 Status Snapshot::Find(std::string_view id_or_name, SequenceInfo* out) const {
   store::SequenceRow row;
-  MOTIONDB_RETURN_IF_ERROR(store::FindSequence(*txn_, id_or_name, &row));
+  MOTIONDB_RETURN_IF_ERROR(store::FindSequence(*impl_->txn, id_or_name, &row));
   *out = std::move(row.info);
   return Status::OK();
 }
 
 Status Snapshot::ReadMotion(uint64_t id, uint32_t begin, uint32_t end, Motion* out) const {
   store::SequenceRow row;
-  MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(*txn_, id, &row));
+  MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(*impl_->txn, id, &row));
   end = std::min(end, row.info.frame_count);
   if (begin > end || (begin == end && begin != 0 && begin >= row.info.frame_count))
     return Status::InvalidArgument("frames " + std::to_string(begin) + ":" + std::to_string(end) +
                                    " are outside sequence " + std::to_string(id) + " (" +
                                    std::to_string(row.info.frame_count) + " frames)");
-  return store::LoadMotion(*txn_, row, begin, end, out);
+  return store::LoadMotion(*impl_->txn, row, begin, end, out);
 }
 
 }  // namespace motiondb

@@ -1,4 +1,7 @@
-// The state behind a Database handle (internal).
+// The state behind a Database and a Snapshot handle (internal), and the one
+// way engine code reaches it from a handle: internal::Access. The public
+// headers declare Database::Impl and Snapshot::Impl without defining them, so
+// nothing outside the engine can see an LMDB transaction or a cache.
 #pragma once
 
 #include <filesystem>
@@ -29,6 +32,25 @@ struct Database::Impl {
   std::vector<pattern::PatternLibrary> writer_libraries;
   uint64_t writer_generation = 0;
 };
+
+struct Snapshot::Impl {
+  const Database* db = nullptr;
+  std::unique_ptr<store::ReadTxn> txn;
+};
+
+namespace internal {
+
+// Friend of Database and Snapshot: engine code that needs a handle's state
+// (a query against a snapshot, the evaluation reading stored rows) asks here.
+struct Access {
+  static Database::Impl& Of(const Database& db) { return *db.impl_; }
+  static store::ReadTxn& Txn(const Snapshot& snapshot) { return *snapshot.impl_->txn; }
+};
+
+}  // namespace internal
+
+// The LMDB read transaction behind `snapshot`, valid while the snapshot lives.
+inline store::ReadTxn& SnapshotTxn(const Snapshot& snapshot) { return internal::Access::Txn(snapshot); }
 
 // A Node's byte can hold any value and the engine indexes arrays by it, so
 // every entry point that takes a node checks it first.

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <span>
 
+#include "engine/db/database_impl.h"
 #include "engine/features/body_points.h"
 #include "engine/features/features.h"
 #include "engine/features/frame_features.h"
@@ -134,10 +135,10 @@ Status DtwBaseline::Build(const Database& db) {
   std::unique_ptr<Snapshot> snapshot;
   MOTIONDB_RETURN_IF_ERROR(db.BeginSnapshot(&snapshot));
   std::vector<store::SequenceRow> rows;
-  MOTIONDB_RETURN_IF_ERROR(store::ListSequences(snapshot->txn(), &rows));
+  MOTIONDB_RETURN_IF_ERROR(store::ListSequences(SnapshotTxn(*snapshot), &rows));
   for (const store::SequenceRow& row : rows) {
     Motion motion;
-    MOTIONDB_RETURN_IF_ERROR(store::LoadMotion(snapshot->txn(), row, 0, row.info.frame_count, &motion));
+    MOTIONDB_RETURN_IF_ERROR(store::LoadMotion(SnapshotTxn(*snapshot), row, 0, row.info.frame_count, &motion));
     // Mapped as the index maps it.
     body::BodyMap map;
     Status s = index::StoredBodyMap(row, motion.skeleton, &map);

@@ -21,6 +21,9 @@
 // BaselineOptions (default unconstrained: full DTW, which is affordable at
 // 10 fps and is the reference the comparison asks for).
 //
+// BaselineOptions, EvaluateDtwBaseline and kBaselineFps are public
+// (motiondb/eval.h).
+//
 // DtwBaseline holds the features of every stored sequence and answers a
 // brute-force k-NN query: the distances to all others, ascending.
 //
@@ -39,26 +42,16 @@
 
 #include "engine/body/body_map.h"
 #include "engine/eval/evaluate.h"
-#include "engine/ingest/labels.h"
 #include "motiondb/database.h"
+#include "motiondb/eval.h"
+#include "motiondb/ingest.h"
 #include "motiondb/motion.h"
 #include "motiondb/status.h"
 
 namespace motiondb::eval {
 
-// 10 fps keeps the 0.5-3 Hz band of everyday movement (gait at ~1 stride/s,
-// waving at 2-3 Hz) below the 5 Hz Nyquist limit, and makes full DTW 9x
-// cheaper than at the 30 fps of most captures. The reference figures
-// were measured at this rate.
-inline constexpr double kBaselineFps = 10.0;
 // The root-motion columns appended with BaselineOptions::root_motion.
 inline constexpr int kRootMotionColumns = 5;
-
-struct BaselineOptions {
-  Node node = Node::kBody;   // whose points are compared (all points for kBody)
-  bool root_motion = false;  // append the root-motion columns
-  float band = 1.0f;         // Sakoe-Chiba band as in query::DtwOptions; >= 1: full DTW
-};
 
 // The body points compared for `node`: the points of its leaves (features::Point
 // values), in Point order. Excluded everywhere: the pelvis (the origin, always
@@ -114,19 +107,5 @@ class DtwBaseline {
   std::vector<std::string> skipped_;
 };
 
-// What EvaluateDtwBaseline did besides the report.
-struct BaselineRun {
-  size_t sequences = 0;               // featurised
-  double feature_seconds = 0;         // computing every sequence's features
-  std::vector<std::string> skipped;   // as DtwBaseline::skipped()
-};
-
-// evaluate.h's protocol and measures (`options`; its query field is not used)
-// with the baseline of `baseline` as the method: the features of every stored
-// sequence, then one brute-force k-NN query per labelled sequence. Latency is
-// the k-NN search alone (the distances to every other sequence and the sort):
-// a stored query's features are computed beforehand, like an index.
-Status EvaluateDtwBaseline(const Database& db, const ingest::LabelTable& labels, const EvalOptions& options,
-                           const BaselineOptions& baseline, EvalReport* report, BaselineRun* run);
 
 }  // namespace motiondb::eval

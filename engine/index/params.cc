@@ -28,10 +28,10 @@ IndexParams DefaultIndexParams() {
   // Every node's per-frame feature has unit scale: each leaf's terms are unit
   // vectors weighted 1/sqrt(terms) and an inner node divides its leaves by
   // sqrt(leaves) (features.h). So one chord serves all nodes: the threshold of
-  // a single unit direction turned by kPatternAngleDegrees (threshold.h), which
-  // applied to the whole normalised vector means "every bone of the part turned
-  // by that angle through the whole segment".
-  return WithPatternAngle(p, pattern::kPatternAngleDegrees);
+  // a single unit direction turned by kDefaultPatternAngleDegrees
+  // (motiondb/options.h), which applied to the whole normalised vector means
+  // "every bone of the part turned by that angle through the whole segment".
+  return WithPatternAngle(p, kDefaultPatternAngleDegrees);
 }
 
 namespace {

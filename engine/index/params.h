@@ -20,14 +20,15 @@ struct IndexParams {
   // One QT run of a build clusters at most this many segments of a node: a
   // fair sample of the captures when there are more, after which the other
   // segments join patterns as at ingest or are clustered in further rounds
-  // (builder.h). See kDefaultQtExactLimit.
+  // (builder.h). See kDefaultQtExactLimit (motiondb/options.h) and below.
   uint32_t qt_exact_limit = 0;
   // The feature definition the index was computed from (features.h's
   // kFeaturesVersion when built by this motiondb).
   uint32_t features_version = 0;
 };
 
-// Exact QT's threshold graph holds every pair of a node's segments within one
+// How kDefaultQtExactLimit (motiondb/options.h) was chosen. Exact QT's
+// threshold graph holds every pair of a node's segments within one
 // diameter, so where segments crowd (a part that barely moves: the head, the
 // trunk) its time and memory grow as the square of the segment count. With
 // the paper's QT rule (qt_cluster.h; since commit 5e7ee43), one thread of the
@@ -48,7 +49,7 @@ struct IndexParams {
 // 700 synthetic captures 0.857 / 0.875 / 0.890 (that growth made a few huge
 // patterns of a crowded node, which joining within half a diameter split).
 // It was 4,096 until re-ranking became the default.
-inline constexpr uint32_t kDefaultQtExactLimit = 2048;
+
 // The limit of an index whose metadata has no qt.exact_limit (written before
 // the key existed): FORMAT.md fixes it at the default of that time.
 inline constexpr uint32_t kUnrecordedQtExactLimit = 8192;

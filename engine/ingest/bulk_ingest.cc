@@ -1,4 +1,4 @@
-#include "engine/ingest/bulk_ingest.h"
+#include "motiondb/ingest.h"
 
 #include <glob.h>
 

@@ -1,4 +1,4 @@
-#include "engine/ingest/labels.h"
+#include "motiondb/ingest.h"
 
 #include <fstream>
 #include <sstream>

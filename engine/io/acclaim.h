@@ -38,8 +38,4 @@ std::optional<Channel> ParseAcclaimChannel(std::string_view token);
 // "rx" ... "tz" for writing.
 std::string_view AcclaimChannelName(Channel c, bool upper);
 
-// CMU records AMC at 120 frames per second and the AMC format has no field for
-// it; an AMC may say ":SAMPLES-PER-SECOND n", and ImportOptions may override.
-inline constexpr double kDefaultAmcFramesPerSecond = 120.0;
-
 }  // namespace motiondb::io

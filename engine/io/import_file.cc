@@ -1,8 +1,11 @@
-// ImportFile and IsCaptureFile: from a path to a Motion.
+// ImportFile, ImportText and their helpers: from a path, a stream or bytes to
+// a Motion.
 //
-// The file's size is checked against ImportLimits::max_file_bytes before
-// anything is read, then it is read with one read() into a string. Error
-// messages name the path as given.
+// A file's size is checked against ImportLimits::max_file_bytes before
+// anything is read, then it is read with one read() into a string; a stream
+// (standard input) has no size, so it is read in blocks and refused as soon as
+// it holds more. Error messages name the path as given, or the stream's name.
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -67,17 +70,43 @@ Status FindSkeletonFor(const fs::path& amc, fs::path* asf) {
                           (candidates.empty() ? "" : " (and several other .asf files)"));
 }
 
-Status ImportAmc(const fs::path& path, const ImportOptions& options, const std::string& text,
-                 Motion* out) {
-  fs::path asf_path = options.asf_override;
-  if (asf_path.empty()) MOTIONDB_RETURN_IF_ERROR(FindSkeletonFor(path, &asf_path));
+// AMC `text` (named `source`) with the skeleton of the ASF file `asf_path`.
+Status ImportAmc(std::string_view text, std::string_view source, const fs::path& asf_path,
+                 const ImportOptions& options, Motion* out) {
   std::string asf_text;
   MOTIONDB_RETURN_IF_ERROR(ReadWholeFile(asf_path, options.limits, &asf_text));
   Skeleton skeleton;
   MOTIONDB_RETURN_IF_ERROR(ReadAsf(asf_text, asf_path.string(), options.limits, &skeleton));
-  MOTIONDB_RETURN_IF_ERROR(ReadAmc(text, path.string(), skeleton, options.limits, out));
+  MOTIONDB_RETURN_IF_ERROR(ReadAmc(text, source, skeleton, options.limits, out));
   if (options.amc_frames_per_second > 0) out->frame_time = 1.0 / options.amc_frames_per_second;
   return Status::OK();
+}
+
+// The first line of `text` that is neither blank nor a '#' comment, trimmed.
+std::string_view FirstContentLine(std::string_view text) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte order mark
+  while (!text.empty()) {
+    const size_t eol = text.find('\n');
+    std::string_view line = text.substr(0, eol);
+    const size_t first = line.find_first_not_of(" \t\r");
+    line = first == std::string_view::npos ? std::string_view() : line.substr(first);
+    line = line.substr(0, line.find_last_not_of(" \t\r") + 1);
+    if (!line.empty() && line[0] != '#') return line;
+    if (eol == std::string_view::npos) break;
+    text.remove_prefix(eol + 1);
+  }
+  return {};
+}
+
+char AsciiUpper(char c) { return c >= 'a' && c <= 'z' ? static_cast<char>(c - 'a' + 'A') : c; }
+
+// Whether `line` starts with the word `word` (ASCII case-insensitive), followed
+// by the end of the line or a blank.
+bool StartsWithWord(std::string_view line, std::string_view word) {
+  if (line.size() < word.size()) return false;
+  for (size_t i = 0; i < word.size(); ++i)
+    if (AsciiUpper(line[i]) != word[i]) return false;
+  return line.size() == word.size() || line[word.size()] == ' ' || line[word.size()] == '\t';
 }
 
 }  // namespace
@@ -96,7 +125,60 @@ Status ImportFile(const fs::path& path, const ImportOptions& options, Motion* ou
   std::string text;
   MOTIONDB_RETURN_IF_ERROR(ReadWholeFile(path, options.limits, &text));
   if (ext == ".bvh") return ReadBvh(text, path.string(), options.limits, out);
-  return ImportAmc(path, options, text, out);
+  fs::path asf_path = options.asf_override;
+  if (asf_path.empty()) MOTIONDB_RETURN_IF_ERROR(FindSkeletonFor(path, &asf_path));
+  return ImportAmc(text, path.string(), asf_path, options, out);
+}
+
+std::optional<SourceFormat> SniffFormat(std::string_view text) {
+  const std::string_view line = FirstContentLine(text);
+  if (StartsWithWord(line, "HIERARCHY")) return SourceFormat::kBvh;
+  for (std::string_view keyword : {":FULLY-SPECIFIED", ":DEGREES", ":RADIANS", ":SAMPLES-PER-SECOND"})
+    if (StartsWithWord(line, keyword)) return SourceFormat::kAsfAmc;
+  if (!line.empty() && line.find_first_not_of("0123456789") == std::string_view::npos)
+    return SourceFormat::kAsfAmc;  // an AMC without a header starts with frame 1
+  return std::nullopt;
+}
+
+Status ImportText(std::string_view text, SourceFormat format, std::string_view source,
+                  const ImportOptions& options, Motion* out) {
+  if (text.size() > options.limits.max_file_bytes)
+    return Status::ResourceLimit(std::string(source) + ": " + std::to_string(text.size()) +
+                                 " bytes, beyond the limit of " + std::to_string(options.limits.max_file_bytes));
+  switch (format) {
+    case SourceFormat::kBvh:
+      return ReadBvh(text, source, options.limits, out);
+    case SourceFormat::kAsfAmc:
+      if (options.asf_override.empty())
+        return Status::InvalidArgument(std::string(source) +
+                                       ": an AMC motion needs its skeleton: give its .asf file");
+      return ImportAmc(text, source, options.asf_override, options, out);
+  }
+  return Status::InvalidArgument(std::string(source) + ": unknown capture format " +
+                                 std::to_string(static_cast<int>(format)));
+}
+
+Status ReadStream(std::FILE* stream, std::string_view source, const ImportLimits& limits, std::string* out) {
+  out->clear();
+  constexpr size_t kBlock = size_t{1} << 16;
+  while (true) {
+    const size_t had = out->size();
+    // One byte past the limit is enough to know the stream is too long.
+    const uint64_t room = limits.max_file_bytes + 1 - had;
+    const size_t want = static_cast<size_t>(std::min<uint64_t>(kBlock, room));
+    out->resize(had + want);
+    const size_t got = std::fread(out->data() + had, 1, want, stream);
+    out->resize(had + got);
+    if (out->size() > limits.max_file_bytes) {
+      out->clear();
+      out->shrink_to_fit();
+      return Status::ResourceLimit(std::string(source) + ": more than " + std::to_string(limits.max_file_bytes) +
+                                   " bytes, beyond the limit");
+    }
+    if (got < want) break;
+  }
+  if (std::ferror(stream)) return Status::IOError(std::string(source) + ": read failed: " + std::strerror(errno));
+  return Status::OK();
 }
 
 }  // namespace motiondb::io

@@ -10,22 +10,23 @@
 
 #include <Eigen/Core>
 
+#include "motiondb/options.h"
 #include "motiondb/status.h"
 
 namespace motiondb::pattern {
 
-// The largest angle by which the directions of two segments of one pattern may
-// differ, RMS over time and over the node's vectors. 30 degrees: every member is
-// then within about 15 degrees of the representative, the scale of rest-pose and
+// kDefaultPatternAngleDegrees (motiondb/options.h) is the largest angle by
+// which the directions of two segments of one pattern may differ, RMS over
+// time and over the node's vectors. 30 degrees: every member is then within
+// about 15 degrees of the representative, the scale of rest-pose and
 // marker-placement differences between studios and skeleton conventions — below
 // it, one motion captured twice would split; above it, a raised arm and a
 // half-raised one would merge.
-inline constexpr double kPatternAngleDegrees = 30.0;
 
 // The chord for `angle_degrees` applied to all frame_dim / 3 unit vectors of a
 // frame: sqrt(frame_dim / 3) * 2 sin(angle / 2). The duration coordinate adds
 // to it as a doubling of duration costs 0.5 (descriptor.h). frame_dim >= 1.
-float DefaultMaxDiameter(int frame_dim, double angle_degrees = kPatternAngleDegrees);
+float DefaultMaxDiameter(int frame_dim, double angle_degrees = kDefaultPatternAngleDegrees);
 
 // The usual merge diameter for the second QT pass: half the clustering diameter.
 // Two clusters whose representatives are closer than D/2 overlap — a point

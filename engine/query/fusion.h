@@ -25,8 +25,8 @@
 // under an absent parent with nothing (S' = S); FuseUp averages only present
 // children and gives an absent inner node the mean of its present children.
 //
-// Default α = 2/3: the node's own score weighs twice all of its context
-// together, so context can reorder two candidates only when their own scores
+// The default α (kDefaultFusionAlpha, motiondb/query.h) is 2/3: the node's own
+// score weighs twice all of its context together, so context can reorder two candidates only when their own scores
 // differ by less than half the difference of their contexts — context is a
 // tie-breaker, never the deciding evidence for the node the user asked about.
 //
@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "motiondb/motion.h"
+#include "motiondb/query.h"
 
 namespace motiondb::query {
 
@@ -47,7 +48,6 @@ namespace motiondb::query {
 using NodeScores = std::array<float, kNodeCount>;
 
 inline constexpr float kAbsentScore = std::numeric_limits<float>::quiet_NaN();
-inline constexpr float kDefaultFusionAlpha = 2.0f / 3.0f;
 
 // All nodes absent.
 NodeScores AbsentScores();

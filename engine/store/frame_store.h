@@ -12,11 +12,8 @@
 
 namespace motiondb::store {
 
-// Frames per chunk for new databases. Long enough for the codec's per-channel
-// models and zstd to find the redundancy (compression saturates near 1k frames:
-// ~8-30 s of capture), short enough that reading a small frame range decodes
-// little more than it needs.
-inline constexpr uint32_t kDefaultChunkFrames = 1024;
+// New databases cut sequences into chunks of format::kDefaultChunkFrames
+// (format/frame_codec.h says why 1024).
 
 // Encodes `values` (frame_count x channel_count, frame-major) into codec chunks.
 Status EncodeChunks(std::span<const float> values, uint32_t frame_count, uint32_t channel_count,

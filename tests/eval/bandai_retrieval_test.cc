@@ -19,7 +19,7 @@
 
 #include "engine/eval/dtw_baseline.h"
 #include "engine/eval/evaluate.h"
-#include "engine/ingest/labels.h"
+#include "motiondb/ingest.h"
 #include "engine/io/import.h"
 #include "motiondb/database.h"
 #include "testing/test_env.h"

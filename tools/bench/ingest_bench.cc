@@ -9,7 +9,7 @@
 #include <string>
 #include <unistd.h>
 
-#include "engine/ingest/bulk_ingest.h"
+#include "motiondb/ingest.h"
 #include "motiondb/database.h"
 
 namespace fs = std::filesystem;

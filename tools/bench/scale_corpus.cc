@@ -1,6 +1,6 @@
 #include "tools/bench/scale_corpus.h"
 
-#include "engine/ingest/bulk_ingest.h"
+#include "motiondb/ingest.h"
 #include "engine/io/import.h"
 #include "tools/synth/synth.h"
 

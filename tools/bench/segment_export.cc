@@ -32,7 +32,7 @@
 
 #include "engine/index/analysis.h"
 #include "engine/index/index_store.h"
-#include "engine/ingest/labels.h"
+#include "motiondb/ingest.h"
 #include "engine/store/catalog.h"
 
 namespace {

@@ -1,7 +1,11 @@
-# The `motiondb` command-line tool: thin subcommands over library calls.
+# The `motiondb` command-line tool: thin subcommands over library calls. It uses
+# the public headers only (engine/include/motiondb/), as any embedder would;
+# tests/package/cli_includes.cmake checks that.
 file(GLOB MOTIONDB_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(motiondb ${MOTIONDB_CLI_SOURCES})
 target_include_directories(motiondb PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(motiondb PRIVATE motiondb_eval motiondb_ingest motiondb_db motiondb_body motiondb_synth CLI11::CLI11
                       nlohmann_json::nlohmann_json)
-target_compile_definitions(motiondb PRIVATE MOTIONDB_VERSION_STRING="${PROJECT_VERSION}")
+if(MOTIONDB_INSTALL AND MOTIONDB_CLI)
+  install(TARGETS motiondb RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

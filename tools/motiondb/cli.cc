@@ -5,9 +5,9 @@
 #include <charconv>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
-
-#include "engine/db/dump_json.h"
+#include <sstream>
 
 namespace motiondb::cli {
 
@@ -62,7 +62,19 @@ void ProgressBar::Finish() {
   drawn_ = false;
 }
 
-void PrintJson(const nlohmann::json& j) { std::cout << dump::JsonText(j, 2) << "\n"; }
+Status ReadTextFile(const std::string& path, std::string* out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::IOError(path + ": cannot open");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) return Status::IOError(path + ": read failed");
+  *out = std::move(text).str();
+  return Status::OK();
+}
+
+void PrintJson(const nlohmann::json& j) {
+  std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+}
 
 nlohmann::json SequenceJson(const SequenceInfo& info) {
   nlohmann::json tags = nlohmann::json::object();

@@ -67,8 +67,12 @@ void AddSegments(CLI::App& app, Outcome& out);
 void AddQuery(CLI::App& app, Outcome& out);
 void AddEval(CLI::App& app, Outcome& out);
 
-// Writes `j` to stdout, indented, and a newline (dump::JsonText: bytes that
-// are not UTF-8, in a name or a tag, are shown as U+FFFD).
+// Reads a whole (small) file, such as a mapping file; IOError naming it.
+Status ReadTextFile(const std::string& path, std::string* out);
+
+// Writes `j` to stdout, indented, and a newline. Names and tags are stored as
+// the bytes the capture gave, but JSON text must be UTF-8: bytes that are not
+// are shown as U+FFFD (as `dump` does); the stored bytes are unchanged.
 void PrintJson(const nlohmann::json& j);
 
 // JSON of a sequence, shared by ls/show.

@@ -14,10 +14,11 @@ void AddIndexBuild(CLI::App& parent, Outcome& out) {
   auto options = std::make_shared<IndexBuildOptions>();
   cmd->add_option("DB", *db_path, "Database directory")->required();
   cmd->add_option("--pattern-angle", options->pattern_angle_degrees,
-                  "QT diameter as a per-bone angle in degrees (default 30; kept by later rebuilds)");
+                  "QT diameter as a per-bone angle in degrees (default " +
+                      std::to_string(static_cast<int>(kDefaultPatternAngleDegrees)) + "; kept by later rebuilds)");
   cmd->add_option("--exact-limit", options->qt_exact_limit,
                   "Segments per node clustered by exact QT; above it a sample is, and the rest join "
-                  "as at ingest (default 2048; kept by later rebuilds)")
+                  "as at ingest (default " + std::to_string(kDefaultQtExactLimit) + "; kept by later rebuilds)")
       ->check(CLI::Range(1u, 4294967295u));
   cmd->callback([&out, db_path, options] {
     std::unique_ptr<Database> db;

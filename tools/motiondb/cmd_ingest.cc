@@ -1,11 +1,9 @@
 // motiondb ingest DB PATH... [--labels TSV] [--tag K=V]... [--asf FILE]
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <iostream>
 
-#include "engine/body/body_map.h"
-#include "engine/ingest/bulk_ingest.h"
+#include "motiondb/body.h"
+#include "motiondb/ingest.h"
 #include "tools/motiondb/cli.h"
 
 namespace motiondb::cli {
@@ -38,13 +36,9 @@ int Run(const IngestArgs& args) {
   Status s = ParseTags(args.tags, &options.tags);
   if (!s.ok()) return Report("ingest", s), kExitUsage;
   if (!args.map.empty()) {
-    std::ifstream in(args.map, std::ios::binary);
-    if (!in) return Report("ingest", Status::IOError(args.map + ": cannot open"));
-    std::ostringstream text;
-    text << in.rdbuf();
-    options.body_mapping = text.str();
-    body::MappingOverride check;  // report a bad file by its own name, before any ingest
-    s = body::ReadMappingFile(options.body_mapping, args.map, &check);
+    s = ReadTextFile(args.map, &options.body_mapping);
+    // A bad mapping file is reported by its own name, before any ingest.
+    if (s.ok()) s = body::CheckMappingFile(options.body_mapping, args.map);
     if (!s.ok()) return Report("ingest", s);
   }
   ingest::LabelTable labels;
@@ -62,7 +56,9 @@ int Run(const IngestArgs& args) {
 
   ProgressBar bar("ingest");
   ingest::BulkSummary summary;
-  ingest::IngestFiles(*db, files, options,
+  // Every file's outcome is reported below; the returned status is the first
+  // of those failures, counted in the summary.
+  (void)ingest::IngestFiles(*db, files, options,
                       [&](const ingest::FileOutcome& o, size_t done, size_t total) {
                         if (!o.status.ok()) {
                           bar.Finish();

@@ -3,9 +3,8 @@
 #include <cstdio>
 #include <iostream>
 
-#include "engine/eval/dtw_baseline.h"
-#include "engine/eval/evaluate.h"
-#include "engine/io/import.h"
+#include "motiondb/eval.h"
+#include "motiondb/import.h"
 #include "tools/motiondb/cli.h"
 
 namespace motiondb::cli {
@@ -13,9 +12,10 @@ namespace motiondb::cli {
 namespace {
 
 struct QueryArgs {
-  std::string db, file, seq, frames, node = "body";
-  size_t top = 10;
-  float alpha = 2.0f / 3.0f;
+  std::string db, file, seq, frames;
+  std::string node = std::string(NodeName(QueryOptions().node));
+  size_t top = QueryOptions().top_k;
+  float alpha = QueryOptions().alpha;
   bool rerank = QueryOptions().rerank, json = false;
   size_t rerank_pool = QueryOptions().rerank_pool;
   size_t max_candidates = QueryOptions().max_candidates;
@@ -23,7 +23,11 @@ struct QueryArgs {
 
 Status ParseNodeArg(const std::string& name, Node* out) {
   auto n = ParseNode(name);
-  if (!n) return Status::InvalidArgument("unknown node '" + name + "' (see DESIGN.md: body, upper_body, ..., right_foot)");
+  if (!n) {
+    std::string nodes;
+    for (int i = 0; i < kNodeCount; ++i) nodes += (i ? ", " : "") + std::string(NodeName(static_cast<Node>(i)));
+    return Status::InvalidArgument("unknown node '" + name + "' (the nodes are " + nodes + ")");
+  }
   *out = *n;
   return Status::OK();
 }
@@ -91,8 +95,9 @@ int RunQueryCommand(const QueryArgs& a) {
 }
 
 struct EvalArgs {
-  std::string db, labels, column = "content", exclude_column, node = "body";
-  float alpha = 2.0f / 3.0f;
+  std::string db, labels, column = eval::EvalOptions().column, exclude_column;
+  std::string node = std::string(NodeName(QueryOptions().node));
+  float alpha = QueryOptions().alpha;
   bool rerank = QueryOptions().rerank, json = false;
   size_t rerank_pool = QueryOptions().rerank_pool;
   std::string baseline;  // empty: motiondb's own retrieval; "dtw": the DTW k-NN baseline

@@ -3,7 +3,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "engine/io/import.h"
+#include "motiondb/import.h"
 #include "tools/motiondb/cli.h"
 
 namespace motiondb::cli {

@@ -2,6 +2,7 @@
 // calls (see tools/motiondb/cmd_*.cc); this file only wires them up.
 #include <iostream>
 
+#include "motiondb/version.h"
 #include "tools/motiondb/cli.h"
 
 int main(int argc, char** argv) {

@@ -3,9 +3,10 @@
 //   std::unique_ptr<motiondb::Database> db;
 //   motiondb::OpenOptions open;  open.create_if_missing = true;
 //   motiondb::Status s = motiondb::Database::Open("captures.mdb", open, &db);
-//   motiondb::Motion m;  ...  (motiondb reads BVH and ASF/AMC: see ImportFile)
+//   motiondb::Motion m;
+//   s = motiondb::io::ImportFile("walk_01.bvh", {}, &m);      // motiondb/import.h
 //   motiondb::IngestResult r;
-//   s = db->Ingest(m, {.name = "walk_01.bvh"}, &r);
+//   if (s.ok()) s = db->Ingest(m, {.name = "walk_01.bvh"}, &r);
 //
 // Every write (ingest, remove) is one LMDB transaction: it commits whole or not
 // at all, even if the process is killed mid-way. The map grows by itself.
@@ -30,6 +31,8 @@
 #include "motiondb/transaction.h"
 
 namespace motiondb {
+
+namespace internal { struct Access; }  // engine code's way in (engine/db/database_impl.h)
 
 struct IngestResult {
   uint64_t id = 0;            // the new sequence, or the one it duplicates
@@ -73,21 +76,6 @@ struct IndexBuildReport {
   double assign_seconds = 0;       // segments outside the exact sets
   double write_seconds = 0;
   std::vector<std::string> skipped;  // "name: why" for captures that could not be analysed
-};
-
-struct IndexBuildOptions {
-  // The QT cluster diameter as the angle every bone of a part may turn through
-  // a whole segment and still be the same pattern (0: the default, 30 degrees;
-  // see engine/pattern/threshold.h). Smaller gives more, finer patterns. Used
-  // by the first build; a rebuild keeps the index's own parameters unless set.
-  double pattern_angle_degrees = 0;
-  // At most this many segments of a node are clustered by one exact QT run;
-  // above it, QT runs on a fair sample of the captures (a prefix of a hash
-  // order of their ids), every other segment joins its nearest pattern as at
-  // ingest, and those that join none are clustered by QT in rounds of at most
-  // this many. 0: the index's own limit, or the default 2,048
-  // (engine/index/params.h says how it was chosen).
-  uint32_t qt_exact_limit = 0;
 };
 
 struct NodeIndexStats {
@@ -173,12 +161,14 @@ class Database {
   Status QueryStored(uint64_t id, uint32_t begin, uint32_t end, const QueryOptions& options,
                      std::vector<QueryHit>* hits, QueryStats* stats = nullptr) const;
 
+  // The directory the database was opened in.
   const std::filesystem::path& path() const;
 
+  // Opaque: the state behind the handle, defined inside the engine.
   struct Impl;
-  Impl& impl() const { return *impl_; }
 
  private:
+  friend struct internal::Access;
   explicit Database(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };

@@ -1,5 +1,9 @@
-// Options for opening a database and ingesting captures. Plain structs with
-// defaults that suit most users; every field says what it changes.
+// Options for opening a database, ingesting captures and building the index.
+// Plain structs with defaults that suit most users; every field says what it
+// changes. Each default is written once, here (or in query.h for queries):
+// the engine and the CLI read these constants, never a copy of the number.
+//
+// Thread safety: plain values.
 #pragma once
 
 #include <cstdint>
@@ -33,6 +37,30 @@ struct IngestOptions {
   // the built-in rules for mapping the skeleton onto the body; empty: none.
   // The landmarks it picks are stored with the sequence and used by the index.
   std::string body_mapping;
+};
+
+// The pattern angle of an index built without one: the QT cluster diameter
+// as the angle every bone of a part may turn through a whole segment and still
+// be the same pattern. 30 degrees puts every member within about 15 degrees
+// of its representative, the scale of rest-pose and marker-placement
+// differences between studios (engine/pattern/threshold.h says why).
+inline constexpr double kDefaultPatternAngleDegrees = 30.0;
+// The exact-QT segment limit per node of an index built without one; chosen
+// by build time and memory against retrieval (engine/index/params.h,
+// docs/experiments.md).
+inline constexpr uint32_t kDefaultQtExactLimit = 2048;
+
+struct IndexBuildOptions {
+  // The QT cluster diameter as a per-bone angle in degrees (0: the index's own,
+  // or kDefaultPatternAngleDegrees for a first build). Smaller gives more,
+  // finer patterns. A rebuild keeps the index's own parameters unless set.
+  double pattern_angle_degrees = 0;
+  // At most this many segments of a node are clustered by one exact QT run;
+  // above it, QT runs on a fair sample of the captures (a prefix of a hash
+  // order of their ids), every other segment joins its nearest pattern as at
+  // ingest, and those that join none are clustered by QT in rounds of at most
+  // this many. 0: the index's own limit, or kDefaultQtExactLimit.
+  uint32_t qt_exact_limit = 0;
 };
 
 }  // namespace motiondb

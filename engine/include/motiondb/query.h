@@ -20,10 +20,15 @@
 
 namespace motiondb {
 
+// The fusion weight of a node's own score against its context in the tree:
+// at 2/3 the node's own score weighs twice all of its context together, so
+// context breaks ties and never decides (engine/query/fusion.h).
+inline constexpr float kDefaultFusionAlpha = 2.0f / 3.0f;
+
 struct QueryOptions {
   Node node = Node::kBody;        // the part to match ("left_arm_chain" for a left-hand wave)
   size_t top_k = 10;
-  float alpha = 2.0f / 3.0f;      // fusion weight of a node's own score
+  float alpha = kDefaultFusionAlpha;  // fusion weight of a node's own score
   // Re-rank the best `rerank_pool` hits by DTW on the features at 10 fps (the
   // body's and the root travel's for a whole-body query, the node's for a
   // part): exact and much better (README numbers), a few hundredths of a

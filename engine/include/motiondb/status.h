@@ -3,6 +3,8 @@
 // motiondb reports errors as values, never as exceptions across the API. A Status
 // is either OK or carries a code and a one-line message that names what failed
 // (for input files: "path:line: reason"). Statuses are cheap to copy when OK.
+// Status is [[nodiscard]]: a call whose outcome is dropped is a compile warning;
+// where ignoring one is right, say why and cast it to void.
 //
 // Thread safety: a Status is a plain value; distinct objects may be used from
 // distinct threads freely.
@@ -14,7 +16,7 @@
 
 namespace motiondb {
 
-class Status {
+class [[nodiscard]] Status {
  public:
   // The codes are part of the API (tools map them to exit statuses); they are
   // never persisted.

@@ -6,12 +6,16 @@
 // short-lived: while one is open, the pages it sees cannot be reused, and a
 // writer of this process that needs to enlarge the map waits for it.
 //
+// Ownership: Database::BeginSnapshot hands the caller a unique_ptr; the
+// Snapshot must be destroyed before the Database it reads.
+//
 // Thread safety: a Snapshot may be used by one thread at a time (it may move
 // between threads). Take one snapshot per thread for parallel reads.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -42,14 +46,17 @@ struct SequenceInfo {
   std::string_view tag(std::string_view key) const;
 };
 
-namespace store { class ReadTxn; }
 class Database;
+namespace internal { struct Access; }  // engine code's way in (engine/db/database_impl.h)
 
 class Snapshot {
  public:
   ~Snapshot();
   Snapshot(const Snapshot&) = delete;
   Snapshot& operator=(const Snapshot&) = delete;
+
+  // The database this snapshot reads (it must outlive the snapshot).
+  const Database& database() const;
 
   // Every sequence, in id order.
   Status List(std::vector<SequenceInfo>* out) const;
@@ -60,15 +67,12 @@ class Snapshot {
   // begin > end or begin >= frame_count of a non-empty sequence.
   Status ReadMotion(uint64_t id, uint32_t begin, uint32_t end, Motion* out) const;
 
-  // Internal: the LMDB transaction behind this snapshot.
-  store::ReadTxn& txn() const { return *txn_; }
-  const Database& database() const { return *db_; }
-
  private:
   friend class Database;
-  Snapshot(const Database* db, std::unique_ptr<store::ReadTxn> txn);
-  const Database* db_;
-  std::unique_ptr<store::ReadTxn> txn_;
+  friend struct internal::Access;
+  struct Impl;  // the read transaction, defined inside the engine
+  explicit Snapshot(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace motiondb

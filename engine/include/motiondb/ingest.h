@@ -1,0 +1,98 @@
+// Ingesting many captures: files, folders and globs with tags from label
+// tables — what `motiondb ingest` does, as library calls, so tools and
+// embedders share one implementation.
+//
+//   std::vector<motiondb::ingest::PlannedFile> files;
+//   motiondb::Status s = motiondb::ingest::PlanPaths({"captures/"}, &files);
+//   motiondb::ingest::BulkSummary summary;
+//   if (s.ok()) s = motiondb::ingest::IngestFiles(*db, files, {}, nullptr, &summary);
+//
+// Each capture is its own transaction: a bad file is reported with its reason
+// and skipped, the others still ingest, and nothing of the bad one is written.
+//
+// Label tables are TSV files whose header names the columns and whose first
+// column is a sequence name (the format of the Bandai Namco dataset's
+// labels.tsv):
+//
+//   file<TAB>content<TAB>style
+//   dataset-1/dataset-1_bow_active_001.bvh<TAB>bow<TAB>active
+//
+// Each row becomes the tags {content: bow, style: active} of the sequence named
+// in its first column. Blank lines and lines starting with '#' are skipped.
+//
+// Thread safety: IngestFiles writes through the Database (which serializes
+// writers); a LabelTable is a plain value, safe to read from many threads.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "motiondb/database.h"
+#include "motiondb/import.h"
+#include "motiondb/motion.h"
+#include "motiondb/options.h"
+#include "motiondb/status.h"
+
+namespace motiondb::ingest {
+
+struct LabelTable {
+  std::vector<std::string> columns;    // header, first column included
+  std::map<std::string, Tags> rows;    // name -> tags of the other columns
+
+  // The tags for `name`, or null when the table has no row for it.
+  const Tags* find(std::string_view name) const;
+};
+
+// Parses TSV text into *out. InvalidArgument naming `source` and the line for
+// a wrong column count, a duplicate name or an empty header.
+Status ParseLabels(std::string_view text, std::string_view source, LabelTable* out);
+// The same for a file; NotFound / IOError when it cannot be read.
+Status ReadLabels(const std::filesystem::path& path, LabelTable* out);
+
+struct PlannedFile {
+  std::filesystem::path path;
+  std::string name;  // path relative to the folder given, or the file name
+};
+
+// Expands command-line paths into *out: a file is itself (named by its file
+// name), a directory is every capture file below it (io::IsCaptureFile;
+// recursively, named by its path relative to the directory, sorted), anything
+// else is a glob pattern. NotFound names a path that matches nothing.
+Status PlanPaths(const std::vector<std::string>& paths, std::vector<PlannedFile>* out);
+
+struct BulkOptions {
+  io::ImportOptions import;
+  const LabelTable* labels = nullptr;  // tags by sequence name (not owned; may be null)
+  Tags tags;                           // added to every sequence
+  std::string body_mapping;            // mapping file text (IngestOptions::body_mapping)
+};
+
+struct FileOutcome {
+  const PlannedFile* file = nullptr;
+  Status status;          // why it was skipped, when not OK
+  IngestResult result;
+  uint32_t frames = 0;
+  uint64_t bytes = 0;     // size of the file read
+};
+
+struct BulkSummary {
+  size_t ingested = 0, duplicates = 0, failed = 0;
+  uint64_t frames = 0, bytes = 0;
+  double seconds = 0;
+};
+
+// Called after each file with its outcome and how many of `total` are done.
+using ProgressFn = std::function<void(const FileOutcome& outcome, size_t done, size_t total)>;
+
+// Imports and ingests every file, in order. Returns OK when every file was
+// ingested or found already stored; otherwise the first failure (all outcomes
+// are reported through `progress`, which may be empty, either way).
+Status IngestFiles(Database& db, const std::vector<PlannedFile>& files, const BulkOptions& options,
+                   const ProgressFn& progress, BulkSummary* summary);
+
+}  // namespace motiondb::ingest

@@ -1,0 +1,51 @@
+# Runs the programs of examples/ end to end over a few synthetic captures and
+# checks what they print:
+#   cmake -DEXAMPLES=<dir of the example binaries> -DMOTIONDB=<motiondb CLI>
+#         -DWORK=<scratch dir> -P run_examples.cmake
+# Included by package_test.cmake too, after it built the examples its way.
+function(run_example expect)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(REPLACE ";" " " command "${ARGN}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${command} failed (${rc}):\n${out}${err}")
+  endif()
+  if(NOT out MATCHES "${expect}")
+    message(FATAL_ERROR "${command} printed no line matching '${expect}':\n${out}${err}")
+  endif()
+  message(STATUS "${command}: ok")
+  set(example_output "${out}" PARENT_SCOPE)
+endfunction()
+
+function(run_examples examples motiondb work)
+  file(REMOVE_RECURSE ${work})
+  file(MAKE_DIRECTORY ${work})
+  set(caps ${work}/captures)
+  set(db ${work}/db)
+  execute_process(COMMAND ${motiondb} synth ${caps} --count 8 --seed 5 RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "motiondb synth failed: ${err}")
+  endif()
+  file(GLOB captures ${caps}/*.bvh)
+  list(SORT captures)
+  list(GET captures 0 first)
+  get_filename_component(first_name ${first} NAME)
+
+  run_example("sequences" ${examples}/open_database ${db})
+  foreach(capture IN LISTS captures)
+    run_example("stored as id" ${examples}/ingest_file ${db} ${capture} studio=synth)
+  endforeach()
+  run_example("already stored as '${first_name}'" ${examples}/ingest_file ${db} ${first})
+  run_example("8 sequences" ${examples}/open_database ${db})
+  # The capture itself is among the best hits of a query by its own file.
+  run_example(" 1\\. ${first_name} " ${examples}/query_by_file ${db} ${first})
+  run_example("frame 12: Xposition" ${examples}/read_frames ${db} ${first_name} 10 40 ${work}/range.bvh)
+  run_example("frames \\[10, 40\\)" ${examples}/read_frames ${db} ${first_name} 10 40)
+  if(NOT EXISTS ${work}/range.bvh)
+    message(FATAL_ERROR "read_frames wrote no ${work}/range.bvh")
+  endif()
+  run_example("range.bvh: [0-9]+ joints, [0-9]+ channels, 30 frames" ${examples}/ingest_file ${db} ${work}/range.bvh)
+endfunction()
+
+if(CMAKE_SCRIPT_MODE_FILE STREQUAL CMAKE_CURRENT_LIST_FILE)
+  run_examples(${EXAMPLES} ${MOTIONDB} ${WORK})
+endif()
