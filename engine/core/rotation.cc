@@ -51,6 +51,58 @@ Eigen::Quaterniond LocalRotation(const Skeleton& skeleton, const Joint& joint,
   return q.normalized();
 }
 
+namespace {
+
+// `angle` plus the multiple of 2 pi that brings it nearest to `near`.
+double Unwrapped(double angle, double near) {
+  const double two_pi = 2 * std::numbers::pi;
+  return angle + two_pi * std::round((near - angle) / two_pi);
+}
+
+}  // namespace
+
+bool RotationChannelsFor(const Skeleton& skeleton, const Joint& joint, const Eigen::Quaterniond& local,
+                         const float* near, float* out) {
+  std::array<size_t, 3> slot{};
+  std::array<int, 3> axis{};
+  int found = 0;
+  for (size_t i = 0; i < joint.channels.size(); ++i) {
+    if (!IsRotation(joint.channels[i])) continue;
+    if (found == 3) return false;
+    slot[found] = i, axis[found] = ChannelAxis(joint.channels[i]);
+    ++found;
+  }
+  if (found != 3 || axis[0] == axis[1] || axis[1] == axis[2] || axis[0] == axis[2]) return false;
+  const double unit = skeleton.angles_in_radians ? 1.0 : kDegToRad;
+  Eigen::Quaterniond r = local;
+  if (joint.axis != std::array<double, 3>{}) {
+    const std::array<double, 3> axis_rad = {joint.axis[0] * unit, joint.axis[1] * unit, joint.axis[2] * unit};
+    const Eigen::Quaterniond c = EulerRotation(axis_rad, joint.axis_order);
+    r = c.conjugate() * local * c;
+  }
+  // R = R_a0(e0) R_a1(e1) R_a2(e2); for three distinct axes the other solution
+  // is (e0 + pi, pi - e1, e2 + pi), since R_i(pi) R_j(t) = R_j(-t) R_i(pi) and
+  // R_i(pi) R_k(pi) is a half turn about the third axis.
+  const Eigen::Vector3d e = r.normalized().toRotationMatrix().eulerAngles(axis[0], axis[1], axis[2]);
+  const double pi = std::numbers::pi;
+  const std::array<Eigen::Vector3d, 2> candidates = {e, Eigen::Vector3d(e[0] + pi, pi - e[1], e[2] + pi)};
+  std::array<double, 3> best{};
+  double best_distance = INFINITY;
+  for (const Eigen::Vector3d& c : candidates) {
+    std::array<double, 3> a{};
+    double distance = 0;
+    for (int k = 0; k < 3; ++k) {
+      double n = static_cast<double>(near[slot[k]]) * unit;
+      if (!std::isfinite(n)) n = 0;
+      a[k] = Unwrapped(c[k], n);
+      distance += std::abs(a[k] - n);
+    }
+    if (distance < best_distance) best_distance = distance, best = a;
+  }
+  for (int k = 0; k < 3; ++k) out[slot[k]] = static_cast<float>(best[k] / unit);
+  return true;
+}
+
 Eigen::Vector3d LocalTranslation(const Joint& joint, const float* channels) {
   Eigen::Vector3d t(joint.offset[0], joint.offset[1], joint.offset[2]);
   for (size_t i = 0; i < joint.channels.size(); ++i) {

@@ -29,6 +29,18 @@ Eigen::Quaterniond EulerRotation(const std::array<double, 3>& radians_by_axis,
 Eigen::Quaterniond LocalRotation(const Skeleton& skeleton, const Joint& joint,
                                  const float* channels);
 
+// The inverse of LocalRotation: writes the joint's rotation channel values (in
+// the skeleton's angle unit) whose LocalRotation is `local`, into the joint's
+// slots of `out` (joint.channels.size() values; position channels are left as
+// they are). Of the two Euler solutions and their 360-degree equivalents, each
+// channel gets the one nearest to the same channel's value in `near`, so a
+// sequence of frames stays continuous (no jumps of 360 degrees, no flips near
+// gimbal lock). Returns false, leaving `out` untouched, when the joint's
+// rotation channels are not three distinct axes: such a joint cannot take
+// every orientation.
+bool RotationChannelsFor(const Skeleton& skeleton, const Joint& joint, const Eigen::Quaterniond& local,
+                         const float* near, float* out);
+
 // The joint's local translation for one frame: its rest offset, with position
 // channels (when present) replacing the corresponding offset coordinates — the
 // BVH convention, also used for the root of ASF/AMC. Length units as in the file.

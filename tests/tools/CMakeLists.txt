@@ -8,3 +8,4 @@ motiondb_test(crash_test SOURCES crash_test.cc DEPS motiondb_cli_runner motiondb
 # The CLI tests run the motiondb binary: build it first.
 add_dependencies(cli_test motiondb)
 add_dependencies(crash_test motiondb)
+motiondb_test(variants_test SOURCES variants_test.cc DEPS motiondb_variants motiondb_synth motiondb_io motiondb_core)

@@ -61,6 +61,7 @@ void AddStat(CLI::App& app, Outcome& out);
 void AddDump(CLI::App& app, Outcome& out);
 void AddVerify(CLI::App& app, Outcome& out);
 void AddSynth(CLI::App& app, Outcome& out);
+void AddVariants(CLI::App& app, Outcome& out);
 void AddSkeleton(CLI::App& app, Outcome& out);
 void AddIndex(CLI::App& app, Outcome& out);
 void AddSegments(CLI::App& app, Outcome& out);

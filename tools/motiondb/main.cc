@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   AddDump(app, outcome);
   AddVerify(app, outcome);
   AddSynth(app, outcome);
+  AddVariants(app, outcome);
   AddSkeleton(app, outcome);
   AddIndex(app, outcome);
   AddSegments(app, outcome);

@@ -11,3 +11,8 @@ motiondb_stage(motiondb_synth
     generate.cc
     dataset.cc
   DEPS motiondb_io motiondb_core)
+
+# Variants of real captures for larger retrieval collections (variants.h).
+motiondb_stage(motiondb_variants
+  SOURCES variants.cc
+  DEPS motiondb_ingest motiondb_io motiondb_core)
