@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <string>
 #include <system_error>
 
 namespace motiondb::ingest {
@@ -40,6 +41,37 @@ Status PlanGlob(const std::string& pattern, std::vector<PlannedFile>* out) {
   return Status::OK();
 }
 
+// Ingests `motion`, imported from outcome->file, under its name with its labels
+// and the common tags; sets outcome->status, result and frames.
+void IngestImported(Database& db, const Motion& motion, const BulkOptions& options, FileOutcome* outcome) {
+  const PlannedFile& file = *outcome->file;
+  IngestOptions ingest;
+  ingest.name = file.name;
+  ingest.source_path = file.path.string();
+  ingest.body_mapping = options.body_mapping;
+  if (options.labels)
+    if (const Tags* t = options.labels->find(file.name)) ingest.tags = *t;
+  ingest.tags.insert(ingest.tags.end(), options.tags.begin(), options.tags.end());
+  outcome->frames = motion.frame_count;
+  // Database::Ingest names the sequence in its errors; name the file too.
+  outcome->status = db.Ingest(motion, ingest, &outcome->result);
+  if (!outcome->status.ok()) outcome->status = outcome->status.WithContext(file.path.string());
+}
+
+// Adds one outcome to the summary; keeps the first failure.
+void Count(const FileOutcome& outcome, BulkSummary* summary, Status* first_failure) {
+  if (!outcome.status.ok()) {
+    ++summary->failed;
+    if (first_failure->ok()) *first_failure = outcome.status;
+  } else if (outcome.result.duplicate) {
+    ++summary->duplicates;
+  } else {
+    ++summary->ingested;
+    summary->frames += outcome.frames;
+    summary->bytes += outcome.bytes;
+  }
+}
+
 }  // namespace
 
 Status PlanPaths(const std::vector<std::string>& paths, std::vector<PlannedFile>* out) {
@@ -66,33 +98,41 @@ Status IngestFiles(Database& db, const std::vector<PlannedFile>& files, const Bu
     outcome.bytes = fs::file_size(files[i].path, ec);
     Motion motion;
     outcome.status = io::ImportFile(files[i].path, options.import, &motion);
-    if (outcome.status.ok()) {
-      IngestOptions ingest;
-      ingest.name = files[i].name;
-      ingest.source_path = files[i].path.string();
-      ingest.body_mapping = options.body_mapping;
-      if (options.labels)
-        if (const Tags* t = options.labels->find(files[i].name)) ingest.tags = *t;
-      ingest.tags.insert(ingest.tags.end(), options.tags.begin(), options.tags.end());
-      outcome.frames = motion.frame_count;
-      // Database::Ingest names the sequence in its errors; name the file too.
-      outcome.status = db.Ingest(motion, ingest, &outcome.result);
-      if (!outcome.status.ok()) outcome.status = outcome.status.WithContext(files[i].path.string());
-    }
-    if (!outcome.status.ok()) {
-      ++summary->failed;
-      if (first_failure.ok()) first_failure = outcome.status;
-    } else if (outcome.result.duplicate) {
-      ++summary->duplicates;
-    } else {
-      ++summary->ingested;
-      summary->frames += outcome.frames;
-      summary->bytes += outcome.bytes;
-    }
+    if (outcome.status.ok()) IngestImported(db, motion, options, &outcome);
+    Count(outcome, summary, &first_failure);
     if (progress) progress(outcome, i + 1, files.size());
   }
   summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return first_failure;
+}
+
+Status IngestStream(Database& db, std::FILE* stream, const PlannedFile& source,
+                    std::optional<SourceFormat> format, const BulkOptions& options, const ProgressFn& progress,
+                    BulkSummary* summary) {
+  *summary = BulkSummary();
+  const auto start = std::chrono::steady_clock::now();
+  const std::string where = source.path.string();
+  FileOutcome outcome;
+  outcome.file = &source;
+  std::string text;
+  Motion motion;
+  outcome.status = io::ReadStream(stream, where, options.import.limits, &text);
+  outcome.bytes = text.size();
+  if (outcome.status.ok() && !format) {
+    format = io::SniffFormat(text);
+    if (!format)
+      outcome.status = Status::InvalidArgument(
+          where + ": not a BVH or AMC capture (BVH begins with HIERARCHY; AMC with :FULLY-SPECIFIED, "
+                  ":DEGREES or a frame number); name its format");
+  }
+  if (outcome.status.ok()) outcome.status = io::ImportText(text, *format, where, options.import, &motion);
+  text = std::string();  // the motion holds what is needed: free the text before the write
+  if (outcome.status.ok()) IngestImported(db, motion, options, &outcome);
+  Status failure;
+  Count(outcome, summary, &failure);
+  if (progress) progress(outcome, 1, 1);
+  summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return failure;
 }
 
 }  // namespace motiondb::ingest

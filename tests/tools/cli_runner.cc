@@ -23,13 +23,16 @@ std::string Slurp(const std::string& path) {
 }
 }  // namespace
 
-CliResult RunMotiondb(const std::vector<std::string>& args) {
+CliResult RunMotiondb(const std::vector<std::string>& args, const std::string& stdin_path) {
   TempDir tmp;
   const std::string out_path = (tmp.path() / "out").string(), err_path = (tmp.path() / "err").string();
   pid_t pid = fork();
   if (pid == 0) {
     int out = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    int in = open(stdin_path.c_str(), O_RDONLY);
+    if (in < 0) _exit(126);
+    dup2(in, 0);
     dup2(out, 1);
     dup2(err, 2);
     std::vector<char*> argv;

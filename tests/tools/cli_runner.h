@@ -13,7 +13,8 @@ struct CliResult {
 
 // The motiondb binary of this build.
 std::string MotiondbBinary();
-// Runs it with `args` (no shell), waits, and returns its exit code and output.
-CliResult RunMotiondb(const std::vector<std::string>& args);
+// Runs it with `args` (no shell), its standard input read from the file
+// `stdin_path` (default: /dev/null), waits, and returns its exit code and output.
+CliResult RunMotiondb(const std::vector<std::string>& args, const std::string& stdin_path = "/dev/null");
 
 }  // namespace motiondb::testing

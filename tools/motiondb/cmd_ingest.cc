@@ -1,6 +1,9 @@
-// motiondb ingest DB PATH... [--labels TSV] [--tag K=V]... [--asf FILE]
+// motiondb ingest DB PATH... [--labels TSV] [--tag K=V]... [--asf FILE] [--map FILE]
+// motiondb ingest DB - --name NAME [--format bvh|asf-amc]: one capture from stdin
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
 #include "motiondb/body.h"
 #include "motiondb/ingest.h"
@@ -17,6 +20,8 @@ struct IngestArgs {
   std::vector<std::string> tags;
   std::string asf;
   std::string map;
+  std::string name;    // with "-": the sequence's name
+  std::string format;  // with "-": bvh or asf-amc (default: sniffed)
   bool quiet = false;
   bool verbose = false;
 };
@@ -30,10 +35,31 @@ Status ParseTags(const std::vector<std::string>& raw, Tags* out) {
   return Status::OK();
 }
 
+// "-" reads standard input; it must come alone, with --name. Sets *from_stdin.
+Status CheckStdinArgs(const IngestArgs& args, bool* from_stdin, std::optional<SourceFormat>* format) {
+  *from_stdin = std::find(args.paths.begin(), args.paths.end(), "-") != args.paths.end();
+  if (!*from_stdin) {
+    if (!args.name.empty() || !args.format.empty())
+      return Status::InvalidArgument("--name and --format apply to '-' (standard input) only");
+    return Status::OK();
+  }
+  if (args.paths.size() != 1) return Status::InvalidArgument("'-' (standard input) must be the only PATH");
+  if (args.name.empty()) return Status::InvalidArgument("'-' (standard input) needs --name NAME");
+  if (args.format == "bvh") *format = SourceFormat::kBvh;
+  else if (args.format == "asf-amc") *format = SourceFormat::kAsfAmc;
+  else if (!args.format.empty())
+    return Status::InvalidArgument("--format wants bvh or asf-amc, got '" + args.format + "'");
+  return Status::OK();
+}
+
 int Run(const IngestArgs& args) {
+  bool from_stdin = false;
+  std::optional<SourceFormat> format;
+  Status s = CheckStdinArgs(args, &from_stdin, &format);
+  if (!s.ok()) return Report("ingest", s), kExitUsage;
   ingest::BulkOptions options;
   options.import.asf_override = args.asf;
-  Status s = ParseTags(args.tags, &options.tags);
+  s = ParseTags(args.tags, &options.tags);
   if (!s.ok()) return Report("ingest", s), kExitUsage;
   if (!args.map.empty()) {
     s = ReadTextFile(args.map, &options.body_mapping);
@@ -48,7 +74,7 @@ int Run(const IngestArgs& args) {
     options.labels = &labels;
   }
   std::vector<ingest::PlannedFile> files;
-  s = ingest::PlanPaths(args.paths, &files);
+  if (!from_stdin) s = ingest::PlanPaths(args.paths, &files);
   if (!s.ok()) return Report("ingest", s);
   std::unique_ptr<Database> db;
   s = OpenDatabase(args.db, false, &db);
@@ -56,26 +82,30 @@ int Run(const IngestArgs& args) {
 
   ProgressBar bar("ingest");
   ingest::BulkSummary summary;
-  // Every file's outcome is reported below; the returned status is the first
-  // of those failures, counted in the summary.
-  (void)ingest::IngestFiles(*db, files, options,
-                      [&](const ingest::FileOutcome& o, size_t done, size_t total) {
-                        if (!o.status.ok()) {
-                          bar.Finish();
-                          std::cerr << "motiondb ingest: skipped " << o.status.message() << "\n";
-                        } else if (args.verbose && !o.result.duplicate) {
-                          // Printed after the commit: a line here means the capture is durable.
-                          std::printf("ingested %s as %llu\n", o.file->name.c_str(),
-                                      (unsigned long long)o.result.id);
-                          std::fflush(stdout);
-                        } else if (o.result.duplicate && !args.quiet) {
-                          bar.Finish();
-                          std::cerr << "motiondb ingest: " << o.file->name << " is already stored as '"
-                                    << o.result.duplicate_name << "' (id " << o.result.id << ")\n";
-                        }
-                        bar.Update(done, total, o.file->name);
-                      },
-                      &summary);
+  const ingest::ProgressFn report = [&](const ingest::FileOutcome& o, size_t done, size_t total) {
+    if (!o.status.ok()) {
+      bar.Finish();
+      std::cerr << "motiondb ingest: skipped " << o.status.message() << "\n";
+    } else if (args.verbose && !o.result.duplicate) {
+      // Printed after the commit: a line here means the capture is durable.
+      std::printf("ingested %s as %llu\n", o.file->name.c_str(), (unsigned long long)o.result.id);
+      std::fflush(stdout);
+    } else if (o.result.duplicate && !args.quiet) {
+      bar.Finish();
+      std::cerr << "motiondb ingest: " << o.file->name << " is already stored as '" << o.result.duplicate_name
+                << "' (id " << o.result.id << ")\n";
+    }
+    bar.Update(done, total, o.file->name);
+  };
+
+  // The outcome of every capture is reported above; the returned status is
+  // the first of those failures, counted in the summary below.
+  if (from_stdin) {
+    const ingest::PlannedFile source{"<stdin>", args.name};
+    (void)ingest::IngestStream(*db, stdin, source, format, options, report, &summary);
+  } else {
+    (void)ingest::IngestFiles(*db, files, options, report, &summary);
+  }
   bar.Finish();
   const double mb = summary.bytes / 1e6;
   std::printf("ingested %zu, duplicates %zu, failed %zu: %llu frames, %.1f MB in %.2f s (%.0f frames/s, %.1f MB/s)\n",
@@ -91,11 +121,14 @@ void AddIngest(CLI::App& app, Outcome& out) {
   auto* cmd = app.add_subcommand("ingest", "Ingest capture files, directories (recursively) or globs");
   auto args = std::make_shared<IngestArgs>();
   cmd->add_option("DB", args->db, "Database directory")->required();
-  cmd->add_option("PATH", args->paths, "BVH/AMC files, directories or glob patterns")->required();
+  cmd->add_option("PATH", args->paths, "BVH/AMC files, directories or glob patterns; - for one capture on stdin")
+      ->required();
   cmd->add_option("--labels", args->labels, "TSV of labels; first column is the sequence name");
   cmd->add_option("--tag", args->tags, "Tag K=V added to every sequence (repeatable)");
-  cmd->add_option("--asf", args->asf, "Skeleton for .amc files (default: the .asf beside each)");
+  cmd->add_option("--asf", args->asf, "Skeleton for .amc files (default: the .asf beside each) and for AMC on stdin");
   cmd->add_option("--map", args->map, "Joint mapping file overriding the built-in body mapping");
+  cmd->add_option("--name", args->name, "With -: the name of the capture read from stdin");
+  cmd->add_option("--format", args->format, "With -: bvh or asf-amc (default: told from the bytes)");
   cmd->add_flag("-q,--quiet", args->quiet, "Do not report duplicates");
   cmd->add_flag("-v,--verbose", args->verbose, "Print a line for every capture once it is committed");
   cmd->callback([&out, args] { out.exit_code = Run(*args); });

@@ -25,9 +25,11 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -94,5 +96,17 @@ using ProgressFn = std::function<void(const FileOutcome& outcome, size_t done, s
 // are reported through `progress`, which may be empty, either way).
 Status IngestFiles(Database& db, const std::vector<PlannedFile>& files, const BulkOptions& options,
                    const ProgressFn& progress, BulkSummary* summary);
+
+// Reads one capture from `stream` (standard input: `ingest DB -`) and ingests
+// it as IngestFiles ingests a file: under source.name, with its labels and the
+// common tags, in one transaction. source.path names the stream in errors and
+// is recorded as the sequence's source ("<stdin>"). The format is `format`, or
+// what io::SniffFormat finds (InvalidArgument when it finds none); an AMC
+// needs options.import.asf_override. The stream is read to its end, at most
+// options.import.limits.max_file_bytes (ResourceLimit beyond). The outcome is
+// reported through `progress` as one file; returns its status.
+Status IngestStream(Database& db, std::FILE* stream, const PlannedFile& source,
+                    std::optional<SourceFormat> format, const BulkOptions& options, const ProgressFn& progress,
+                    BulkSummary* summary);
 
 }  // namespace motiondb::ingest
