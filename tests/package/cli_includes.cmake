@@ -1,8 +1,9 @@
 # Fails when the CLI includes a header it should not: tools/motiondb may
 # include the public headers (motiondb/...), its own files (tools/motiondb/...),
-# the synthetic generator's interface (tools/synth/synth.h) and system or
-# third-party headers (<...>), nothing else of this project — so the CLI can
-# do only what an embedder can.
+# the generators of `motiondb synth` and `motiondb variants` (tools/synth/...,
+# tools beside the CLI, not the engine) and system or third-party headers
+# (<...>), nothing else of this project — so the CLI can do only what an
+# embedder can.
 #   cmake -DSOURCE_DIR=<project> -P cli_includes.cmake
 file(GLOB files ${SOURCE_DIR}/tools/motiondb/*.cc ${SOURCE_DIR}/tools/motiondb/*.h)
 set(bad "")
@@ -15,7 +16,7 @@ foreach(file IN LISTS files)
     endif()
     if(NOT header MATCHES "^motiondb/[a-z_]+\\.h$"
        AND NOT header MATCHES "^tools/motiondb/[a-z_]+\\.h$"
-       AND NOT header STREQUAL "tools/synth/synth.h")
+       AND NOT header MATCHES "^tools/synth/[a-z_]+\\.h$")
       file(RELATIVE_PATH where ${SOURCE_DIR} ${file})
       string(APPEND bad "\n  ${where}: #include \"${header}\"")
     endif()

@@ -9,8 +9,8 @@
 #include <fstream>
 
 #include "engine/core/rotation.h"
-#include "engine/ingest/labels.h"
 #include "engine/io/import.h"
+#include "motiondb/ingest.h"
 #include "testing/test_env.h"
 #include "tools/synth/synth.h"
 

@@ -9,9 +9,8 @@
 #include <sstream>
 
 #include "engine/core/rotation.h"
-#include "engine/ingest/bulk_ingest.h"
-#include "engine/ingest/labels.h"
 #include "engine/io/import.h"
+#include "motiondb/ingest.h"
 #include "tools/synth/random.h"
 
 namespace motiondb::synth {
