@@ -69,6 +69,7 @@ if(MOTIONDB_CLI OR MOTIONDB_TESTS)
 endif()
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
 
 include(cmake/motiondb_helpers.cmake)
 

@@ -1,6 +1,6 @@
 // make_seeds OUTDIR: writes the seed corpus of every fuzz target into
 // OUTDIR/<target>/ (bvh_fuzz, asf_amc_fuzz, mapping_fuzz, frame_codec_fuzz,
-// record_fuzz, query_fuzz). Every seed is made here, from text written in this file or from
+// record_fuzz, query_fuzz, gltf_fuzz). Every seed is made here, from text written in this file or from
 // structures encoded by the project's own writers (synthetic motions from
 // tools/synth, the frame codec, the record encoders): nothing is copied from
 // third-party captures. Deterministic: same build, same bytes.
@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "engine/index/index_records.h"
+#include "engine/io/gltf.h"
 #include "engine/io/import.h"
 #include "engine/store/frame_store.h"
 #include "engine/store/records.h"
@@ -462,6 +463,39 @@ void QuerySeeds(const fs::path& dir) {
 
 }  // namespace
 
+// ---- glTF (gltf_fuzz input: a .glb or .gltf file) ----
+
+// Files as WriteGltf makes them: a 3-joint chain (a few KB, GLB and JSON) and
+// a few frames of a synthetic human (its mesh makes it ~40 KB).
+void GltfSeeds(const fs::path& dir) {
+  Motion chain;
+  chain.frame_time = 1.0 / 24;
+  for (int j = 0; j < 3; ++j) {
+    Joint joint;
+    joint.name = j == 0 ? "Hips" : j == 1 ? "Spine" : "Head";
+    joint.parent = j - 1;
+    joint.offset = {0, j == 0 ? 1.0 : 0.3, 0};
+    if (j == 0) joint.channels = {Channel::kXposition, Channel::kYposition, Channel::kZposition};
+    joint.channels.insert(joint.channels.end(), {Channel::kZrotation, Channel::kXrotation, Channel::kYrotation});
+    chain.skeleton.joints.push_back(joint);
+  }
+  chain.skeleton.joints[2].end_site = std::array<double, 3>{0, 0.2, 0};
+  chain.frame_count = 4;
+  for (uint32_t f = 0; f < chain.frame_count; ++f)
+    for (size_t c = 0; c < chain.channel_count(); ++c) chain.values.push_back(static_cast<float>(f * 10 + c));
+  io::GltfWriteOptions options;
+  std::string bytes;
+  Require(io::WriteGltf(chain, 0, chain.frame_count, options, &bytes), "WriteGltf");
+  Write(dir, "chain.glb", bytes);
+  options.binary = false;
+  Require(io::WriteGltf(chain, 0, chain.frame_count, options, &bytes), "WriteGltf");
+  Write(dir, "chain.gltf", bytes);
+  Motion human = SyntheticMotion(3);
+  options.binary = true;
+  Require(io::WriteGltf(human, 0, 3, options, &bytes), "WriteGltf");
+  Write(dir, "synth_3.glb", bytes);
+}
+
 int main(int argc, char** argv) {
   if (argc != 2) {
     std::fprintf(stderr, "usage: make_seeds OUTDIR   (writes OUTDIR/<target>/...)\n");
@@ -474,5 +508,6 @@ int main(int argc, char** argv) {
   CodecSeeds(out / "frame_codec_fuzz");
   RecordSeeds(out / "record_fuzz");
   QuerySeeds(out / "query_fuzz");
+  GltfSeeds(out / "gltf_fuzz");
   return g_failed ? 1 : 0;
 }

@@ -7,7 +7,7 @@ PACKAGES=(
   liblmdb-dev lmdb-utils libflatbuffers-dev flatbuffers-compiler
   libeigen3-dev libspectra-dev libzstd-dev zstd libxxhash-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev nlohmann-json3-dev
+  libcli11-dev nlohmann-json3-dev libtinygltf-dev
   clang-14 libclang-rt-14-dev llvm-14
   python3-numpy python3-sklearn
 )

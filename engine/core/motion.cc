@@ -10,6 +10,15 @@ std::string_view ChannelName(Channel c) {
   return kNames[static_cast<uint8_t>(c) % kChannelKinds];
 }
 
+std::string_view SourceFormatName(SourceFormat f) {
+  switch (f) {
+    case SourceFormat::kBvh: return "bvh";
+    case SourceFormat::kAsfAmc: return "asf/amc";
+    case SourceFormat::kGltf: return "gltf";
+  }
+  return "unknown";
+}
+
 size_t Skeleton::channel_count() const {
   size_t n = 0;
   for (const Joint& j : joints) n += j.channels.size();

@@ -1,5 +1,6 @@
 #include "engine/core/rotation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -29,6 +30,26 @@ Eigen::Quaterniond EulerRotation(const std::array<double, 3>& radians_by_axis,
     q = q * AxisRotation(axis, radians_by_axis[axis]);
   }
   return q;
+}
+
+// From the matrix entries of Rz * Rx * Ry: R(2,1) = sin x,
+// R(0,1) = -sin z cos x, R(1,1) = cos z cos x, R(2,0) = -cos x sin y,
+// R(2,2) = cos x cos y. Near gimbal lock (|sin x| ~ 1) atan2 still returns a
+// valid pair, so the rotation is reproduced exactly even there.
+std::array<double, 3> EulerZxyDegrees(const Eigen::Quaterniond& q) {
+  constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+  Eigen::Matrix3d r = q.normalized().toRotationMatrix();
+  double x = std::asin(std::clamp(r(2, 1), -1.0, 1.0));
+  double z, y;
+  if (std::fabs(r(2, 1)) < 1.0 - 1e-12) {
+    z = std::atan2(-r(0, 1), r(1, 1));
+    y = std::atan2(-r(2, 0), r(2, 2));
+  } else {
+    // Gimbal lock: only z + y (or z - y) is defined; put it all in z.
+    z = std::atan2(r(1, 0), r(0, 0));
+    y = 0.0;
+  }
+  return {x * kRadToDeg, y * kRadToDeg, z * kRadToDeg};
 }
 
 Eigen::Quaterniond LocalRotation(const Skeleton& skeleton, const Joint& joint,

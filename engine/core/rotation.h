@@ -23,6 +23,11 @@ Eigen::Quaterniond AxisRotation(int axis, double radians);
 Eigen::Quaterniond EulerRotation(const std::array<double, 3>& radians_by_axis,
                                  std::string_view order);
 
+// Euler angles in degrees, indexed by axis (x, y, z), with
+// q = Rz(z) * Rx(x) * Ry(y) — the "Zrotation Xrotation Yrotation" channels of
+// BVH. x is in [-90, 90]; at gimbal lock (|x| = 90) the pair is put in z.
+std::array<double, 3> EulerZxyDegrees(const Eigen::Quaterniond& q);
+
 // The joint's local rotation for one frame: its rotation channels composed in
 // channel order (and conjugated by its axis frame for ASF/AMC).
 // `channels` are the joint's values in the frame (joint.channels.size() of them).

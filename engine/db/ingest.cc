@@ -13,6 +13,7 @@
 #include "engine/store/frame_store.h"
 #include "format/keys.h"
 #include "motiondb/database.h"
+#include "motiondb/kinematics.h"
 
 namespace motiondb {
 
@@ -20,23 +21,6 @@ namespace {
 
 using format::RecordType;
 using store::Table;
-
-Status ValidateMotion(const Motion& m) {
-  if (m.skeleton.joints.empty()) return Status::InvalidArgument("motion has no joints");
-  for (size_t j = 0; j < m.skeleton.joints.size(); ++j) {
-    const int32_t parent = m.skeleton.joints[j].parent;
-    if ((j == 0) != (parent < 0) || parent >= static_cast<int32_t>(j))
-      return Status::InvalidArgument("joint '" + m.skeleton.joints[j].name + "' has a bad parent");
-  }
-  if (!(m.frame_time > 0) || !std::isfinite(m.frame_time))
-    return Status::InvalidArgument("frame time must be positive");
-  if (m.values.size() != static_cast<size_t>(m.frame_count) * m.channel_count())
-    return Status::InvalidArgument("motion holds " + std::to_string(m.values.size()) + " values, expected " +
-                                   std::to_string(static_cast<size_t>(m.frame_count) * m.channel_count()));
-  for (float v : m.values)
-    if (!std::isfinite(v)) return Status::InvalidArgument("motion holds a non-finite value");
-  return Status::OK();
-}
 
 // Finds the stored skeleton equal to `skeleton`, or stores it under a new id.
 Status InternSkeleton(store::WriteTxn& txn, store::Meta& meta, const Skeleton& skeleton, uint64_t* id) {

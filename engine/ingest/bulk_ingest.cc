@@ -7,6 +7,8 @@
 #include <string>
 #include <system_error>
 
+#include "engine/io/import.h"
+
 namespace motiondb::ingest {
 
 namespace fs = std::filesystem;
@@ -41,16 +43,20 @@ Status PlanGlob(const std::string& pattern, std::vector<PlannedFile>* out) {
   return Status::OK();
 }
 
-// Ingests `motion`, imported from outcome->file, under its name with its labels
+// Ingests `motion`, imported from outcome->file, under outcome->name with its
+// labels (its own row, else its file's: a file's row labels all its captures)
 // and the common tags; sets outcome->status, result and frames.
 void IngestImported(Database& db, const Motion& motion, const BulkOptions& options, FileOutcome* outcome) {
   const PlannedFile& file = *outcome->file;
   IngestOptions ingest;
-  ingest.name = file.name;
+  ingest.name = outcome->name;
   ingest.source_path = file.path.string();
   ingest.body_mapping = options.body_mapping;
-  if (options.labels)
-    if (const Tags* t = options.labels->find(file.name)) ingest.tags = *t;
+  if (options.labels) {
+    const Tags* t = options.labels->find(outcome->name);
+    if (t == nullptr) t = options.labels->find(file.name);
+    if (t) ingest.tags = *t;
+  }
   ingest.tags.insert(ingest.tags.end(), options.tags.begin(), options.tags.end());
   outcome->frames = motion.frame_count;
   // Database::Ingest names the sequence in its errors; name the file too.
@@ -92,15 +98,21 @@ Status IngestFiles(Database& db, const std::vector<PlannedFile>& files, const Bu
   const auto start = std::chrono::steady_clock::now();
   Status first_failure;
   for (size_t i = 0; i < files.size(); ++i) {
-    FileOutcome outcome;
-    outcome.file = &files[i];
     std::error_code ec;
-    outcome.bytes = fs::file_size(files[i].path, ec);
-    Motion motion;
-    outcome.status = io::ImportFile(files[i].path, options.import, &motion);
-    if (outcome.status.ok()) IngestImported(db, motion, options, &outcome);
-    Count(outcome, summary, &first_failure);
-    if (progress) progress(outcome, i + 1, files.size());
+    const uint64_t bytes = fs::file_size(files[i].path, ec);
+    std::vector<io::ImportedCapture> captures;  // one per file, one per animation of a glTF
+    const Status imported = io::ImportCaptures(files[i].path, options.import, &captures);
+    if (!imported.ok()) captures.clear();
+    for (size_t c = 0; c < std::max<size_t>(captures.size(), 1); ++c) {
+      FileOutcome outcome;
+      outcome.file = &files[i];
+      outcome.name = files[i].name + (imported.ok() ? captures[c].suffix : "");
+      outcome.bytes = c == 0 ? bytes : 0;  // a file's bytes count once
+      outcome.status = imported;
+      if (imported.ok()) IngestImported(db, captures[c].motion, options, &outcome);
+      Count(outcome, summary, &first_failure);
+      if (progress) progress(outcome, i + 1, files.size());
+    }
   }
   summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return first_failure;
@@ -114,6 +126,7 @@ Status IngestStream(Database& db, std::FILE* stream, const PlannedFile& source,
   const std::string where = source.path.string();
   FileOutcome outcome;
   outcome.file = &source;
+  outcome.name = source.name;
   std::string text;
   Motion motion;
   outcome.status = io::ReadStream(stream, where, options.import.limits, &text);
@@ -122,8 +135,8 @@ Status IngestStream(Database& db, std::FILE* stream, const PlannedFile& source,
     format = io::SniffFormat(text);
     if (!format)
       outcome.status = Status::InvalidArgument(
-          where + ": not a BVH or AMC capture (BVH begins with HIERARCHY; AMC with :FULLY-SPECIFIED, "
-                  ":DEGREES or a frame number); name its format");
+          where + ": not a BVH, AMC or glTF capture (BVH begins with HIERARCHY; AMC with :FULLY-SPECIFIED, "
+                  ":DEGREES or a frame number; glTF with a GLB header or '{'); name its format");
   }
   if (outcome.status.ok()) outcome.status = io::ImportText(text, *format, where, options.import, &motion);
   text = std::string();  // the motion holds what is needed: free the text before the write

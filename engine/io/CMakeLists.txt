@@ -1,4 +1,4 @@
-# The importers: BVH and ASF/AMC text -> Motion, and Motion -> BVH / ASF / AMC.
+# The importers: BVH, ASF/AMC and glTF -> Motion, and Motion -> BVH / ASF / AMC / glTF.
 motiondb_stage(motiondb_io
   SOURCES
     number_text.cc
@@ -10,5 +10,12 @@ motiondb_stage(motiondb_io
     amc_reader.cc
     amc_writer.cc
     asf_to_bvh.cc
+    gltf_model.cc
+    gltf_tracks.cc
+    gltf_reader.cc
+    gltf_writer.cc
     import_file.cc
   DEPS motiondb_core)
+# tinygltf (Debian's libtinygltf, a shared library) parses and writes glTF;
+# only engine/io sees it.
+target_link_libraries(motiondb_io PRIVATE TinyGLTF::TinyGLTF)

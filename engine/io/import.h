@@ -9,7 +9,9 @@
 // whatever the bytes.
 #pragma once
 
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "motiondb/import.h"
 #include "motiondb/motion.h"
@@ -34,5 +36,18 @@ Status ReadAsf(std::string_view text, std::string_view source, const ImportLimit
 // unless the file says ":SAMPLES-PER-SECOND n".
 Status ReadAmc(std::string_view text, std::string_view source, const Skeleton& skeleton,
                const ImportLimits& limits, Motion* out);
+
+// One capture of a file and the suffix its sequence name takes: "" for the
+// only capture of a file, else "#<animation name>" (gltf.h).
+struct ImportedCapture {
+  std::string suffix;
+  Motion motion;
+};
+
+// Every capture of one file, as ImportFile reads them: one for BVH and AMC,
+// one per animation that moves a skin for glTF (what bulk ingest stores).
+// ImportLimits::max_values bounds their values together.
+Status ImportCaptures(const std::filesystem::path& path, const ImportOptions& options,
+                      std::vector<ImportedCapture>* out);
 
 }  // namespace motiondb::io

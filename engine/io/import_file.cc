@@ -11,6 +11,7 @@
 #include <cstring>
 #include <system_error>
 
+#include "engine/io/gltf.h"
 #include "engine/io/import.h"
 
 namespace motiondb::io {
@@ -109,19 +110,76 @@ bool StartsWithWord(std::string_view line, std::string_view word) {
   return line.size() == word.size() || line[word.size()] == ' ' || line[word.size()] == '\t';
 }
 
+bool IsGltf(const std::string& ext) { return ext == ".gltf" || ext == ".glb"; }
+
+GltfReadOptions GltfOptions(const ImportOptions& options, const std::string& animation) {
+  GltfReadOptions read;
+  read.limits = options.limits;
+  read.resample_fps = options.gltf_frames_per_second;
+  read.animation = animation;
+  return read;
+}
+
+// The captures of a glTF file (all, or the animation `animation` names).
+Status ImportGltf(const fs::path& path, const ImportOptions& options, const std::string& animation,
+                  std::vector<ImportedCapture>* out) {
+  std::string bytes;
+  MOTIONDB_RETURN_IF_ERROR(ReadWholeFile(path, options.limits, &bytes));
+  return ReadGltf(bytes, path.string(), path.parent_path(), GltfOptions(options, animation), out);
+}
+
+// The one capture of glTF `all` (named `source`), or the list to choose from.
+Status OnlyCapture(std::vector<ImportedCapture>* all, const std::string& source, Motion* out) {
+  if (all->size() > 1) {
+    std::string names;
+    for (size_t i = 0; i < all->size() && i < 4; ++i) names += (i ? ", " : "") + source + (*all)[i].suffix;
+    return Status::InvalidArgument(source + ": " + std::to_string(all->size()) + " animations; name one, as in " +
+                                   names + (all->size() > 4 ? ", ..." : ""));
+  }
+  *out = std::move(all->front().motion);
+  return Status::OK();
+}
+
+// "walk.glb#run" -> ("walk.glb", "run") when no file is named so and walk.glb is one.
+bool SplitAnimation(const fs::path& path, fs::path* file, std::string* animation) {
+  const std::string text = path.string();
+  const size_t hash = text.rfind('#');
+  if (hash == std::string::npos) return false;
+  std::error_code ec;
+  if (fs::exists(path, ec)) return false;
+  const fs::path candidate = text.substr(0, hash);
+  if (!IsGltf(LowerExtension(candidate)) || !fs::is_regular_file(candidate, ec)) return false;
+  *file = candidate;
+  *animation = text.substr(hash + 1);
+  return true;
+}
+
 }  // namespace
 
 bool IsCaptureFile(const fs::path& path) {
   std::string ext = LowerExtension(path);
-  return ext == ".bvh" || ext == ".amc";
+  return ext == ".bvh" || ext == ".amc" || IsGltf(ext);
 }
 
 Status ImportFile(const fs::path& path, const ImportOptions& options, Motion* out) {
+  fs::path file;
+  std::string animation;
+  if (SplitAnimation(path, &file, &animation)) {
+    std::vector<ImportedCapture> one;
+    MOTIONDB_RETURN_IF_ERROR(ImportGltf(file, options, animation, &one));
+    *out = std::move(one.front().motion);
+    return Status::OK();
+  }
   std::string ext = LowerExtension(path);
   if (ext == ".asf")
     return Status::InvalidArgument(path.string() + ": an .asf file is a skeleton, not a capture; import its .amc files");
   if (!IsCaptureFile(path))
-    return Status::NotSupported(path.string() + ": unknown capture format (expected .bvh or .amc)");
+    return Status::NotSupported(path.string() + ": unknown capture format (expected .bvh, .amc, .gltf or .glb)");
+  if (IsGltf(ext)) {
+    std::vector<ImportedCapture> all;
+    MOTIONDB_RETURN_IF_ERROR(ImportGltf(path, options, "", &all));
+    return OnlyCapture(&all, path.string(), out);
+  }
   std::string text;
   MOTIONDB_RETURN_IF_ERROR(ReadWholeFile(path, options.limits, &text));
   if (ext == ".bvh") return ReadBvh(text, path.string(), options.limits, out);
@@ -130,7 +188,17 @@ Status ImportFile(const fs::path& path, const ImportOptions& options, Motion* ou
   return ImportAmc(text, path.string(), asf_path, options, out);
 }
 
+Status ImportCaptures(const fs::path& path, const ImportOptions& options, std::vector<ImportedCapture>* out) {
+  out->clear();
+  if (IsGltf(LowerExtension(path))) return ImportGltf(path, options, "", out);
+  out->emplace_back();
+  return ImportFile(path, options, &out->back().motion);
+}
+
 std::optional<SourceFormat> SniffFormat(std::string_view text) {
+  if (text.substr(0, 4) == "glTF") return SourceFormat::kGltf;  // a GLB container
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string_view::npos && text[first] == '{') return SourceFormat::kGltf;  // glTF JSON
   const std::string_view line = FirstContentLine(text);
   if (StartsWithWord(line, "HIERARCHY")) return SourceFormat::kBvh;
   for (std::string_view keyword : {":FULLY-SPECIFIED", ":DEGREES", ":RADIANS", ":SAMPLES-PER-SECOND"})
@@ -153,6 +221,11 @@ Status ImportText(std::string_view text, SourceFormat format, std::string_view s
         return Status::InvalidArgument(std::string(source) +
                                        ": an AMC motion needs its skeleton: give its .asf file");
       return ImportAmc(text, source, options.asf_override, options, out);
+    case SourceFormat::kGltf: {  // no folder: external buffers are not found
+      std::vector<ImportedCapture> all;
+      MOTIONDB_RETURN_IF_ERROR(ReadGltf(text, source, "", GltfOptions(options, ""), &all));
+      return OnlyCapture(&all, std::string(source), out);
+    }
   }
   return Status::InvalidArgument(std::string(source) + ": unknown capture format " +
                                  std::to_string(static_cast<int>(format)));

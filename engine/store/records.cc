@@ -163,7 +163,7 @@ Status DecodeSequence(std::string_view key, std::string_view value, SequenceRow*
   i.id = r->id();
   i.name = Str(r->name());
   i.skeleton_id = r->skeleton_id();
-  if (r->source_format() > static_cast<uint8_t>(SourceFormat::kAsfAmc))
+  if (r->source_format() > static_cast<uint8_t>(kLastSourceFormat))
     return BadRecord(RecordType::kSequence, "unknown source format");
   i.source = static_cast<SourceFormat>(r->source_format());
   i.frame_time = r->frame_time();

@@ -2,6 +2,7 @@
 // over a database of synthetic captures.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -170,6 +171,42 @@ TEST_F(CliTest, EvalSamplesQueriesAndCapsCandidates) {
 
 // Queries re-rank by DTW unless told not to: re-ranked hits carry a DTW cost.
 // (A stored-sequence query leaves its own sequence out.)
+// export --format glb|gltf (or by extension), ingest of what it wrote, and a
+// glTF file as a query's example: it finds the capture it was exported from.
+TEST_F(CliTest, GltfOutAndBackIn) {
+  ASSERT_EQ(RunMotiondb({"ingest", db_, caps_}).exit_code, 0);
+  auto list = nlohmann::json::parse(RunMotiondb({"ls", db_, "--json"}).out);
+  const std::string name = list[3]["name"];
+  const std::string gl = (dir_.path() / "gl").string();
+  std::filesystem::create_directory(gl);
+  ASSERT_EQ(RunMotiondb({"export", db_, name, "-o", gl + "/whole.glb"}).exit_code, 0);
+  ASSERT_EQ(RunMotiondb({"export", db_, name, "--frames", "10:40", "-o", gl + "/hit.gltf"}).exit_code, 0);
+  auto piped = RunMotiondb({"export", db_, name, "--format", "glb"});
+  ASSERT_EQ(piped.exit_code, 0);
+  EXPECT_EQ(piped.out.substr(0, 4), "glTF");
+  EXPECT_EQ(RunMotiondb({"export", db_, name, "--format", "fbx"}).exit_code, 2);
+  EXPECT_EQ(RunMotiondb({"export", db_, name, "--format", "glb", "--scale", "0"}).exit_code, 2);
+
+  const std::string db2 = (dir_.path() / "db2").string();
+  ASSERT_EQ(RunMotiondb({"init", db2}).exit_code, 0);
+  auto in = RunMotiondb({"ingest", db2, gl});
+  ASSERT_EQ(in.exit_code, 0) << in.err;
+  EXPECT_NE(in.out.find("ingested 2, duplicates 0, failed 0"), std::string::npos) << in.out;
+  auto back = nlohmann::json::parse(RunMotiondb({"ls", db2, "--json"}).out);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0]["name"], "hit.gltf");
+  EXPECT_EQ(back[0]["format"], "gltf");
+  EXPECT_EQ(back[0]["frames"], 30);
+  EXPECT_EQ(back[1]["name"], "whole.glb");
+  EXPECT_EQ(back[1]["frames"], list[3]["frames"]);
+  EXPECT_DOUBLE_EQ(back[1]["fps"].get<double>(), list[3]["fps"].get<double>());
+
+  ASSERT_EQ(RunMotiondb({"index", "build", db_}).exit_code, 0);
+  auto q = RunMotiondb({"query", db_, gl + "/whole.glb", "--top", "1", "--json"});
+  ASSERT_EQ(q.exit_code, 0) << q.err;
+  EXPECT_EQ(nlohmann::json::parse(q.out)["hits"][0]["name"], name);
+}
+
 TEST_F(CliTest, QueryReRanksByDefaultAndNoRerankTurnsItOff) {
   ASSERT_EQ(RunMotiondb({"ingest", db_, caps_}).exit_code, 0);
   ASSERT_EQ(RunMotiondb({"index", "build", db_}).exit_code, 0);

@@ -87,7 +87,7 @@ nlohmann::json SequenceJson(const SequenceInfo& info) {
           {"skeleton", info.skeleton_id},
           {"joints", info.joint_count},
           {"channels", info.channel_count},
-          {"format", info.source == SourceFormat::kBvh ? "bvh" : "asf/amc"},
+          {"format", std::string(SourceFormatName(info.source))},
           {"tags", tags},
           {"stored_bytes", info.stored_bytes},
           {"source_path", info.source_path}};

@@ -21,7 +21,8 @@ struct IngestArgs {
   std::string asf;
   std::string map;
   std::string name;    // with "-": the sequence's name
-  std::string format;  // with "-": bvh or asf-amc (default: sniffed)
+  std::string format;  // with "-": bvh, asf-amc or gltf (default: sniffed)
+  double gltf_fps = 0;
   bool quiet = false;
   bool verbose = false;
 };
@@ -47,8 +48,9 @@ Status CheckStdinArgs(const IngestArgs& args, bool* from_stdin, std::optional<So
   if (args.name.empty()) return Status::InvalidArgument("'-' (standard input) needs --name NAME");
   if (args.format == "bvh") *format = SourceFormat::kBvh;
   else if (args.format == "asf-amc") *format = SourceFormat::kAsfAmc;
+  else if (args.format == "gltf") *format = SourceFormat::kGltf;
   else if (!args.format.empty())
-    return Status::InvalidArgument("--format wants bvh or asf-amc, got '" + args.format + "'");
+    return Status::InvalidArgument("--format wants bvh, asf-amc or gltf, got '" + args.format + "'");
   return Status::OK();
 }
 
@@ -59,6 +61,7 @@ int Run(const IngestArgs& args) {
   if (!s.ok()) return Report("ingest", s), kExitUsage;
   ingest::BulkOptions options;
   options.import.asf_override = args.asf;
+  options.import.gltf_frames_per_second = args.gltf_fps;
   s = ParseTags(args.tags, &options.tags);
   if (!s.ok()) return Report("ingest", s), kExitUsage;
   if (!args.map.empty()) {
@@ -88,14 +91,14 @@ int Run(const IngestArgs& args) {
       std::cerr << "motiondb ingest: skipped " << o.status.message() << "\n";
     } else if (args.verbose && !o.result.duplicate) {
       // Printed after the commit: a line here means the capture is durable.
-      std::printf("ingested %s as %llu\n", o.file->name.c_str(), (unsigned long long)o.result.id);
+      std::printf("ingested %s as %llu\n", o.name.c_str(), (unsigned long long)o.result.id);
       std::fflush(stdout);
     } else if (o.result.duplicate && !args.quiet) {
       bar.Finish();
-      std::cerr << "motiondb ingest: " << o.file->name << " is already stored as '" << o.result.duplicate_name
+      std::cerr << "motiondb ingest: " << o.name << " is already stored as '" << o.result.duplicate_name
                 << "' (id " << o.result.id << ")\n";
     }
-    bar.Update(done, total, o.file->name);
+    bar.Update(done, total, o.name);
   };
 
   // The outcome of every capture is reported above; the returned status is
@@ -121,14 +124,17 @@ void AddIngest(CLI::App& app, Outcome& out) {
   auto* cmd = app.add_subcommand("ingest", "Ingest capture files, directories (recursively) or globs");
   auto args = std::make_shared<IngestArgs>();
   cmd->add_option("DB", args->db, "Database directory")->required();
-  cmd->add_option("PATH", args->paths, "BVH/AMC files, directories or glob patterns; - for one capture on stdin")
+  cmd->add_option("PATH", args->paths, "BVH/AMC/glTF files, directories or glob patterns; - for one capture on stdin")
       ->required();
   cmd->add_option("--labels", args->labels, "TSV of labels; first column is the sequence name");
   cmd->add_option("--tag", args->tags, "Tag K=V added to every sequence (repeatable)");
   cmd->add_option("--asf", args->asf, "Skeleton for .amc files (default: the .asf beside each) and for AMC on stdin");
   cmd->add_option("--map", args->map, "Joint mapping file overriding the built-in body mapping");
+  cmd->add_option("--gltf-fps", args->gltf_fps,
+                  "Rate glTF animations with uneven keys are resampled at (default 30; even keys are kept)")
+      ->check(CLI::Range(0.001, 10000.0));
   cmd->add_option("--name", args->name, "With -: the name of the capture read from stdin");
-  cmd->add_option("--format", args->format, "With -: bvh or asf-amc (default: told from the bytes)");
+  cmd->add_option("--format", args->format, "With -: bvh, asf-amc or gltf (default: told from the bytes)");
   cmd->add_flag("-q,--quiet", args->quiet, "Do not report duplicates");
   cmd->add_flag("-v,--verbose", args->verbose, "Print a line for every capture once it is committed");
   cmd->callback([&out, args] { out.exit_code = Run(*args); });

@@ -189,7 +189,7 @@ void AddQuery(CLI::App& app, Outcome& out) {
   auto* cmd = app.add_subcommand("query", "Find the stored motions most like an example");
   auto a = std::make_shared<QueryArgs>();
   cmd->add_option("DB", a->db, "Database directory")->required();
-  cmd->add_option("FILE", a->file, "A BVH or AMC capture to use as the example");
+  cmd->add_option("FILE", a->file, "A BVH, AMC or glTF capture to use as the example (file.glb#anim for one animation)");
   cmd->add_option("--seq", a->seq, "A stored sequence (id or name) as the example");
   cmd->add_option("--frames", a->frames, "Frames A:B of the example");
   cmd->add_option("--node", a->node, "Body node to match (body, left_arm_chain, ...)")->capture_default_str();

@@ -1,8 +1,11 @@
 // motiondb ls | show | export | rm: commands on stored sequences.
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 
+#include "motiondb/gltf.h"
 #include "motiondb/import.h"
 #include "tools/motiondb/cli.h"
 
@@ -70,46 +73,83 @@ void AddShow(CLI::App& app, Outcome& out) {
     std::printf("skeleton    %llu: %u joints, %u channels\n", (unsigned long long)info.skeleton_id,
                 info.joint_count, info.channel_count);
     std::printf("format      %s\nsource      %s\nstored      %llu bytes\ntags        %s\n",
-                info.source == SourceFormat::kBvh ? "bvh" : "asf/amc", info.source_path.c_str(),
+                std::string(SourceFormatName(info.source)).c_str(), info.source_path.c_str(),
                 (unsigned long long)info.stored_bytes, TagText(info).c_str());
   });
 }
 
+namespace {
+
+struct ExportArgs {
+  std::string db, seq, frames, output, format;
+  double scale = 0;
+};
+
+// The format asked for, else the output's extension, else BVH.
+std::string ExportFormat(const ExportArgs& a) {
+  if (!a.format.empty()) return a.format;
+  std::string ext = std::filesystem::path(a.output).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".glb" ? "glb" : ext == ".gltf" ? "gltf" : "bvh";
+}
+
+Status WriteOutput(const std::string& path, const std::string& bytes) {
+  if (path.empty()) {
+    std::cout << bytes;
+    std::cout.flush();
+    return std::cout ? Status::OK() : Status::IOError("cannot write to stdout");
+  }
+  std::ofstream file(path, std::ios::binary);
+  file << bytes;
+  file.close();
+  return file ? Status::OK() : Status::IOError(path + ": cannot write");
+}
+
+int RunExport(const ExportArgs& a) {
+  uint32_t begin = 0, end = UINT32_MAX;
+  if (!a.frames.empty()) {
+    Status s = ParseFrameRange(a.frames, &begin, &end);
+    if (!s.ok()) return Report("export", s), kExitUsage;
+  }
+  const std::string format = ExportFormat(a);
+  std::unique_ptr<Database> db;
+  SequenceInfo info;
+  Motion motion;
+  Status s = OpenDatabase(a.db, true, &db);
+  if (s.ok()) s = db->Find(a.seq, &info);
+  if (s.ok()) s = db->ReadMotion(info.id, begin, end, &motion);
+  if (!s.ok()) return Report("export", s);
+  std::string bytes;
+  if (format == "bvh") {
+    bytes = io::WriteBvh(motion, 0, motion.frame_count);
+  } else {
+    io::GltfWriteOptions options;
+    options.binary = format == "glb";
+    options.scale = a.scale;
+    options.animation_name = info.name;
+    s = io::WriteGltf(motion, 0, motion.frame_count, options, &bytes);
+    if (!s.ok()) return Report("export", s.WithContext(info.name));
+  }
+  return Report("export", WriteOutput(a.output, bytes));
+}
+
+}  // namespace
+
 void AddExport(CLI::App& app, Outcome& out) {
-  auto* cmd = app.add_subcommand("export", "Write a stored sequence as BVH");
-  auto db_path = std::make_shared<std::string>();
-  auto seq = std::make_shared<std::string>();
-  auto frames = std::make_shared<std::string>();
-  auto output = std::make_shared<std::string>();
-  cmd->add_option("DB", *db_path, "Database directory")->required();
-  cmd->add_option("SEQ", *seq, "Sequence id or name")->required();
-  cmd->add_option("--frames", *frames, "Frame range A:B, [A, B) (default: all)");
-  cmd->add_option("-o,--output", *output, "Output file (default: stdout)");
-  cmd->callback([&out, db_path, seq, frames, output] {
-    uint32_t begin = 0, end = UINT32_MAX;
-    if (!frames->empty()) {
-      Status s = ParseFrameRange(*frames, &begin, &end);
-      if (!s.ok()) return void(out.exit_code = (Report("export", s), kExitUsage));
-    }
-    std::unique_ptr<Database> db;
-    SequenceInfo info;
-    Motion motion;
-    Status s = OpenDatabase(*db_path, true, &db);
-    if (s.ok()) s = db->Find(*seq, &info);
-    if (s.ok()) s = db->ReadMotion(info.id, begin, end, &motion);
-    if (!s.ok()) return void(out.exit_code = Report("export", s));
-    const std::string text = io::WriteBvh(motion, 0, motion.frame_count);
-    if (output->empty()) {
-      std::cout << text;
-      std::cout.flush();
-      out.exit_code = std::cout ? kExitOk : Report("export", Status::IOError("cannot write to stdout"));
-      return;
-    }
-    std::ofstream file(*output, std::ios::binary);
-    file << text;
-    file.close();
-    if (!file) out.exit_code = Report("export", Status::IOError(*output + ": cannot write"));
-  });
+  auto* cmd = app.add_subcommand("export", "Write a stored sequence (or frames of it) as BVH or glTF");
+  auto args = std::make_shared<ExportArgs>();
+  cmd->add_option("DB", args->db, "Database directory")->required();
+  cmd->add_option("SEQ", args->seq, "Sequence id or name")->required();
+  cmd->add_option("--frames", args->frames, "Frame range A:B, [A, B) (default: all)");
+  cmd->add_option("-o,--output", args->output, "Output file (default: stdout)");
+  cmd->add_option("--format", args->format,
+                  "bvh, glb (binary glTF) or gltf (JSON glTF); default: from the output's extension, else bvh")
+      ->check(CLI::IsMember({"bvh", "glb", "gltf"}));
+  cmd->add_option("--scale", args->scale,
+                  "glTF only: multiply lengths by this (default: glTF captures 1, others the power of ten "
+                  "that makes the first frame 0.3-3 m tall)")
+      ->check(CLI::PositiveNumber);
+  cmd->callback([&out, args] { out.exit_code = RunExport(*args); });
 }
 
 void AddRemove(CLI::App& app, Outcome& out) {

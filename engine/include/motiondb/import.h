@@ -1,5 +1,5 @@
-// Capture files in and out: BVH and ASF/AMC -> Motion (import), and
-// Motion -> BVH, ASF and AMC text (export).
+// Capture files in and out: BVH, ASF/AMC and glTF -> Motion (import), and
+// Motion -> BVH, ASF and AMC text (export; glTF: motiondb/gltf.h).
 //
 //   motiondb::Motion m;
 //   motiondb::Status s = motiondb::io::ImportFile("walk_01.bvh", {}, &m);
@@ -50,25 +50,32 @@ struct ImportOptions {
   // For AMC: frames per second; 0 means the file's ":SAMPLES-PER-SECOND" if
   // present, else kDefaultAmcFramesPerSecond.
   double amc_frames_per_second = 0;
+  // For glTF (.gltf, .glb): the rate animations with uneven keys are
+  // resampled at; 0 means kGltfDefaultResampleFps (30, motiondb/gltf.h).
+  double gltf_frames_per_second = 0;
 };
 
-// True for the files a directory ingest treats as captures (.bvh, .amc; not
-// .asf, which holds a skeleton), by extension, case-insensitive.
+// True for the files a directory ingest treats as captures (.bvh, .amc, .gltf,
+// .glb; not .asf, which holds a skeleton), by extension, case-insensitive.
 bool IsCaptureFile(const std::filesystem::path& path);
 
 // Reads one capture file, choosing the reader by extension (case-insensitive).
 // An .amc finds its skeleton in options.asf_override, else in the .asf beside
 // it named by the motion's prefix ("01_01.amc" -> "01.asf"), else in the only
-// .asf in its folder. On success *out holds the capture exactly as the file
-// gives it. NotFound for a missing file or skeleton; NotSupported for an
+// .asf in its folder. A glTF file holds one capture per animation (docs/gltf.md):
+// "clips.glb#run" (when no file has that name) reads its animation "run" (or
+// number), and a file of several animations needs one named that way
+// (InvalidArgument lists them). On success *out holds the capture exactly as
+// the file gives it (a glTF capture as BVH channels). NotFound for a missing file or skeleton; NotSupported for an
 // unknown extension; InvalidArgument / ResourceLimit naming the file and line.
 Status ImportFile(const std::filesystem::path& path, const ImportOptions& options, Motion* out);
 
 // What a capture's bytes look like, for input without a file name (standard
 // input): BVH when its first word is "HIERARCHY"; AMC when its first line that
 // is not a '#' comment is an AMC header keyword (":FULLY-SPECIFIED",
-// ":DEGREES", ":RADIANS", ":SAMPLES-PER-SECOND") or a frame number. nullopt
-// for anything else, an ASF skeleton included.
+// ":DEGREES", ":RADIANS", ":SAMPLES-PER-SECOND") or a frame number; glTF when
+// it starts with a GLB header or a JSON object. nullopt for anything else, an
+// ASF skeleton included.
 std::optional<SourceFormat> SniffFormat(std::string_view text);
 
 // Reads one capture of `format` from `text`; `source` names it in errors (for

@@ -74,8 +74,11 @@ struct BulkOptions {
   std::string body_mapping;            // mapping file text (IngestOptions::body_mapping)
 };
 
+// One outcome per capture: a glTF file of several animations gives several
+// (named file->name + "#<animation>", docs/gltf.md), every other file one.
 struct FileOutcome {
   const PlannedFile* file = nullptr;
+  std::string name;       // the sequence's name
   Status status;          // why it was skipped, when not OK
   IngestResult result;
   uint32_t frames = 0;

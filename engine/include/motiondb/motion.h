@@ -41,7 +41,11 @@ std::string_view ChannelName(Channel c);
 enum class SourceFormat : uint8_t {
   kBvh = 0,
   kAsfAmc = 1,
+  kGltf = 2,  // glTF 2.0, re-expressed as BVH channels (docs/gltf.md)
 };
+inline constexpr SourceFormat kLastSourceFormat = SourceFormat::kGltf;
+// "bvh", "asf/amc", "gltf".
+std::string_view SourceFormatName(SourceFormat f);
 
 struct Joint {
   std::string name;
