@@ -36,7 +36,7 @@ target_compile_features(motiondb_library INTERFACE cxx_std_20)
 # of these (nor Eigen, Spectra, FlatBuffers or nlohmann-json, which are
 # header-only and internal): a user links them, never includes them. A stage
 # that links a new library adds it here and to motiondbConfig.cmake.in.
-set(MOTIONDB_LINK_DEPENDENCIES LMDB::LMDB xxhash::xxhash zstd::libzstd_shared Threads::Threads)
+set(MOTIONDB_LINK_DEPENDENCIES LMDB::LMDB xxhash::xxhash zstd::libzstd_shared TinyGLTF::TinyGLTF Threads::Threads)
 target_link_libraries(motiondb_library PRIVATE ${MOTIONDB_LINK_DEPENDENCIES})
 add_library(motiondb::motiondb ALIAS motiondb_library)
 

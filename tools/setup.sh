@@ -9,7 +9,7 @@ PACKAGES=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtinygltf-dev
   clang-14 libclang-rt-14-dev llvm-14
-  python3-numpy python3-sklearn
+  python3-numpy python3-sklearn python3-dev python3-pytest pybind11-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

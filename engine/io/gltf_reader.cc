@@ -200,27 +200,6 @@ std::optional<Eigen::Vector3d> EndSite(const tinygltf::Node& node) {
   return e;
 }
 
-// Z X Y Euler degrees of q nearest to `previous` among q's two solutions and
-// their turns by 360 degrees, so that channels do not jump at +-180.
-std::array<double, 3> NearestEulerZxy(const Eigen::Quaterniond& q, const std::array<double, 3>* previous) {
-  std::array<double, 3> e = EulerZxyDegrees(q);
-  if (previous == nullptr) return e;
-  // Rz(z) Rx(x) Ry(y) = Rz(z + 180) Rx(180 - x) Ry(y + 180).
-  const std::array<double, 3> flipped = {180 - e[0], e[1] + 180, e[2] + 180};
-  std::array<double, 3> best{};
-  double best_distance = INFINITY;
-  for (const auto& candidate : {e, flipped}) {
-    std::array<double, 3> c = candidate;
-    double distance = 0;
-    for (int a = 0; a < 3; ++a) {
-      c[a] -= 360 * std::round((c[a] - (*previous)[a]) / 360);
-      distance += std::fabs(c[a] - (*previous)[a]);
-    }
-    if (distance < best_distance) best_distance = distance, best = c;
-  }
-  return best;
-}
-
 // Poses the chain at one time: world transforms and rotations (scale left
 // out of the rotations) of every chain node.
 class ChainPoser {
@@ -378,7 +357,10 @@ Status ConvertAnimation(const CaptureContext& cx, size_t animation, const Rig& r
   out->values.clear();
   out->values.reserve(static_cast<size_t>(frames) * skeleton.channel_count());
   *cx.values_left -= static_cast<uint64_t>(frames) * skeleton.channel_count();
-  std::vector<std::array<double, 3>> previous(n);
+  // Rotations as Z X Y degrees, each the Euler solution nearest the previous
+  // frame's (RotationChannelsFor), so channels do not jump at +-180.
+  const size_t width = skeleton.channel_count();
+  std::vector<float> frame(width, 0.0f), previous(width, 0.0f);
   poser.Rewind();
   bool finite = true;
   for (const Joint& j : skeleton.joints)
@@ -386,12 +368,16 @@ Status ConvertAnimation(const CaptureContext& cx, size_t animation, const Rig& r
   for (uint32_t f = 0; f < out->frame_count; ++f) {
     poser.Pose(grid.start + f * grid.step);
     Rebase(poser, rig, rest_rotation, &pose);
+    size_t at = 0;
     for (size_t j = 0; j < n; ++j) {
+      const Joint& joint = skeleton.joints[j];
       if (moves[j])
-        for (int a = 0; a < 3; ++a) out->values.push_back(static_cast<float>(pose.translation[j][a]));
-      previous[j] = NearestEulerZxy(pose.rotation[j], f == 0 ? nullptr : &previous[j]);
-      for (int a : {2, 0, 1}) out->values.push_back(static_cast<float>(previous[j][static_cast<size_t>(a)]));
+        for (size_t a = 0; a < 3; ++a) frame[at + a] = static_cast<float>(pose.translation[j][static_cast<int>(a)]);
+      RotationChannelsFor(skeleton, joint, pose.rotation[j], previous.data() + at, frame.data() + at);
+      at += joint.channels.size();
     }
+    out->values.insert(out->values.end(), frame.begin(), frame.end());
+    previous.swap(frame);
   }
   for (float v : out->values) finite = finite && std::isfinite(v);
   if (!finite) return Invalid(cx.source, what + ": transforms too large (a position is not finite in float32)");
