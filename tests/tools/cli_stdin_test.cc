@@ -140,8 +140,8 @@ TEST_F(CliStdinTest, BadInputIsOneLineNamingStdinAndLeavesTheDatabaseAlone) {
     std::string bytes, format, expect;
   };
   const Case cases[] = {
-      {"", "", "<stdin>: not a BVH or AMC capture"},
-      {std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10), "", "<stdin>: not a BVH or AMC capture"},
+      {"", "", "<stdin>: not a BVH, AMC or glTF capture"},
+      {std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10), "", "<stdin>: not a BVH, AMC or glTF capture"},
       {text.substr(0, text.size() / 2), "", "<stdin>:"},  // runs out of frames
       {"garbage\n", "bvh", "<stdin>:1:"},
       {"HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n", "", "<stdin>:5: unexpected end of file"},
