@@ -43,6 +43,10 @@ option(MOTIONDB_BENCH "Build the benchmarks in tools/bench (not run by ctest)" $
 option(MOTIONDB_CLI "Build the motiondb command-line tool" ${MOTIONDB_TOP_LEVEL})
 option(MOTIONDB_EXAMPLES "Build the programs in examples/" ${MOTIONDB_TOP_LEVEL})
 option(MOTIONDB_INSTALL "Generate the install rules (cmake --install)" ${MOTIONDB_TOP_LEVEL})
+# The Python module (python/): ON, OFF, or AUTO (when pybind11 and Python's
+# headers are found). Never in sanitizer or fuzz trees: the interpreter is not
+# instrumented, so an instrumented module would need libasan preloaded into it.
+set(MOTIONDB_PYTHON AUTO CACHE STRING "Build the Python module: ON, OFF or AUTO")
 
 add_compile_options(-Wall -Wextra)
 if(MOTIONDB_SANITIZE)
@@ -91,6 +95,10 @@ endif()
 
 if(MOTIONDB_EXAMPLES)
   add_subdirectory(examples)
+endif()
+
+if(NOT MOTIONDB_PYTHON STREQUAL "OFF" AND MOTIONDB_CLI AND NOT MOTIONDB_SANITIZE AND NOT MOTIONDB_FUZZ)
+  add_subdirectory(python)
 endif()
 
 if(MOTIONDB_FUZZ)

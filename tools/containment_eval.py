@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Retrieval of a short stretch of a multi-action take (`motiondb query --frames`).
+"""Retrieval of a short stretch of a multi-action take (a query with frames=).
 
 `motiondb eval` queries whole captures. This script measures the other case
 a motion database meets: the example is a short stretch of a longer take, and
@@ -7,25 +7,19 @@ what it should find are the captures that contain that action somewhere. It
 reads labels with a `segments` column ("FRAME:ACTION,FRAME:ACTION,...", as
 `motiondb synth` writes them). Every capture with two or more segments gives
 one query per segment: the `--seconds` around the segment's middle
-(`query --seq NAME --frames A:B`). The relevant items are the other captures
-whose segments include that action. It prints P@10 per action and overall.
+(`db.query(seq=NAME, frames=(A, B))`). The relevant items are the other
+captures whose segments include that action. It prints P@10 per action and
+overall.
 
-Usage: tools/containment_eval.py DB LABELS [--seconds S] [--motiondb PATH]
-       [-- extra query options, e.g. --no-rerank]
-Standard library only; the database is opened read-only by each query.
+Usage: tools/containment_eval.py DB LABELS [--seconds S] [--no-rerank]
+       [--node NODE] [--max-candidates N] [--module-dir DIR]
+Uses the motiondb Python module (--module-dir, default build/python, is put on
+the path); the database is opened read-only, once.
 """
 import argparse
 import collections
-import json
-import subprocess
+import os
 import sys
-
-
-def run_json(cmd):
-    out = subprocess.run(cmd, capture_output=True, text=True)
-    if out.returncode != 0:
-        sys.exit(f"containment_eval: {' '.join(cmd[:3])}...: {out.stderr.strip()}")
-    return json.loads(out.stdout)
 
 
 def read_segments(path):
@@ -52,29 +46,38 @@ def main():
     p.add_argument("db")
     p.add_argument("labels")
     p.add_argument("--seconds", type=float, default=1.5, help="query length (default 1.5 s)")
-    p.add_argument("--motiondb", default="build/tools/motiondb/motiondb")
-    p.add_argument("query_options", nargs="*", help="passed to motiondb query (after --)")
+    p.add_argument("--no-rerank", action="store_true", help="KMP + soft alignment alone")
+    p.add_argument("--node", default="body", help="body node to match (default body)")
+    p.add_argument("--max-candidates", type=int, default=None, help="score at most this many candidates")
+    p.add_argument("--module-dir", default="build/python", help="where the motiondb module was built")
     a = p.parse_args()
+    if os.path.isdir(a.module_dir):
+        sys.path.insert(0, a.module_dir)
+    import motiondb
 
     segments = read_segments(a.labels)
-    stored = {s["name"]: s for s in run_json([a.motiondb, "ls", a.db, "--json"])}
+    try:
+        db = motiondb.open(a.db, read_only=True)
+    except motiondb.Error as e:
+        sys.exit(f"containment_eval: {e}")
+    stored = {s.name: s for s in db.sequences()}
     actions = {name: {act for _, act in segs} for name, segs in segments.items()}
     precision = collections.defaultdict(list)
     for name in sorted(segments):
         segs = segments[name]
         if len(segs) < 2 or name not in stored:
             continue
-        fps = stored[name]["fps"]
-        half = max(1, int(a.seconds * fps / 2))
-        bounds = [first for first, _ in segs] + [stored[name]["frames"]]
+        half = max(1, int(a.seconds * stored[name].fps / 2))
+        bounds = [first for first, _ in segs] + [stored[name].frames]
         for (first, act), end in zip(segs, bounds[1:]):
             mid = (first + end) // 2
             lo, hi = max(first, mid - half), min(end, mid + half)
-            result = run_json([a.motiondb, "query", a.db, "--seq", name, "--frames", f"{lo}:{hi}",
-                               "--top", "11", "--json", *a.query_options])
-            hits = [h["name"] for h in result["hits"] if h["name"] != name][:10]
-            if hits:
-                precision[act].append(sum(act in actions.get(h, ()) for h in hits) / len(hits))
+            hits = db.query(seq=name, frames=(lo, hi), top=11, node=a.node, rerank=not a.no_rerank,
+                            max_candidates=a.max_candidates)
+            names = [h.name for h in hits if h.name != name][:10]
+            if names:
+                precision[act].append(sum(act in actions.get(h, ()) for h in names) / len(names))
+    db.close()
     if not precision:
         sys.exit("containment_eval: no capture with two or more labelled segments")
     every = [v for vs in precision.values() for v in vs]

@@ -1,0 +1,71 @@
+"""Indexing and queries: by a stored sequence, a file, a Motion from numpy."""
+import math
+
+import numpy as np
+import pytest
+
+import motiondb
+
+
+def test_build_index_reports_progress(empty, captures):
+    empty.ingest(captures)
+    calls = []
+    report = empty.build_index(progress=lambda done, total, stage: calls.append((done, total, stage)))
+    assert report["sequences"] == 8 and report["patterns"] > 0
+    assert calls and all(isinstance(stage, str) for _, _, stage in calls)
+    assert empty.index_stat()["exists"]
+
+
+def test_a_progress_callback_that_raises_stops_the_build_from_python(empty, captures):
+    empty.ingest(captures)
+
+    def boom(done, total, stage):
+        raise KeyError("stop")
+
+    with pytest.raises(KeyError):
+        empty.build_index(progress=boom)
+
+
+def test_query_by_stored_sequence(indexed):
+    first = indexed.sequences()[0]
+    hits = indexed.query(seq=first.name, frames=(0, 90), top=5)
+    assert 1 <= len(hits) <= 5
+    assert all(h.id != first.id for h in hits)  # a stored example leaves itself out
+    h = hits[0]
+    assert isinstance(h.name, str) and h.score > 0
+    begin, end = h.frames
+    assert 0 <= begin < end <= indexed.sequence(h.id).frames
+    assert set(h.node_scores) == set(motiondb.NODES) and len(h.node_scores) == 18
+    assert h.node_scores["body"] is not None
+    scores = [x.score for x in hits]
+    assert scores == sorted(scores, reverse=True)
+
+
+def test_query_a_part(indexed):
+    hits = indexed.query(seq=1, node="left_arm_chain", top=3, rerank=False)
+    assert len(hits) == 3 and all(h.dtw_cost is None for h in hits)
+
+
+def test_query_by_file_finds_the_capture(indexed, captures):
+    name = indexed.sequences()[3].name
+    hits = indexed.query(file=captures / name, top=1)
+    assert hits[0].name == name
+
+
+def test_query_by_a_motion_built_in_numpy(indexed):
+    s = indexed.sequences()[5]
+    m = indexed.motion(s.id)
+    m.channels[:, 0] += 250.0  # somewhere else in the room: the same movement
+    hits = indexed.query(motion=m, top=1)
+    assert hits[0].id == s.id
+    with pytest.raises(motiondb.InvalidArgument, match="one of"):
+        indexed.query(seq=1, motion=m)
+    bad = motiondb.Motion(m.skeleton, np.full((30, m.skeleton.channel_count), np.nan, np.float32))
+    with pytest.raises(motiondb.InvalidArgument, match="non-finite"):
+        indexed.query(motion=bad)
+
+
+def test_query_without_an_index(empty, captures):
+    empty.ingest(captures)
+    with pytest.raises(motiondb.NotFound):
+        empty.query(seq=1)
