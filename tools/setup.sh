@@ -10,6 +10,7 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev libtinygltf-dev
   clang-14 libclang-rt-14-dev llvm-14
   python3-numpy python3-sklearn python3-dev python3-pytest pybind11-dev
+  libpng-dev libgif-dev libstb-dev fonts-dejavu-core
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -52,6 +52,21 @@ Measures Score(const std::vector<bool>& relevant_at, size_t relevant) {
   return m;
 }
 
+// Adds one ranking's interpolated precision at each of kRecallPoints recalls.
+void AddPrecisionRecall(const std::vector<bool>& relevant_at, size_t relevant, std::array<double, kRecallPoints>* sum) {
+  std::array<double, kRecallPoints> best{};
+  size_t hits = 0;
+  for (size_t r = 0; r < relevant_at.size(); ++r) {
+    if (!relevant_at[r]) continue;
+    ++hits;
+    const double precision = double(hits) / double(r + 1);
+    // Recall hits / relevant reaches every point at or below it.
+    for (int i = 0; i < kRecallPoints && i * relevant <= hits * (kRecallPoints - 1); ++i)
+      best[i] = std::max(best[i], precision);
+  }
+  for (int i = 0; i < kRecallPoints; ++i) (*sum)[i] += best[i];
+}
+
 }  // namespace
 
 Status EvaluateRanker(const Database& db, const ingest::LabelTable& labels, const EvalOptions& options,
@@ -100,7 +115,10 @@ Status EvaluateRanker(const Database& db, const ingest::LabelTable& labels, cons
     const Measures m = Score(relevant_at, relevant);
     Add(&report->classes[q->second.label], m);
     Add(&report->overall, m);
+    AddPrecisionRecall(relevant_at, relevant, &report->interpolated_precision);
   }
+  if (report->overall.queries)
+    for (double& p : report->interpolated_precision) p /= static_cast<double>(report->overall.queries);
   for (auto& [label, m] : report->classes) Average(&m);
   Average(&report->overall);
   std::sort(latencies.begin(), latencies.end());

@@ -79,6 +79,7 @@ TEST_F(EvaluateRankerTest, PerfectRanking) {
   EXPECT_DOUBLE_EQ(r.overall.r_precision, 1.0);
   EXPECT_DOUBLE_EQ(r.overall.map, 1.0);
   EXPECT_GT(r.latency_p99_ms, 0.0);
+  for (double p : r.interpolated_precision) EXPECT_DOUBLE_EQ(p, 1.0);
 }
 
 TEST_F(EvaluateRankerTest, WorstRanking) {
@@ -91,6 +92,9 @@ TEST_F(EvaluateRankerTest, WorstRanking) {
   EXPECT_DOUBLE_EQ(r.overall.recall_at_10, 0.5);
   EXPECT_DOUBLE_EQ(r.overall.r_precision, 0.0);
   EXPECT_NEAR(r.overall.map, (1.0 / 10 + 2.0 / 11) / 2, 1e-12);
+  // Recall 0.5 at rank 10 (precision 0.1), 1 at rank 11 (2/11): the best
+  // precision at or beyond each recall.
+  for (int i = 0; i < kRecallPoints; ++i) EXPECT_NEAR(r.interpolated_precision[i], 2.0 / 11, 1e-12) << i;
 }
 
 TEST_F(EvaluateRankerTest, ExcludedGroupAndMissingItems) {
@@ -102,6 +106,7 @@ TEST_F(EvaluateRankerTest, ExcludedGroupAndMissingItems) {
   ASSERT_TRUE(EvaluateRanker(*db_, labels_, o, empty, &r).ok());
   EXPECT_EQ(r.overall.queries, 12u);
   EXPECT_DOUBLE_EQ(r.overall.map, 0.0);
+  for (double p : r.interpolated_precision) EXPECT_DOUBLE_EQ(p, 0.0);
   // Relevant items of another group only: perfect again.
   ASSERT_TRUE(EvaluateRanker(*db_, labels_, o, Ordered(true), &r).ok());
   EXPECT_DOUBLE_EQ(r.overall.map, 1.0);

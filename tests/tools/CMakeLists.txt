@@ -9,3 +9,5 @@ motiondb_test(crash_test SOURCES crash_test.cc DEPS motiondb_cli_runner motiondb
 add_dependencies(cli_test motiondb)
 add_dependencies(crash_test motiondb)
 motiondb_test(variants_test SOURCES variants_test.cc DEPS motiondb_variants motiondb_synth motiondb_io motiondb_core)
+motiondb_test(render_cli_test SOURCES render_cli_test.cc DEPS motiondb_cli_runner)
+add_dependencies(render_cli_test motiondb)

@@ -67,6 +67,7 @@ void AddIndex(CLI::App& app, Outcome& out);
 void AddSegments(CLI::App& app, Outcome& out);
 void AddQuery(CLI::App& app, Outcome& out);
 void AddEval(CLI::App& app, Outcome& out);
+void AddRender(CLI::App& app, Outcome& out);
 
 // Reads a whole (small) file, such as a mapping file; IOError naming it.
 Status ReadTextFile(const std::string& path, std::string* out);

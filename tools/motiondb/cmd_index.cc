@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "tools/motiondb/cli.h"
+#include "tools/motiondb/pictures.h"
 
 namespace motiondb::cli {
 
@@ -89,11 +90,13 @@ void AddSegments(CLI::App& app, Outcome& out) {
   auto seq = std::make_shared<std::string>();
   auto node_name = std::make_shared<std::string>();
   auto as_json = std::make_shared<bool>(false);
+  auto plot = std::make_shared<std::string>();
   cmd->add_option("DB", *db_path, "Database directory")->required();
   cmd->add_option("SEQ", *seq, "Sequence id or name")->required();
   cmd->add_option("--node", *node_name, "One node (default: all 18)");
   cmd->add_flag("--json", *as_json, "Print JSON");
-  cmd->callback([&out, db_path, seq, node_name, as_json] {
+  cmd->add_option("--plot", *plot, "Draw the node's ISOMAP curve with its cuts and pattern ids (OUT.svg or .png; needs --node)");
+  cmd->callback([&out, db_path, seq, node_name, as_json, plot] {
     std::vector<Node> nodes;
     if (node_name->empty()) {
       for (int n = 0; n < kNodeCount; ++n) nodes.push_back(static_cast<Node>(n));
@@ -103,9 +106,14 @@ void AddSegments(CLI::App& app, Outcome& out) {
       return void(out.exit_code = (Report("segments", Status::InvalidArgument("unknown node '" + *node_name + "'")),
                                    kExitUsage));
     }
+    view::ImageFormat picture;
+    Status s;
+    if (!plot->empty() && node_name->empty()) s = Status::InvalidArgument("--plot draws one node: give --node");
+    if (s.ok() && !plot->empty()) s = PlotFormat(*plot, &picture);
+    if (!s.ok()) return void(out.exit_code = (Report("segments", s), kExitUsage));
     std::unique_ptr<Database> db;
     SequenceInfo info;
-    Status s = OpenDatabase(*db_path, true, &db);
+    s = OpenDatabase(*db_path, true, &db);
     if (s.ok()) s = db->Find(*seq, &info);
     nlohmann::json all = nlohmann::json::object();
     for (Node n : nodes) {
@@ -120,6 +128,7 @@ void AddSegments(CLI::App& app, Outcome& out) {
       for (const auto& g : segs) std::printf(" [%u,%u)#%u", g.begin, g.end, g.pattern);
       std::printf("\n");
     }
+    if (s.ok() && !plot->empty()) s = PlotSegments(*db, info, nodes[0], *plot);
     if (!s.ok()) return void(out.exit_code = Report("segments", s));
     if (*as_json) PrintJson({{"id", info.id}, {"name", info.name}, {"nodes", all}});
   });

@@ -6,13 +6,14 @@
 #include "motiondb/eval.h"
 #include "motiondb/import.h"
 #include "tools/motiondb/cli.h"
+#include "tools/motiondb/pictures.h"
 
 namespace motiondb::cli {
 
 namespace {
 
 struct QueryArgs {
-  std::string db, file, seq, frames;
+  std::string db, file, seq, frames, render;
   std::string node = std::string(NodeName(QueryOptions().node));
   size_t top = QueryOptions().top_k;
   float alpha = QueryOptions().alpha;
@@ -48,6 +49,8 @@ int RunQueryCommand(const QueryArgs& a) {
   uint32_t begin = 0, end = UINT32_MAX;
   if (s.ok() && !a.frames.empty()) s = ParseFrameRange(a.frames, &begin, &end);
   if (s.ok() && a.file.empty() == a.seq.empty()) s = Status::InvalidArgument("give either FILE or --seq SEQ");
+  view::ImageFormat picture;
+  if (s.ok() && !a.render.empty()) s = view::FormatFromPath(a.render, &picture);
   if (!s.ok()) return Report("query", s), kExitUsage;
   options.top_k = a.top;
   options.alpha = a.alpha;
@@ -58,6 +61,7 @@ int RunQueryCommand(const QueryArgs& a) {
   s = OpenDatabase(a.db, true, &db);
   std::vector<QueryHit> hits;
   QueryStats stats;
+  view::Take example;  // for --render
   if (s.ok() && !a.file.empty()) {
     Motion m;
     s = io::ImportFile(a.file, {}, &m);
@@ -71,12 +75,23 @@ int RunQueryCommand(const QueryArgs& a) {
       }
     }
     if (s.ok()) s = db->Query(m, options, &hits, &stats);
+    if (s.ok() && !a.render.empty()) {
+      s = ComputePositions(m, &example.positions);
+      example.positions.first_frame = begin;
+      example.label = "example  " + a.file + "  " + RangeText(begin, begin + m.frame_count);
+    }
   } else if (s.ok()) {
     SequenceInfo info;
     s = db->Find(a.seq, &info);
     options.exclude_self = true;
     if (s.ok()) s = db->QueryStored(info.id, begin, end, options, &hits, &stats);
+    if (s.ok() && !a.render.empty()) {
+      s = db->Positions(info.id, begin, end, &example.positions);
+      const uint32_t first = example.positions.first_frame;
+      example.label = "example  " + info.name + "  " + RangeText(first, first + example.positions.frame_count);
+    }
   }
+  if (s.ok() && !a.render.empty()) s = RenderHits(*db, std::move(example), hits, options.node, a.render);
   if (!s.ok()) return Report("query", s);
   if (a.json) {
     nlohmann::json arr = nlohmann::json::array();
@@ -101,6 +116,7 @@ struct EvalArgs {
   bool rerank = QueryOptions().rerank, json = false;
   size_t rerank_pool = QueryOptions().rerank_pool;
   std::string baseline;  // empty: motiondb's own retrieval; "dtw": the DTW k-NN baseline
+  std::string plot;      // --plot OUT.svg
   bool root_motion = false;
   uint32_t every = 1;
   size_t max_candidates = 0;  // 0: score every sequence
@@ -126,6 +142,8 @@ int RunEval(const EvalArgs& a) {
   if (s.ok() && a.root_motion && a.baseline.empty()) s = Status::InvalidArgument("--root-motion needs --baseline dtw");
   if (s.ok() && a.max_candidates && !a.baseline.empty())
     s = Status::InvalidArgument("--max-candidates applies to motiondb's retrieval; the baseline ranks every sequence");
+  view::ImageFormat picture;
+  if (s.ok() && !a.plot.empty()) s = PlotFormat(a.plot, &picture);
   if (!s.ok()) return Report("eval", s), kExitUsage;
   ingest::LabelTable labels;
   std::unique_ptr<Database> db;
@@ -137,6 +155,16 @@ int RunEval(const EvalArgs& a) {
   if (s.ok() && !a.baseline.empty()) {
     const eval::BaselineOptions method{.node = options.query.node, .root_motion = a.root_motion};
     s = eval::EvaluateDtwBaseline(*db, labels, options, method, &r, &baseline);
+  }
+  if (s.ok() && !a.plot.empty()) {
+    view::RetrievalSummary summary;
+    summary.title = "eval " + a.db + "  ·  '" + a.column + "'" +
+                    (a.exclude_column.empty() ? "" : ", own " + a.exclude_column + " left out") + "  ·  node " + a.node +
+                    (a.baseline.empty() ? "" : "  ·  baseline " + a.baseline);
+    for (const auto& [label, m] : r.classes) summary.class_ap.emplace_back(label, m.map);
+    summary.map = r.overall.map;
+    summary.interpolated_precision.assign(r.interpolated_precision.begin(), r.interpolated_precision.end());
+    s = PlotRetrieval(summary, a.plot);
   }
   if (!s.ok()) return Report("eval", s);
   if (a.json) {
@@ -201,6 +229,8 @@ void AddQuery(CLI::App& app, Outcome& out) {
       ->capture_default_str()
       ->check(CLI::Range(size_t{1}, size_t{100000000}));
   cmd->add_flag("--json", a->json, "Print JSON");
+  cmd->add_option("--render", a->render,
+                  "Also draw the example and its hits, one row each at its matching frames (OUT.svg, .png or .gif)");
   cmd->callback([&out, a] { out.exit_code = RunQueryCommand(*a); });
 }
 
@@ -226,6 +256,7 @@ void AddEval(CLI::App& app, Outcome& out) {
                   "Score at most N candidates per query, as `query` does (default: all, so AP sees the whole ranking)")
       ->check(CLI::Range(size_t{1}, size_t{100000000}));
   cmd->add_flag("--json", a->json, "Print JSON");
+  cmd->add_option("--plot", a->plot, "Also draw per-class AP and the precision-recall curve (OUT.svg or .png)");
   cmd->callback([&out, a] { out.exit_code = RunEval(*a); });
 }
 

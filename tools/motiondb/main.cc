@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   AddSegments(app, outcome);
   AddQuery(app, outcome);
   AddEval(app, outcome);
+  AddRender(app, outcome);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -26,6 +26,7 @@
 
 #include "motiondb/motion.h"
 #include "motiondb/options.h"
+#include "motiondb/positions.h"
 #include "motiondb/query.h"
 #include "motiondb/status.h"
 #include "motiondb/transaction.h"
@@ -151,6 +152,14 @@ class Database {
   Status IndexStat(IndexStats* out) const;
   // The pattern list of sequence `id` for `node`. NotFound without an index.
   Status Segments(uint64_t id, Node node, std::vector<SegmentInfo>* out) const;
+
+  // World positions of frames [begin, end) of sequence `id` (positions.h; end
+  // clamped, UINT32_MAX for all), its points labelled by the body map the
+  // sequence was stored with. InvalidArgument as ReadMotion.
+  Status Positions(uint64_t id, uint32_t begin, uint32_t end, JointPositions* out) const;
+  // The ISOMAP curve of `node` of sequence `id`, with its stored segments and
+  // patterns (positions.h). NotFound when the database has no index.
+  Status Curve(uint64_t id, Node node, NodeCurve* out) const;
 
   // Finds the stored sequences most like `example` (see query.h). NotFound
   // when the database has no index.

@@ -21,6 +21,7 @@
 // may run beside other readers and writers; results are plain values.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -56,9 +57,15 @@ struct Measures {
   double p_at_1 = 0, p_at_10 = 0, recall_at_10 = 0, r_precision = 0, map = 0;
 };
 
+// The precision-recall curve: 11-point interpolated precision (at recall 0,
+// 0.1, ..., 1: the best precision at that recall or beyond), averaged over the
+// queries. A recall the ranking never reaches has precision 0, as AP counts it.
+inline constexpr int kRecallPoints = 11;
+
 struct EvalReport {
   std::map<std::string, Measures> classes;
   Measures overall;
+  std::array<double, kRecallPoints> interpolated_precision{};
   double latency_median_ms = 0, latency_p99_ms = 0;
   size_t unlabelled = 0;  // stored sequences without a label (not queried, never relevant)
 };
