@@ -10,7 +10,7 @@ target_compile_definitions(motiondb_testing PRIVATE
   MOTIONDB_DEFAULT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MOTIONDB_DEFAULT_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
-foreach(dir core format io body features segment pattern index query eval store tools view reliability package)
+foreach(dir core format io body features segment pattern index query eval store tools view serve reliability package)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

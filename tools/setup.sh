@@ -11,7 +11,11 @@ PACKAGES=(
   clang-14 libclang-rt-14-dev llvm-14
   python3-numpy python3-sklearn python3-dev python3-pytest pybind11-dev
   libpng-dev libgif-dev libstb-dev fonts-dejavu-core
+  libcpp-httplib-dev chromium
 )
+# npm fetches three.js (the web page's 3D view) and playwright-core (the
+# browser test) at build time; a machine with Node.js's own npm keeps it.
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -68,6 +68,7 @@ void AddSegments(CLI::App& app, Outcome& out);
 void AddQuery(CLI::App& app, Outcome& out);
 void AddEval(CLI::App& app, Outcome& out);
 void AddRender(CLI::App& app, Outcome& out);
+void AddServe(CLI::App& app, Outcome& out);
 
 // Reads a whole (small) file, such as a mapping file; IOError naming it.
 Status ReadTextFile(const std::string& path, std::string* out);

@@ -7,6 +7,7 @@
 #include "motiondb/import.h"
 #include "tools/motiondb/cli.h"
 #include "tools/motiondb/pictures.h"
+#include "tools/serve/query_json.h"
 
 namespace motiondb::cli {
 
@@ -31,16 +32,6 @@ Status ParseNodeArg(const std::string& name, Node* out) {
   }
   *out = *n;
   return Status::OK();
-}
-
-nlohmann::json HitJson(const QueryHit& h) {
-  nlohmann::json nodes = nlohmann::json::object();
-  for (int n = 0; n < kNodeCount; ++n)
-    if (!std::isnan(h.node_scores[n])) nodes[std::string(NodeName(static_cast<Node>(n)))] = h.node_scores[n];
-  nlohmann::json j = {{"id", h.id}, {"name", h.name}, {"score", h.score}, {"frames", {h.begin, h.end}},
-                      {"node_scores", nodes}};
-  if (!std::isnan(h.dtw_cost)) j["dtw_cost"] = h.dtw_cost;
-  return j;
 }
 
 int RunQueryCommand(const QueryArgs& a) {
@@ -94,10 +85,7 @@ int RunQueryCommand(const QueryArgs& a) {
   if (s.ok() && !a.render.empty()) s = RenderHits(*db, std::move(example), hits, options.node, a.render);
   if (!s.ok()) return Report("query", s);
   if (a.json) {
-    nlohmann::json arr = nlohmann::json::array();
-    for (const auto& h : hits) arr.push_back(HitJson(h));
-    PrintJson(nlohmann::json{{"node", a.node}, {"candidates", stats.candidates}, {"scored", stats.scored},
-                             {"seconds", stats.seconds}, {"hits", arr}});
+    PrintJson(serve::QueryJson(a.node, hits, stats));
     return kExitOk;
   }
   std::printf("%zu candidates, %zu scored, %.1f ms (node %s)\n", stats.candidates, stats.scored,

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   AddQuery(app, outcome);
   AddEval(app, outcome);
   AddRender(app, outcome);
+  AddServe(app, outcome);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
