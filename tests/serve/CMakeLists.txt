@@ -1,6 +1,12 @@
 # The web server (tools/serve): every route over HTTP, and the page in a real browser.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-motiondb_test(server_test SOURCES server_test.cc DEPS motiondb_serve motiondb_cli_runner PkgConfig::HTTPLIB)
+# One ctest test for the whole binary, so its database of synthetic captures
+# is built once rather than once per case.
+add_executable(server_test server_test.cc)
+target_include_directories(server_test PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(server_test PRIVATE motiondb_serve motiondb_cli_runner PkgConfig::HTTPLIB GTest::gtest
+                      GTest::gtest_main)
+add_test(NAME server_test COMMAND server_test)
 add_dependencies(server_test motiondb)
 
 # The browser test: Release tree only (one run of Chromium is enough, and it

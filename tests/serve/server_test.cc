@@ -37,9 +37,9 @@ class ServerTest : public ::testing::Test {
   }
   static void TearDownTestSuite() { delete dir_; }
 
-  void Start(ServeOptions options = {}) {
+  void Start(ServeOptions options = {}, const std::string& db = db_) {
     options.port = 0;
-    ASSERT_TRUE(WebServer::Create(db_, options, &server_).ok());
+    ASSERT_TRUE(WebServer::Create(db, options, &server_).ok());
     ASSERT_TRUE(server_->Bind().ok());
     thread_ = std::thread([this] { EXPECT_TRUE(server_->Run().ok()); });
     // cpp-httplib 0.11 has no wait_until_ready: wait for is_running.
@@ -256,7 +256,10 @@ TEST_F(ServerTest, RefusesWritesForeignHostsAndUnknownRoutes) {
 }
 
 TEST_F(ServerTest, KeepsServingWhileAnotherProcessIngests) {
-  Start();
+  // On a copy: the other tests keep their eight captures.
+  const std::string db = (dir_->path() / "growing").string();
+  std::filesystem::copy(db_, db, std::filesystem::copy_options::recursive);
+  Start({}, db);
   EXPECT_EQ(Get("/api/sequences").second["total"], 8);
   std::string ninth;
   for (const auto& e : std::filesystem::directory_iterator(caps_))
@@ -266,7 +269,7 @@ TEST_F(ServerTest, KeepsServingWhileAnotherProcessIngests) {
   std::thread reader([&] {
     for (int i = 0; i < 20; ++i) EXPECT_EQ(Get("/api/info").first, 200);
   });
-  const auto r = RunMotiondb({"ingest", db_, ninth});
+  const auto r = RunMotiondb({"ingest", db, ninth});
   reader.join();
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto [code, list] = Get("/api/sequences");

@@ -9,5 +9,9 @@ motiondb_test(crash_test SOURCES crash_test.cc DEPS motiondb_cli_runner motiondb
 add_dependencies(cli_test motiondb)
 add_dependencies(crash_test motiondb)
 motiondb_test(variants_test SOURCES variants_test.cc DEPS motiondb_variants motiondb_synth motiondb_io motiondb_core)
-motiondb_test(render_cli_test SOURCES render_cli_test.cc DEPS motiondb_cli_runner)
+# One ctest test for the whole binary: its indexed database is built once.
+add_executable(render_cli_test render_cli_test.cc)
+target_include_directories(render_cli_test PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(render_cli_test PRIVATE motiondb_cli_runner GTest::gtest GTest::gtest_main)
+add_test(NAME render_cli_test COMMAND render_cli_test)
 add_dependencies(render_cli_test motiondb)

@@ -87,6 +87,8 @@ struct Image {
 class RasterCanvas final : public Canvas {
  public:
   RasterCanvas(int width, int height, Color background);
+  // Draws over a copy of `image` (a picture's still parts, drawn once).
+  explicit RasterCanvas(Image image) : image_(std::move(image)) {}
   int width() const override { return image_.width; }
   int height() const override { return image_.height; }
   void Line(Point a, Point b, double width, Color c, std::string_view cls = {}) override;

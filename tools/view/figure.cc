@@ -203,7 +203,7 @@ Vec3 Stage::OnGround(const std::array<float, 3>& p) const {
   return g;
 }
 
-void Stage::DrawGround(Canvas& canvas, const JointPositions& take, uint32_t frame) const {
+void Stage::DrawGround(Canvas& canvas, const JointPositions& take) const {
   const int h0 = (up_axis_ + 1) % 3, h1 = (up_axis_ + 2) % 3;
   const double step = NiceStep(body_height_ / 2);
   auto at = [&](double a, double b) {
@@ -221,11 +221,14 @@ void Stage::DrawGround(Canvas& canvas, const JointPositions& take, uint32_t fram
     std::vector<Point> track;
     for (uint32_t f : SampleFrames(take.frame_count)) track.push_back(Project(OnGround(take.at(f, 0))));
     canvas.Polyline(track, std::max(1.0, scale_ * body_height_ / 120), {0x9a, 0x9a, 0x9a}, "trajectory");
-    const uint32_t f = std::min(frame, take.frame_count - 1);
-    canvas.Disc(Project(OnGround(take.at(f, 0))), std::max(2.0, scale_ * body_height_ / 45), {0x70, 0x70, 0x70},
-                "root");
   }
   canvas.EndGroup();
+}
+
+void Stage::DrawRoot(Canvas& canvas, const JointPositions& take, uint32_t frame) const {
+  if (take.points() == 0 || take.frame_count == 0) return;
+  const uint32_t f = std::min(frame, take.frame_count - 1);
+  canvas.Disc(Project(OnGround(take.at(f, 0))), std::max(2.0, scale_ * body_height_ / 45), {0x70, 0x70, 0x70}, "root");
 }
 
 void Stage::DrawPose(Canvas& canvas, const JointPositions& take, uint32_t frame, Node highlight) const {

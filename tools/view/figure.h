@@ -46,9 +46,10 @@ class Stage {
   // p dropped onto the ground plane.
   Vec3 OnGround(const std::array<float, 3>& p) const;
 
-  // The ground grid and the root's trajectory over the whole take; the root's
-  // place at `frame` is marked.
-  void DrawGround(Canvas& canvas, const JointPositions& take, uint32_t frame) const;
+  // The ground grid and the root's trajectory over the whole take.
+  void DrawGround(Canvas& canvas, const JointPositions& take) const;
+  // The root's place on the ground at `frame`.
+  void DrawRoot(Canvas& canvas, const JointPositions& take, uint32_t frame) const;
   // The pose at `frame`: bones far to near, the leaves under `highlight` in
   // full colour and thicker, the others paler (all full when kBody).
   void DrawPose(Canvas& canvas, const JointPositions& take, uint32_t frame, Node highlight) const;

@@ -122,35 +122,57 @@ Status RenderTakes(const std::vector<Take>& takes, const TakeOptions& options, I
   const double legend_h = DrawLegend(probe, kMargin, 0, width - 2 * kMargin);
   const int height = static_cast<int>(std::ceil(kMargin + takes.size() * row_h + legend_h + kMargin));
 
-  auto draw = [&](Canvas& canvas, int gif_frame, int gif_frames) {
+  // What does not move (labels, cells, ground, legend), then what does: an
+  // animation draws the first part once and each frame over a copy of it.
+  auto cell_origin = [&](size_t r, int i) {
+    return Point{kMargin + i * (cell_w + gap), kMargin + r * row_h + kLabelSize + 8};
+  };
+  std::vector<std::vector<Stage>> fitted(takes.size());
+  for (size_t r = 0; r < takes.size(); ++r)
+    for (int i = 0; i < poses; ++i) {
+      Stage stage = stages[r];
+      const Point o = cell_origin(r, i);
+      stage.Fit(o.x + 3, o.y + 3, cell_w - 6, cell_h - 6);
+      fitted[r].push_back(stage);
+    }
+  auto draw_still = [&](Canvas& canvas) {
     for (size_t r = 0; r < takes.size(); ++r) {
       const Take& t = takes[r];
-      const double top = kMargin + r * row_h;
       canvas.BeginGroup(r == 0 ? "row example" : "row");
-      canvas.Text({kMargin, top + kLabelSize}, kLabelSize, kInk, Anchor::kStart, t.label, "label");
+      canvas.Text({kMargin, kMargin + r * row_h + kLabelSize}, kLabelSize, kInk, Anchor::kStart, t.label, "label");
       for (int i = 0; i < poses; ++i) {
-        const uint32_t f = gif ? PoseFrame(gif_frame, gif_frames, t.positions.frame_count)
-                               : PoseFrame(i, poses, t.positions.frame_count);
-        const double x = kMargin + i * (cell_w + gap), y = top + kLabelSize + 8;
+        const Point o = cell_origin(r, i);
         canvas.BeginGroup("cell");
-        canvas.Rect({x, y}, cell_w, cell_h, {0xf7, 0xf7, 0xf5}, "cell-background");
-        Stage stage = stages[r];
-        stage.Fit(x + 3, y + 3, cell_w - 6, cell_h - 6);
-        stage.DrawGround(canvas, t.positions, f);
-        stage.DrawPose(canvas, t.positions, f, options.highlight);
+        canvas.Rect(o, cell_w, cell_h, {0xf7, 0xf7, 0xf5}, "cell-background");
+        fitted[r][i].DrawGround(canvas, t.positions);
         if (!gif)
-          canvas.Text({x + cell_w / 2, y + cell_h + kSmallSize + 3}, kSmallSize, kMuted, Anchor::kMiddle,
-                      "frame " + std::to_string(t.positions.first_frame + f), "frame");
+          canvas.Text({o.x + cell_w / 2, o.y + cell_h + kSmallSize + 3}, kSmallSize, kMuted, Anchor::kMiddle,
+                      "frame " + std::to_string(t.positions.first_frame + PoseFrame(i, poses, t.positions.frame_count)),
+                      "frame");
         canvas.EndGroup();
       }
       canvas.EndGroup();
     }
     DrawLegend(canvas, kMargin, kMargin + takes.size() * row_h + 10, width - 2 * kMargin);
   };
+  auto draw_moving = [&](Canvas& canvas, int gif_frame, int gif_frames) {
+    for (size_t r = 0; r < takes.size(); ++r) {
+      const Take& t = takes[r];
+      canvas.BeginGroup(r == 0 ? "poses example" : "poses");
+      for (int i = 0; i < poses; ++i) {
+        const uint32_t f = gif ? PoseFrame(gif_frame, gif_frames, t.positions.frame_count)
+                               : PoseFrame(i, poses, t.positions.frame_count);
+        fitted[r][i].DrawRoot(canvas, t.positions, f);
+        fitted[r][i].DrawPose(canvas, t.positions, f, options.highlight);
+      }
+      canvas.EndGroup();
+    }
+  };
 
   if (!gif) {
     auto canvas = MakeCanvas(format, width, height);
-    draw(*canvas, 0, 1);
+    draw_still(*canvas);
+    draw_moving(*canvas, 0, 1);
     return Encode(*canvas, format, bytes);
   }
   if (!(options.gif_fps > 0 && options.gif_fps <= 50)) return Status::InvalidArgument("GIF rate must be in (0, 50] fps");
@@ -161,11 +183,13 @@ Status RenderTakes(const std::vector<Take>& takes, const TakeOptions& options, I
   const int frames = std::clamp(static_cast<int>(std::lround(seconds * options.gif_fps)), 2, options.max_gif_frames);
   // The delay keeps the longest take at its real speed (GIF counts 1/100 s).
   const int delay_cs = std::clamp(static_cast<int>(std::lround(seconds * 100 / frames)), 2, 100);
+  RasterCanvas still(width, height, kWhite);
+  draw_still(still);
   std::vector<Image> images;
   images.reserve(frames);
   for (int k = 0; k < frames; ++k) {
-    RasterCanvas canvas(width, height, kWhite);
-    draw(canvas, k, frames);
+    RasterCanvas canvas(still.image());
+    draw_moving(canvas, k, frames);
     images.push_back(canvas.TakeImage());
   }
   return EncodeGif(images, delay_cs, bytes);
