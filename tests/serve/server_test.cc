@@ -176,6 +176,14 @@ TEST_F(ServerTest, PositionsAreBoundedRangesOfFrames) {
   ExpectRefused("/api/sequences/424242/positions?from=0&to=10", 404);
 }
 
+TEST_F(ServerTest, PositionsBoundTheFramesReadAtAnyStep) {
+  ServeOptions options;
+  options.max_frames = 5;  // 5 sent, 80 read
+  Start(options);
+  EXPECT_EQ(Get("/api/sequences/2/positions?from=0&to=80&step=16").first, 200);
+  ExpectRefused("/api/sequences/2/positions?from=0&to=100&step=25", 413);
+}
+
 TEST_F(ServerTest, SegmentsAndExport) {
   Start();
   auto [code, s] = Get("/api/sequences/3/segments?node=left_arm");

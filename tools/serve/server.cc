@@ -190,6 +190,10 @@ json WebServer::Impl::Positions(uint64_t id, const httplib::Request& req) const 
   if (from >= to && info.frame_count > 0)
     throw Refusal{400, "from " + std::to_string(from) + " to " + std::to_string(to) + " is not a range of " +
                            info.name + " (" + std::to_string(info.frame_count) + " frames)"};
+  // The frames read are bounded too, not only those sent (a step skips frames it still decodes).
+  if (to - from > 16ull * options.max_frames)
+    throw Refusal{413, std::to_string(to - from) + " frames asked; at most " + std::to_string(16ull * options.max_frames) +
+                           " per request, at any step"};
   if ((to - from + step - 1) / step > options.max_frames)
     throw Refusal{413, std::to_string((to - from + step - 1) / step) + " frames asked; at most " +
                            std::to_string(options.max_frames) + " per request (ask a range, or a step)"};
@@ -254,6 +258,8 @@ json WebServer::Impl::Evaluate(const httplib::Request& req) {
   }
   if (labelled == 0) throw Refusal{404, "no sequence has a '" + options.column.substr(0, 40) + "' tag"};
   options.every = static_cast<uint32_t>((labelled + this->options.max_eval_queries - 1) / this->options.max_eval_queries);
+  // Each query scores at most as many candidates as a plain query does.
+  options.max_candidates = QueryOptions().max_candidates;
   const std::string key = options.column + "\n" + options.exclude_column + "\n" + std::string(NodeName(options.query.node));
   const std::string state = std::to_string(list.size()) + ":" + std::to_string(list.empty() ? 0 : list.back().id) + ":" +
                             std::to_string(index.generation);
