@@ -1,7 +1,9 @@
 # Fails when the CLI includes a header it should not: tools/motiondb may
 # include the public headers (motiondb/...), its own files (tools/motiondb/...),
 # the generators of `motiondb synth` and `motiondb variants` (tools/synth/...,
-# tools beside the CLI, not the engine) and system or third-party headers
+# tools beside the CLI, not the engine), the pictures' and the web server's
+# interfaces (tools/view/pictures.h, tools/serve/server.h and query_json.h:
+# tools built on the public headers alone) and system or third-party headers
 # (<...>), nothing else of this project — so the CLI can do only what an
 # embedder can.
 #   cmake -DSOURCE_DIR=<project> -P cli_includes.cmake
@@ -16,7 +18,8 @@ foreach(file IN LISTS files)
     endif()
     if(NOT header MATCHES "^motiondb/[a-z_]+\\.h$"
        AND NOT header MATCHES "^tools/motiondb/[a-z_]+\\.h$"
-       AND NOT header MATCHES "^tools/synth/[a-z_]+\\.h$")
+       AND NOT header MATCHES "^tools/synth/[a-z_]+\\.h$"
+       AND NOT header MATCHES "^tools/(view/pictures|serve/server|serve/query_json)\\.h$")
       file(RELATIVE_PATH where ${SOURCE_DIR} ${file})
       string(APPEND bad "\n  ${where}: #include \"${header}\"")
     endif()

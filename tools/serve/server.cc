@@ -10,8 +10,9 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "engine/eval/evaluate.h"
-#include "engine/io/import.h"
+#include "motiondb/eval.h"
+#include "motiondb/import.h"
+#include "motiondb/ingest.h"
 #include "tools/serve/query_json.h"
 #include "tools/view/embedded_file.h"
 #include "tools/view/figure.h"
