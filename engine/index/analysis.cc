@@ -15,9 +15,11 @@ NodeMask AllNodes() {
   return m;
 }
 
-Status DescribeSegments(const features::SequenceFeatures& features, Node node, std::vector<uint32_t> cuts,
-                        NodeSegments* out) {
-  const Eigen::MatrixXf frames = features.Node(node);
+namespace {
+
+// DescribeSegments with the node's frames already assembled.
+Status DescribeNodeSegments(const features::SequenceFeatures& features, const Eigen::MatrixXf& frames,
+                            std::vector<uint32_t> cuts, NodeSegments* out) {
   NodeSegments segs;
   const size_t count = cuts.size() < 2 ? 0 : cuts.size() - 1;
   segs.descriptors.resize(static_cast<Eigen::Index>(count), pattern::DescriptorDim(static_cast<int>(frames.cols())));
@@ -35,23 +37,39 @@ Status DescribeSegments(const features::SequenceFeatures& features, Node node, s
   return Status::OK();
 }
 
+}  // namespace
+
+Status DescribeSegments(const features::SequenceFeatures& features, Node node, std::vector<uint32_t> cuts,
+                        NodeSegments* out) {
+  return DescribeNodeSegments(features, features.Node(node), std::move(cuts), out);
+}
+
 Status AnalyzeMotion(const Motion& motion, const body::BodyMap& map, const IndexParams& params,
-                     const NodeMask& mask, SequenceAnalysis* out) {
+                     const NodeMask& mask, SequenceAnalysis* out, AnalysisTimings* timings) {
   SequenceAnalysis a;
+  segment::StageClock clock(timings != nullptr);
+  AnalysisTimings spent[2];
   MOTIONDB_RETURN_IF_ERROR(features::ComputeFeatures(motion, map, &a.features));
+  clock.Lap(&spent[0].features);
   // Nodes are independent: segment them on two threads (the machines motiondb
   // targets have at least two cores; ISOMAP dominates ingest time).
   Status status[kNodeCount];
   auto work = [&](int parity) {
+    AnalysisTimings& t = spent[parity];
     for (int n = parity; n < kNodeCount; n += 2) {
       if (!mask[n]) continue;
       const Node node = static_cast<Node>(n);
+      segment::StageClock node_clock(timings != nullptr);
+      const Eigen::MatrixXf frames = a.features.Node(node);
+      node_clock.Lap(&t.features);
       std::vector<uint32_t> cuts;
       if (a.features.frames > 0) {
-        status[n] = segment::SegmentSequence(a.features.Node(node), params.segment, &cuts);
+        status[n] = segment::SegmentSequence(frames, params.segment, &cuts, timings ? &t.segment : nullptr);
         if (!status[n].ok()) continue;
       }
-      status[n] = DescribeSegments(a.features, node, std::move(cuts), &a.nodes[n]);
+      node_clock = segment::StageClock(timings != nullptr);
+      status[n] = DescribeNodeSegments(a.features, frames, std::move(cuts), &a.nodes[n]);
+      node_clock.Lap(&t.descriptors);
       a.analysed[n] = status[n].ok();
     }
   };
@@ -59,6 +77,7 @@ Status AnalyzeMotion(const Motion& motion, const body::BodyMap& map, const Index
   work(0);
   helper.join();
   for (const Status& s : status) MOTIONDB_RETURN_IF_ERROR(s);
+  if (timings) *timings += spent[0], *timings += spent[1];
   *out = std::move(a);
   return Status::OK();
 }

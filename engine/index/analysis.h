@@ -13,6 +13,7 @@
 #include "engine/body/body_map.h"
 #include "engine/features/features.h"
 #include "engine/index/params.h"
+#include "engine/segment/timings.h"
 #include "motiondb/motion.h"
 #include "motiondb/status.h"
 
@@ -37,15 +38,30 @@ struct SequenceAnalysis {
 // node has any.
 int NodeDescriptorDim(Node node);
 
+// CPU seconds per step of AnalyzeMotion (segment/timings.h), summed over
+// calls and over the threads that ran them.
+struct AnalysisTimings {
+  double features = 0;
+  segment::SegmentTimings segment;
+  double descriptors = 0;
+
+  AnalysisTimings& operator+=(const AnalysisTimings& o) {
+    features += o.features;
+    segment += o.segment;
+    descriptors += o.descriptors;
+    return *this;
+  }
+};
+
 // Which nodes to analyse (index = Node value).
 using NodeMask = std::array<bool, kNodeCount>;
 NodeMask AllNodes();
 
 // Features of `motion` (mapped by `map`) and, for every node in `mask`, its
 // segments and descriptors. A sequence too short to segment gets one segment;
-// one of 0 frames gets none.
+// one of 0 frames gets none. Adds its CPU time per step to *timings when given.
 Status AnalyzeMotion(const Motion& motion, const body::BodyMap& map, const IndexParams& params,
-                     const NodeMask& mask, SequenceAnalysis* out);
+                     const NodeMask& mask, SequenceAnalysis* out, AnalysisTimings* timings = nullptr);
 
 // Descriptors and source ranges of `node` from cuts already known (an index
 // rebuild re-uses stored cuts and skips ISOMAP).

@@ -87,23 +87,28 @@ std::vector<size_t> SampleOrder(const std::vector<store::SequenceRow>& rows) {
 // first + count), on all cores, appended to the plan in that order.
 Status AnalyseBatch(const store::Txn& txn, const std::vector<store::SequenceRow>& rows,
                     const std::vector<size_t>& order, size_t first, size_t count, const IndexParams& params,
-                    Plan* plan, BuildReport* report) {
+                    Plan* plan, BuildReport* report, AnalysisTimings* timings) {
+  segment::StageClock clock(true);
   std::vector<Loaded> loaded(count);
   for (size_t i = 0; i < count; ++i) MOTIONDB_RETURN_IF_ERROR(LoadOne(txn, rows[order[first + i]], &loaded[i]));
+  clock.Lap(&report->decode_cpu_seconds);
   std::vector<SequenceAnalysis> analyses(count);
   std::atomic<size_t> next{0};
-  auto work = [&] {
+  const size_t threads = std::min<size_t>(static_cast<size_t>(pattern::internal::ThreadCount({})), count);
+  std::vector<AnalysisTimings> spent(threads);
+  auto work = [&](size_t worker) {
     for (size_t i; (i = next.fetch_add(1)) < count;) {
       if (loaded[i].status.ok()) {
-        loaded[i].status = AnalyzeMotion(loaded[i].motion, loaded[i].map, params, AllNodes(), &analyses[i]);
+        loaded[i].status =
+            AnalyzeMotion(loaded[i].motion, loaded[i].map, params, AllNodes(), &analyses[i], &spent[worker]);
       }
     }
   };
   std::vector<std::thread> workers;
-  const size_t threads = static_cast<size_t>(pattern::internal::ThreadCount({}));
-  for (size_t t = 1; t < std::min(threads, count); ++t) workers.emplace_back(work);
-  work();
+  for (size_t t = 1; t < threads; ++t) workers.emplace_back(work, t);
+  if (threads > 0) work(0);
   for (std::thread& w : workers) w.join();
+  for (const AnalysisTimings& t : spent) *timings += t;
   for (size_t i = 0; i < count; ++i) {
     if (!loaded[i].status.ok()) {
       report->skipped.push_back(loaded[i].name + ": " + loaded[i].status.message());
@@ -224,8 +229,19 @@ Status AssignRest(const IndexParams& params, size_t from, Plan* plan, std::array
 // Analysis and pattern assignment of every stored capture. Captures are read
 // from the snapshot in batches, so memory holds one batch of motions plus the
 // descriptors of the exact sets, not the database's.
+// Adds the CPU seconds of `timings` to the report's stage figures.
+void ReportTimings(const AnalysisTimings& timings, BuildReport* report) {
+  report->features_cpu_seconds = timings.features;
+  report->neighbour_graph_cpu_seconds = timings.segment.neighbour_graph;
+  report->geodesics_cpu_seconds = timings.segment.geodesics;
+  report->eigen_solve_cpu_seconds = timings.segment.eigen_solve;
+  report->cut_rule_cpu_seconds = timings.segment.cut_rule;
+  report->descriptors_cpu_seconds = timings.descriptors;
+}
+
 Status PlanAll(store::Env& env, const IndexParams& params, const BuildProgress& progress, Plan* plan,
                BuildReport* report) {
+  AnalysisTimings timings;
   std::unique_ptr<store::ReadTxn> txn;
   MOTIONDB_RETURN_IF_ERROR(env.BeginRead(&txn));
   std::vector<store::SequenceRow> rows;
@@ -238,34 +254,48 @@ Status PlanAll(store::Env& env, const IndexParams& params, const BuildProgress& 
   auto all_full = [&] { return std::all_of(plan->exact_full.begin(), plan->exact_full.end(), [](bool f) { return f; }); };
   size_t first = 0;
   auto t0 = Clock::now();
+  double cpu0 = segment::ProcessCpuSeconds();
   for (; first < rows.size() && !all_full(); first += batch) {
     MOTIONDB_RETURN_IF_ERROR(
-        AnalyseBatch(*txn, rows, order, first, std::min(batch, rows.size() - first), params, plan, report));
+        AnalyseBatch(*txn, rows, order, first, std::min(batch, rows.size() - first), params, plan, report,
+                     &timings));
     if (progress) progress(std::min(first + batch, rows.size()), rows.size(), "analyse");
   }
   report->analysis_seconds += Since(t0);
+  report->analysis_cpu_seconds += segment::ProcessCpuSeconds() - cpu0;
   t0 = Clock::now();
+  cpu0 = segment::ProcessCpuSeconds();
   MOTIONDB_RETURN_IF_ERROR(ClusterExact(params, progress, plan));
   for (int n = 0; n < kNodeCount; ++n) report->exact_segments += plan->exact_segments[n];
   report->clustering_seconds += Since(t0);
-  t0 = Clock::now();
+  report->clustering_cpu_seconds += segment::ProcessCpuSeconds() - cpu0;
   std::array<Pending, kNodeCount> pending;
-  MOTIONDB_RETURN_IF_ERROR(AssignRest(params, 0, plan, &pending, report));
-  report->assign_seconds += Since(t0);
+  auto assign = [&](size_t from) {
+    t0 = Clock::now();
+    cpu0 = segment::ProcessCpuSeconds();
+    Status s = AssignRest(params, from, plan, &pending, report);
+    report->assign_seconds += Since(t0);
+    report->assign_cpu_seconds += segment::ProcessCpuSeconds() - cpu0;
+    return s;
+  };
+  MOTIONDB_RETURN_IF_ERROR(assign(0));
   for (; first < rows.size(); first += batch) {
     t0 = Clock::now();
+    cpu0 = segment::ProcessCpuSeconds();
     const size_t from = plan->sequences.size();
-    MOTIONDB_RETURN_IF_ERROR(
-        AnalyseBatch(*txn, rows, order, first, std::min(batch, rows.size() - first), params, plan, report));
+    MOTIONDB_RETURN_IF_ERROR(AnalyseBatch(*txn, rows, order, first, std::min(batch, rows.size() - first), params,
+                                          plan, report, &timings));
     report->analysis_seconds += Since(t0);
-    t0 = Clock::now();
-    MOTIONDB_RETURN_IF_ERROR(AssignRest(params, from, plan, &pending, report));
-    report->assign_seconds += Since(t0);
+    report->analysis_cpu_seconds += segment::ProcessCpuSeconds() - cpu0;
+    MOTIONDB_RETURN_IF_ERROR(assign(from));
     if (progress) progress(std::min(first + batch, rows.size()), rows.size(), "analyse");
   }
   t0 = Clock::now();
+  cpu0 = segment::ProcessCpuSeconds();
   for (int n = 0; n < kNodeCount; ++n) MOTIONDB_RETURN_IF_ERROR(FlushPending(params, n, plan, &pending[n]));
   report->assign_seconds += Since(t0);
+  report->assign_cpu_seconds += segment::ProcessCpuSeconds() - cpu0;
+  ReportTimings(timings, report);
   std::sort(plan->sequences.begin(), plan->sequences.end(),
             [](const Analysed& x, const Analysed& y) { return x.stored < y.stored; });
   return Status::OK();
@@ -336,19 +366,23 @@ Status WriteAll(store::WriteTxn& txn, const IndexParams& params, const Plan& pla
 Status BuildIndex(store::Env& env, const IndexParams& params, const BuildProgress& progress,
                   BuildReport* report) {
   constexpr int kAttempts = 3;  // ingests racing a build are rare; each retry sees them
+  const double build_cpu0 = segment::ProcessCpuSeconds();
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
     *report = BuildReport();
     Plan plan;
     MOTIONDB_RETURN_IF_ERROR(PlanAll(env, params, progress, &plan, report));
     auto t0 = Clock::now();
+    const double cpu0 = segment::ProcessCpuSeconds();
     bool same = false;
     MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) { return WriteAll(txn, params, plan, &same); }));
     report->write_seconds = Since(t0);
+    report->write_cpu_seconds = segment::ProcessCpuSeconds() - cpu0;
     if (!same) continue;
     report->sequences = plan.sequences.size();
     for (const Analysed& a : plan.sequences)
       for (int n = 0; n < kNodeCount; ++n) report->segments += a.nodes[n].size();
     for (int n = 0; n < kNodeCount; ++n) report->patterns += plan.libraries[n].size();
+    report->cpu_seconds = segment::ProcessCpuSeconds() - build_cpu0;
     if (progress) progress(1, 1, "write");
     return Status::OK();
   }

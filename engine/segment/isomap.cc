@@ -126,35 +126,46 @@ void AlignPrincipalAxes(Eigen::MatrixXd* coords) {
 
 }  // namespace
 
-Status Isomap(const Eigen::MatrixXf& frames, int neighbors, int dims, Eigen::MatrixXf* embedding) {
+Status Isomap(const Eigen::MatrixXf& frames, int neighbors, int dims, Eigen::MatrixXf* embedding,
+              SegmentTimings* timings) {
   MOTIONDB_RETURN_IF_ERROR(CheckArguments(frames, neighbors, dims, 1));
   const Eigen::Index n = frames.rows();
   if (n == 0) {
     embedding->resize(0, dims);
     return Status::OK();
   }
+  SegmentTimings local;
+  SegmentTimings& t = timings ? *timings : local;
+  StageClock clock(timings != nullptr);
   NeighborGraph graph;
   BuildNeighborGraph(FramesAsColumns(frames), neighbors, &graph);
+  clock.Lap(&t.neighbour_graph);
   // Paths summed in different orders differ in the last bits; the eigensolver
   // wants an exactly symmetric matrix.
   Eigen::MatrixXd squared = AllPairsShortestPaths(graph).cwiseAbs2();
   squared = 0.5 * (squared + squared.transpose()).eval();
+  clock.Lap(&t.geodesics);
   Eigen::MatrixXd coords = ClassicalMds(squared, dims);
   CanonicalizeSigns(&coords);
   *embedding = coords.cast<float>();
+  clock.Lap(&t.eigen_solve);
   return Status::OK();
 }
 
 Status LandmarkIsomap(const Eigen::MatrixXf& frames, int neighbors, int dims, int landmarks,
-                      Eigen::MatrixXf* embedding) {
+                      Eigen::MatrixXf* embedding, SegmentTimings* timings) {
   MOTIONDB_RETURN_IF_ERROR(CheckArguments(frames, neighbors, dims, landmarks));
   const Eigen::Index n = frames.rows();
   if (n == 0) {
     embedding->resize(0, dims);
     return Status::OK();
   }
+  SegmentTimings local;
+  SegmentTimings& t = timings ? *timings : local;
+  StageClock clock(timings != nullptr);
   NeighborGraph graph;
   BuildNeighborGraph(FramesAsColumns(frames), neighbors, &graph);
+  clock.Lap(&t.neighbour_graph);
 
   // Farthest-point landmarks; their Dijkstra rows are the triangulation input.
   const Eigen::Index wanted = std::min<Eigen::Index>(landmarks, n);
@@ -177,6 +188,7 @@ Status LandmarkIsomap(const Eigen::MatrixXf& frames, int neighbors, int dims, in
   Eigen::MatrixXd landmark_squared(m, m);
   for (Eigen::Index j = 0; j < m; ++j) landmark_squared.col(j) = squared.col(chosen[j]);
   landmark_squared = 0.5 * (landmark_squared + landmark_squared.transpose()).eval();
+  clock.Lap(&t.geodesics);
 
   // Landmark MDS, then triangulation (de Silva & Tenenbaum 2004, eq. 3):
   // y = -1/2 L# (delta - mean delta), where row c of L# is v_c / sqrt(lambda_c).
@@ -192,6 +204,7 @@ Status LandmarkIsomap(const Eigen::MatrixXf& frames, int neighbors, int dims, in
   AlignPrincipalAxes(&coords);
   CanonicalizeSigns(&coords);
   *embedding = coords.cast<float>();
+  clock.Lap(&t.eigen_solve);
   return Status::OK();
 }
 

@@ -30,13 +30,17 @@
 
 #include <Eigen/Core>
 
+#include "engine/segment/timings.h"
 #include "motiondb/status.h"
 
 namespace motiondb::segment {
 
+// Both add their CPU time per step to *timings when it is given.
+
 // Full ISOMAP: geodesics between all pairs, classical MDS (double centring), the
 // top `dims` eigenpairs by Spectra's Lanczos solver (dense for tiny inputs).
-Status Isomap(const Eigen::MatrixXf& frames, int neighbors, int dims, Eigen::MatrixXf* embedding);
+Status Isomap(const Eigen::MatrixXf& frames, int neighbors, int dims, Eigen::MatrixXf* embedding,
+              SegmentTimings* timings = nullptr);
 
 // Landmark ISOMAP: `landmarks` frames chosen by farthest-point sampling of the
 // geodesic metric, starting at frame 0 (each next landmark is the frame farthest
@@ -46,6 +50,6 @@ Status Isomap(const Eigen::MatrixXf& frames, int neighbors, int dims, Eigen::Mat
 // landmarks >= frames it equals Isomap() up to rounding. Accuracy needs
 // landmarks > dims; more than a few times dims adds little.
 Status LandmarkIsomap(const Eigen::MatrixXf& frames, int neighbors, int dims, int landmarks,
-                      Eigen::MatrixXf* embedding);
+                      Eigen::MatrixXf* embedding, SegmentTimings* timings = nullptr);
 
 }  // namespace motiondb::segment

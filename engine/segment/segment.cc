@@ -71,12 +71,12 @@ uint32_t NyquistStrideFrames(const SegmentOptions& options) {
 }
 
 Status Embed(const Eigen::MatrixXf& frames, const SegmentOptions& options,
-             Eigen::MatrixXf* embedding) {
+             Eigen::MatrixXf* embedding, SegmentTimings* timings) {
   if (frames.rows() <= static_cast<Eigen::Index>(options.landmark_threshold)) {
-    return Isomap(frames, options.neighbors, options.dims, embedding);
+    return Isomap(frames, options.neighbors, options.dims, embedding, timings);
   }
   return LandmarkIsomap(frames, options.neighbors, options.dims,
-                        static_cast<int>(options.landmarks), embedding);
+                        static_cast<int>(options.landmarks), embedding, timings);
 }
 
 }  // namespace
@@ -101,7 +101,7 @@ Status ValidateOptions(const SegmentOptions& o) {
 }
 
 Status AnalyzeSequence(const Eigen::MatrixXf& frames, const SegmentOptions& options,
-                       SegmentAnalysis* analysis) {
+                       SegmentAnalysis* analysis, SegmentTimings* timings) {
   MOTIONDB_RETURN_IF_ERROR(ValidateOptions(options));
   const FrameLimits limits = ClipFrames(options);
   const uint32_t n = static_cast<uint32_t>(frames.rows());
@@ -113,7 +113,8 @@ Status AnalyzeSequence(const Eigen::MatrixXf& frames, const SegmentOptions& opti
     *analysis = std::move(result);
     return Status::OK();
   }
-  MOTIONDB_RETURN_IF_ERROR(Embed(frames, options, &result.embedding));
+  MOTIONDB_RETURN_IF_ERROR(Embed(frames, options, &result.embedding, timings));
+  StageClock clock(timings != nullptr);
   const Eigen::MatrixXd curve =
       SmoothAlongTime(result.embedding.cast<double>(), SmoothingSigmaFrames(options));
   result.speed = CurveSpeed(curve);
@@ -135,14 +136,15 @@ Status AnalyzeSequence(const Eigen::MatrixXf& frames, const SegmentOptions& opti
     return !std::binary_search(result.cuts.begin(), result.cuts.end(), t);
   });
   std::sort(result.transitions.begin(), result.transitions.end());
+  if (timings) clock.Lap(&timings->cut_rule);
   *analysis = std::move(result);
   return Status::OK();
 }
 
 Status SegmentSequence(const Eigen::MatrixXf& frames, const SegmentOptions& options,
-                       std::vector<uint32_t>* cuts) {
+                       std::vector<uint32_t>* cuts, SegmentTimings* timings) {
   SegmentAnalysis analysis;
-  MOTIONDB_RETURN_IF_ERROR(AnalyzeSequence(frames, options, &analysis));
+  MOTIONDB_RETURN_IF_ERROR(AnalyzeSequence(frames, options, &analysis, timings));
   *cuts = std::move(analysis.cuts);
   return Status::OK();
 }

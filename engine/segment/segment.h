@@ -28,6 +28,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/segment/timings.h"
 #include "motiondb/status.h"
 
 namespace motiondb::segment {
@@ -78,11 +79,12 @@ struct SegmentAnalysis {
 // landmarks > dims; the clip lengths at most 1 hour.
 Status ValidateOptions(const SegmentOptions& options);
 
+// Adds its CPU time per step to *timings when given (timings.h).
 Status SegmentSequence(const Eigen::MatrixXf& frames, const SegmentOptions& options,
-                       std::vector<uint32_t>* cuts);
+                       std::vector<uint32_t>* cuts, SegmentTimings* timings = nullptr);
 
 // As SegmentSequence, keeping the intermediate results.
 Status AnalyzeSequence(const Eigen::MatrixXf& frames, const SegmentOptions& options,
-                       SegmentAnalysis* analysis);
+                       SegmentAnalysis* analysis, SegmentTimings* timings = nullptr);
 
 }  // namespace motiondb::segment

@@ -65,6 +65,17 @@ void Row(const char* what, int frames, Millis m) {
   std::printf("%-24s %8d %10.2f %10.2f\n", what, frames, m.wall, m.cpu);
 }
 
+// One row per step of SegmentSequence (segment/timings.h), CPU ms per call.
+void StepRows(int frames, const SegmentOptions& o, int repeats) {
+  const Eigen::MatrixXf f = SwingingFeatures(frames);
+  std::vector<uint32_t> cuts;
+  motiondb::segment::SegmentTimings t;
+  for (int r = 0; r < repeats; ++r) (void)motiondb::segment::SegmentSequence(f, o, &cuts, &t);
+  const double scale = 1000.0 / repeats;
+  const bool full = frames <= static_cast<int>(o.landmark_threshold);
+  std::printf("%-24s %8d %10.3f %10.3f %10.3f %10.3f\n", full ? "steps (full)" : "steps (landmarks)", frames, t.neighbour_graph * scale, t.geodesics * scale, t.eigen_solve * scale, t.cut_rule * scale);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -73,20 +84,23 @@ int main(int argc, char** argv) {
   std::printf("%-24s %8s %10s %10s\n", "what", "frames", "wall ms", "cpu ms");
   Eigen::MatrixXf embedding;
   std::vector<uint32_t> cuts;
-  for (int n : {200, 400, 600, 800}) {
+  for (int n : {100, 200, 300, 400, 600, 800}) {
     const Eigen::MatrixXf f = SwingingFeatures(n);
     Row("Isomap (full)", n,
         Measure(repeats, [&] { (void)motiondb::segment::Isomap(f, o.neighbors, o.dims, &embedding); }));
   }
-  for (int n : {400, 600, 1000, 2000, 5000}) {
+  for (int n : {100, 200, 300, 400, 600, 1000, 2000, 5000}) {
     const Eigen::MatrixXf f = SwingingFeatures(n);
     Row("LandmarkIsomap (m=40)", n, Measure(repeats, [&] {
           (void)motiondb::segment::LandmarkIsomap(f, o.neighbors, o.dims, o.landmarks, &embedding);
         }));
   }
-  for (int n : {300, 600, 1000, 3000}) {
+  for (int n : {100, 200, 300, 600, 1000, 3000}) {
     const Eigen::MatrixXf f = SwingingFeatures(n);
     Row("SegmentSequence", n, Measure(repeats, [&] { (void)motiondb::segment::SegmentSequence(f, o, &cuts); }));
   }
+  std::printf("\n%-24s %8s %10s %10s %10s %10s   (CPU ms per call)\n", "what", "frames", "graph", "geodesics",
+              "eigen", "cut rule");
+  for (int n : {100, 200, 300, 301, 600, 1000}) StepRows(n, o, repeats);
   return 0;
 }

@@ -9,10 +9,29 @@ namespace motiondb::cli {
 
 namespace {
 
+// Where the build's time went: the phases' wall and CPU seconds, and the
+// analysis split into its steps (CPU seconds summed over threads).
+void PrintBuildStages(const IndexBuildReport& r) {
+  std::printf("%-18s %9s %9s\n", "stage", "wall s", "cpu s");
+  std::printf("%-18s %9.2f %9.2f\n", "analysis", r.analysis_seconds, r.analysis_cpu_seconds);
+  const std::pair<const char*, double> steps[] = {
+      {"  decode", r.decode_cpu_seconds},           {"  features", r.features_cpu_seconds},
+      {"  neighbour graph", r.neighbour_graph_cpu_seconds}, {"  geodesics", r.geodesics_cpu_seconds},
+      {"  eigen-solve", r.eigen_solve_cpu_seconds}, {"  cut rule", r.cut_rule_cpu_seconds},
+      {"  descriptors", r.descriptors_cpu_seconds}};
+  for (const auto& [name, cpu] : steps) std::printf("%-18s %9s %9.2f\n", name, "", cpu);
+  std::printf("%-18s %9.2f %9.2f\n", "clustering", r.clustering_seconds, r.clustering_cpu_seconds);
+  std::printf("%-18s %9.2f %9.2f\n", "joins", r.assign_seconds, r.assign_cpu_seconds);
+  std::printf("%-18s %9.2f %9.2f\n", "write", r.write_seconds, r.write_cpu_seconds);
+  std::printf("%-18s %9.2f %9.2f\n", "total",
+              r.analysis_seconds + r.clustering_seconds + r.assign_seconds + r.write_seconds, r.cpu_seconds);
+}
+
 void AddIndexBuild(CLI::App& parent, Outcome& out) {
   auto* cmd = parent.add_subcommand("build", "Build or rebuild the whole index in one transaction");
   auto db_path = std::make_shared<std::string>();
   auto options = std::make_shared<IndexBuildOptions>();
+  auto verbose = std::make_shared<bool>(false);
   cmd->add_option("DB", *db_path, "Database directory")->required();
   cmd->add_option("--pattern-angle", options->pattern_angle_degrees,
                   "QT diameter as a per-bone angle in degrees (default " +
@@ -21,7 +40,8 @@ void AddIndexBuild(CLI::App& parent, Outcome& out) {
                   "Segments per node clustered by exact QT; above it a sample is, and the rest join "
                   "as at ingest (default " + std::to_string(kDefaultQtExactLimit) + "; kept by later rebuilds)")
       ->check(CLI::Range(1u, 4294967295u));
-  cmd->callback([&out, db_path, options] {
+  cmd->add_flag("-v,--verbose", *verbose, "Print the time of every stage (wall and CPU seconds)");
+  cmd->callback([&out, db_path, options, verbose] {
     std::unique_ptr<Database> db;
     Status s = OpenDatabase(*db_path, false, &db);
     if (!s.ok()) return void(out.exit_code = Report("index build", s));
@@ -37,6 +57,7 @@ void AddIndexBuild(CLI::App& parent, Outcome& out) {
                 (unsigned long long)r.sequences, (unsigned long long)r.segments,
                 (unsigned long long)r.exact_segments, (unsigned long long)r.patterns, r.analysis_seconds,
                 r.clustering_seconds, r.assign_seconds, r.write_seconds);
+    if (*verbose) PrintBuildStages(r);
   });
 }
 

@@ -76,6 +76,22 @@ struct IndexBuildReport {
   double clustering_seconds = 0;   // QT + merge
   double assign_seconds = 0;       // segments outside the exact sets
   double write_seconds = 0;
+  // Where the time went (`index build --verbose`): CPU seconds per stage,
+  // summed over the threads that ran it, so they add up to the build's CPU
+  // time and stay meaningful on a busy machine. The analysis stages:
+  double decode_cpu_seconds = 0;           // reading and decoding the stored frames
+  double features_cpu_seconds = 0;         // joint-angle features of every node
+  double neighbour_graph_cpu_seconds = 0;  // ISOMAP's k-NN graphs
+  double geodesics_cpu_seconds = 0;        // their shortest paths
+  double eigen_solve_cpu_seconds = 0;      // MDS
+  double cut_rule_cpu_seconds = 0;         // curve analysis and cuts
+  double descriptors_cpu_seconds = 0;      // segment descriptors
+  // and of each phase (their wall times are above):
+  double analysis_cpu_seconds = 0;
+  double clustering_cpu_seconds = 0;
+  double assign_cpu_seconds = 0;  // joins and QT rounds of the leftovers
+  double write_cpu_seconds = 0;
+  double cpu_seconds = 0;         // the whole build
   std::vector<std::string> skipped;  // "name: why" for captures that could not be analysed
 };
 
