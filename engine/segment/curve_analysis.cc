@@ -64,13 +64,34 @@ bool LowerAxisDominates(const Eigen::MatrixXd& curve, Eigen::Index axis, int64_t
   return false;
 }
 
+// The curve with each frame's coordinates side by side (Eigen's matrices are
+// column-major, and a row of one is a strided gather).
+struct FrameRows {
+  explicit FrameRows(const Eigen::MatrixXd& curve)
+      : dims(curve.cols()), values(static_cast<size_t>(curve.rows() * curve.cols())) {
+    for (Eigen::Index t = 0; t < curve.rows(); ++t)
+      for (Eigen::Index c = 0; c < dims; ++c) values[static_cast<size_t>(t * dims + c)] = curve(t, c);
+  }
+  // |frame a - frame b|^2, summed over the axes in order as Eigen's
+  // squaredNorm of a row difference does (so the bits are the same).
+  double SquaredDistance(int64_t a, int64_t b) const {
+    const double* x = values.data() + a * dims;
+    const double* y = values.data() + b * dims;
+    double sum = 0;
+    for (int64_t c = 0; c < dims; ++c) sum += (x[c] - y[c]) * (x[c] - y[c]);
+    return sum;
+  }
+  int64_t dims;
+  std::vector<double> values;
+};
+
 // Length of the curve from frame `first` to `last`, measured with chords of
 // `stride` frames (and a shorter last one).
-double PathLength(const Eigen::MatrixXd& curve, int64_t first, int64_t last, uint32_t stride) {
+double PathLength(const FrameRows& curve, int64_t first, int64_t last, uint32_t stride) {
   double length = 0;
   const int64_t step = std::max<uint32_t>(stride, 1);
   for (int64_t j = first; j < last; j += step) {
-    length += (curve.row(std::min(j + step, last)) - curve.row(j)).norm();
+    length += std::sqrt(curve.SquaredDistance(std::min(j + step, last), j));
   }
   return length;
 }
@@ -87,11 +108,15 @@ Eigen::MatrixXd SmoothAlongTime(const Eigen::MatrixXd& curve, double sigma_frame
     kernel(o + radius) = std::exp(-0.5 * (o / sigma_frames) * (o / sigma_frames));
   }
   kernel /= kernel.sum();
-  Eigen::MatrixXd smooth = Eigen::MatrixXd::Zero(n, curve.cols());
-  for (Eigen::Index t = 0; t < n; ++t) {
-    for (Eigen::Index o = -radius; o <= radius; ++o) {
-      const Eigen::Index src = std::clamp<Eigen::Index>(t + o, 0, n - 1);
-      smooth.row(t) += kernel(o + radius) * curve.row(src);
+  // Column by column (contiguous), each value summing its taps in kernel order.
+  Eigen::MatrixXd smooth(n, curve.cols());
+  for (Eigen::Index c = 0; c < curve.cols(); ++c) {
+    const double* in = curve.col(c).data();
+    for (Eigen::Index t = 0; t < n; ++t) {
+      double sum = 0;
+      for (Eigen::Index o = -radius; o <= radius; ++o)
+        sum += kernel(o + radius) * in[std::clamp<Eigen::Index>(t + o, 0, n - 1)];
+      smooth(t, c) = sum;
     }
   }
   return smooth;
@@ -130,6 +155,7 @@ std::vector<KeyPoint> AxisExtrema(const Eigen::MatrixXd& curve, uint32_t reach, 
   std::vector<KeyPoint> extrema;
   const int64_t n = curve.rows();
   if (n < 3) return extrema;
+  const FrameRows rows(curve);
   for (Eigen::Index axis = 0; axis < curve.cols(); ++axis) {
     const Eigen::VectorXd x = curve.col(axis);
     for (int64_t t = 1; t + 1 < n; ++t) {
@@ -141,7 +167,7 @@ std::vector<KeyPoint> AxisExtrema(const Eigen::MatrixXd& curve, uint32_t reach, 
       const int64_t right = OppositeExtreme(x, t, +1, sign, reach);
       if (LowerAxisDominates(curve, axis, left, right)) continue;
       const double swing = sign * (x[t] - sign * std::max(sign * x[left], sign * x[right]));
-      const double path = std::max(PathLength(curve, left, right, stride), floor_path);
+      const double path = std::max(PathLength(rows, left, right, stride), floor_path);
       if (!(path > 0)) continue;
       extrema.push_back({static_cast<uint32_t>(t), std::clamp(2.0 * swing / path, 0.0, 1.0)});
     }
@@ -155,33 +181,63 @@ std::vector<double> NoveltyScores(const Eigen::MatrixXd& curve, uint32_t window,
   std::vector<double> novelty(n, 0.0);
   const int64_t w = window;
   if (n < 2 || w < 1) return novelty;
-  // band[j * span + (o - 1)] = squared distance between frames j and j - o.
-  const int64_t span = 2 * w;
-  std::vector<double> band(static_cast<size_t>(n * span), 0.0);
-  for (int64_t j = 0; j < n; ++j) {
-    for (int64_t o = 1; o <= span && o <= j; ++o) {
-      band[j * span + o - 1] = (curve.row(j) - curve.row(j - o)).squaredNorm();
+  // band[(o - 1) * n + j] = squared distance between frames j and j - o, for
+  // o <= j: each offset's row summed axis by axis in axis order (as a
+  // squaredNorm of the row difference sums), a contiguous loop over j.
+  const int64_t span = std::min<int64_t>(2 * w, n - 1);
+  std::vector<double> band(static_cast<size_t>(std::max<int64_t>(span, 0) * n), 0.0);
+  for (int64_t o = 1; o <= span; ++o) {
+    double* __restrict row = band.data() + (o - 1) * n;
+    for (Eigen::Index c = 0; c < curve.cols(); ++c) {
+      const double* x = curve.col(c).data();
+      for (int64_t j = o; j < n; ++j) row[j] += (x[j] - x[j - o]) * (x[j] - x[j - o]);
     }
   }
-  std::vector<double> nearest_after, nearest_before;
+  auto d2 = [&](int64_t j, int64_t i) { return band[(j - i - 1) * n + j]; };  // i < j
+  // The nearest-frame distances of every t at once. For a fixed frame j after
+  // t, the frames before t form a window [max(t - w, 0), t) that slides right
+  // as t grows, so its minimum over all t is one pass of a monotone deque
+  // (O(w) per frame instead of O(w^2) per t); the same holds for a frame i
+  // before t and the window [t, min(t + w, n)) after it. Minima are exact, so
+  // the scores are those of the direct double loop, bit for bit.
+  // after[j * w + (j - t)]: nearest to j in [max(t - w, 0), t), for t in (j - w, j].
+  // before[i * w + (t - i - 1)]: nearest to i in [t, min(t + w, n)), for t in (i, i + w].
+  std::vector<double> after(static_cast<size_t>(n * w)), before(static_cast<size_t>(n * w));
+  std::vector<int64_t> deque(static_cast<size_t>(2 * w + 1));
+  for (int64_t j = 1; j < n; ++j) {
+    size_t head = 0, tail = 0;
+    const int64_t first_t = std::max<int64_t>(1, j - w + 1);
+    int64_t next = std::max<int64_t>(first_t - w, 0);
+    for (int64_t t = first_t; t <= j; ++t) {
+      for (; next < t; ++next) {
+        while (tail > head && d2(j, deque[tail - 1]) >= d2(j, next)) --tail;
+        deque[tail++] = next;
+      }
+      while (deque[head] < t - w) ++head;
+      after[j * w + (j - t)] = d2(j, deque[head]);
+    }
+  }
+  for (int64_t i = 0; i + 1 < n; ++i) {
+    size_t head = 0, tail = 0;
+    int64_t next = i + 1;
+    for (int64_t t = i + 1; t <= std::min(i + w, n - 1); ++t) {
+      for (; next < std::min(t + w, n); ++next) {
+        while (tail > head && d2(deque[tail - 1], i) >= d2(next, i)) --tail;
+        deque[tail++] = next;
+      }
+      while (deque[head] < t) ++head;
+      before[i * w + (t - i - 1)] = d2(deque[head], i);
+    }
+  }
   for (int64_t t = 1; t < n; ++t) {
     const int64_t begin = std::max<int64_t>(t - w, 0), end = std::min<int64_t>(t + w, n);
     if (std::min(t - begin, end - t) < static_cast<int64_t>(std::max<uint32_t>(min_side, 1))) {
       continue;
     }
-    nearest_after.assign(end - t, std::numeric_limits<double>::infinity());
-    nearest_before.assign(t - begin, std::numeric_limits<double>::infinity());
-    for (int64_t j = t; j < end; ++j) {
-      for (int64_t i = begin; i < t; ++i) {
-        const double d2 = band[j * span + (j - i) - 1];
-        nearest_after[j - t] = std::min(nearest_after[j - t], d2);
-        nearest_before[i - begin] = std::min(nearest_before[i - begin], d2);
-      }
-    }
     double forward = 0, backward = 0;
-    for (double d2 : nearest_after) forward += std::sqrt(d2);
-    for (double d2 : nearest_before) backward += std::sqrt(d2);
-    novelty[t] = 0.5 * (forward / nearest_after.size() + backward / nearest_before.size());
+    for (int64_t j = t; j < end; ++j) forward += std::sqrt(after[j * w + (j - t)]);
+    for (int64_t i = begin; i < t; ++i) backward += std::sqrt(before[i * w + (t - i - 1)]);
+    novelty[t] = 0.5 * (forward / static_cast<double>(end - t) + backward / static_cast<double>(t - begin));
   }
   return novelty;
 }

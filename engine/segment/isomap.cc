@@ -3,7 +3,6 @@
 #include "engine/segment/isomap.h"
 
 #include <Eigen/Dense>
-#include <Spectra/MatOp/DenseSymMatProd.h>
 #include <Spectra/SymEigsSolver.h>
 #include <algorithm>
 #include <cmath>
@@ -12,6 +11,7 @@
 #include <vector>
 
 #include "engine/segment/neighbor_graph.h"
+#include "engine/segment/simd.h"
 
 namespace motiondb::segment {
 
@@ -42,14 +42,26 @@ Status CheckArguments(const Eigen::MatrixXf& frames, int neighbors, int dims, in
 
 // -1/2 H S H for a symmetric matrix of squared distances S (H = I - 11^T/n):
 // the Gram matrix of the centred configuration (classical MDS).
-Eigen::MatrixXd DoubleCentre(const Eigen::MatrixXd& squared) {
+// One pass, each element computed as -0.5 * (((s - r_i) - r_j) + m), the
+// order the four whole-matrix steps of the textbook form take. *max_abs gets
+// the largest |element| (0: nothing moves).
+Eigen::MatrixXd DoubleCentre(const Eigen::MatrixXd& squared, double* max_abs) {
   const Eigen::VectorXd row_mean = squared.rowwise().mean();
   const double total_mean = row_mean.mean();
-  Eigen::MatrixXd gram = squared;
-  gram.colwise() -= row_mean;
-  gram.rowwise() -= row_mean.transpose();
-  gram.array() += total_mean;
-  return -0.5 * gram;
+  const Eigen::Index n = squared.rows();
+  Eigen::MatrixXd gram(n, squared.cols());
+  double largest = 0;
+  for (Eigen::Index j = 0; j < gram.cols(); ++j) {
+    const double* in = squared.col(j).data();
+    double* out = gram.col(j).data();
+    const double r_j = row_mean(j);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      out[i] = -0.5 * (((in[i] - row_mean(i)) - r_j) + total_mean);
+      largest = std::max(largest, std::abs(out[i]));
+    }
+  }
+  *max_abs = largest;
+  return gram;
 }
 
 void DenseTopEigenpairs(const Eigen::MatrixXd& sym, int count, Eigen::VectorXd* values,
@@ -59,6 +71,48 @@ void DenseTopEigenpairs(const Eigen::MatrixXd& sym, int count, Eigen::VectorXd* 
   *values = solver.eigenvalues().tail(count).reverse();
   *vectors = solver.eigenvectors().rightCols(count).rowwise().reverse();
 }
+
+// y = a x for a symmetric n x n matrix stored whole, column-major: y is the
+// sum of a's columns weighted by x, so every element of y adds its own terms
+// in column order and the vector loop (simd.h) gives the bits of the scalar
+// one. It reads the matrix once, contiguously, where Eigen's symmetric
+// product, reading one triangle, ran at a third of the speed on the Gram
+// matrices of MDS (callgrind, 3.2 against 1.1 instructions per element).
+MOTIONDB_AVX2_CLONE
+void SymmetricProduct(const double* a, Eigen::Index n, const double* x, double* y) {
+  for (Eigen::Index i = 0; i < n; ++i) y[i] = 0.0;
+  Eigen::Index j = 0;
+  // Four columns per pass over y (one load and store of y for four terms),
+  // each added in column order as the one-column loop below adds them.
+  for (; j + 4 <= n; j += 4) {
+    const double* __restrict c0 = a + j * n;
+    const double* __restrict c1 = c0 + n;
+    const double* __restrict c2 = c1 + n;
+    const double* __restrict c3 = c2 + n;
+    const double w0 = x[j], w1 = x[j + 1], w2 = x[j + 2], w3 = x[j + 3];
+    double* __restrict out = y;
+    for (Eigen::Index i = 0; i < n; ++i) out[i] = (((out[i] + c0[i] * w0) + c1[i] * w1) + c2[i] * w2) + c3[i] * w3;
+  }
+  for (; j < n; ++j) {
+    const double* __restrict column = a + j * n;
+    const double weight = x[j];
+    double* __restrict out = y;
+    for (Eigen::Index i = 0; i < n; ++i) out[i] += column[i] * weight;
+  }
+}
+
+// The Lanczos solver's view of a symmetric matrix (Spectra's operator concept).
+class SymmetricOp {
+ public:
+  using Scalar = double;
+  explicit SymmetricOp(const Eigen::MatrixXd& a) : a_(a) {}
+  Eigen::Index rows() const { return a_.rows(); }
+  Eigen::Index cols() const { return a_.cols(); }
+  void perform_op(const double* x, double* y) const { SymmetricProduct(a_.data(), a_.rows(), x, y); }
+
+ private:
+  const Eigen::MatrixXd& a_;
+};
 
 // The `count` algebraically largest eigenpairs of a symmetric matrix, values in
 // decreasing order. REQUIRES: count <= rows.
@@ -71,9 +125,9 @@ void TopEigenpairs(const Eigen::MatrixXd& sym, int count, Eigen::VectorXd* value
     DenseTopEigenpairs(sym, count, values, vectors);
     return;
   }
-  Spectra::DenseSymMatProd<double> op(sym);
+  SymmetricOp op(sym);
   const Eigen::Index ncv = std::min<Eigen::Index>(n, std::max(2 * count + 1, 20));
-  Spectra::SymEigsSolver<Spectra::DenseSymMatProd<double>> solver(op, count, ncv);
+  Spectra::SymEigsSolver<SymmetricOp> solver(op, count, ncv);
   solver.init();
   solver.compute(Spectra::SortRule::LargestAlge, /*maxit=*/1000, /*tol=*/1e-10);
   if (solver.info() != Spectra::CompInfo::Successful) {
@@ -98,8 +152,9 @@ void CanonicalizeSigns(Eigen::MatrixXd* coords) {
 Eigen::MatrixXd ClassicalMds(const Eigen::MatrixXd& squared, int dims) {
   const Eigen::Index n = squared.rows();
   Eigen::MatrixXd coords = Eigen::MatrixXd::Zero(n, dims);
-  const Eigen::MatrixXd gram = DoubleCentre(squared);
-  if (n < 2 || gram.cwiseAbs().maxCoeff() == 0.0) return coords;  // nothing moves
+  double max_abs = 0;
+  const Eigen::MatrixXd gram = DoubleCentre(squared, &max_abs);
+  if (n < 2 || max_abs == 0.0) return coords;  // nothing moves
   const int count = static_cast<int>(std::min<Eigen::Index>(dims, n));
   Eigen::VectorXd values;
   Eigen::MatrixXd vectors;
@@ -140,10 +195,8 @@ Status Isomap(const Eigen::MatrixXf& frames, int neighbors, int dims, Eigen::Mat
   NeighborGraph graph;
   BuildNeighborGraph(FramesAsColumns(frames), neighbors, &graph);
   clock.Lap(&t.neighbour_graph);
-  // Paths summed in different orders differ in the last bits; the eigensolver
-  // wants an exactly symmetric matrix.
-  Eigen::MatrixXd squared = AllPairsShortestPaths(graph).cwiseAbs2();
-  squared = 0.5 * (squared + squared.transpose()).eval();
+  // Exactly symmetric, as the eigensolver wants (AllPairsShortestPaths).
+  const Eigen::MatrixXd squared = AllPairsShortestPaths(graph).cwiseAbs2();
   clock.Lap(&t.geodesics);
   Eigen::MatrixXd coords = ClassicalMds(squared, dims);
   CanonicalizeSigns(&coords);

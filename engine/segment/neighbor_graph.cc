@@ -1,8 +1,11 @@
 #include "engine/segment/neighbor_graph.h"
 
+#include "engine/segment/simd.h"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <queue>
 #include <utility>
@@ -78,28 +81,34 @@ std::vector<Edge> NearestNeighborEdges(const Eigen::MatrixXd& points, int k) {
   return edges;
 }
 
-// Sorts and deduplicates `edges` and stores them in both directions.
-void BuildCsr(uint32_t n, std::vector<Edge> edges, NeighborGraph* graph) {
-  std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) {
-    return a.u != b.u ? a.u < b.u : a.v < b.v;
-  });
-  edges.erase(std::unique(edges.begin(), edges.end(),
-                          [](const Edge& a, const Edge& b) { return a.u == b.u && a.v == b.v; }),
-              edges.end());
-  std::vector<uint32_t> degree(n, 0);
-  for (const Edge& e : edges) ++degree[e.u], ++degree[e.v];
-  graph->offsets.assign(n + 1, 0);
-  for (uint32_t v = 0; v < n; ++v) graph->offsets[v + 1] = graph->offsets[v] + degree[v];
-  graph->targets.resize(graph->offsets[n]);
-  graph->weights.resize(graph->offsets[n]);
-  std::vector<uint32_t> fill(graph->offsets.begin(), graph->offsets.end() - 1);
-  // Edges are sorted by (u, v), so each adjacency list comes out sorted too:
-  // first the lower neighbours (added while they were u), then the higher ones.
+// Stores `edges` in both directions, each adjacency list sorted by target
+// and free of duplicates (an edge found from both of its ends carries the
+// same weight from both: ColumnDistance). Each list is sorted on its own, a
+// few dozen entries, instead of sorting every edge of the graph at once.
+void BuildCsr(uint32_t n, const std::vector<Edge>& edges, NeighborGraph* graph) {
+  std::vector<uint32_t> start(n + 1, 0);
+  for (const Edge& e : edges) ++start[e.u + 1], ++start[e.v + 1];
+  for (uint32_t v = 0; v < n; ++v) start[v + 1] += start[v];
+  std::vector<std::pair<uint32_t, double>> slots(start[n]);
+  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
   for (const Edge& e : edges) {
-    graph->targets[fill[e.v]] = e.u, graph->weights[fill[e.v]++] = e.weight;
+    slots[fill[e.u]++] = {e.v, e.weight};
+    slots[fill[e.v]++] = {e.u, e.weight};
   }
-  for (const Edge& e : edges) {
-    graph->targets[fill[e.u]] = e.v, graph->weights[fill[e.u]++] = e.weight;
+  graph->offsets.assign(n + 1, 0);
+  graph->targets.clear();
+  graph->weights.clear();
+  graph->targets.reserve(slots.size());
+  graph->weights.reserve(slots.size());
+  for (uint32_t v = 0; v < n; ++v) {
+    const auto first = slots.begin() + start[v], last = slots.begin() + start[v + 1];
+    std::sort(first, last, [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (auto it = first; it != last; ++it) {
+      if (it != first && it->first == std::prev(it)->first) continue;
+      graph->targets.push_back(it->first);
+      graph->weights.push_back(it->second);
+    }
+    graph->offsets[v + 1] = static_cast<uint32_t>(graph->targets.size());
   }
 }
 
@@ -172,22 +181,14 @@ int BuildNeighborGraph(const Eigen::MatrixXd& points, int neighbors, NeighborGra
   if (components > 1) {
     std::vector<Edge> bridges = BridgeEdges(points, labels, components);
     edges.insert(edges.end(), bridges.begin(), bridges.end());
-    BuildCsr(n, std::move(edges), graph);
+    BuildCsr(n, edges, graph);
   }
   return components;
 }
 
-// Floyd-Warshall's column loop is the hottest loop of ingest and index builds.
-// With AVX2 it takes 4 doubles a step instead of SSE2's 2: full ISOMAP of 200
-// frames 6.6 -> 4.3 ms CPU (segment_bench). GCC's target_clones compiles both
-// and picks one by CPUID when the program loads, so the binary still runs on
-// any x86-64; other compilers and targets get the portable loop.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define MOTIONDB_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
-#else
-#define MOTIONDB_AVX2_CLONE
-#endif
-
+// Floyd-Warshall's column loop is one of the hottest loops of ingest and
+// index builds: with AVX2 (simd.h) it takes 4 doubles a step instead of
+// SSE2's 2: full ISOMAP of 200 frames 6.6 -> 4.3 ms CPU (segment_bench).
 MOTIONDB_AVX2_CLONE
 Eigen::MatrixXd AllPairsShortestPaths(const NeighborGraph& graph) {
   const Eigen::Index n = graph.node_count();
@@ -196,18 +197,28 @@ Eigen::MatrixXd AllPairsShortestPaths(const NeighborGraph& graph) {
     d(v, v) = 0.0;
     for (uint32_t e = graph.offsets[v]; e < graph.offsets[v + 1]; ++e) d(graph.targets[e], v) = graph.weights[e];
   }
-  // Column j through k: d(i, j) = min(d(i, j), d(i, k) + d(k, j)) for every i.
-  // Column k itself does not change in round k (d(k, k) = 0), so it is skipped
-  // and the two columns never alias.
+  // Round k: d(i, j) = min(d(i, j), d(i, k) + d(k, j)) for every pair. Row
+  // and column k do not change in round k (d(k, k) = 0), so a round reads
+  // only values of the round before. The edge weights are symmetric bit for
+  // bit, and addition commutes, so d(i, k) + d(k, j) and d(j, k) + d(k, i)
+  // are the same number and d stays exactly symmetric: only the upper
+  // triangle is computed (half of the min-plus steps), from a copy of column
+  // k, and mirrored at the end. Each inner loop is a contiguous stretch of a
+  // column.
+  std::vector<double> through(static_cast<size_t>(n));
   for (Eigen::Index k = 0; k < n; ++k) {
-    const double* __restrict through = d.col(k).data();
-    for (Eigen::Index j = 0; j < n; ++j) {
-      const double via = d(k, j);
+    for (Eigen::Index i = 0; i < k; ++i) through[i] = d(i, k);
+    for (Eigen::Index i = k; i < n; ++i) through[i] = d(k, i);
+    const double* __restrict via_k = through.data();
+    for (Eigen::Index j = 1; j < n; ++j) {
+      const double via = via_k[j];
       if (j == k || via == std::numeric_limits<double>::infinity()) continue;
       double* __restrict column = d.col(j).data();
-      for (Eigen::Index i = 0; i < n; ++i) column[i] = std::min(column[i], through[i] + via);
+      for (Eigen::Index i = 0; i < j; ++i) column[i] = std::min(column[i], via_k[i] + via);
     }
   }
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = j + 1; i < n; ++i) d(i, j) = d(j, i);
   return d;
 }
 

@@ -54,13 +54,15 @@ int BuildNeighborGraph(const Eigen::MatrixXd& points, int neighbors, NeighborGra
 // BuildNeighborGraph are connected.
 void ShortestPaths(const NeighborGraph& graph, uint32_t source, std::vector<double>* distances);
 
-// Every shortest-path length at once (n x n, symmetric up to rounding), by
-// Floyd-Warshall: n^3 min-plus steps, each inner loop a contiguous column that
-// the compiler vectorises, against n Dijkstras' heap operations with scattered
-// reads. For the graphs full ISOMAP walks (n <= SegmentOptions'
+// Every shortest-path length at once (n x n, exactly symmetric: the edge
+// weights are, and Floyd-Warshall's sums then are too, so only one triangle
+// is computed), by Floyd-Warshall: n^3 / 2 min-plus steps, each inner loop a
+// contiguous column that the compiler vectorises, against n Dijkstras' heap
+// operations with scattered reads. For the graphs full ISOMAP walks (n <= SegmentOptions'
 // landmark_threshold, 300) it is several times faster (segment_bench). Sums
 // are taken in another order than Dijkstra's, so lengths may differ from
-// ShortestPaths' in the last bits.
+// ShortestPaths' in the last bits. REQUIRES: each edge has the same weight in
+// both directions (BuildNeighborGraph's graphs do).
 Eigen::MatrixXd AllPairsShortestPaths(const NeighborGraph& graph);
 
 }  // namespace motiondb::segment
