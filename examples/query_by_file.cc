@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   s = motiondb::io::ImportFile(argv[2], {}, &example);
   if (!s.ok()) return std::fprintf(stderr, "query_by_file: %s\n", s.message().c_str()), 1;
 
-  motiondb::QueryOptions options;  // the defaults: top 10, re-ranked by DTW
+  motiondb::QueryOptions options;  // the defaults: the whole body, the best 10
   if (argc == 4) {
     std::optional<motiondb::Node> node = motiondb::ParseNode(argv[3]);
     if (!node) return std::fprintf(stderr, "query_by_file: unknown node '%s'\n", argv[3]), 2;
@@ -54,9 +54,10 @@ int main(int argc, char** argv) {
   s = db->Query(example, options, &hits, &stats);
   if (!s.ok()) return std::fprintf(stderr, "query_by_file: %s\n", s.message().c_str()), 1;
 
-  // Each hit names a stored sequence, its score for the queried node and the
-  // frames [begin, end) of it that match best.
-  std::printf("%zu candidates, %zu scored, %.1f ms\n", stats.candidates, stats.scored, stats.seconds * 1e3);
+  // Each hit names a stored sequence, how alike it is (1 / (1 + distance))
+  // and the frames [begin, end) of it that were compared.
+  std::printf("%zu candidates, %zu compared exactly, %.1f ms\n", stats.index.passed, stats.exact.considered,
+              stats.seconds * 1e3);
   for (size_t i = 0; i < hits.size(); ++i)
     std::printf("%2zu. %-40s score %.3f  frames [%u, %u)\n", i + 1, hits[i].name.c_str(), hits[i].score,
                 hits[i].begin, hits[i].end);

@@ -426,15 +426,20 @@ void QuerySeeds(const fs::path& dir) {
   for (uint8_t n = 0; n < kNodeCount; ++n)
     Write(dir, "stored_node_" + std::to_string(n), EncodeQueryInput(stored(n % 8, n, 0, 0xffffffff)));
   Write(dir, "stored_range", EncodeQueryInput(stored(1, 0, 10, 40, fuzz::kExcludeSelfFlag)));
-  Write(dir, "stored_rerank", EncodeQueryInput(stored(2, 4, 0, 30, fuzz::kRerankFlag | fuzz::kExcludeSelfFlag)));
+  Write(dir, "stored_index_only", EncodeQueryInput(stored(2, 4, 0, 30, fuzz::kIndexOnlyFlag | fuzz::kExcludeSelfFlag)));
+  for (uint32_t filter : {1u, 2u, 5u}) {
+    QueryInput filtered = stored(1, 0, 0, 0xffffffff);
+    filtered.filter = filter;
+    Write(dir, "stored_filter_" + std::to_string(filter), EncodeQueryInput(filtered));
+  }
   // Values at and past the edges of every field.
   QueryInput edge = stored(3, 0, 0, 0xffffffff);
   edge.top_k = fuzz::kSizeMax;
-  edge.rerank_pool = fuzz::kSizeMax;
+  edge.filter = fuzz::kSizeMax;
   edge.max_candidates = 1;
   edge.alpha = 1;
   Write(dir, "stored_edges", EncodeQueryInput(edge));
-  edge = stored(200, kNodeCount, 59, 60, fuzz::kRerankFlag);
+  edge = stored(200, kNodeCount, 59, 60, fuzz::kIndexOnlyFlag);
   edge.top_k = 0;
   edge.alpha = std::numeric_limits<float>::quiet_NaN();
   Write(dir, "stored_out_of_range", EncodeQueryInput(edge));
@@ -455,9 +460,9 @@ void QuerySeeds(const fs::path& dir) {
     q.node = node;
     q.bvh = bvh;
     Write(dir, "bvh_" + std::to_string(index), EncodeQueryInput(q));
-    q.flags = fuzz::kRerankFlag;
+    q.flags = fuzz::kIndexOnlyFlag;
     q.top_k = 3;
-    Write(dir, "bvh_rerank_" + std::to_string(index), EncodeQueryInput(q));
+    Write(dir, "bvh_index_only_" + std::to_string(index), EncodeQueryInput(q));
   }
 }
 

@@ -116,9 +116,12 @@ void CheckHits(const QueryOptions& q, const std::vector<QueryHit>& hits, uint64_
     for (float s : h.node_scores)
       if (!std::isnan(s) && !InUnit(s)) std::abort();
     if (h.begin > h.end || h.end > it->second.frame_count) std::abort();
-    if (!std::isnan(h.dtw_cost) && !(h.dtw_cost >= 0 && std::isfinite(h.dtw_cost))) std::abort();
-    if (!q.rerank && i > 0 && hits[i - 1].score < h.score) std::abort();
-    if (q.rerank && i > 0 && hits[i - 1].dtw_cost > h.dtw_cost) std::abort();
+    if (!InUnit(h.index_score)) std::abort();
+    if (q.exact != (h.distance >= 0 && std::isfinite(h.distance))) std::abort();
+    if (q.exact && std::abs(h.score - 1.0f / (1.0f + h.distance)) > 1e-6f) std::abort();
+    if (!q.exact && i > 0 && hits[i - 1].score < h.score) std::abort();
+    if (q.exact && i > 0 && hits[i - 1].distance > h.distance) std::abort();
+    if (!TagsMatch(it->second.tags, q.where)) std::abort();
   }
 }
 
@@ -132,7 +135,10 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const fuzz::QueryInput in =
       fuzz::DecodeQueryInput(std::string_view(reinterpret_cast<const char*>(data), size));
-  const QueryOptions q = in.options();
+  QueryOptions q = in.options();
+  if (in.filter == 1) q.where = {{"take", "none has it"}};
+  if (in.filter == 2) q.where = {{"content", "walk"}, {"content", "run"}};
+  if (in.filter > 2) q.where = {{"content", synth::ClassNames()[in.filter % synth::ClassNames().size()]}};
   std::vector<QueryHit> hits;
   Status s;
   uint64_t self = 0;

@@ -4,9 +4,12 @@
 // reads as zeros past its end (so every input is a complete header).
 //
 //   flags:u8        bit 0: stored query (QueryStored), else a BVH query
-//                   bit 1: rerank, bit 2: exclude_self
+//                   bit 1: index only (QueryOptions::exact = false), bit 2: exclude_self
 //   node:u8         raw: values >= kNodeCount are out of range on purpose
-//   top_k:u32  rerank_pool:u32  max_candidates:u32   0xffffffff means SIZE_MAX
+//   top_k:u32  filter:u32  max_candidates:u32   0xffffffff means SIZE_MAX
+//                   filter: 0 none, 1 a tag nothing has, 2 two contents at
+//                   once (nothing matches), else content = the class of
+//                   synth index filter (QueryOptions::where)
 //   alpha:f32       raw bits: NaN, infinities and negatives reach the API
 //   sequence:u8     < stored count: that stored sequence (in id order);
 //                   otherwise used as the raw id (0, ids nothing has)
@@ -36,15 +39,14 @@ namespace motiondb::fuzz {
 // holds a primitive or two (0.25-2 s each).
 inline constexpr double kMaxQuerySeconds = 0.5;
 
-inline constexpr uint8_t kStoredFlag = 1, kRerankFlag = 2, kExcludeSelfFlag = 4;
+inline constexpr uint8_t kStoredFlag = 1, kIndexOnlyFlag = 2, kExcludeSelfFlag = 4;
 inline constexpr uint32_t kSizeMax = 0xffffffff;  // encodes SIZE_MAX
 
 struct QueryInput {
   uint8_t flags = 0;
   uint8_t node = 0;
-  // The library's defaults, but for a re-ranking pool of 50 instead of
-  // QueryOptions' 100.
-  uint32_t top_k = static_cast<uint32_t>(QueryOptions{}.top_k), rerank_pool = 50,
+  // The library's defaults.
+  uint32_t top_k = static_cast<uint32_t>(QueryOptions{}.top_k), filter = 0,
            max_candidates = static_cast<uint32_t>(QueryOptions{}.max_candidates);
   float alpha = kDefaultFusionAlpha;
   uint8_t sequence = 0;
@@ -57,10 +59,9 @@ struct QueryInput {
     QueryOptions q;
     q.node = static_cast<Node>(node);
     q.top_k = size(top_k);
-    q.rerank_pool = size(rerank_pool);
     q.max_candidates = size(max_candidates);
     q.alpha = alpha;
-    q.rerank = flags & kRerankFlag;
+    q.exact = !(flags & kIndexOnlyFlag);
     q.exclude_self = flags & kExcludeSelfFlag;
     return q;
   }
@@ -95,7 +96,7 @@ inline QueryInput DecodeQueryInput(std::string_view bytes) {
   q.flags = r.U8();
   q.node = r.U8();
   q.top_k = r.U32();
-  q.rerank_pool = r.U32();
+  q.filter = r.U32();
   q.max_candidates = r.U32();
   const uint32_t bits = r.U32();
   std::memcpy(&q.alpha, &bits, sizeof bits);
@@ -112,7 +113,7 @@ inline std::string EncodeQueryInput(const QueryInput& q) {
   out.push_back(static_cast<char>(q.flags));
   out.push_back(static_cast<char>(q.node));
   PutU32(&out, q.top_k);
-  PutU32(&out, q.rerank_pool);
+  PutU32(&out, q.filter);
   PutU32(&out, q.max_candidates);
   uint32_t bits;
   std::memcpy(&bits, &q.alpha, sizeof bits);

@@ -236,7 +236,7 @@ py::dict BuildIndex(PyDatabase& self, const std::optional<py::function>& progres
 
 std::vector<QueryHit> Query(PyDatabase& self, const py::object& seq, const std::optional<py::tuple>& frames,
                             const py::object& file, const py::object& motion, const std::string& node, size_t top,
-                            bool rerank, std::optional<size_t> rerank_pool, std::optional<bool> exclude_self,
+                            bool exact, const std::optional<py::dict>& where, std::optional<bool> exclude_self,
                             std::optional<float> alpha, std::optional<size_t> max_candidates) {
   std::shared_ptr<Database> db = self.Get();
   const int given = !seq.is_none() + !file.is_none() + !motion.is_none();
@@ -244,8 +244,9 @@ std::vector<QueryHit> Query(PyDatabase& self, const py::object& seq, const std::
   QueryOptions options;
   options.node = ParseNodeOrThrow(node);
   options.top_k = top;
-  options.rerank = rerank;
-  if (rerank_pool) options.rerank_pool = *rerank_pool;
+  options.exact = exact;
+  if (where)
+    for (const auto& [key, value] : *where) options.where.emplace_back(py::str(key), py::str(value));
   if (alpha) options.alpha = *alpha;
   if (max_candidates) options.max_candidates = *max_candidates;
   options.exclude_self = exclude_self.value_or(!seq.is_none());
@@ -361,9 +362,14 @@ void RegisterDatabase(py::module_& m) {
   py::class_<QueryHit>(m, "Hit", "One result of a query.")
       .def_readonly("id", &QueryHit::id)
       .def_readonly("name", &QueryHit::name)
-      .def_readonly("score", &QueryHit::score)
+      .def_readonly("score", &QueryHit::score, "How alike: 1 / (1 + distance), or the index score without the exact stage.")
+      .def_property_readonly(
+          "distance",
+          [](const QueryHit& h) { return std::isnan(h.distance) ? py::object(py::none()) : py::object(py::float_(h.distance)); },
+          "The exact stage's distance (None when the query ran without it).")
+      .def_readonly("index_score", &QueryHit::index_score, "The index's fused score of the query node.")
       .def_property_readonly("frames", [](const QueryHit& h) { return py::make_tuple(h.begin, h.end); },
-                             "The best-matching frames (begin, end) of the hit.")
+                             "The frames (begin, end) of the hit compared with the example.")
       .def_property_readonly(
           "node_scores",
           [](const QueryHit& h) {
@@ -375,10 +381,7 @@ void RegisterDatabase(py::module_& m) {
             }
             return d;
           },
-          "Every node's raw score (None for nodes that were not scored).")
-      .def_property_readonly(
-          "dtw_cost",
-          [](const QueryHit& h) { return std::isnan(h.dtw_cost) ? py::object(py::none()) : py::object(py::float_(h.dtw_cost)); })
+          "The index's raw score of every node the fusion reads (None for the others).")
       .def("__repr__", [](const QueryHit& h) {
         return "<motiondb.Hit '" + h.name + "' score=" + std::to_string(h.score) + " frames=" + std::to_string(h.begin) +
                ":" + std::to_string(h.end) + ">";
@@ -458,11 +461,12 @@ void RegisterDatabase(py::module_& m) {
            "Builds (or rebuilds) the index; progress(done, total, stage) is called as it goes.")
       .def("query", &Query, py::arg("seq") = py::none(), py::arg("frames") = py::none(), py::kw_only(),
            py::arg("file") = py::none(), py::arg("motion") = py::none(), py::arg("node") = "body",
-           py::arg("top") = 10, py::arg("rerank") = true, py::arg("rerank_pool") = py::none(),
+           py::arg("top") = 10, py::arg("exact") = true, py::arg("where") = py::none(),
            py::arg("exclude_self") = py::none(), py::arg("alpha") = py::none(),
            py::arg("max_candidates") = py::none(),
            "Finds the stored sequences most like an example: a stored sequence (seq=, frames=), a "
-           "capture file (file=) or a Motion (motion=). Returns Hits, best first.")
+           "capture file (file=) or a Motion (motion=), among those whose tags hold every key: value of "
+           "where=. Returns Hits, best first.")
       .def(
           "export",
           [](PyDatabase& self, const py::handle& seq, const py::object& path, const std::optional<py::tuple>& frames,

@@ -11,7 +11,7 @@ one query per segment: the `--seconds` around the segment's middle
 captures whose segments include that action. It prints P@10 per action and
 overall.
 
-Usage: tools/containment_eval.py DB LABELS [--seconds S] [--no-rerank]
+Usage: tools/containment_eval.py DB LABELS [--seconds S] [--index-only]
        [--node NODE] [--max-candidates N] [--module-dir DIR]
 Uses the motiondb Python module (--module-dir, default build/python, is put on
 the path); the database is opened read-only, once.
@@ -46,9 +46,9 @@ def main():
     p.add_argument("db")
     p.add_argument("labels")
     p.add_argument("--seconds", type=float, default=1.5, help="query length (default 1.5 s)")
-    p.add_argument("--no-rerank", action="store_true", help="KMP + soft alignment alone")
+    p.add_argument("--index-only", action="store_true", help="the index's own ranking (KMP + soft alignment), no exact stage")
     p.add_argument("--node", default="body", help="body node to match (default body)")
-    p.add_argument("--max-candidates", type=int, default=None, help="score at most this many candidates")
+    p.add_argument("--max-candidates", type=int, default=None, help="candidates the index stage passes on at most (0: all)")
     p.add_argument("--module-dir", default="build/python", help="where the motiondb module was built")
     a = p.parse_args()
     if os.path.isdir(a.module_dir):
@@ -72,7 +72,7 @@ def main():
         for (first, act), end in zip(segs, bounds[1:]):
             mid = (first + end) // 2
             lo, hi = max(first, mid - half), min(end, mid + half)
-            hits = db.query(seq=name, frames=(lo, hi), top=11, node=a.node, rerank=not a.no_rerank,
+            hits = db.query(seq=name, frames=(lo, hi), top=11, node=a.node, exact=not a.index_only,
                             max_candidates=a.max_candidates)
             names = [h.name for h in hits if h.name != name][:10]
             if names:

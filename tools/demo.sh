@@ -24,5 +24,5 @@ $BIN query "$WORK/db" "$WORK/captures/synth_000003_wave_left_crouched.bvh" --nod
 echo
 $BIN eval "$WORK/db" --labels "$WORK/captures/labels.tsv"
 echo "== the same without DTW re-ranking (KMP + soft alignment alone), and the brute-force DTW baseline"
-$BIN eval "$WORK/db" --labels "$WORK/captures/labels.tsv" --no-rerank | tail -3
+$BIN eval "$WORK/db" --labels "$WORK/captures/labels.tsv" --index-only | tail -3
 $BIN eval "$WORK/db" --labels "$WORK/captures/labels.tsv" --baseline dtw | tail -3

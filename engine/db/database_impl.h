@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/index/index_store.h"
+#include "engine/query/query_engine.h"
 #include "engine/store/lmdb_env.h"
 #include "engine/store/records.h"
 #include "motiondb/database.h"
@@ -23,8 +24,9 @@ struct Database::Impl {
   std::unique_ptr<store::Env> env;
   store::Meta meta;  // as of Open: format version and chunk size (counters are re-read by writers)
 
-  // Pattern libraries for queries, by index generation.
-  index::LibraryCache read_libraries;
+  // What queries keep between them: pattern libraries by index generation,
+  // and every sequence's signature summary by snapshot (query/hot_index.h).
+  query::QueryCaches query_caches;
   // The writer's libraries, valid for index generation `writer_generation`
   // (0: must be reloaded). Only touched inside write transactions, which LMDB
   // serializes, but guarded anyway so a failed write can invalidate it.

@@ -52,13 +52,16 @@ Status VerifyIndex(const store::Txn& txn, const std::map<uint64_t, uint32_t>& se
     else if (si.has_coarse && si.coarse.source_frames != seq->second)
       problem(what + ": coarse features of " + std::to_string(si.coarse.source_frames) + " frames for " +
               std::to_string(seq->second));
-    without_coarse += !si.has_coarse;
+    else if (si.has_coarse && si.has_signature &&
+             !(features::SignatureOf(si.coarse, 0, si.coarse.frames).shape == si.signature.shape))
+      problem(what + ": its signature is not that of its coarse features");
+    without_coarse += !si.has_coarse || !si.has_signature;
     indexed.insert(si.sequence_id);
     return true;
   }));
   // An index older than stored coarse features is one problem (rebuild it).
   if (without_coarse)
-    problem(std::to_string(without_coarse) + " index records predate stored re-ranking features; " +
+    problem(std::to_string(without_coarse) + " index records predate stored signatures; " +
             std::string(index::kRebuildIndex));
   for (const auto& [id, frames] : sequences)
     if (!indexed.count(id)) problem("sequence " + std::to_string(id) + " is not indexed");

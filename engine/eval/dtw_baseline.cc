@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <span>
+#include <thread>
 
 #include "engine/db/database_impl.h"
 #include "engine/features/body_points.h"
@@ -155,10 +156,12 @@ Status DtwBaseline::Build(const Database& db) {
 void DtwBaseline::Add(uint64_t id, Eigen::MatrixXf features) {
   auto [it, added] = row_of_.emplace(id, ids_.size());
   if (!added) {
+    frames_[it->second] = features.transpose();
     features_[it->second] = std::move(features);
     return;
   }
   ids_.push_back(id);
+  frames_.push_back(features.transpose());
   features_.push_back(std::move(features));
 }
 
@@ -177,6 +180,62 @@ void DtwBaseline::NeighborsOf(const Eigen::MatrixXf& query, uint64_t exclude_id,
   std::sort(out->begin(), out->end(), [](const Neighbor& a, const Neighbor& b) {
     return a.distance != b.distance ? a.distance < b.distance : a.id < b.id;
   });
+}
+
+namespace {
+
+// DTW's first and last cells are on every path: a lower bound of it.
+float LbKim(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b) {
+  if (a.rows() == 0 || b.rows() == 0) return query::kNoAlignment;
+  const float first = (a.row(0) - b.row(0)).squaredNorm();
+  if (a.rows() == 1 && b.rows() == 1) return first;
+  return first + (a.row(a.rows() - 1) - b.row(b.rows() - 1)).squaredNorm();
+}
+
+bool Before(const Neighbor& a, const Neighbor& b) {
+  return a.distance != b.distance ? a.distance < b.distance : a.id < b.id;
+}
+
+}  // namespace
+
+Status DtwBaseline::KNearest(uint64_t id, size_t k, int threads, std::vector<Neighbor>* out) const {
+  auto it = row_of_.find(id);
+  if (it == row_of_.end()) return Status::NotFound("dtw baseline: no features for sequence " + std::to_string(id));
+  const Eigen::MatrixXf& query = features_[it->second];
+  const Eigen::MatrixXf& query_frames = frames_[it->second];
+  threads = std::max(threads, 1);
+  std::vector<std::vector<Neighbor>> best(static_cast<size_t>(threads));
+  auto search = [&](int t) {
+    std::vector<Neighbor>& heap = best[static_cast<size_t>(t)];  // max-heap by Before: the worst on top
+    for (size_t i = static_cast<size_t>(t); i < ids_.size(); i += static_cast<size_t>(threads)) {
+      if (ids_[i] == id) continue;
+      const float worst = heap.size() < k ? query::kNoAlignment : heap.front().distance;
+      if (!(LbKim(query, features_[i]) < worst)) continue;
+      const size_t rows = static_cast<size_t>(query.rows()), m = static_cast<size_t>(features_[i].rows());
+      const size_t dims = static_cast<size_t>(query.cols());
+      const float d = query::DtwDistance(query::FrameView{query_frames.data(), rows, dims},
+                                         query::FrameView{frames_[i].data(), m, dims},
+                                         query::BandRadius(rows, m, options_.band), worst);
+      const Neighbor n{ids_[i], d};
+      if (heap.size() < k) {
+        heap.push_back(n);
+        std::push_heap(heap.begin(), heap.end(), Before);
+      } else if (Before(n, heap.front())) {
+        std::pop_heap(heap.begin(), heap.end(), Before);
+        heap.back() = n;
+        std::push_heap(heap.begin(), heap.end(), Before);
+      }
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t) workers.emplace_back(search, t);
+  search(0);
+  for (std::thread& w : workers) w.join();
+  out->clear();
+  for (const auto& b : best) out->insert(out->end(), b.begin(), b.end());
+  std::sort(out->begin(), out->end(), Before);
+  if (out->size() > k) out->resize(k);
+  return Status::OK();
 }
 
 Status EvaluateDtwBaseline(const Database& db, const ingest::LabelTable& labels, const EvalOptions& options,

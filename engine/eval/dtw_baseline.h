@@ -92,6 +92,13 @@ class DtwBaseline {
   Status Neighbors(uint64_t id, std::vector<Neighbor>* out) const;
   // The same for an outside query's features.
   void NeighborsOf(const Eigen::MatrixXf& query, uint64_t exclude_id, std::vector<Neighbor>* out) const;
+  // The `k` nearest other sequences to sequence `id`, exactly those of
+  // Neighbors, as a brute-force k-NN search does it fast: over `threads`
+  // threads, each candidate first bounded by LB_Kim (the first and the last
+  // frames align in every path, so their distances bound DTW from below) and
+  // skipped when the bound cannot beat the k-th best of its thread, else
+  // aligned with early abandoning against it. NotFound as Neighbors.
+  Status KNearest(uint64_t id, size_t k, int threads, std::vector<Neighbor>* out) const;
 
   size_t size() const { return ids_.size(); }
   bool Holds(uint64_t id) const { return row_of_.count(id) > 0; }
@@ -103,6 +110,7 @@ class DtwBaseline {
   BaselineOptions options_;
   std::vector<uint64_t> ids_;
   std::vector<Eigen::MatrixXf> features_;
+  std::vector<Eigen::MatrixXf> frames_;  // features_ transposed: each frame contiguous
   std::unordered_map<uint64_t, size_t> row_of_;
   std::vector<std::string> skipped_;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace motiondb::eval {
 
@@ -67,10 +68,60 @@ void AddPrecisionRecall(const std::vector<bool>& relevant_at, size_t relevant, s
   for (int i = 0; i < kRecallPoints; ++i) (*sum)[i] += best[i];
 }
 
+
+// The median and the 99th percentile of `values` (0 when empty).
+void Percentiles(std::vector<double> values, double* median, double* p99) {
+  std::sort(values.begin(), values.end());
+  if (values.empty()) return;
+  *median = values[values.size() / 2];
+  *p99 = values[std::min(values.size() - 1, values.size() * 99 / 100)];
+}
+
+// What the default query's stages did, summed over the queries.
+class StageTally {
+ public:
+  void Add(const QueryStats& stats, const std::vector<uint64_t>& hits, const std::vector<uint64_t>& truth,
+           const std::function<bool(uint64_t)>& relevant, size_t relevant_count) {
+    const QueryStage* stage[3] = {&stats.index, &stats.bound, &stats.exact};
+    const std::vector<uint64_t>* ids[3] = {&stats.index_ids, &stats.bound_ids, &hits};
+    for (int s = 0; s < 3; ++s) {
+      const std::unordered_set<uint64_t> passed(ids[s]->begin(), ids[s]->end());
+      size_t top = 0, rel = 0;
+      for (uint64_t id : truth) top += passed.count(id);
+      for (uint64_t id : passed) rel += relevant(id);
+      sums_[s].considered += static_cast<double>(stage[s]->considered);
+      sums_[s].passed += static_cast<double>(stage[s]->passed);
+      sums_[s].recall_top += truth.empty() ? 1.0 : double(top) / double(truth.size());
+      sums_[s].recall_relevant += relevant_count ? double(rel) / double(relevant_count) : 1.0;
+      ms_[s].push_back(stage[s]->seconds * 1e3);
+    }
+    latency_ms_.push_back(stats.seconds * 1e3);
+  }
+
+  void Report(EvalReport* report) const {
+    static constexpr const char* kNames[3] = {"index", "bound", "exact"};
+    const double n = static_cast<double>(std::max<size_t>(latency_ms_.size(), 1));
+    for (int s = 0; s < 3; ++s) {
+      StageReport r = sums_[s];
+      r.name = kNames[s];
+      r.considered /= n, r.passed /= n, r.recall_top /= n, r.recall_relevant /= n;
+      double p99 = 0;
+      Percentiles(ms_[s], &r.median_ms, &p99);
+      report->stages.push_back(r);
+    }
+    Percentiles(latency_ms_, &report->default_latency_median_ms, &report->default_latency_p99_ms);
+  }
+
+ private:
+  StageReport sums_[3];
+  std::vector<double> ms_[3];
+  std::vector<double> latency_ms_;
+};
+
 }  // namespace
 
 Status EvaluateRanker(const Database& db, const ingest::LabelTable& labels, const EvalOptions& options,
-                      const Ranker& rank, EvalReport* report) {
+                      const Ranker& rank, EvalReport* report, const Probe& probe) {
   *report = EvalReport();
   std::vector<SequenceInfo> list;
   MOTIONDB_RETURN_IF_ERROR(db.List(&list));
@@ -113,6 +164,13 @@ Status EvaluateRanker(const Database& db, const ingest::LabelTable& labels, cons
       relevant_at.push_back(it->second.label == q->second.label);
     }
     const Measures m = Score(relevant_at, relevant);
+    if (probe) {
+      auto is_relevant = [&](uint64_t id) {
+        auto it = items.find(id);
+        return it != items.end() && eligible(it->second) && it->second.label == q->second.label;
+      };
+      MOTIONDB_RETURN_IF_ERROR(probe(info.id, ranked, is_relevant, relevant));
+    }
     Add(&report->classes[q->second.label], m);
     Add(&report->overall, m);
     AddPrecisionRecall(relevant_at, relevant, &report->interpolated_precision);
@@ -121,11 +179,7 @@ Status EvaluateRanker(const Database& db, const ingest::LabelTable& labels, cons
     for (double& p : report->interpolated_precision) p /= static_cast<double>(report->overall.queries);
   for (auto& [label, m] : report->classes) Average(&m);
   Average(&report->overall);
-  std::sort(latencies.begin(), latencies.end());
-  if (!latencies.empty()) {
-    report->latency_median_ms = latencies[latencies.size() / 2];
-    report->latency_p99_ms = latencies[std::min(latencies.size() - 1, latencies.size() * 99 / 100)];
-  }
+  Percentiles(latencies, &report->latency_median_ms, &report->latency_p99_ms);
   return Status::OK();
 }
 
@@ -133,11 +187,12 @@ Status Evaluate(const Database& db, const ingest::LabelTable& labels, const Eval
                 EvalReport* report) {
   std::vector<SequenceInfo> list;
   MOTIONDB_RETURN_IF_ERROR(db.List(&list));
+  if (options.stage_top_k == 0) return Status::InvalidArgument("stage_top_k must be at least 1");
   QueryOptions qo = options.query;
   qo.exclude_self = true;
-  // Every scored sequence is ranked, so AP sees the whole list.
-  qo.top_k = list.size();
-  qo.max_candidates = options.max_candidates ? options.max_candidates : std::max<size_t>(list.size(), 1);
+  // Every candidate is ranked, so AP sees the whole list.
+  qo.top_k = std::max<size_t>(list.size(), 1);
+  qo.max_candidates = options.max_candidates;
   auto rank = [&](uint64_t id, std::vector<uint64_t>* ranked, double* seconds) {
     std::vector<QueryHit> hits;
     QueryStats stats;
@@ -146,7 +201,26 @@ Status Evaluate(const Database& db, const ingest::LabelTable& labels, const Eval
     for (const QueryHit& h : hits) ranked->push_back(h.id);
     return Status::OK();
   };
-  return EvaluateRanker(db, labels, options, rank, report);
+  // The same query as a default one: the best stage_top_k, the default cap.
+  QueryOptions dq = options.query;
+  dq.exclude_self = true;
+  dq.top_k = options.stage_top_k;
+  dq.trace = true;
+  StageTally tally;
+  auto probe = [&](uint64_t id, const std::vector<uint64_t>& ranked, const std::function<bool(uint64_t)>& relevant,
+                   size_t relevant_count) {
+    std::vector<QueryHit> hits;
+    QueryStats stats;
+    MOTIONDB_RETURN_IF_ERROR(db.QueryStored(id, 0, UINT32_MAX, dq, &hits, &stats));
+    std::vector<uint64_t> ids;
+    for (const QueryHit& h : hits) ids.push_back(h.id);
+    const std::vector<uint64_t> truth(ranked.begin(), ranked.begin() + std::min(ranked.size(), dq.top_k));
+    tally.Add(stats, ids, truth, relevant, relevant_count);
+    return Status::OK();
+  };
+  MOTIONDB_RETURN_IF_ERROR(EvaluateRanker(db, labels, options, rank, report, probe));
+  tally.Report(report);
+  return Status::OK();
 }
 
 }  // namespace motiondb::eval

@@ -20,10 +20,15 @@ namespace motiondb::eval {
 // seconds the query took (its latency).
 using Ranker = std::function<Status(uint64_t id, std::vector<uint64_t>* ranked, double* seconds)>;
 
+// Called after each query with its ranking and which items are relevant to
+// it (eligible and of its label), so a method can measure more of itself.
+using Probe = std::function<Status(uint64_t id, const std::vector<uint64_t>& ranked,
+                                   const std::function<bool(uint64_t)>& relevant, size_t relevant_count)>;
+
 // The same protocol and measures for any method (options.query is not used):
-// the DTW baseline and Evaluate both go through it. A ranker error stops the
-// evaluation and is returned.
+// the DTW baseline and Evaluate both go through it. A ranker or probe error
+// stops the evaluation and is returned.
 Status EvaluateRanker(const Database& db, const ingest::LabelTable& labels, const EvalOptions& options,
-                      const Ranker& rank, EvalReport* report);
+                      const Ranker& rank, EvalReport* report, const Probe& probe = nullptr);
 
 }  // namespace motiondb::eval

@@ -7,4 +7,6 @@ motiondb_stage(motiondb_features
     frame_features.cc
     resample.cc
     features.cc
+    travel.cc
+    signature.cc
   DEPS motiondb_body motiondb_core Eigen3::Eigen)

@@ -54,7 +54,7 @@
 // after averaging); root velocity and turn rate are then central differences
 // at the analysis rate. SourceFrame() maps analysis frames back.
 //
-// Coarse features. DTW re-ranking (engine/query/rerank.h) compares features at
+// Coarse features. The exact stage (engine/query/motion_distance.h) compares features at
 // kCoarseFps, and the index stores every sequence's at that rate so a query
 // need not decode and analyse each hit again (FORMAT.md, SequenceIndexRecord).
 // Coarsen() makes them: each coarse frame is the mean of kCoarseStep
@@ -92,7 +92,11 @@ inline constexpr double kAnalysisFps = 30.0;
 //   2: the travel heading's first and last half stride follow the trend of the
 //      nearest whole strides instead of reflecting the end samples, so a
 //      capture that starts or ends mid-stride no longer reads as turning.
-inline constexpr uint32_t kFeaturesVersion = 2;
+//   3: every indexed sequence has a signature (signature.h), which queries
+//      compare; an index without them must be rebuilt.
+// The version covers everything derived from the features that an index
+// stores: the coarse features and the signatures.
+inline constexpr uint32_t kFeaturesVersion = 3;
 
 // The time unit of the root-travel terms: one step of a natural walk (cadence
 // ~110-120 steps/min), so a walk's speed reads as its step length in leg

@@ -102,13 +102,58 @@ Status ReadCoarse(const fb::CoarseFeaturesRecord& r, uint32_t analysis_frames,
   return Status::OK();
 }
 
+uint16_t HalfBits(float v) { return Eigen::numext::bit_cast<uint16_t>(Eigen::half(features::RoundToHalf(v))); }
+float FromHalfBits(uint16_t bits) { return static_cast<float>(Eigen::numext::bit_cast<Eigen::half>(bits)); }
+
+flatbuffers::Offset<fb::SignatureRecord> BuildSignature(flatbuffers::FlatBufferBuilder& b,
+                                                        const features::SequenceSignature& s) {
+  std::vector<uint16_t> shape;
+  shape.reserve(static_cast<size_t>(s.shape.size()));
+  for (Eigen::Index i = 0; i < s.shape.size(); ++i) shape.push_back(HalfBits(s.shape.data()[i]));
+  const features::TravelSignature& t = s.travel;
+  const std::vector<float> travel = {t.gait, t.stepping, t.moving, t.forward, t.left, t.turn};
+  return fb::CreateSignatureRecord(b, s.frames, b.CreateVector(shape), b.CreateVector(s.leaf_ms.data(), s.leaf_ms.size()),
+                                   b.CreateVector(travel));
+}
+
+Status ReadSignature(const fb::SignatureRecord& r, features::SequenceSignature* out) {
+  auto bad = [](const std::string& what) { return store::BadRecord(RecordType::kSegments, "signature: " + what); };
+  constexpr size_t kShape = size_t{features::kSignatureFrames} * features::kSignatureDims;
+  if (r.frames() == 0) return bad("no frames");
+  if (!r.shape() || r.shape()->size() != kShape) return bad("shape value count");
+  if (!r.leaf_ms() || r.leaf_ms()->size() != kLeafCount) return bad("leaf count");
+  if (!r.travel() || r.travel()->size() != 6) return bad("travel value count");
+  features::SequenceSignature s;
+  s.frames = r.frames();
+  s.shape.resize(features::kSignatureFrames, features::kSignatureDims);
+  for (size_t i = 0; i < kShape; ++i) {
+    const float x = FromHalfBits(r.shape()->Get(static_cast<flatbuffers::uoffset_t>(i)));
+    if (!std::isfinite(x)) return bad("non-finite shape value");
+    s.shape.data()[i] = x;
+  }
+  for (int l = 0; l < kLeafCount; ++l) {
+    const float ms = r.leaf_ms()->Get(static_cast<flatbuffers::uoffset_t>(l));
+    if (!(ms >= 0) || !std::isfinite(ms)) return bad("leaf movement not a finite value >= 0");
+    s.leaf_ms[static_cast<size_t>(l)] = ms;
+  }
+  float t[6];
+  for (int k = 0; k < 6; ++k) {
+    t[k] = r.travel()->Get(static_cast<flatbuffers::uoffset_t>(k));
+    if (!std::isfinite(t[k])) return bad("non-finite travel value");
+  }
+  s.travel = {t[0], t[1], t[2], t[3], t[4], t[5]};
+  *out = std::move(s);
+  return Status::OK();
+}
+
 }  // namespace
 
 std::string EncodeSequenceIndex(const SequenceIndex& s, std::string_view key) {
   flatbuffers::FlatBufferBuilder b;
   auto coarse = s.has_coarse ? BuildCoarse(b, s.coarse) : flatbuffers::Offset<fb::CoarseFeaturesRecord>();
+  auto signature = s.has_signature ? BuildSignature(b, s.signature) : flatbuffers::Offset<fb::SignatureRecord>();
   auto lm = b.CreateVector(s.landmarks.data(), s.landmarks.size());
-  b.Finish(fb::CreateSequenceIndexRecord(b, s.sequence_id, lm, s.analysis_frames, coarse));
+  b.Finish(fb::CreateSequenceIndexRecord(b, s.sequence_id, lm, s.analysis_frames, coarse, signature));
   return store::SealBuilder(b, RecordType::kSegments, key);
 }
 
@@ -127,8 +172,23 @@ Status DecodeSequenceIndex(std::string_view key, std::string_view value, Sequenc
     MOTIONDB_RETURN_IF_ERROR(ReadCoarse(*r->coarse(), s.analysis_frames, &s.coarse));
     s.has_coarse = true;
   }
+  if (r->signature()) {
+    MOTIONDB_RETURN_IF_ERROR(ReadSignature(*r->signature(), &s.signature));
+    s.has_signature = true;
+  }
   *out = std::move(s);
   return Status::OK();
+}
+
+Status DecodeSequenceSignature(std::string_view key, std::string_view value, features::SequenceSignature* out) {
+  std::string scratch;
+  const fb::SequenceIndexRecord* r = nullptr;
+  MOTIONDB_RETURN_IF_ERROR(store::OpenTable(RecordType::kSegments, key, value, &scratch, &r));
+  if (format::ParseIdKey(key) != r->sequence_id()) return store::BadRecord(RecordType::kSegments, "stored under another key");
+  if (!r->signature())
+    return Status::NotSupported("sequence " + std::to_string(r->sequence_id()) + ": the index predates signatures; " +
+                                std::string(kRebuildIndex));
+  return ReadSignature(*r->signature(), out);
 }
 
 // ---- patterns ----

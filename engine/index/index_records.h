@@ -12,6 +12,7 @@
 
 #include "engine/body/body_map.h"
 #include "engine/features/features.h"
+#include "engine/features/signature.h"
 #include "engine/index/params.h"
 #include "motiondb/motion.h"
 #include "motiondb/status.h"
@@ -32,6 +33,10 @@ struct SequenceIndex {
   // Indexes written before these were stored lack them: has_coarse = false.
   bool has_coarse = false;
   features::SequenceFeatures coarse;
+  // The signature of the whole sequence (features::SignatureOf its coarse
+  // features). Indexes of features version 2 and before lack it.
+  bool has_signature = false;
+  features::SequenceSignature signature;
 };
 
 struct PatternRow {
@@ -64,6 +69,10 @@ Status DecodeIndexMeta(std::string_view value, IndexMeta* out);
 
 std::string EncodeSequenceIndex(const SequenceIndex& s, std::string_view key);
 Status DecodeSequenceIndex(std::string_view key, std::string_view value, SequenceIndex* out);
+// Only the record's signature (what a query's exact stage reads of each
+// candidate): NotSupported when the record has none (an index of features
+// version 2 or before).
+Status DecodeSequenceSignature(std::string_view key, std::string_view value, features::SequenceSignature* out);
 
 std::string EncodePattern(const PatternRow& p, std::string_view key);
 Status DecodePattern(std::string_view key, std::string_view value, PatternRow* out);

@@ -30,6 +30,15 @@ Status LoadSequenceIndex(const store::Txn& txn, uint64_t sequence_id, SequenceIn
   return DecodeSequenceIndex(key, value, out);
 }
 
+Status LoadSignature(const store::Txn& txn, uint64_t sequence_id, features::SequenceSignature* out) {
+  const std::string key = format::IdKey(sequence_id);
+  std::string_view value;
+  Status s = txn.Get(Table::kSegments, key, &value);
+  if (s.IsNotFound()) return Status::Corruption("sequence " + std::to_string(sequence_id) + " is not indexed");
+  MOTIONDB_RETURN_IF_ERROR(s);
+  return DecodeSequenceSignature(key, value, out);
+}
+
 Status LoadPatternList(const store::Txn& txn, uint64_t sequence_id, Node node, PatternList* out) {
   const std::string key = format::PatternListKey(sequence_id, static_cast<uint8_t>(node));
   std::string_view value;
@@ -250,6 +259,10 @@ Status WriteSequenceIndex(store::WriteTxn& txn, uint64_t sequence_id,
   si.analysis_frames = features.frames;
   si.has_coarse = true;
   si.coarse = features::Coarsen(features);
+  if (si.coarse.frames > 0) {
+    si.has_signature = true;
+    si.signature = features::SignatureOf(si.coarse, 0, si.coarse.frames);
+  }
   const std::string key = format::IdKey(sequence_id);
   return txn.Put(Table::kSegments, key, EncodeSequenceIndex(si, key));
 }

@@ -18,6 +18,8 @@ namespace motiondb::index {
 // *exists = false (and OK) when the database has no index yet.
 Status LoadIndexMeta(const store::Txn& txn, IndexMeta* meta, bool* exists);
 Status LoadSequenceIndex(const store::Txn& txn, uint64_t sequence_id, SequenceIndex* out);
+// Only the record's signature (DecodeSequenceSignature).
+Status LoadSignature(const store::Txn& txn, uint64_t sequence_id, features::SequenceSignature* out);
 Status LoadPatternList(const store::Txn& txn, uint64_t sequence_id, Node node, PatternList* out);
 // A pattern's whole posting: its chunks, in order, concatenated. An absent
 // posting is an empty one; Corruption when two chunks overlap.

@@ -1,5 +1,5 @@
 # Query scoring primitives (DESIGN.md steps 6-7): KMP matching, pattern-list
-# similarity, hierarchical fusion and ranking, DTW re-ranking. See README.md.
+# similarity, hierarchical fusion and ranking, the exact stage's distance. See README.md.
 motiondb_stage(motiondb_query
   SOURCES
     kmp.cc
@@ -7,8 +7,7 @@ motiondb_stage(motiondb_query
     soft_alignment.cc
     fusion.cc
     dtw.cc
-    rerank.cc
-    travel.cc
-    movement_shares.cc
+    motion_distance.cc
+    hot_index.cc
     query_engine.cc
   DEPS motiondb_index motiondb_store motiondb_core Eigen3::Eigen)

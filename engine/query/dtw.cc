@@ -1,6 +1,7 @@
 #include "engine/query/dtw.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -50,30 +51,32 @@ bool InBand(size_t i, size_t j, size_t n, size_t m, size_t radius) {
   return j >= r.lo && j <= r.hi;
 }
 
-float DtwDistance(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b, const DtwOptions& options,
-                  float abandon_above) {
-  if (!Alignable(a, b)) return kNoAlignment;
-  const size_t n = static_cast<size_t>(a.rows());
-  const size_t m = static_cast<size_t>(b.rows());
-  const size_t radius = BandRadius(n, m, options.band);
-  // Frames as contiguous columns, so each cell's distance reads two runs of memory.
-  const Eigen::MatrixXf at = a.transpose();
-  const Eigen::MatrixXf bt = b.transpose();
-  // prev[j + 1] / cur[j + 1] hold rows i−1 / i; index 0 is the virtual column −1.
+float DtwDistance(FrameView a, FrameView b, size_t radius, float abandon_above) {
+  if (a.frames == 0 || b.frames == 0 || a.dims != b.dims) return kNoAlignment;
+  const size_t n = a.frames, m = b.frames, d = a.dims;
+  // prev[j + 1] / cur[j + 1] hold rows i-1 / i; index 0 is the virtual column -1.
   // Invariant: a buffer holds exactly one row's band cells, +inf elsewhere;
   // `*_cells` are the buffer indices that row wrote, so reuse clears only those.
-  std::vector<float> prev(m + 1, kNoAlignment);
-  std::vector<float> cur(m + 1, kNoAlignment);
-  prev[0] = 0.0f;  // virtual row −1: the free predecessor of cell (0, 0)
+  constexpr size_t kStackFrames = 256;
+  std::array<float, 2 * (kStackFrames + 1)> stack;
+  std::vector<float> heap;
+  float* prev = stack.data();
+  if (m > kStackFrames) heap.resize(2 * (m + 1)), prev = heap.data();
+  float* cur = prev + m + 1;
+  std::fill(prev, prev + 2 * (m + 1), kNoAlignment);
+  prev[0] = 0.0f;  // virtual row -1: the free predecessor of cell (0, 0)
   ColumnRange cur_cells{0, 0};  // cur's stale cells (all +inf at first; harmless)
   ColumnRange prev_cells{0, 0};
   for (size_t i = 0; i < n; ++i) {
-    std::fill(cur.begin() + cur_cells.lo, cur.begin() + cur_cells.hi + 1, kNoAlignment);
+    std::fill(cur + cur_cells.lo, cur + cur_cells.hi + 1, kNoAlignment);
     const ColumnRange cols = BandColumns(i, n, m, radius);
+    const float* x = a.data + i * d;
     float row_min = kNoAlignment;
     for (size_t j = cols.lo; j <= cols.hi; ++j) {
-      const float best = std::min({prev[j], prev[j + 1], cur[j]});
-      cur[j + 1] = (at.col(i) - bt.col(j)).squaredNorm() + best;
+      const float* y = b.data + j * d;
+      float cost = 0;
+      for (size_t k = 0; k < d; ++k) cost += (x[k] - y[k]) * (x[k] - y[k]);
+      cur[j + 1] = cost + std::min({prev[j], prev[j + 1], cur[j]});
       row_min = std::min(row_min, cur[j + 1]);
     }
     // Costs only grow along a path, and every path crosses every row.
@@ -83,6 +86,19 @@ float DtwDistance(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b, const DtwO
     prev_cells = {cols.lo + 1, cols.hi + 1};
   }
   return prev[m];
+}
+
+float DtwDistance(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b, const DtwOptions& options,
+                  float abandon_above) {
+  if (!Alignable(a, b)) return kNoAlignment;
+  // Frames as contiguous columns of the transposes.
+  const Eigen::MatrixXf at = a.transpose();
+  const Eigen::MatrixXf bt = b.transpose();
+  const size_t d = static_cast<size_t>(a.cols());
+  return DtwDistance(FrameView{at.data(), static_cast<size_t>(a.rows()), d},
+                     FrameView{bt.data(), static_cast<size_t>(b.rows()), d},
+                     BandRadius(static_cast<size_t>(a.rows()), static_cast<size_t>(b.rows()), options.band),
+                     abandon_above);
 }
 
 KeoghEnvelope MakeKeoghEnvelope(const Eigen::MatrixXf& query, size_t radius) {
@@ -102,63 +118,34 @@ KeoghEnvelope MakeKeoghEnvelope(const Eigen::MatrixXf& query, size_t radius) {
   return env;
 }
 
-float LbKeogh(const KeoghEnvelope& envelope, const Eigen::MatrixXf& candidate, float abandon_above) {
-  if (candidate.rows() == 0 || candidate.rows() != envelope.upper.rows() ||
-      candidate.cols() != envelope.upper.cols()) {
+float LbKeogh(FrameView upper, FrameView lower, FrameView candidate, float abandon_above) {
+  if (candidate.frames == 0 || candidate.frames != upper.frames || candidate.dims != upper.dims ||
+      lower.frames != upper.frames || lower.dims != upper.dims) {
     return kNoAlignment;
   }
+  const size_t d = candidate.dims;
   float sum = 0.0f;
-  for (Eigen::Index i = 0; i < candidate.rows(); ++i) {
-    const auto c = candidate.row(i);
-    sum += (c - envelope.upper.row(i)).cwiseMax(0.0f).squaredNorm() +
-           (envelope.lower.row(i) - c).cwiseMax(0.0f).squaredNorm();
+  for (size_t i = 0; i < candidate.frames; ++i) {
+    const float* c = candidate.data + i * d;
+    const float* u = upper.data + i * d;
+    const float* l = lower.data + i * d;
+    for (size_t k = 0; k < d; ++k) {
+      const float above = std::max(c[k] - u[k], 0.0f), below = std::max(l[k] - c[k], 0.0f);
+      sum += above * above + below * below;
+    }
     if (sum >= abandon_above) return sum;
   }
   return sum;
 }
 
-SubsequenceMatch SubsequenceDtw(const Eigen::MatrixXf& query, const Eigen::MatrixXf& sequence) {
-  SubsequenceMatch best;
-  if (!Alignable(query, sequence)) return best;
-  const size_t n = static_cast<size_t>(query.rows());
-  const size_t m = static_cast<size_t>(sequence.rows());
-  const Eigen::MatrixXf qt = query.transpose();
-  const Eigen::MatrixXf st = sequence.transpose();
-  // One column per sequence frame; cost[i] / start[i] for query frame i.
-  std::vector<float> cost(n), prev_cost(n, kNoAlignment);
-  std::vector<uint32_t> start(n), prev_start(n, 0);
-  // Cheaper wins; on equal cost the later start (the tighter match) wins.
-  auto pick = [](float c1, uint32_t s1, float c2, uint32_t s2, float* c, uint32_t* s) {
-    if (c2 < c1 || (c2 == c1 && s2 > s1)) {
-      *c = c2;
-      *s = s2;
-    } else {
-      *c = c1;
-      *s = s1;
-    }
-  };
-  for (size_t j = 0; j < m; ++j) {
-    // A match may start at any sequence frame at no cost (costs are >= 0, so
-    // continuing an earlier start in row 0 is never cheaper).
-    cost[0] = (qt.col(0) - st.col(j)).squaredNorm();
-    start[0] = static_cast<uint32_t>(j);
-    for (size_t i = 1; i < n; ++i) {
-      float c;
-      uint32_t s;
-      pick(prev_cost[i - 1], prev_start[i - 1], prev_cost[i], prev_start[i], &c, &s);
-      pick(c, s, cost[i - 1], start[i - 1], &c, &s);
-      cost[i] = (qt.col(i) - st.col(j)).squaredNorm() + c;
-      start[i] = s;
-    }
-    if (cost[n - 1] < best.cost) {
-      best.cost = cost[n - 1];
-      best.begin = start[n - 1];
-      best.end = static_cast<uint32_t>(j + 1);
-    }
-    std::swap(cost, prev_cost);
-    std::swap(start, prev_start);
+float LbKeogh(const KeoghEnvelope& envelope, const Eigen::MatrixXf& candidate, float abandon_above) {
+  if (candidate.rows() == 0 || candidate.rows() != envelope.upper.rows() ||
+      candidate.cols() != envelope.upper.cols()) {
+    return kNoAlignment;
   }
-  return best;
+  const Eigen::MatrixXf u = envelope.upper.transpose(), l = envelope.lower.transpose(), c = candidate.transpose();
+  const size_t n = static_cast<size_t>(candidate.rows()), d = static_cast<size_t>(candidate.cols());
+  return LbKeogh(FrameView{u.data(), n, d}, FrameView{l.data(), n, d}, FrameView{c.data(), n, d}, abandon_above);
 }
 
 }  // namespace motiondb::query

@@ -1,14 +1,12 @@
-// Exact re-ranking: multivariate dynamic time warping between feature matrices
-// (rows = frames, columns = feature dimensions, as engine/features produces).
-//
-// The query path itself never runs DTW (DESIGN.md step 6); the re-ranker may
-// re-score the top KMP candidates exactly with these functions:
+// Multivariate dynamic time warping between sequences of frames (rows =
+// frames, columns = feature dimensions), for the exact stage of a query
+// (motion_distance.h) and the brute-force baseline (engine/eval):
 //   DtwDistance     whole-to-whole DTW inside a Sakoe-Chiba band, with early
 //                   abandoning against a best-so-far;
 //   KeoghEnvelope + LbKeogh   the LB_Keogh lower bound (Keogh 2002) to skip
-//                   candidates before running DTW at all;
-//   SubsequenceDtw  the best match of a short query anywhere inside a longer
-//                   sequence, with its frame range (to refine a hit's range).
+//                   candidates before running DTW at all.
+// Each comes for frame-major memory (FrameView: frame i at data + i * dims,
+// the layout the exact stage keeps) and for Eigen matrices.
 //
 // Cost: the sum, along the warping path, of squared Euclidean distances between
 // the aligned frames (the UCR-suite convention; LbKeogh is on the same scale, so
@@ -39,6 +37,13 @@ inline constexpr float kNoAlignment = std::numeric_limits<float>::infinity();
 // tempo by a fraction of its length, not by a multiple of it.
 inline constexpr float kDefaultDtwBand = 0.1f;
 
+// Frames side by side in memory: frame i is data[i * dims, (i + 1) * dims).
+struct FrameView {
+  const float* data = nullptr;
+  size_t frames = 0;
+  size_t dims = 0;
+};
+
 struct DtwOptions {
   float band = kDefaultDtwBand;  // fraction of max(n, m); >= 1 means unconstrained
 };
@@ -56,6 +61,9 @@ bool InBand(size_t i, size_t j, size_t n, size_t m, size_t radius);
 // the result is exact whenever it is below it.
 float DtwDistance(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b,
                   const DtwOptions& options = {}, float abandon_above = kNoAlignment);
+// The same on frame-major views, with the band radius in frames given
+// (BandRadius): no allocation for sequences of up to 256 frames.
+float DtwDistance(FrameView a, FrameView b, size_t radius, float abandon_above = kNoAlignment);
 
 // Upper and lower envelopes of a query: upper(i, d) = max of query(j, d) over
 // |i − j| <= radius (lower likewise with min).
@@ -73,16 +81,8 @@ KeoghEnvelope MakeKeoghEnvelope(const Eigen::MatrixXf& query, size_t radius);
 // +inf when the shapes differ from the envelope's.
 float LbKeogh(const KeoghEnvelope& envelope, const Eigen::MatrixXf& candidate,
               float abandon_above = kNoAlignment);
-
-// Best alignment of the whole query to any contiguous part of the sequence:
-// the start and end of the sequence part are free, the query is fully used.
-struct SubsequenceMatch {
-  float cost = kNoAlignment;
-  uint32_t begin = 0;  // sequence frames [begin, end) matched by the query
-  uint32_t end = 0;
-};
-// Unconstrained steps (a band is undefined with a free start). O(n·m) time,
-// O(query rows) memory. Ties go to the earliest end, then the latest start.
-SubsequenceMatch SubsequenceDtw(const Eigen::MatrixXf& query, const Eigen::MatrixXf& sequence);
+// The same with the envelope's bounds and the candidate as frame-major views
+// (all of one shape).
+float LbKeogh(FrameView upper, FrameView lower, FrameView candidate, float abandon_above = kNoAlignment);
 
 }  // namespace motiondb::query

@@ -66,6 +66,18 @@ float FusedScoreFor(const NodeScores& raw, Node node, float alpha) {
   return FuseDown(raw, alpha)[Index(node)];
 }
 
+std::vector<std::pair<Node, float>> FuseDownWeights(Node node, float alpha) {
+  alpha = std::clamp(alpha, 0.0f, 1.0f);
+  std::vector<std::pair<Node, float>> out;
+  float left = 1;
+  for (Node n = node; n != Node::kBody; n = NodeParent(n)) {
+    out.push_back({n, left * alpha});
+    left *= 1 - alpha;
+  }
+  out.push_back({Node::kBody, left});
+  return out;
+}
+
 void RankHits(std::vector<Hit>* hits, size_t limit) {
   if (limit < hits->size()) {
     std::partial_sort(hits->begin(), hits->begin() + static_cast<std::ptrdiff_t>(limit), hits->end(),

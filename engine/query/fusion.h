@@ -37,6 +37,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "motiondb/motion.h"
@@ -58,6 +59,13 @@ NodeScores FuseUp(const NodeScores& raw, float alpha = kDefaultFusionAlpha);
 // The fusion a query on `node` is ranked by: FuseUp at kBody (whole-body
 // query), FuseDown at any other node (part query). Returns that node's score.
 float FusedScoreFor(const NodeScores& raw, Node node, float alpha = kDefaultFusionAlpha);
+
+// The weight FuseDown gives the raw score of each of `node` and its ancestors
+// in the fused score at `node`: alpha for the node itself, (1 - alpha) alpha
+// for its parent, and so on, what remains for kBody; {(kBody, 1)} for kBody.
+// From the node up; the weights sum to 1. The exact stage of a part query
+// blends the node's distances with these weights (query_engine.h).
+std::vector<std::pair<Node, float>> FuseDownWeights(Node node, float alpha = kDefaultFusionAlpha);
 
 struct Hit {
   uint64_t id = 0;     // sequence id

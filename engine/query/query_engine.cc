@@ -3,15 +3,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <map>
 #include <memory>
+#include <queue>
 #include <unordered_map>
 
 #include "engine/body/body_map.h"
 #include "engine/features/features.h"
 #include "engine/index/analysis.h"
-#include "engine/query/rerank.h"
 #include "engine/query/fusion.h"
+#include "engine/query/motion_distance.h"
 #include "engine/query/similarity.h"
 #include "engine/query/soft_alignment.h"
 #include "engine/store/catalog.h"
@@ -20,6 +20,17 @@ namespace motiondb::query {
 
 namespace {
 
+using Clock = std::chrono::steady_clock;
+double SecondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// A hit more than this many times the example's length is compared on a
+// window of the example's length around the index's best match, and pays the
+// tempo of a hit this many times the example's length at least, so that being
+// longer never makes a hit cheaper. Performances of one action differ in
+// length by 2-3x; a 1.5 s example inside 6-10 s takes is what the window is
+// for (docs/experiments.md, "Containment").
+constexpr uint32_t kWholeHitRatio = 4;
+
 // One node's pattern string with its frame ranges.
 struct NodeString {
   std::vector<Symbol> symbols;
@@ -27,8 +38,9 @@ struct NodeString {
   PatternListView view() const { return {symbols, ranges}; }
 };
 
-// The query node and every node its fused score reads: the whole tree for a
-// whole-body query (FuseUp), the node and its ancestors for a part (FuseDown).
+// The query node and every node its fused index score reads: the whole tree
+// for a whole-body query (FuseUp), the node and its ancestors for a part
+// (FuseDown).
 index::NodeMask NeededNodes(Node node) {
   index::NodeMask mask{};
   if (node == Node::kBody) return index::AllNodes();
@@ -50,51 +62,15 @@ NodeString FromList(const index::PatternList& list, uint32_t begin, uint32_t end
   return s;
 }
 
-// The query's strings from a stored sequence: its own pattern lists, clipped to
-// the requested frames (it was segmented and mapped when it was indexed).
-Status StoredStrings(const store::Txn& txn, const QueryExample& ex, const index::NodeMask& mask,
-                     std::array<NodeString, kNodeCount>* out) {
-  for (int n = 0; n < kNodeCount; ++n) {
-    if (!mask[n]) continue;
-    index::PatternList list;
-    MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, ex.sequence_id, static_cast<Node>(n), &list));
-    (*out)[n] = FromList(list, ex.begin, ex.end);
-  }
-  return Status::OK();
-}
-
-// The query's strings from a motion: analysed like an ingest, each segment
-// mapped to its nearest library pattern.
-Status MotionStrings(const store::Txn& txn, index::LibraryCache& libraries, const index::IndexMeta& meta,
-                     const Motion& motion, const index::NodeMask& mask, index::SequenceAnalysis* analysis,
-                     std::array<NodeString, kNodeCount>* out) {
-  body::BodyMap map;
-  MOTIONDB_RETURN_IF_ERROR(body::MapSkeleton(motion.skeleton, nullptr, &map));
-  MOTIONDB_RETURN_IF_ERROR(index::AnalyzeMotion(motion, map, meta.params, mask, analysis));
-  for (int n = 0; n < kNodeCount; ++n) {
-    if (!mask[n]) continue;
-    std::shared_ptr<const pattern::PatternLibrary> lib;
-    MOTIONDB_RETURN_IF_ERROR(libraries.Get(txn, static_cast<Node>(n), meta, &lib));
-    const index::NodeSegments& segs = analysis->nodes[n];
-    for (Eigen::Index i = 0; i < segs.descriptors.rows(); ++i) {
-      pattern::PatternMatch m = lib->Nearest(segs.descriptors.row(i).transpose());
-      if (m.index < 0) continue;  // an empty library: nothing can match
-      (*out)[n].symbols.push_back(static_cast<Symbol>(m.index));
-      (*out)[n].ranges.push_back({segs.begins[static_cast<size_t>(i)], segs.ends[static_cast<size_t>(i)]});
-    }
-  }
-  return Status::OK();
-}
-
-// Everything that scores one node of the query against stored pattern lists.
+// Everything that gives one node of a candidate the index's own score.
 struct NodeMatcher {
   NodeMatcher(int n, const pattern::PatternLibrary& library, float diameter, const NodeString& query)
       : node(n), exact(query.view()), soft(query.view()), affinity(library, diameter, query.symbols) {}
 
   // The node's similarity (README.md, "Node score"): the mean of the exact
   // (KMP) similarity and the soft alignment — the same evidence read at two
-  // resolutions, the pattern itself and its neighbourhood, neither more
-  // trustworthy than the other. *range gets KMP's best-matching frames.
+  // resolutions, the pattern itself and its neighbourhood. *range gets KMP's
+  // best-matching frames.
   float Score(PatternListView stored, FrameRange* range) {
     const SimilarityResult r = exact.Score(stored);
     *range = r.range;
@@ -106,6 +82,69 @@ struct NodeMatcher {
   SoftAligner soft;
   PatternAffinity affinity;
 };
+
+// The example: its pattern strings (for the index stage and the hits' index
+// scores) and its signature (for the exact stage).
+struct Example {
+  std::array<NodeString, kNodeCount> strings;
+  features::SequenceSignature signature;
+};
+
+Status StoredExample(const store::Txn& txn, const QueryExample& ex, const index::NodeMask& mask, Example* out) {
+  store::SequenceRow row;
+  MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, ex.sequence_id, &row));
+  const uint32_t frames = row.info.frame_count;
+  const uint32_t end = ex.end == UINT32_MAX ? frames : ex.end;
+  if (ex.begin >= end || end > frames)
+    return Status::InvalidArgument("frames " + std::to_string(ex.begin) + ":" + std::to_string(end) + " of sequence " +
+                                   std::to_string(ex.sequence_id) + " (" + row.info.name + ") are not within its " +
+                                   std::to_string(frames) + " frames");
+  for (int n = 0; n < kNodeCount; ++n) {
+    if (!mask[n]) continue;
+    index::PatternList list;
+    MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, ex.sequence_id, static_cast<Node>(n), &list));
+    out->strings[n] = FromList(list, ex.begin, end);
+  }
+  index::SequenceIndex si;
+  MOTIONDB_RETURN_IF_ERROR(index::LoadSequenceIndex(txn, ex.sequence_id, &si));
+  if (!si.has_signature || !si.has_coarse)
+    return Status::NotSupported("the index predates signatures; " + std::string(index::kRebuildIndex));
+  if (ex.begin == 0 && end == frames) {
+    out->signature = std::move(si.signature);
+  } else {
+    const features::SequenceFeatures& c = si.coarse;
+    const uint32_t cb = std::min(c.AnalysisFrame(ex.begin), c.frames - 1);
+    const uint32_t ce = std::max(cb + 1, end == frames ? c.frames : c.AnalysisFrame(end));
+    out->signature = features::SignatureOf(c, cb, ce);
+  }
+  return Status::OK();
+}
+
+// A motion as the example: analysed like an ingest, each segment mapped to
+// its nearest library pattern.
+Status MotionExample(const store::Txn& txn, index::LibraryCache& libraries, const index::IndexMeta& meta,
+                     const Motion& motion, const index::NodeMask& mask, Example* out) {
+  body::BodyMap map;
+  MOTIONDB_RETURN_IF_ERROR(body::MapSkeleton(motion.skeleton, nullptr, &map));
+  index::SequenceAnalysis analysis;
+  MOTIONDB_RETURN_IF_ERROR(index::AnalyzeMotion(motion, map, meta.params, mask, &analysis));
+  for (int n = 0; n < kNodeCount; ++n) {
+    if (!mask[n]) continue;
+    std::shared_ptr<const pattern::PatternLibrary> lib;
+    MOTIONDB_RETURN_IF_ERROR(libraries.Get(txn, static_cast<Node>(n), meta, &lib));
+    const index::NodeSegments& segs = analysis.nodes[n];
+    for (Eigen::Index i = 0; i < segs.descriptors.rows(); ++i) {
+      pattern::PatternMatch m = lib->Nearest(segs.descriptors.row(i).transpose());
+      if (m.index < 0) continue;  // an empty library: nothing can match
+      out->strings[n].symbols.push_back(static_cast<Symbol>(m.index));
+      out->strings[n].ranges.push_back({segs.begins[static_cast<size_t>(i)], segs.ends[static_cast<size_t>(i)]});
+    }
+  }
+  const features::SequenceFeatures coarse = features::Coarsen(analysis.features);
+  if (coarse.frames == 0) return Status::InvalidArgument("the example has no frames");
+  out->signature = features::SignatureOf(coarse, 0, coarse.frames);
+  return Status::OK();
+}
 
 // Candidate weights by sequence id. Ids are assigned in order, so they are
 // nearly dense: a plain array up to a bound (a hash map was the largest cost
@@ -123,19 +162,12 @@ class CandidateWeights {
     if (!seen_[id]) seen_[id] = 1, touched_.push_back(id);
     dense_[id] += w;
   }
-
-  size_t size() const { return touched_.size() + sparse_.size(); }
-
-  // (-weight, id) of every candidate but `exclude`.
-  std::vector<std::pair<double, uint64_t>> Ranked(uint64_t exclude) const {
-    std::vector<std::pair<double, uint64_t>> out;
-    out.reserve(size());
-    for (uint64_t id : touched_)
-      if (id != exclude) out.push_back({-dense_[id], id});
-    for (const auto& [id, w] : sparse_)
-      if (id != exclude) out.push_back({-w, id});
-    return out;
+  double Of(uint64_t id) const {
+    if (id < dense_.size()) return dense_[id];
+    auto it = sparse_.find(id);
+    return it == sparse_.end() ? 0.0 : it->second;
   }
+  size_t size() const { return touched_.size() + sparse_.size(); }
 
  private:
   std::vector<double> dense_;
@@ -144,47 +176,163 @@ class CandidateWeights {
   std::unordered_map<uint64_t, double> sparse_;
 };
 
-// Sequences sharing patterns with the query, best first. Every node the fused
-// score reads contributes (a walk with a different arm swing still shares its
-// legs' patterns); each query pattern brings the postings of itself and of its
-// neighbours in the library (the same motion, a little different, often falls
-// into the next pattern), weighted by affinity and rarity (idf), so a pattern
-// every sequence has (standing still) does not crowd out the telling ones.
-Status Candidates(const store::Txn& txn, const index::NodeMask& mask,
-                  const std::array<const PatternAffinity*, kNodeCount>& affinity, uint64_t total_sequences,
-                  uint64_t exclude, size_t limit, std::vector<uint64_t>* out, size_t* found) {
-  CandidateWeights weight(total_sequences);
+// The index stage: sequences sharing patterns with the example, best first.
+// Every node the fused score reads contributes (a walk with a different arm
+// swing still shares its legs' patterns); each query pattern brings the
+// postings of itself and of its neighbours in the library (the same motion, a
+// little different, often falls into the next pattern), weighted by affinity
+// and rarity (idf), so a pattern every sequence has (standing still) does not
+// crowd out the telling ones. *out gets rows of `hot`.
+Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeMask& mask,
+                  const std::array<const PatternAffinity*, kNodeCount>& affinity, uint64_t exclude,
+                  const QueryOptions& options, std::vector<size_t>* out, QueryStats* stats) {
+  CandidateWeights weight(hot.size());
   std::vector<index::PostingEntry> entries;
   std::vector<uint64_t> ids;
   for (int n = 0; n < kNodeCount; ++n) {
     if (!mask[n]) continue;
     for (const auto& [p, a] : affinity[n]->Neighbourhood()) {
       MOTIONDB_RETURN_IF_ERROR(index::LoadPosting(txn, static_cast<Node>(n), p, &entries));
+      stats->postings_read += entries.size();
       ids.clear();
       for (size_t i = 0; i < entries.size(); ++i)
         if (i == 0 || entries[i].sequence_id != entries[i - 1].sequence_id) ids.push_back(entries[i].sequence_id);
-      const double idf = std::log(1.0 + double(total_sequences) / std::max<size_t>(ids.size(), 1));
+      const double idf = std::log(1.0 + double(hot.size()) / std::max<size_t>(ids.size(), 1));
       for (uint64_t id : ids) weight.Add(id, a * idf);
     }
   }
-  *found = weight.size();
-  std::vector<std::pair<double, uint64_t>> ranked = weight.Ranked(exclude);
-  if (ranked.size() > limit) {
-    std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(limit), ranked.end());
-    ranked.resize(limit);
-  } else {
-    std::sort(ranked.begin(), ranked.end());
+  stats->index.considered = weight.size();
+  const bool all = options.max_candidates == 0;
+  std::vector<std::pair<double, size_t>> ranked;  // (-weight, row)
+  for (size_t r = 0; r < hot.size(); ++r) {
+    const HotIndex::Row& row = hot.row(r);
+    if (row.id == exclude || !TagsMatch(row.tags, options.where)) continue;
+    const double w = weight.Of(row.id);
+    if (w > 0 || all) ranked.push_back({-w, r});
   }
+  const size_t limit = all ? ranked.size() : std::min(options.max_candidates, ranked.size());
+  std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(limit), ranked.end());
   out->clear();
-  for (const auto& r : ranked) out->push_back(r.second);
+  for (size_t i = 0; i < limit; ++i) out->push_back(ranked[i].second);
+  stats->index.passed = out->size();
+  if (options.trace)
+    for (size_t r : *out) stats->index_ids.push_back(hot.row(r).id);
+  return Status::OK();
+}
+
+// The exact stage's view of one node of the query and its weight in the
+// fused distance (FuseDownWeights).
+struct ChainNode {
+  Node node;
+  float weight;
+  QueryView query;
+};
+
+// A candidate on its way through the bound and exact stages.
+struct Candidate {
+  size_t row = 0;
+  float bound = 0;
+  // Set for a candidate compared on a window: the window's signature and its
+  // frames [begin, end) in the hit; otherwise the whole sequence is compared.
+  std::unique_ptr<features::SequenceSignature> window;
+  uint32_t begin = 0, end = 0;
+};
+
+float ChainBound(const std::vector<ChainNode>& chain, const features::SignatureSummary& s, features::NodeGlobals* scratch) {
+  float bound = 0;
+  for (const ChainNode& c : chain) {
+    features::GlobalsOf(s, c.node, scratch);
+    bound += c.weight * GlobalDistance(c.query.globals, *scratch);
+  }
+  return bound;
+}
+
+// The window of a long hit compared with the example: KMP's best match at the
+// query node, widened around its centre to the example's length.
+Status OpenWindow(const store::Txn& txn, uint64_t id, NodeMatcher& matcher, uint32_t example_frames,
+                  Candidate* c) {
+  index::PatternList list;
+  MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, id, static_cast<Node>(matcher.node), &list));
+  const FrameRange range = matcher.exact.Score(FromList(list, 0, UINT32_MAX).view()).range;
+  index::SequenceIndex si;
+  MOTIONDB_RETURN_IF_ERROR(index::LoadSequenceIndex(txn, id, &si));
+  if (!si.has_coarse) return Status::NotSupported("the index predates signatures; " + std::string(index::kRebuildIndex));
+  const features::SequenceFeatures& f = si.coarse;
+  uint32_t b = 0, e = f.frames;
+  if (range.end > range.begin) b = f.AnalysisFrame(range.begin), e = std::max(b + 1, f.AnalysisFrame(range.end));
+  if (e - b < example_frames) {
+    const uint32_t grow = example_frames - (e - b);
+    b = b > grow / 2 ? b - grow / 2 : 0;
+    e = std::min(f.frames, b + example_frames);
+    b = e > example_frames ? e - example_frames : 0;
+  }
+  e = std::min(e, f.frames);
+  c->window = std::make_unique<features::SequenceSignature>(features::SignatureOf(f, b, e));
+  // Being longer never makes a hit cheaper (kWholeHitRatio).
+  c->window->frames = std::max(c->window->frames, kWholeHitRatio * example_frames);
+  c->begin = f.SourceFrame(b);
+  c->end = e >= f.frames ? f.source_frames : f.SourceFrame(e);
+  return Status::OK();
+}
+
+struct Scored {
+  size_t row;
+  float distance;
+  uint32_t begin, end;
+  bool operator<(const Scored& o) const { return distance < o.distance || (distance == o.distance && row < o.row); }
+};
+
+// The exact stage: candidates by increasing bound, each compared whole (its
+// alignment bounded by LB_Keogh first, then aligned with early abandoning)
+// until the next bound cannot beat the k-th best distance.
+Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<ChainNode>& chain,
+                  std::vector<Candidate>& candidates, size_t top_k, bool trace, std::vector<Scored>* best,
+                  QueryStats* stats) {
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return a.bound < b.bound || (a.bound == b.bound && a.row < b.row);
+  });
+  std::priority_queue<Scored> heap;  // the best so far, worst on top
+  auto worst = [&] { return heap.size() < top_k ? kNoAlignment : heap.top().distance; };
+  features::SequenceSignature whole;
+  for (const Candidate& c : candidates) {
+    if (!(c.bound < worst())) break;
+    ++stats->bound.passed;
+    const HotIndex::Row& row = hot.row(c.row);
+    if (trace) stats->bound_ids.push_back(row.id);
+    const features::SequenceSignature* s = c.window.get();
+    if (!s) {
+      MOTIONDB_RETURN_IF_ERROR(index::LoadSignature(txn, row.id, &whole));
+      s = &whole;
+    }
+    std::vector<std::vector<features::FrameMatrix>> aspects;
+    float distance = c.bound, lower = c.bound;
+    for (const ChainNode& n : chain) {
+      aspects.push_back(features::AspectsOf(*s, n.node));
+      lower += n.weight * SaturatedAlignment(AlignmentBound(n.query, aspects.back()));
+    }
+    if (!(lower < worst())) continue;
+    ++stats->exact.considered;
+    for (size_t k = 0; k < chain.size() && distance < worst(); ++k) {
+      const float budget = AlignmentBudget((worst() - distance) / chain[k].weight);
+      distance += chain[k].weight * SaturatedAlignment(AlignmentCost(chain[k].query, aspects[k], budget));
+    }
+    if (!(distance < worst()) && heap.size() >= top_k) continue;
+    const bool windowed = c.window != nullptr;
+    heap.push({c.row, distance, windowed ? c.begin : 0, windowed ? c.end : row.source_frames});
+    if (heap.size() > top_k) heap.pop();
+  }
+  best->clear();
+  for (; !heap.empty(); heap.pop()) best->push_back(heap.top());
+  std::sort(best->begin(), best->end());
+  stats->exact.passed = best->size();
   return Status::OK();
 }
 
 }  // namespace
 
-Status RunQuery(const store::Txn& txn, index::LibraryCache& libraries, const QueryExample& ex,
-                const QueryOptions& options, std::vector<QueryHit>* hits, QueryStats* stats) {
-  const auto t0 = std::chrono::steady_clock::now();
+Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& ex, const QueryOptions& options,
+                std::vector<QueryHit>* hits, QueryStats* stats) {
+  const Clock::time_point t0 = Clock::now();
   *stats = QueryStats();
   hits->clear();
   index::IndexMeta meta;
@@ -196,68 +344,104 @@ Status RunQuery(const store::Txn& txn, index::LibraryCache& libraries, const Que
   const int qn = static_cast<int>(node);
   const index::NodeMask mask = NeededNodes(node);
 
-  std::array<NodeString, kNodeCount> query;
-  index::SequenceAnalysis analysis;
-  if (ex.motion) {
-    MOTIONDB_RETURN_IF_ERROR(MotionStrings(txn, libraries, meta, *ex.motion, mask, &analysis, &query));
-  } else {
-    store::SequenceRow row;
-    MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, ex.sequence_id, &row));
-    MOTIONDB_RETURN_IF_ERROR(StoredStrings(txn, ex, mask, &query));
-  }
-  stats->query_segments = query[qn].symbols.size();
-
+  // The index stage.
+  Example example;
+  if (ex.motion) MOTIONDB_RETURN_IF_ERROR(MotionExample(txn, caches.libraries, meta, *ex.motion, mask, &example));
+  else MOTIONDB_RETURN_IF_ERROR(StoredExample(txn, ex, mask, &example));
+  stats->query_segments = example.strings[qn].symbols.size();
+  std::shared_ptr<const HotIndex> hot;
+  MOTIONDB_RETURN_IF_ERROR(caches.hot.Get(txn, meta.generation, &hot));
   std::vector<std::unique_ptr<NodeMatcher>> matchers;
   std::array<const PatternAffinity*, kNodeCount> affinity_of{};
+  NodeMatcher* query_matcher = nullptr;
   for (int n = 0; n < kNodeCount; ++n) {
     if (!mask[n]) continue;
     std::shared_ptr<const pattern::PatternLibrary> lib;
-    MOTIONDB_RETURN_IF_ERROR(libraries.Get(txn, static_cast<Node>(n), meta, &lib));
-    matchers.push_back(std::make_unique<NodeMatcher>(n, *lib, meta.params.max_diameter[n], query[n]));
+    MOTIONDB_RETURN_IF_ERROR(caches.libraries.Get(txn, static_cast<Node>(n), meta, &lib));
+    matchers.push_back(std::make_unique<NodeMatcher>(n, *lib, meta.params.max_diameter[n], example.strings[n]));
     affinity_of[n] = &matchers.back()->affinity;
+    if (n == qn) query_matcher = matchers.back().get();
   }
-  MDB_stat st;
-  MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSegments, &st));
   const uint64_t exclude = !ex.motion && options.exclude_self ? ex.sequence_id : 0;
-  std::vector<uint64_t> candidates;
-  MOTIONDB_RETURN_IF_ERROR(Candidates(txn, mask, affinity_of, st.ms_entries, exclude,
-                                      std::max<size_t>(options.max_candidates, 1), &candidates, &stats->candidates));
+  std::vector<size_t> rows;
+  Clock::time_point t = Clock::now();
+  MOTIONDB_RETURN_IF_ERROR(Candidates(txn, *hot, mask, affinity_of, exclude, options, &rows, stats));
+  stats->index.seconds = SecondsSince(t);
 
-  std::vector<Hit> ranked;
-  std::unordered_map<uint64_t, QueryHit> details;
-  for (uint64_t id : candidates) {
-    QueryHit h;
-    h.id = id;
+  // The index's own scores of one row: raw per node, fused, and KMP's range.
+  auto index_scores = [&](size_t row, QueryHit* h) -> Status {
     NodeScores raw = AbsentScores();
     for (auto& m : matchers) {
       index::PatternList list;
-      MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, id, static_cast<Node>(m->node), &list));
+      MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, hot->row(row).id, static_cast<Node>(m->node), &list));
       FrameRange range;
       raw[m->node] = m->Score(FromList(list, 0, UINT32_MAX).view(), &range);
-      if (m->node == qn) h.begin = range.begin, h.end = range.end;
+      if (m->node == qn && !options.exact) h->begin = range.begin, h->end = range.end;
     }
-    h.node_scores = raw;
-    h.score = FusedScoreFor(raw, node, options.alpha);
-    ranked.push_back({id, h.score});
-    details[id] = h;
-  }
-  stats->scored = candidates.size();
-  RankHits(&ranked, options.rerank ? std::max(options.rerank_pool, options.top_k) : options.top_k);
-  for (const Hit& r : ranked) hits->push_back(details[r.id]);
+    h->node_scores = raw;
+    h->index_score = FusedScoreFor(raw, node, options.alpha);
+    return Status::OK();
+  };
 
-  if (options.rerank) {
-    features::SequenceFeatures coarse;
-    if (ex.motion) coarse = features::Coarsen(analysis.features);
-    else MOTIONDB_RETURN_IF_ERROR(StoredCoarseFeatures(txn, ex.sequence_id, ex.begin, ex.end, &coarse));
-    MOTIONDB_RETURN_IF_ERROR(RerankHits(txn, coarse, node, options.rerank_pool, hits));
-    if (hits->size() > options.top_k) hits->resize(options.top_k);
+  std::vector<Scored> best;
+  if (options.exact) {
+    // The bound stage.
+    t = Clock::now();
+    std::vector<ChainNode> chain;
+    for (const auto& [n, w] : FuseDownWeights(node, options.alpha))
+      if (w > 0) chain.push_back({n, w, PrepareQuery(example.signature, n)});
+    const uint32_t example_frames = example.signature.frames;
+    std::vector<Candidate> candidates(rows.size());
+    features::NodeGlobals scratch;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      Candidate& c = candidates[i];
+      c.row = rows[i];
+      const HotIndex::Row& row = hot->row(c.row);
+      if (row.summary.frames > kWholeHitRatio * example_frames) {
+        MOTIONDB_RETURN_IF_ERROR(OpenWindow(txn, row.id, *query_matcher, example_frames, &c));
+        c.bound = ChainBound(chain, features::SummaryOf(*c.window), &scratch);
+      } else {
+        c.bound = ChainBound(chain, row.summary, &scratch);
+      }
+    }
+    stats->bound.considered = candidates.size();
+    stats->bound.seconds = SecondsSince(t);
+    // The exact stage.
+    t = Clock::now();
+    MOTIONDB_RETURN_IF_ERROR(ExactStage(txn, *hot, chain, candidates, options.top_k, options.trace, &best, stats));
+    stats->exact.seconds = SecondsSince(t);
+  } else {
+    for (size_t row : rows) best.push_back({row, 0, 0, 0});
+  }
+
+  for (const Scored& s : best) {
+    QueryHit h;
+    h.id = hot->row(s.row).id;
+    MOTIONDB_RETURN_IF_ERROR(index_scores(s.row, &h));
+    if (options.exact) {
+      h.distance = s.distance;
+      h.score = 1.0f / (1.0f + s.distance);
+      h.begin = s.begin, h.end = s.end;
+    } else {
+      h.score = h.index_score;
+    }
+    hits->push_back(std::move(h));
+  }
+  if (!options.exact) {
+    std::vector<Hit> ranked;
+    for (size_t i = 0; i < hits->size(); ++i) ranked.push_back({(*hits)[i].id, (*hits)[i].score});
+    RankHits(&ranked, options.top_k);
+    std::unordered_map<uint64_t, QueryHit> by_id;
+    for (QueryHit& h : *hits) by_id[h.id] = std::move(h);
+    hits->clear();
+    for (const Hit& r : ranked) hits->push_back(std::move(by_id[r.id]));
   }
   for (QueryHit& h : *hits) {
     store::SequenceRow row;
     MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, h.id, &row));
     h.name = row.info.name;
   }
-  stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stats->seconds = SecondsSince(t0);
   return Status::OK();
 }
 

@@ -1,11 +1,15 @@
-// Running a query inside a read transaction: the query's 18 pattern strings,
-// candidates from the postings, KMP scores, fusion, ranking and optional DTW
-// re-ranking. The public entry points are Database::Query / QueryStored.
+// Running a query inside a read transaction: the index stage (the example's
+// pattern strings, candidates from the postings), the bound stage (the cheap
+// terms of the distance from the in-memory summaries), the exact stage (the
+// whole distance, visited by increasing bound until no bound can beat the
+// best k) and the index's own scores of the hits. README.md defines each.
+// The public entry points are Database::Query / QueryStored and Snapshot's.
 #pragma once
 
 #include <vector>
 
 #include "engine/index/index_store.h"
+#include "engine/query/hot_index.h"
 #include "engine/store/lmdb_env.h"
 #include "motiondb/motion.h"
 #include "motiondb/query.h"
@@ -13,14 +17,24 @@
 
 namespace motiondb::query {
 
-// What to match: a motion (a file), or frames [begin, end) of a stored sequence.
+// What to match: a motion (a file), or frames [begin, end) of a stored sequence
+// (end = UINT32_MAX: to its end).
 struct QueryExample {
   const Motion* motion = nullptr;
   uint64_t sequence_id = 0;
   uint32_t begin = 0, end = UINT32_MAX;
 };
 
-Status RunQuery(const store::Txn& txn, index::LibraryCache& libraries, const QueryExample& example,
+// The caches a database keeps for its queries.
+struct QueryCaches {
+  index::LibraryCache libraries;
+  HotIndexCache hot;
+};
+
+// InvalidArgument for a frame range that is empty or runs past the stored
+// sequence; NotFound without an index; NotSupported for an index this
+// motiondb must rebuild first.
+Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& example,
                 const QueryOptions& options, std::vector<QueryHit>* hits, QueryStats* stats);
 
 }  // namespace motiondb::query

@@ -42,8 +42,19 @@ def test_query_by_stored_sequence(indexed):
 
 
 def test_query_a_part(indexed):
-    hits = indexed.query(seq=1, node="left_arm_chain", top=3, rerank=False)
-    assert len(hits) == 3 and all(h.dtw_cost is None for h in hits)
+    hits = indexed.query(seq=1, node="left_arm_chain", top=3, exact=False)
+    assert len(hits) == 3 and all(h.distance is None and h.score == h.index_score for h in hits)
+    exact = indexed.query(seq=1, node="left_arm_chain", top=3)
+    assert all(h.distance >= 0 for h in exact)
+    assert [h.distance for h in exact] == sorted(h.distance for h in exact)
+
+
+def test_query_where_filters_by_tags(indexed):
+    content = indexed.sequence(2).tags["content"]
+    hits = indexed.query(seq=1, top=50, where={"content": content, "studio": "synth"})
+    assert hits and all(indexed.sequence(h.id).tags["content"] == content for h in hits)
+    assert len(hits) == sum(1 for s in indexed.sequences() if s.tags.get("content") == content and s.id != 1)
+    assert indexed.query(seq=1, where={"studio": "no such studio"}) == []
 
 
 def test_query_by_file_finds_the_capture(indexed, captures):

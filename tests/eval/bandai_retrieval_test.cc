@@ -71,7 +71,6 @@ TEST(BandaiRetrieval, ReRankedBeatsBruteForceDtwAcrossStyles) {
   ASSERT_EQ(IngestAndIndex(dir.path(), InSlice, &db), 63);
 
   EvalOptions options;
-  options.query.rerank = true;
   EvalReport ours;
   const Status s = Evaluate(*db, labels, options, &ours);
   ASSERT_TRUE(s.ok()) << s.ToString();

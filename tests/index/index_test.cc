@@ -10,7 +10,7 @@
 
 #include "engine/index/index_records.h"
 #include "engine/index/index_store.h"
-#include "engine/query/rerank.h"
+#include "engine/query/motion_distance.h"
 #include "engine/store/lmdb_env.h"
 #include "format/keys.h"
 #include "motiondb/database.h"
@@ -286,26 +286,27 @@ TEST(Index, RecordsKeepTheCoarseFeaturesOfTheirFrames) {
     EXPECT_EQ(si.coarse.frames, expected.frames) << id;
     EXPECT_EQ(si.coarse.source_frames, f.source_frames) << id;
     for (size_t l = 0; l < expected.leaf.size(); ++l) EXPECT_EQ(si.coarse.leaf[l], expected.leaf[l]) << id;
-    // A stored-sequence query's example: the record's when whole, computed
-    // from the frames of a range.
-    features::SequenceFeatures whole, part, part_frames;
-    ASSERT_TRUE(query::StoredCoarseFeatures(*txn, id, 0, UINT32_MAX, &whole).ok());
-    for (size_t l = 0; l < expected.leaf.size(); ++l) EXPECT_EQ(whole.leaf[l], expected.leaf[l]) << id;
-    ASSERT_TRUE(query::StoredCoarseFeatures(*txn, id, 10, 40, &part).ok());
-    ASSERT_TRUE(index::ComputeStoredFeatures(*txn, id, index::MapFromLandmarks(si.landmarks), 10, 40, &part_frames).ok());
-    EXPECT_EQ(part.frames, 10u) << id;  // 30 source frames at 30 fps
-    for (size_t l = 0; l < expected.leaf.size(); ++l) EXPECT_EQ(part.leaf[l], features::Coarsen(part_frames).leaf[l]) << id;
+    // The signature is the coarse features' (what a query compares), and
+    // reads back as written.
+    ASSERT_TRUE(si.has_signature) << id;
+    const features::SequenceSignature want = features::SignatureOf(expected, 0, expected.frames);
+    EXPECT_EQ(si.signature.shape, want.shape) << id;
+    EXPECT_EQ(si.signature.leaf_ms, want.leaf_ms) << id;
+    EXPECT_EQ(si.signature.frames, want.frames) << id;
+    features::SequenceSignature alone;
+    ASSERT_TRUE(index::LoadSignature(*txn, id, &alone).ok());
+    EXPECT_EQ(alone.shape, si.signature.shape) << id;
   }
 }
 
-// An index written before records held coarse features: verify says so once,
-// re-ranking refuses it, plain queries still work, and a rebuild mends it.
-TEST(Index, AnIndexWithoutCoarseFeaturesAsksForARebuild) {
+// Records without signatures (an index written before them): verify says so
+// once, queries refuse it, and a rebuild mends it.
+TEST(Index, AnIndexWithoutSignaturesAsksForARebuild) {
   TempDir dir;
   const auto path = dir.path() / "db";
   MakeIndexedDatabase(path, 4);
   Tamper(path, [](store::WriteTxn& txn) {
-    return EditSequenceIndexes(txn, [](index::SequenceIndex* si) { si->has_coarse = false; });
+    return EditSequenceIndexes(txn, [](index::SequenceIndex* si) { si->has_signature = false; });
   });
   const std::vector<std::string> problems = VerifyProblems(path);
   ASSERT_EQ(problems.size(), 1u);
@@ -313,10 +314,7 @@ TEST(Index, AnIndexWithoutCoarseFeaturesAsksForARebuild) {
 
   auto db = Open(path);
   QueryOptions q;
-  q.rerank = false;
   std::vector<QueryHit> hits;
-  ASSERT_TRUE(db->QueryStored(1, 0, UINT32_MAX, q, &hits).ok());
-  q.rerank = true;
   const Status s = db->QueryStored(1, 0, UINT32_MAX, q, &hits);
   EXPECT_TRUE(s.IsNotSupported()) << s.ToString();
   EXPECT_NE(s.message().find("motiondb index build"), std::string::npos) << s.message();
@@ -400,17 +398,25 @@ TEST(Query, FindsItselfAndItsClassAndPartsFindTheirAction) {
   std::vector<SequenceInfo> list;
   ASSERT_TRUE(db->List(&list).ok());
 
-  // A stored sequence queried by itself is its own best hit, by KMP and soft
-  // alignment alone (re-ranking, the default, is checked below).
+  // A stored sequence queried by itself is its own best hit, by the index's
+  // ranking alone (KMP and soft alignment) and by the exact stage.
   QueryOptions q;
-  q.rerank = false;
+  q.exact = false;
   q.top_k = 3;
   std::vector<QueryHit> hits;
   QueryStats stats;
   ASSERT_TRUE(db->QueryStored(list[0].id, 0, UINT32_MAX, q, &hits, &stats).ok());
   ASSERT_FALSE(hits.empty());
   EXPECT_EQ(hits[0].id, list[0].id);
-  EXPECT_LT(stats.scored, list.size() + 1);
+  EXPECT_TRUE(std::isnan(hits[0].distance));
+  EXPECT_EQ(hits[0].score, hits[0].index_score);
+  q = QueryOptions();
+  q.top_k = 3;
+  ASSERT_TRUE(db->QueryStored(list[1].id, 0, UINT32_MAX, q, &hits, &stats).ok());
+  ASSERT_FALSE(hits.empty());
+  EXPECT_EQ(hits[0].id, list[1].id);
+  EXPECT_NEAR(hits[0].distance, 0.0f, 1e-4f);
+  EXPECT_NEAR(hits[0].score, 1.0f, 1e-4f);
 
   // A left-hand wave, matched on the left arm chain, ranks left waves above right waves.
   for (const auto& info : list) {
@@ -425,46 +431,77 @@ TEST(Query, FindsItselfAndItsClassAndPartsFindTheirAction) {
     EXPECT_EQ(best.tag("content"), "wave_left") << info.name << " -> " << best.name;
     EXPECT_LT(hits[0].begin, hits[0].end);
     EXPECT_FALSE(std::isnan(hits[0].node_scores[static_cast<int>(Node::kLeftArmChain)]));
+    EXPECT_TRUE(std::isnan(hits[0].node_scores[static_cast<int>(Node::kRightArmChain)]));
     break;
   }
-  // Re-ranking (the default) keeps the query's own sequence first.
-  q = QueryOptions();
-  ASSERT_TRUE(q.rerank);
-  q.top_k = 3;
-  ASSERT_TRUE(db->QueryStored(list[1].id, 0, UINT32_MAX, q, &hits, &stats).ok());
-  ASSERT_FALSE(hits.empty());
-  EXPECT_EQ(hits[0].id, list[1].id);
-  EXPECT_NEAR(hits[0].dtw_cost, 0.0f, 1e-4f);
 
-  // Only the pool is re-ranked: sorted by DTW cost, ranges inside the hit;
-  // the hits after it keep their KMP order and have no DTW cost.
-  q.rerank_pool = 4;
-  q.top_k = 10;
-  q.node = Node::kRightArmChain;
-  ASSERT_TRUE(db->QueryStored(list[2].id, 0, UINT32_MAX, q, &hits, &stats).ok());
-  ASSERT_GT(hits.size(), q.rerank_pool);
-  for (size_t i = 0; i < hits.size(); ++i) {
-    SequenceInfo info;
-    ASSERT_TRUE(db->Find(std::to_string(hits[i].id), &info).ok());
-    EXPECT_LT(hits[i].begin, hits[i].end);
-    EXPECT_LE(hits[i].end, info.frame_count);
-    if (i < q.rerank_pool) {
-      EXPECT_TRUE(std::isfinite(hits[i].dtw_cost)) << i;
+  // The best k are exactly the first k of the whole ranking: the bounds only
+  // skip what cannot enter them. Sorted by distance, score = 1 / (1 + distance),
+  // frames inside the hit, index scores of the nodes the fusion reads.
+  for (Node node : {Node::kBody, Node::kRightArmChain, Node::kLeftFoot}) {
+    q = QueryOptions();
+    q.node = node;
+    q.exclude_self = true;
+    q.top_k = list.size();
+    std::vector<QueryHit> all;
+    ASSERT_TRUE(db->QueryStored(list[2].id, 0, UINT32_MAX, q, &all, &stats).ok());
+    ASSERT_EQ(all.size(), list.size() - 1);
+    q.top_k = 5;
+    ASSERT_TRUE(db->QueryStored(list[2].id, 0, UINT32_MAX, q, &hits, &stats).ok());
+    ASSERT_EQ(hits.size(), 5u);
+    EXPECT_LT(stats.exact.considered, all.size()) << "the bounds skipped nothing";
+    for (size_t i = 0; i < hits.size(); ++i) {
+      EXPECT_EQ(hits[i].id, all[i].id) << NodeName(node) << " " << i;
+      EXPECT_EQ(hits[i].distance, all[i].distance) << i;
       if (i > 0) {
-        EXPECT_LE(hits[i - 1].dtw_cost, hits[i].dtw_cost);
+        EXPECT_LE(hits[i - 1].distance, hits[i].distance);
       }
-    } else {
-      EXPECT_TRUE(std::isnan(hits[i].dtw_cost)) << i;
-      if (i > q.rerank_pool) {
-        EXPECT_GE(hits[i - 1].score, hits[i].score);
-      }
+      EXPECT_FLOAT_EQ(hits[i].score, 1.0f / (1.0f + hits[i].distance));
+      SequenceInfo info;
+      ASSERT_TRUE(db->Find(std::to_string(hits[i].id), &info).ok());
+      EXPECT_LT(hits[i].begin, hits[i].end);
+      EXPECT_LE(hits[i].end, info.frame_count);
+      EXPECT_FALSE(std::isnan(hits[i].node_scores[static_cast<int>(node)]));
+      EXPECT_GE(hits[i].index_score, 0.0f);
     }
   }
 }
 
+// Tag filters apply before anything is scored: only matching sequences come
+// back, as many as asked for when enough match.
+TEST(Query, WhereFiltersTheCandidates) {
+  TempDir dir;
+  auto db = Open(dir.path() / "db");
+  synth::SynthOptions o = Small();
+  o.count = 12;
+  o.chain_fraction = 0;
+  for (uint64_t i = 0; i < o.count; ++i) {
+    synth::SynthSequence s = synth::Generate(i, o);
+    IngestOptions io;
+    io.name = s.name;
+    io.tags = {{"content", s.label}, {"half", i % 2 ? "odd" : "even"}};
+    IngestResult r;
+    ASSERT_TRUE(db->Ingest(s.motion, io, &r).ok());
+  }
+  IndexBuildReport report;
+  ASSERT_TRUE(db->BuildIndex({}, &report).ok());
+  QueryOptions q;
+  q.where = {{"half", "odd"}};
+  q.top_k = 4;
+  std::vector<QueryHit> hits;
+  QueryStats stats;
+  ASSERT_TRUE(db->QueryStored(1, 0, UINT32_MAX, q, &hits, &stats).ok());
+  ASSERT_EQ(hits.size(), 4u);
+  for (const QueryHit& h : hits) EXPECT_EQ(h.id % 2, 0u) << h.id;  // ids from 1: odd indices have even ids
+  EXPECT_EQ(stats.index.passed, 6u);
+  q.where = {{"half", "odd"}, {"half", "even"}};
+  ASSERT_TRUE(db->QueryStored(1, 0, UINT32_MAX, q, &hits, &stats).ok());
+  EXPECT_TRUE(hits.empty());
+}
+
 // A hit more than 4x the query's length is compared on a window as long as
 // the query, but pays the tempo term of a hit 4x the query's length
-// (rerank.cc): being longer never makes a hit cheaper. Half a second of a
+// (query_engine.cc): being longer never makes a hit cheaper. Half a second of a
 // 3-5 s capture finds every capture, its own too, at that cost or more.
 TEST(Query, AHitComparedOnAWindowPaysTheTempoOfTheLongestComparedWhole) {
   TempDir dir;
@@ -480,7 +517,7 @@ TEST(Query, AHitComparedOnAWindowPaysTheTempoOfTheLongestComparedWhole) {
   q.exclude_self = false;
   std::vector<QueryHit> hits;
   QueryStats stats;
-  const uint32_t source_frames = 15, coarse_frames = 5;  // 0.5 s at 30 fps
+  const uint32_t source_frames = 15;  // 0.5 s at 30 fps
   ASSERT_NEAR(list[0].fps(), 30.0, 1e-6);
   ASSERT_TRUE(db->QueryStored(list[0].id, 0, source_frames, q, &hits, &stats).ok());
   ASSERT_FALSE(hits.empty());
@@ -489,7 +526,7 @@ TEST(Query, AHitComparedOnAWindowPaysTheTempoOfTheLongestComparedWhole) {
     SequenceInfo info;
     ASSERT_TRUE(db->Find(std::to_string(h.id), &info).ok());
     ASSERT_GT(info.frame_count, 4 * source_frames);
-    EXPECT_GE(h.dtw_cost, query::TempoCost(coarse_frames, 4 * coarse_frames) - 1e-6f) << info.name;
+    EXPECT_GE(h.distance, query::kDistanceWeights.tempo * std::pow(std::log(4.0f), 2.0f) - 1e-6f) << info.name;
     found_self |= h.id == list[0].id;
   }
   EXPECT_TRUE(found_self);
@@ -523,9 +560,14 @@ TEST(Query, RefusesOutOfRangeOptions) {
   EXPECT_TRUE(db->QueryStored(list[0].id, 0, UINT32_MAX, q, &hits).IsInvalidArgument());
   // The largest sizes are limits, not allocations.
   q = QueryOptions();
-  q.top_k = q.rerank_pool = q.max_candidates = SIZE_MAX;
+  q.top_k = q.max_candidates = SIZE_MAX;
   ASSERT_TRUE(db->QueryStored(list[0].id, 0, UINT32_MAX, q, &hits).ok());
   EXPECT_LE(hits.size(), list.size());
+  // A frame range past the end of the example is an error, not 0 hits.
+  q = QueryOptions();
+  EXPECT_TRUE(db->QueryStored(list[0].id, 0, list[0].frame_count + 1, q, &hits).IsInvalidArgument());
+  EXPECT_TRUE(db->QueryStored(list[0].id, list[0].frame_count, UINT32_MAX, q, &hits).IsInvalidArgument());
+  EXPECT_TRUE(db->QueryStored(list[0].id, 0, list[0].frame_count, q, &hits).ok());
 }
 
 }  // namespace

@@ -92,7 +92,6 @@ TEST(DtwTest, IdenticalIsZeroAndInvalidIsInfinite) {
   EXPECT_EQ(DtwDistance(a, a), 0.0f);
   EXPECT_EQ(DtwDistance(a, Eigen::MatrixXf(0, 5)), kNoAlignment);
   EXPECT_EQ(DtwDistance(a, RandomMatrix(&rng, 20, 4)), kNoAlignment);
-  EXPECT_EQ(SubsequenceDtw(a, Eigen::MatrixXf(0, 5)).cost, kNoAlignment);
   EXPECT_EQ(LbKeogh(MakeKeoghEnvelope(a, 2), RandomMatrix(&rng, 19, 5)), kNoAlignment);
 }
 
@@ -121,45 +120,6 @@ TEST(DtwTest, LbKeoghNeverExceedsDtw) {
     // Abandoning never reports less than the threshold it stopped at.
     EXPECT_GE(LbKeogh(env, c, lb * 0.5f), std::min(lb, lb * 0.5f));
   }
-}
-
-TEST(DtwTest, SubsequenceMatchesBruteForceOverAllWindows) {
-  std::mt19937 rng(26);
-  for (int trial = 0; trial < 150; ++trial) {
-    const int n = 1 + trial % 5, m = 1 + trial % 12, d = 1 + trial % 3;
-    const Eigen::MatrixXf q = RandomMatrix(&rng, n, d), s = RandomMatrix(&rng, m, d);
-    float want = kNoAlignment;
-    for (int b = 0; b < m; ++b) {
-      for (int e = b + 1; e <= m; ++e) want = std::min(want, Unconstrained(q, s.middleRows(b, e - b)));
-    }
-    const SubsequenceMatch got = SubsequenceDtw(q, s);
-    EXPECT_NEAR(got.cost, want, 1e-4f * (1 + want)) << "trial " << trial;
-    ASSERT_LT(got.begin, got.end);
-    ASSERT_LE(got.end, static_cast<uint32_t>(m));
-    EXPECT_NEAR(Unconstrained(q, s.middleRows(got.begin, got.end - got.begin)), got.cost,
-                1e-4f * (1 + want));
-  }
-}
-
-TEST(DtwTest, SubsequenceFindsAPlantedStretchedCopy) {
-  std::mt19937 rng(27);
-  std::normal_distribution<float> noise(0.0f, 0.01f);
-  const Eigen::MatrixXf sequence = RandomWalk(&rng, 400, 6);
-  const int begin = 230, length = 50;
-  // The query is the planted part played 20 % slower (linear resampling), with
-  // a little noise: a second rendition of the same movement.
-  const int qn = 60;
-  Eigen::MatrixXf query(qn, 6);
-  for (int i = 0; i < qn; ++i) {
-    const float t = static_cast<float>(i) * (length - 1) / (qn - 1);
-    const int k = std::min(static_cast<int>(t), length - 2);
-    const float f = t - static_cast<float>(k);
-    query.row(i) = (1 - f) * sequence.row(begin + k) + f * sequence.row(begin + k + 1);
-    for (int d = 0; d < 6; ++d) query(i, d) += noise(rng);
-  }
-  const SubsequenceMatch match = SubsequenceDtw(query, sequence);
-  EXPECT_NEAR(static_cast<int>(match.begin), begin, 2);
-  EXPECT_NEAR(static_cast<int>(match.end), begin + length, 2);
 }
 
 }  // namespace

@@ -14,10 +14,10 @@
 #include "engine/body/body_map.h"
 #include "engine/features/features.h"
 #include "engine/io/import.h"
-#include "engine/query/travel.h"
+#include "engine/features/travel.h"
 #include "testing/test_env.h"
 
-namespace motiondb::query {
+namespace motiondb::features {
 namespace {
 
 // The travel of every take of `dataset`, by content (from the file name:
@@ -101,4 +101,4 @@ TEST(TravelData, BandaiDataset1DirectionsAndGaits) {
 }
 
 }  // namespace
-}  // namespace motiondb::query
+}  // namespace motiondb::features

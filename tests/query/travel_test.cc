@@ -1,8 +1,9 @@
-// The travel term of whole-body re-ranking (travel.h) on features built in
-// code: a pendulum walk and a spring run that differ only in when the pelvis
+// The travel of a stretch (features/travel.h) and its group of the exact
+// stage's distance (query/motion_distance.h), on features built in code: a pendulum walk and a spring run that differ only in when the pelvis
 // is high, walking backwards and sideways, turning, standing still, short and
 // partial stretches.
-#include "engine/query/travel.h"
+#include "engine/features/travel.h"
+#include "engine/query/motion_distance.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +13,10 @@
 namespace motiondb::query {
 namespace {
 
+using features::TravelSignature;
+
 using features::SequenceFeatures;
+using features::TravelOf;
 using features::TermWeight;
 
 constexpr float kTwoPi = 6.2831853f;
@@ -65,8 +69,8 @@ SequenceFeatures Running(uint32_t frames = 60) { return Stepping(frames, 7.0f, 0
 
 TravelSignature Whole(const SequenceFeatures& f) { return TravelOf(f, 0, f.frames); }
 
-// A re-ranked hit's DTW cost on bandai is 0.2-0.95 for a query's 20th hit
-// (rerank.cc): a difference of travel must weigh at least like that.
+// The alignment term of a query's 20th hit on bandai is 0.2-0.45 (saturated
+// at 0.5, motion_distance.h): a difference of travel must weigh at least like that.
 constexpr float kClearlyDifferent = 0.4f;
 // Two stretches whose travel agrees.
 constexpr float kAlike = 0.01f;
@@ -78,9 +82,9 @@ TEST(TravelTest, APendulumIsAWalkAndASpringIsARun) {
   EXPECT_GT(run.gait, 0.9f);
   EXPECT_FLOAT_EQ(walk.stepping, 1.0f);
   EXPECT_FLOAT_EQ(run.stepping, 1.0f);
-  EXPECT_GT(TravelCost(walk, run), kClearlyDifferent);
-  EXPECT_FLOAT_EQ(TravelCost(walk, run), TravelCost(run, walk));
-  EXPECT_EQ(TravelCost(walk, walk), 0.0f);
+  EXPECT_GT(TravelDistance(walk, run), kClearlyDifferent);
+  EXPECT_FLOAT_EQ(TravelDistance(walk, run), TravelDistance(run, walk));
+  EXPECT_EQ(TravelDistance(walk, walk), 0.0f);
 }
 
 TEST(TravelTest, SpeedStrideAndBounceDoNotChangeTheGait) {
@@ -88,9 +92,9 @@ TEST(TravelTest, SpeedStrideAndBounceDoNotChangeTheGait) {
   // a run, and a fast, long-striding walk still a walk.
   const TravelSignature slow_run = Whole(Stepping(80, 10.0f, 0.3f, 0.5f, Bounce::kHighWithLegsApart, 0.01f));
   const TravelSignature brisk_walk = Whole(Stepping(50, 9.0f, 0.6f, 1.2f, Bounce::kHighWithLegsTogether, 0.05f));
-  EXPECT_LT(TravelCost(Whole(Running()), slow_run), kAlike);
-  EXPECT_LT(TravelCost(Whole(Walking()), brisk_walk), kAlike);
-  EXPECT_GT(TravelCost(slow_run, brisk_walk), kClearlyDifferent);
+  EXPECT_LT(TravelDistance(Whole(Running()), slow_run), kAlike);
+  EXPECT_LT(TravelDistance(Whole(Walking()), brisk_walk), kAlike);
+  EXPECT_GT(TravelDistance(slow_run, brisk_walk), kClearlyDifferent);
 }
 
 TEST(TravelTest, WalkingBackwardsOrSidewaysIsAnotherWay) {
@@ -100,12 +104,12 @@ TEST(TravelTest, WalkingBackwardsOrSidewaysIsAnotherWay) {
   const TravelSignature leftward = Whole(Stepping(60, 11.0f, 0.45f, 0.8f, Bounce::kHighWithLegsTogether, 0.03f, left));
   EXPECT_NEAR(backward.forward, -1.0f, 1e-5f);
   EXPECT_GT(leftward.left, 0.4f);
-  EXPECT_GT(TravelCost(forward, leftward), kClearlyDifferent);
-  EXPECT_GT(TravelCost(forward, backward), TravelCost(forward, leftward));
+  EXPECT_GT(TravelDistance(forward, leftward), kClearlyDifferent);
+  EXPECT_GT(TravelDistance(forward, backward), TravelDistance(forward, leftward));
   // The same direction at another speed is the same way.
   const TravelSignature slower_leftward =
       Whole(Stepping(60, 13.0f, 0.3f, 0.5f, Bounce::kHighWithLegsTogether, 0.03f, left));
-  EXPECT_LT(TravelCost(leftward, slower_leftward), kAlike);
+  EXPECT_LT(TravelDistance(leftward, slower_leftward), kAlike);
 }
 
 TEST(TravelTest, TurningLeftRightOrNotAreDifferent) {
@@ -114,10 +118,10 @@ TEST(TravelTest, TurningLeftRightOrNotAreDifferent) {
   };
   const TravelSignature straight = turning(0.0f), left = turning(0.3f), right = turning(-0.3f);
   EXPECT_FLOAT_EQ(left.turn, 0.3f);
-  EXPECT_GT(TravelCost(straight, left), kClearlyDifferent);
-  EXPECT_FLOAT_EQ(TravelCost(straight, left), TravelCost(straight, right));
-  EXPECT_GT(TravelCost(left, right), TravelCost(straight, left));
-  EXPECT_LT(TravelCost(left, turning(0.32f)), kAlike);
+  EXPECT_GT(TravelDistance(straight, left), kClearlyDifferent);
+  EXPECT_FLOAT_EQ(TravelDistance(straight, left), TravelDistance(straight, right));
+  EXPECT_GT(TravelDistance(left, right), TravelDistance(straight, left));
+  EXPECT_LT(TravelDistance(left, turning(0.32f)), kAlike);
 }
 
 TEST(TravelTest, StandingStillOrNotSteppingHasNoGaitOrDirection) {
@@ -126,25 +130,27 @@ TEST(TravelTest, StandingStillOrNotSteppingHasNoGaitOrDirection) {
   EXPECT_FLOAT_EQ(in_place.stepping, 0.0f);
   EXPECT_FLOAT_EQ(in_place.moving, 0.0f);
   const TravelSignature still = Whole(Stepping(60, 11.0f, 0.0f, 0.0f, Bounce::kLevel));
-  EXPECT_FLOAT_EQ(TravelCost(in_place, still), 0.0f);
+  EXPECT_FLOAT_EQ(TravelDistance(in_place, still), 0.0f);
   // Travelling against standing is a difference of its own, the same for a
-  // walk, a run or a walk backwards: what is not read for the standing take
-  // (gait, direction) adds nothing.
-  const float against_walk = TravelCost(in_place, Whole(Walking()));
+  // walk, a run or a walk backwards: their gaits are as far from none, and
+  // their directions as far from no travel.
+  const float against_walk = TravelDistance(in_place, Whole(Walking()));
   EXPECT_GT(against_walk, kClearlyDifferent);
-  EXPECT_FLOAT_EQ(TravelCost(in_place, Whole(Running())), against_walk);
-  EXPECT_FLOAT_EQ(TravelCost(in_place, Whole(Stepping(60, 11.0f, 0.45f, 0.8f, Bounce::kLevel, 0.0f, 3.0f))),
-                  against_walk);
-  // Gliding: travelling without striding has a direction but no gait.
+  EXPECT_NEAR(TravelDistance(in_place, Whole(Running())), against_walk, 0.01f);
+  const float against_level_backwards =
+      TravelDistance(in_place, Whole(Stepping(60, 11.0f, 0.45f, 0.8f, Bounce::kLevel, 0.0f, 3.0f)));
+  EXPECT_NEAR(against_level_backwards, against_walk, query::kDistanceWeights.gait * 0.25f + 0.01f);
+  // Gliding: travelling without striding has a direction but no gait, so a
+  // run against a glide pays for the gait alone.
   const TravelSignature glide = Whole(Stepping(60, 11.0f, 0.0f, 1.0f, Bounce::kHighWithLegsApart));
   EXPECT_FLOAT_EQ(glide.stepping, 0.0f);
   EXPECT_FLOAT_EQ(glide.moving, 1.0f);
-  EXPECT_FLOAT_EQ(TravelCost(Whole(Running()), glide), 0.0f);
+  EXPECT_NEAR(TravelDistance(Whole(Running()), glide), query::kDistanceWeights.gait * 0.25f, 0.02f);
   // Level: the pelvis never moves up or down, so there is no timing to read,
   // and a walk costs less against it than against a run.
   const TravelSignature level = Whole(Stepping(60, 11.0f, 0.45f, 0.8f, Bounce::kLevel));
   EXPECT_FLOAT_EQ(level.gait, 0.0f);
-  EXPECT_LT(TravelCost(level, Whole(Walking())), 0.5f * TravelCost(Whole(Running()), Whole(Walking())));
+  EXPECT_LT(TravelDistance(level, Whole(Walking())), 0.5f * TravelDistance(Whole(Running()), Whole(Walking())));
 }
 
 TEST(TravelTest, SlowTravelRampsTheTermIn) {

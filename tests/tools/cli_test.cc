@@ -169,8 +169,6 @@ TEST_F(CliTest, EvalSamplesQueriesAndCapsCandidates) {
   EXPECT_EQ(RunMotiondb({"eval", db_, "--labels", labels, "--baseline", "dtw", "--max-candidates", "5"}).exit_code, 2);
 }
 
-// Queries re-rank by DTW unless told not to: re-ranked hits carry a DTW cost.
-// (A stored-sequence query leaves its own sequence out.)
 // export --format glb|gltf (or by extension), ingest of what it wrote, and a
 // glTF file as a query's example: it finds the capture it was exported from.
 TEST_F(CliTest, GltfOutAndBackIn) {
@@ -207,27 +205,39 @@ TEST_F(CliTest, GltfOutAndBackIn) {
   EXPECT_EQ(nlohmann::json::parse(q.out)["hits"][0]["name"], name);
 }
 
-TEST_F(CliTest, QueryReRanksByDefaultAndNoRerankTurnsItOff) {
-  ASSERT_EQ(RunMotiondb({"ingest", db_, caps_}).exit_code, 0);
+// Queries rank by the exact distance unless told to use the index alone:
+// exact hits carry their distance, best first; --where keeps only matching
+// tags and `ls --where` lists them. (A stored-sequence query leaves its own
+// sequence out.)
+TEST_F(CliTest, QueryRanksByDistanceIndexOnlyAndWhere) {
+  ASSERT_EQ(RunMotiondb({"ingest", db_, caps_, "--tag", "studio=synth"}).exit_code, 0);
   ASSERT_EQ(RunMotiondb({"index", "build", db_}).exit_code, 0);
-  auto hits = [&](std::vector<std::string> extra) {
+  auto query = [&](std::vector<std::string> extra) {
     std::vector<std::string> args = {"query", db_, "--seq", "1", "--top", "3", "--json"};
     args.insert(args.end(), extra.begin(), extra.end());
     auto r = RunMotiondb(args);
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    return r.exit_code == 0 ? nlohmann::json::parse(r.out)["hits"] : nlohmann::json::array();
+    return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
   };
-  for (const auto& extra : std::vector<std::vector<std::string>>{{}, {"--rerank"}}) {
-    const nlohmann::json h = hits(extra);
-    ASSERT_EQ(h.size(), 3u);
-    for (const auto& hit : h) EXPECT_TRUE(hit.contains("dtw_cost") && hit["id"] != 1);
+  const nlohmann::json exact = query({});
+  ASSERT_EQ(exact["hits"].size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    const nlohmann::json& hit = exact["hits"][i];
+    EXPECT_TRUE(hit.contains("distance") && hit.contains("index_score") && hit["id"] != 1);
+    if (i > 0) {
+      EXPECT_LE(exact["hits"][i - 1]["distance"].get<double>(), hit["distance"].get<double>());
+    }
   }
-  const nlohmann::json pool2 = hits({"--rerank-pool", "2"});  // the third keeps its KMP place
-  ASSERT_EQ(pool2.size(), 3u);
-  EXPECT_TRUE(pool2[0].contains("dtw_cost") && pool2[1].contains("dtw_cost") && !pool2[2].contains("dtw_cost"));
-  const nlohmann::json plain = hits({"--no-rerank"});
-  ASSERT_EQ(plain.size(), 3u);
-  for (const auto& h : plain) EXPECT_FALSE(h.contains("dtw_cost") || h["id"] == 1);
+  for (const char* stage : {"index", "bound", "exact"}) EXPECT_TRUE(exact["stages"].contains(stage)) << stage;
+  const nlohmann::json plain = query({"--index-only"});
+  ASSERT_EQ(plain["hits"].size(), 3u);
+  for (const auto& h : plain["hits"]) EXPECT_FALSE(h.contains("distance") || h["id"] == 1);
+  EXPECT_EQ(query({"--where", "studio=synth"})["hits"].size(), 3u);
+  EXPECT_EQ(query({"--where", "studio=elsewhere"})["hits"].size(), 0u);
+  EXPECT_EQ(RunMotiondb({"query", db_, "--seq", "1", "--where", "nokey"}).exit_code, 2);
+  const auto ls = RunMotiondb({"ls", db_, "--json", "--where", "studio=elsewhere"});
+  EXPECT_EQ(ls.exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(ls.out).size(), 0u);
 }
 
 }  // namespace

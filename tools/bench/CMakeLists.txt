@@ -48,3 +48,9 @@ add_executable(scale_bench scale_bench.cc scale_corpus.cc)
 target_include_directories(scale_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(scale_bench PRIVATE MOTIONDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(scale_bench PRIVATE motiondb_eval motiondb_db motiondb_ingest motiondb_synth CLI11::CLI11)
+
+# Default queries against brute-force DTW k-NN over the same captures: median
+# and p99 latency, their ratio, and each stage's time and counts.
+add_executable(query_bench query_bench.cc)
+target_include_directories(query_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(query_bench PRIVATE motiondb_eval motiondb_db CLI11::CLI11)

@@ -107,18 +107,15 @@ Eigen::MatrixXf RandomWalk(std::mt19937* rng, int rows, int cols) {
 }
 
 void BenchDtw() {
-  std::printf("\n%-12s %5s %5s %4s %12s %12s %12s\n", "dtw", "n", "m", "dim", "ns/dtw10%", "ns/lbkeogh",
-              "ns/subseq");
+  std::printf("\n%-12s %5s %5s %4s %12s %12s\n", "dtw", "n", "m", "dim", "ns/dtw10%", "ns/lbkeogh");
   std::mt19937 rng(2);
-  for (int dim : {12, 60}) {
-    for (int n : {60, 150, 300}) {
+  for (int dim : {12, 59}) {
+    for (int n : {32, 60, 150, 300}) {
       const Eigen::MatrixXf a = RandomWalk(&rng, n, dim), b = RandomWalk(&rng, n, dim);
-      const Eigen::MatrixXf longer = RandomWalk(&rng, 3 * n, dim);
       const mq::KeoghEnvelope env = mq::MakeKeoghEnvelope(a, mq::BandRadius(n, n, mq::kDefaultDtwBand));
       const double dtw = NsPerCall([&] { g_sink = g_sink + mq::DtwDistance(a, b); });
       const double lb = NsPerCall([&] { g_sink = g_sink + mq::LbKeogh(env, b); });
-      const double sub = NsPerCall([&] { g_sink = g_sink + mq::SubsequenceDtw(a, longer).cost; });
-      std::printf("%-12s %5d %5d %4d %12.0f %12.0f %12.0f\n", "equal/3x", n, 3 * n, dim, dtw, lb, sub);
+      std::printf("%-12s %5d %5d %4d %12.0f %12.0f\n", "equal", n, n, dim, dtw, lb);
     }
   }
 }

@@ -23,6 +23,17 @@ Status OpenDatabase(const std::string& path, bool read_only, std::unique_ptr<Dat
   return Database::Open(path, options, db);
 }
 
+Status ParseWhere(const std::vector<std::string>& args, Tags* out) {
+  out->clear();
+  for (const std::string& a : args) {
+    const size_t eq = a.find('=');
+    if (eq == std::string::npos || eq == 0)
+      return Status::InvalidArgument("--where '" + a + "' is not KEY=VALUE");
+    out->emplace_back(a.substr(0, eq), a.substr(eq + 1));
+  }
+  return Status::OK();
+}
+
 Status ParseFrameRange(const std::string& text, uint32_t* begin, uint32_t* end) {
   const size_t colon = text.find(':');
   if (colon == std::string::npos) return Status::InvalidArgument("--frames wants A:B, got '" + text + "'");

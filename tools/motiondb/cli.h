@@ -35,6 +35,9 @@ Status OpenDatabase(const std::string& path, bool read_only, std::unique_ptr<Dat
 // Parses "A:B" (either side optional) into [begin, end).
 Status ParseFrameRange(const std::string& text, uint32_t* begin, uint32_t* end);
 
+// Parses --where KEY=VALUE arguments (each needs a non-empty key and a '=').
+Status ParseWhere(const std::vector<std::string>& args, Tags* out);
+
 // A one-line progress bar on stderr, drawn only when stderr is a terminal.
 class ProgressBar {
  public:

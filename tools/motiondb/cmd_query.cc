@@ -18,9 +18,9 @@ struct QueryArgs {
   std::string node = std::string(NodeName(QueryOptions().node));
   size_t top = QueryOptions().top_k;
   float alpha = QueryOptions().alpha;
-  bool rerank = QueryOptions().rerank, json = false;
-  size_t rerank_pool = QueryOptions().rerank_pool;
+  bool index_only = false, json = false;
   size_t max_candidates = QueryOptions().max_candidates;
+  std::vector<std::string> where;
 };
 
 Status ParseNodeArg(const std::string& name, Node* out) {
@@ -43,10 +43,11 @@ int RunQueryCommand(const QueryArgs& a) {
   view::ImageFormat picture;
   if (s.ok() && !a.render.empty()) s = view::FormatFromPath(a.render, &picture);
   if (!s.ok()) return Report("query", s), kExitUsage;
+  if (s.ok()) s = ParseWhere(a.where, &options.where);
+  if (!s.ok()) return Report("query", s), kExitUsage;
   options.top_k = a.top;
   options.alpha = a.alpha;
-  options.rerank = a.rerank;
-  options.rerank_pool = a.rerank_pool;
+  options.exact = !a.index_only;
   options.max_candidates = a.max_candidates;
   std::unique_ptr<Database> db;
   s = OpenDatabase(a.db, true, &db);
@@ -88,8 +89,9 @@ int RunQueryCommand(const QueryArgs& a) {
     PrintJson(serve::QueryJson(a.node, hits, stats));
     return kExitOk;
   }
-  std::printf("%zu candidates, %zu scored, %.1f ms (node %s)\n", stats.candidates, stats.scored,
-              stats.seconds * 1e3, a.node.c_str());
+  std::printf("node %s: %zu candidates of %zu with evidence, %zu bounded past, %zu aligned; %.2f ms\n",
+              a.node.c_str(), stats.index.passed, stats.index.considered, stats.bound.passed,
+              stats.exact.considered, stats.seconds * 1e3);
   std::printf("%4s %6s  %-48s %7s  %s\n", "rank", "id", "name", "score", "frames");
   for (size_t i = 0; i < hits.size(); ++i)
     std::printf("%4zu %6llu  %-48s %7.3f  [%u, %u)\n", i + 1, (unsigned long long)hits[i].id, hits[i].name.c_str(),
@@ -101,8 +103,7 @@ struct EvalArgs {
   std::string db, labels, column = eval::EvalOptions().column, exclude_column;
   std::string node = std::string(NodeName(QueryOptions().node));
   float alpha = QueryOptions().alpha;
-  bool rerank = QueryOptions().rerank, json = false;
-  size_t rerank_pool = QueryOptions().rerank_pool;
+  bool index_only = false, json = false;
   std::string baseline;  // empty: motiondb's own retrieval; "dtw": the DTW k-NN baseline
   std::string plot;      // --plot OUT.svg
   bool root_motion = false;
@@ -119,8 +120,7 @@ int RunEval(const EvalArgs& a) {
   eval::EvalOptions options;
   options.column = a.column;
   options.exclude_column = a.exclude_column;
-  options.query.rerank = a.rerank;
-  options.query.rerank_pool = a.rerank_pool;
+  options.query.exact = !a.index_only;
   options.every = a.every;
   options.max_candidates = a.max_candidates;
   options.query.alpha = a.alpha;
@@ -161,6 +161,16 @@ int RunEval(const EvalArgs& a) {
     nlohmann::json j = {{"node", a.node}, {"column", a.column}, {"exclude_column", a.exclude_column},
                         {"classes", classes}, {"overall", MeasuresJson(r.overall)},
                         {"latency_ms", {{"median", r.latency_median_ms}, {"p99", r.latency_p99_ms}}}};
+    if (a.baseline.empty()) {
+      nlohmann::json stages = nlohmann::json::array();
+      for (const eval::StageReport& st : r.stages)
+        stages.push_back({{"stage", st.name}, {"considered", st.considered}, {"passed", st.passed},
+                          {"median_ms", st.median_ms}, {"recall_top", st.recall_top},
+                          {"recall_relevant", st.recall_relevant}});
+      j["default_query"] = {{"top_k", options.stage_top_k},
+                            {"latency_ms", {{"median", r.default_latency_median_ms}, {"p99", r.default_latency_p99_ms}}},
+                            {"stages", stages}};
+    }
     if (!a.baseline.empty())
       j["baseline"] = {{"method", a.baseline}, {"root_motion", a.root_motion}, {"fps", eval::kBaselineFps},
                        {"sequences", baseline.sequences}, {"feature_seconds", baseline.feature_seconds},
@@ -185,18 +195,25 @@ int RunEval(const EvalArgs& a) {
   };
   for (const auto& [label, m] : r.classes) row(label, m);
   row("all (mAP in the last column)", r.overall);
-  std::printf("\nquery latency: median %.2f ms, p99 %.2f ms\n", r.latency_median_ms, r.latency_p99_ms);
+  std::printf("\nranking the whole database: median %.2f ms, p99 %.2f ms per query\n", r.latency_median_ms,
+              r.latency_p99_ms);
+  if (a.baseline.empty()) {
+    std::printf("a default query (top %zu): median %.2f ms, p99 %.2f ms; its stages:\n", options.stage_top_k,
+                r.default_latency_median_ms, r.default_latency_p99_ms);
+    std::printf("  %-6s %11s %9s %10s %11s %16s\n", "stage", "considered", "passed", "median ms", "recall@top",
+                "recall relevant");
+    for (const eval::StageReport& st : r.stages)
+      std::printf("  %-6s %11.1f %9.1f %10.3f %11.3f %16.3f\n", st.name.c_str(), st.considered, st.passed,
+                  st.median_ms, st.recall_top, st.recall_relevant);
+  }
   return kExitOk;
 }
 
-// --rerank and --rerank-pool, the same for query and eval.
-void AddRerankOptions(CLI::App* cmd, bool* rerank, size_t* pool) {
-  cmd->add_flag("--rerank,!--no-rerank", *rerank,
-                "Re-rank the best candidates by DTW on the node's features (the default); "
-                "--no-rerank ranks by KMP and soft alignment alone");
-  cmd->add_option("--rerank-pool", *pool, "How many of the best candidates re-ranking re-scores")
-      ->capture_default_str()
-      ->check(CLI::Range(size_t{1}, size_t{1000000}));
+// --index-only, the same for query and eval.
+void AddIndexOnlyOption(CLI::App* cmd, bool* index_only) {
+  cmd->add_flag("--index-only", *index_only,
+                "Rank by the index's own score (KMP and soft alignment of the pattern lists, fused over the "
+                "body tree) without the exact stage: the paper's method alone");
 }
 
 }  // namespace
@@ -211,11 +228,14 @@ void AddQuery(CLI::App& app, Outcome& out) {
   cmd->add_option("--node", a->node, "Body node to match (body, left_arm_chain, ...)")->capture_default_str();
   cmd->add_option("--top", a->top, "Number of hits")->capture_default_str();
   cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own score")->capture_default_str();
-  AddRerankOptions(cmd, &a->rerank, &a->rerank_pool);
+  AddIndexOnlyOption(cmd, &a->index_only);
+  cmd->add_option("--where", a->where,
+                  "Only sequences tagged KEY=VALUE (repeatable; all must hold); applied before scoring");
   cmd->add_option("--max-candidates", a->max_candidates,
-                  "Score at most this many candidates (those sharing the most rare patterns with the example)")
+                  "Candidates the index stage passes on at most (those sharing the most rare patterns with the "
+                  "example); 0: every indexed sequence")
       ->capture_default_str()
-      ->check(CLI::Range(size_t{1}, size_t{100000000}));
+      ->check(CLI::Range(size_t{0}, size_t{100000000}));
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->add_option("--render", a->render,
                   "Also draw the example and its hits, one row each at its matching frames (OUT.svg, .png or .gif)");
@@ -232,7 +252,7 @@ void AddEval(CLI::App& app, Outcome& out) {
                   "Leave out items sharing the query's value in this column (e.g. style)");
   cmd->add_option("--node", a->node, "Body node to match")->capture_default_str();
   cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own score")->capture_default_str();
-  AddRerankOptions(cmd, &a->rerank, &a->rerank_pool);
+  AddIndexOnlyOption(cmd, &a->index_only);
   cmd->add_option("--baseline", a->baseline,
                   "Evaluate a baseline instead: 'dtw' = brute-force DTW k-NN on joint positions at 10 fps");
   cmd->add_flag("--root-motion", a->root_motion, "With --baseline dtw: add root speed, turn rate and height");
@@ -241,7 +261,8 @@ void AddEval(CLI::App& app, Outcome& out) {
       ->capture_default_str()
       ->check(CLI::Range(uint32_t{1}, uint32_t{1000000}));
   cmd->add_option("--max-candidates", a->max_candidates,
-                  "Score at most N candidates per query, as `query` does (default: all, so AP sees the whole ranking)")
+                  "Rank at most N candidates per query (default: every indexed sequence, so AP sees the whole "
+                  "ranking)")
       ->check(CLI::Range(size_t{1}, size_t{100000000}));
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->add_option("--plot", a->plot, "Also draw per-class AP and the precision-recall curve (OUT.svg or .png)");

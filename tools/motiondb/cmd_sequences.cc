@@ -25,14 +25,20 @@ void AddList(CLI::App& app, Outcome& out) {
   auto* cmd = app.add_subcommand("ls", "List the stored sequences");
   auto db_path = std::make_shared<std::string>();
   auto as_json = std::make_shared<bool>(false);
+  auto where = std::make_shared<std::vector<std::string>>();
   cmd->add_option("DB", *db_path, "Database directory")->required();
   cmd->add_flag("--json", *as_json, "Print a JSON array");
-  cmd->callback([&out, db_path, as_json] {
+  cmd->add_option("--where", *where, "Only sequences tagged KEY=VALUE (repeatable; all must hold)");
+  cmd->callback([&out, db_path, as_json, where] {
+    Tags filter;
+    Status s = ParseWhere(*where, &filter);
+    if (!s.ok()) return void(out.exit_code = (Report("ls", s), kExitUsage));
     std::unique_ptr<Database> db;
     std::vector<SequenceInfo> list;
-    Status s = OpenDatabase(*db_path, true, &db);
+    s = OpenDatabase(*db_path, true, &db);
     if (s.ok()) s = db->List(&list);
     if (!s.ok()) return void(out.exit_code = Report("ls", s));
+    std::erase_if(list, [&](const SequenceInfo& i) { return !TagsMatch(i.tags, filter); });
     if (*as_json) {
       nlohmann::json arr = nlohmann::json::array();
       for (const auto& i : list) arr.push_back(SequenceJson(i));

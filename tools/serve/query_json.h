@@ -10,11 +10,12 @@
 
 namespace motiondb::serve {
 
-// {"id", "name", "score", "frames": [begin, end], "node_scores": {node: score}
-// for every scored node, "dtw_cost" when re-ranked}.
+// {"id", "name", "score", "index_score", "frames": [begin, end], "node_scores":
+// {node: score} for every scored node, "distance" when the exact stage ran}.
 nlohmann::json HitJson(const QueryHit& hit);
 
-// {"node", "candidates", "scored", "seconds", "hits": [HitJson...]}.
+// {"node", "stages": {"index"|"bound"|"exact": {"considered", "passed",
+// "seconds"}}, "postings_read", "seconds", "hits": [HitJson...]}.
 nlohmann::json QueryJson(const std::string& node, const std::vector<QueryHit>& hits, const QueryStats& stats);
 
 }  // namespace motiondb::serve

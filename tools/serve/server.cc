@@ -222,7 +222,7 @@ json WebServer::Impl::Query(const httplib::Request& req) const {
   options.top_k = UintParam(req, "top", 10);
   if (options.top_k < 1 || options.top_k > this->options.max_top)
     throw Refusal{400, "top must be in [1, " + std::to_string(this->options.max_top) + "]"};
-  if (req.has_param("rerank")) options.rerank = StringParam(req, "rerank") != "0";
+  if (req.has_param("exact")) options.exact = StringParam(req, "exact") != "0";
   options.exclude_self = true;
   uint32_t begin, end;
   FramesParam(req, &begin, &end);

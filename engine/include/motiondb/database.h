@@ -177,12 +177,16 @@ class Database {
   // patterns (positions.h). NotFound when the database has no index.
   Status Curve(uint64_t id, Node node, NodeCurve* out) const;
 
-  // Finds the stored sequences most like `example` (see query.h). NotFound
-  // when the database has no index.
+  // Finds the stored sequences most like `example` (see query.h), best first,
+  // in a snapshot of its own (Snapshot::Query runs in one the caller holds).
+  // NotFound when the database has no index; InvalidArgument for options out
+  // of range (top_k 0, alpha outside [0, 1], an unknown node); NotSupported
+  // for an index to rebuild first.
   Status Query(const Motion& example, const QueryOptions& options, std::vector<QueryHit>* hits,
                QueryStats* stats = nullptr) const;
   // The same with frames [begin, end) of stored sequence `id` as the example
-  // (end clamped; UINT32_MAX for all).
+  // (end = UINT32_MAX: to its end). InvalidArgument when the range is empty or
+  // runs past the sequence.
   Status QueryStored(uint64_t id, uint32_t begin, uint32_t end, const QueryOptions& options,
                      std::vector<QueryHit>* hits, QueryStats* stats = nullptr) const;
 

@@ -17,6 +17,14 @@
 //   AP              average precision over the whole ranking (items never
 //                   retrieved count as ranked last); mAP is its mean
 //
+// Each query ranks the whole database (top_k = all; every indexed sequence a
+// candidate unless max_candidates says otherwise). Evaluate also runs each
+// query as a default query would (the best stage_top_k, QueryOptions'
+// candidate cap) and reports what each of its stages did (EvalReport::stages):
+// how many it considered and passed on, its time, and its recall: the share
+// of the whole ranking's first stage_top_k, and of all relevant items, that
+// the stage passed on.
+//
 // Thread safety: each call reads the database through its own snapshots and
 // may run beside other readers and writers; results are plain values.
 #pragma once
@@ -39,17 +47,27 @@ namespace motiondb::eval {
 struct EvalOptions {
   std::string column = "content";
   std::string exclude_column;  // empty: none
-  QueryOptions query;          // node, alpha, rerank; top_k and max_candidates are set below
+  QueryOptions query;          // node, alpha, exact, where; the default query's max_candidates
   // Query only every `every`-th labelled sequence (in id order, starting with
   // the first; 1 = all): a fixed sample for a database too large to query
   // whole (at 100,000 captures a leave-one-out pass is ~7 hours). Every
   // labelled sequence still competes and counts as relevant.
   uint32_t every = 1;
-  // Score at most this many candidates per query, as a plain query does
-  // (QueryOptions::max_candidates); relevant items left unscored count as
-  // ranked last. 0: every stored sequence is scored, so AP sees the whole
-  // ranking. Not used by EvaluateRanker's other methods.
+  // Rank at most this many candidates per query (QueryOptions::max_candidates);
+  // relevant items left out count as ranked last. 0: every indexed sequence
+  // is a candidate, so AP sees the whole ranking. Not used by the baseline.
   size_t max_candidates = 0;
+  // The k of the default query whose stages are reported.
+  size_t stage_top_k = 10;
+};
+
+// One stage of the default query, averaged over the queries (see above).
+struct StageReport {
+  std::string name;               // "index", "bound", "exact"
+  double considered = 0, passed = 0;
+  double median_ms = 0;
+  double recall_top = 0;          // of the whole ranking's first stage_top_k
+  double recall_relevant = 0;     // of all relevant items
 };
 
 struct Measures {
@@ -68,6 +86,9 @@ struct EvalReport {
   std::array<double, kRecallPoints> interpolated_precision{};
   double latency_median_ms = 0, latency_p99_ms = 0;
   size_t unlabelled = 0;  // stored sequences without a label (not queried, never relevant)
+  // Evaluate only: the default query's stages and latency (see above).
+  std::vector<StageReport> stages;
+  double default_latency_median_ms = 0, default_latency_p99_ms = 0;
 };
 
 // Evaluates motiondb's own retrieval (QueryStored with options.query).

@@ -24,6 +24,10 @@ struct OpenOptions {
 
 using Tags = std::vector<std::pair<std::string, std::string>>;
 
+// Whether `tags` hold every (key, value) pair of `where` (an empty `where`
+// matches everything): the rule of QueryOptions::where and `ls --where`.
+bool TagsMatch(const Tags& tags, const Tags& where);
+
 struct IngestOptions {
   // The sequence's name: unique within the database (ingest refuses a second
   // capture under a name already taken). Conventionally the file's path relative

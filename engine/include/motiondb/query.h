@@ -1,22 +1,30 @@
 // Queries by example: "find motions like this one", for the whole body or any
-// of the 18 nodes (DESIGN.md steps 6-7; engine/query/README.md defines the
-// similarity and the fusion).
+// of the 18 nodes (docs/design.md; engine/query/README.md defines every stage).
 //
-// A query is segmented and mapped onto the pattern library exactly like a
-// stored capture, its candidates come from the inverted index (a query never
-// scores every sequence), each candidate's pattern lists are scored with KMP
-// and with a soft alignment through the patterns' representatives,
-// node scores are fused up the tree, and the hits are ranked by the fused score
-// of the query node. Optionally the best candidates are re-ranked by DTW on the
-// node's features. A query runs in one read transaction and never writes.
+// A query runs in three stages, in one read transaction, and never writes:
+//   index   the example is segmented and mapped onto the pattern library like
+//           a stored capture; the inverted index of pattern ids names the
+//           candidates (the sequences sharing its patterns or their
+//           neighbours, weighted by rarity) and the order they are visited in;
+//   bound   each candidate's signature summary, held in memory, gives the
+//           cheap terms of the exact distance: a lower bound of it;
+//   exact   candidates are visited by increasing bound and compared by the
+//           whole distance (the alignment of their movements included) until
+//           no bound can beat the best `top_k`: the hits are the exact best
+//           `top_k` of the candidates. For a part query the distance is the
+//           hierarchical fusion of the node's and its ancestors' distances.
+// Each hit then gets the index's own scores: KMP and soft alignment of its 18
+// pattern lists, fused over the tree (node_scores, index_score).
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "motiondb/motion.h"
+#include "motiondb/options.h"
 
 namespace motiondb {
 
@@ -27,44 +35,65 @@ inline constexpr float kDefaultFusionAlpha = 2.0f / 3.0f;
 
 struct QueryOptions {
   Node node = Node::kBody;        // the part to match ("left_arm_chain" for a left-hand wave)
-  size_t top_k = 10;
-  float alpha = kDefaultFusionAlpha;  // fusion weight of a node's own score
-  // Re-rank the best `rerank_pool` hits by DTW on the features at 10 fps (the
-  // body's and the root travel's for a whole-body query, the node's for a
-  // part): exact and much better (README numbers), a few hundredths of a
-  // millisecond per re-ranked hit (its features are read from its index
-  // record), so it is on by default. The hits after the pool keep their KMP
-  // order. engine/query/README.md has the definition.
-  bool rerank = true;
-  // On bandai dataset-2 re-ranking 100 instead of 50 took mAP from 0.764 to
-  // 0.789 for 1.3 ms more, and re-ranking all 210 captures gave no more:
-  // 100 holds what the KMP stage ranks high enough to matter.
-  size_t rerank_pool = 100;
+  size_t top_k = 10;              // hits returned (at least 1)
+  float alpha = kDefaultFusionAlpha;  // fusion weight of a node's own score, in [0, 1]
   // Leave the query's own sequence out of the hits (for stored-sequence queries).
   bool exclude_self = false;
-  // Score at most this many candidates: those sharing the most (rare) patterns
-  // with the query. Bounds query time on very large databases.
-  size_t max_candidates = 4000;
+  // Only sequences whose tags hold every (key, value) pair here (AND; a key
+  // named twice must match both values, so nothing does). Applied before
+  // anything is scored: a filter makes a query cheaper.
+  Tags where;
+  // At most this many candidates leave the index stage: the sequences with
+  // the most (rare) patterns in common with the example. 0: every indexed
+  // sequence is a candidate (the index then only orders the visit), which
+  // `eval` uses to rank the whole database.
+  size_t max_candidates = 10000;
+  // false: skip the bound and exact stages and rank the candidates by the
+  // index's own fused score (KMP + soft alignment), the paper's method alone;
+  // for measuring the index.
+  bool exact = true;
+  // Record in QueryStats which sequences each stage passed on (for measuring
+  // the stages, as `eval` does; it costs memory, not time).
+  bool trace = false;
 };
 
 struct QueryHit {
   uint64_t id = 0;
   std::string name;
-  float score = 0;  // fused node score (KMP + soft alignment) of the query node; re-ranked: 1 / (1 + DTW cost)
-  // Raw KMP score of every node that was scored (NaN for the others).
+  // How alike the hit is, in (0, 1]: 1 / (1 + distance), or the index score
+  // when the query ran without the exact stage.
+  float score = 0;
+  // The exact stage's distance (engine/query/motion_distance.h); NaN when the
+  // query ran without it.
+  float distance = std::numeric_limits<float>::quiet_NaN();
+  // The index's fused score of the query node, in [0, 1].
+  float index_score = 0;
+  // The index's raw score (KMP + soft alignment) of every node the fusion
+  // reads: all 18 for a whole-body query, the node and its ancestors for a
+  // part; NaN for the others.
   std::array<float, kNodeCount> node_scores{};
-  uint32_t begin = 0, end = 0;  // best-matching frames [begin, end) in the hit
-  // When re-ranked: the DTW cost per aligned frame pair summed over the
-  // compared aspects, plus the tempo term and, for a whole-body query, the
-  // travel term (engine/query/README.md).
-  float dtw_cost = std::numeric_limits<float>::quiet_NaN();
+  uint32_t begin = 0, end = 0;  // the frames [begin, end) of the hit compared with the example
+};
+
+// What one stage did: how many it looked at, how many it passed on, its time.
+struct QueryStage {
+  size_t considered = 0;
+  size_t passed = 0;
+  double seconds = 0;
 };
 
 struct QueryStats {
-  size_t candidates = 0;   // sequences found through the postings
-  size_t scored = 0;       // scored with KMP
-  size_t query_segments = 0;
-  double seconds = 0;
+  size_t query_segments = 0;  // the example's segments at the query node
+  size_t postings_read = 0;   // posting entries the index stage read
+  // index: sequences with evidence -> candidates (after the cap and filters);
+  // bound: candidates bounded -> those visited by the exact stage;
+  // exact: candidates aligned -> hits.
+  QueryStage index, bound, exact;
+  double seconds = 0;         // the whole query, index scores of the hits included
+  // With QueryOptions::trace: the ids the index stage passed on (the
+  // candidates) and those the bound stage passed on (visited by the exact
+  // stage); the exact stage's are the hits.
+  std::vector<uint64_t> index_ids, bound_ids;
 };
 
 }  // namespace motiondb

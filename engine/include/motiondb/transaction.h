@@ -21,6 +21,7 @@
 
 #include "motiondb/motion.h"
 #include "motiondb/options.h"
+#include "motiondb/query.h"
 #include "motiondb/status.h"
 
 namespace motiondb {
@@ -66,6 +67,14 @@ class Snapshot {
   // sequence's length; end = UINT32_MAX for all). InvalidArgument when
   // begin > end or begin >= frame_count of a non-empty sequence.
   Status ReadMotion(uint64_t id, uint32_t begin, uint32_t end, Motion* out) const;
+
+  // Database::Query and QueryStored, against this snapshot: what it sees is
+  // what they rank, whatever has been written since. The database's caches
+  // are shared: a query on the newest snapshot reuses them.
+  Status Query(const Motion& example, const QueryOptions& options, std::vector<QueryHit>* hits,
+               QueryStats* stats = nullptr) const;
+  Status QueryStored(uint64_t id, uint32_t begin, uint32_t end, const QueryOptions& options,
+                     std::vector<QueryHit>* hits, QueryStats* stats = nullptr) const;
 
  private:
   friend class Database;

@@ -137,7 +137,7 @@ async function runQuery() {
     clearResults();
     $('results').hidden = false;
     $('results-title').textContent = `${answer.hits.length} hits for ${state.seq.name} [${from}, ${to}) on ${node} · ` +
-      `${answer.candidates} candidates, ${answer.scored} scored, ${(answer.seconds * 1000).toFixed(1)} ms`;
+      `${answer.stages.index.passed} candidates, ${answer.stages.exact.considered} aligned, ${(answer.seconds * 1000).toFixed(1)} ms`;
     const rows = [{ example: true, id: state.seq.id, name: state.seq.name, frames: [from, Math.min(to, state.seq.frames)] },
                   ...answer.hits];
     const takes = await Promise.all(rows.map((h) => loadTake(h.id, h.frames[0], h.frames[1])));

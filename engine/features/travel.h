@@ -1,16 +1,17 @@
 // Travel: how a whole-body stretch moves through space (whether it travels at
 // all, whether it walks or runs, which way it goes relative to its facing,
-// how it turns), compared as a term of whole-body re-ranking (rerank.h).
+// how it turns), a group of a stretch's signature (signature.h) that
+// whole-body queries compare (query/motion_distance.h).
 //
-// Why a term of its own. Re-ranking compares each aspect as its movement
-// around its own mean, in units of its own amplitude (rerank.h), because the
-// mean pose and the amplitude are where styles differ. For root travel that
-// also removes what the body does: the mean velocity (standing or going;
+// Why a group of its own. A signature's aspects are compared as movement
+// around their own mean, in units of their own amplitude (signature.h),
+// because the mean pose and the amplitude are where styles differ. For root
+// travel that also removes what the body does: the mean velocity (standing or going;
 // forwards, backwards or sideways) and the mean turn rate (a walk that turns
 // left, one that turns right, one that goes straight). And a walk and a run
 // differ in a timing that lies across two aspects (below), which DTW aligns
-// separately. TravelOf measures these from a stretch's coarse features, and
-// TravelCost charges their differences.
+// separately. TravelOf measures these from a stretch's coarse features; the
+// distance charges their differences.
 //
 // Travelling: `moving` (below), how much the stretch gets anywhere. A slow
 // run against a take that stands and waves differs in nothing else that
@@ -56,10 +57,8 @@
 //             spread RMS around its mean over 0.1, capped at 1 (a stride swings
 //             it by 0.2-0.6; standing jitter by under 0.02): travel without
 //             strides (gliding) has no gait.
-// TravelCost = kTravellingWeight * (moving(q) - moving(h))^2
-//            + kGaitWeight * stepping(q) * stepping(h) * ((gait(q) - gait(h)) / 2)^2
-//            + kDirectionWeight * moving(q) * moving(h) * (1 - cos(angle between directions))
-//            + kTurnWeight * (turn(q) - turn(h))^2.
+// query/motion_distance.h compares the signatures of two stretches by
+// moving, stepping * gait, moving * direction and turn.
 // travel.cc says how each constant was chosen.
 //
 // Thread safety: pure functions of plain values.
@@ -69,7 +68,7 @@
 
 #include "engine/features/features.h"
 
-namespace motiondb::query {
+namespace motiondb::features {
 
 struct TravelSignature {
   float gait = 0;      // ~-1 walk, ~+1 run (0: no evidence)
@@ -81,9 +80,7 @@ struct TravelSignature {
 
 // The travel of coarse frames [begin, end) of `f` (clamped); all weights 0 and
 // no turn for fewer than 3 frames.
-TravelSignature TravelOf(const features::SequenceFeatures& f, uint32_t begin, uint32_t end);
+TravelSignature TravelOf(const SequenceFeatures& f, uint32_t begin, uint32_t end);
 
-// The travel term of a hit's stretch against the query's (see above), >= 0.
-float TravelCost(const TravelSignature& query, const TravelSignature& hit);
 
-}  // namespace motiondb::query
+}  // namespace motiondb::features

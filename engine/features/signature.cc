@@ -1,0 +1,153 @@
+#include "engine/features/signature.h"
+
+#include <algorithm>
+#include <cmath>
+#include <span>
+
+namespace motiondb::features {
+
+namespace {
+
+// The RMS (per frame) of a node's movement is divided out with this floor
+// added: features are unit directions, so 0.1 is a swing of ~6 degrees around
+// the mean pose; below it a stretch is essentially still and its jitter must
+// not be blown up to the scale of a real movement. Floors of 0.03-0.3 retrieve
+// alike (docs/experiments.md, "Normalised aspects").
+constexpr float kStillnessFloor = 0.1f;
+
+// `x` (n frames) at `frames` frames: the mean of each of `frames` equal parts
+// of its time span when n >= frames (frame i covers [i, i + 1)), else linear
+// interpolation at the parts' centres.
+FrameMatrix Resample(const FrameMatrix& x, int frames) {
+  const Eigen::Index n = x.rows();
+  FrameMatrix out = FrameMatrix::Zero(frames, x.cols());
+  if (n >= frames) {
+    const double step = static_cast<double>(n) / frames;
+    for (int k = 0; k < frames; ++k) {
+      const double lo = k * step, hi = (k + 1) * step;
+      for (Eigen::Index i = static_cast<Eigen::Index>(lo); i < n && i < hi; ++i) {
+        const double w = std::min<double>(hi, i + 1) - std::max<double>(lo, i);
+        if (w > 0) out.row(k) += static_cast<float>(w) * x.row(i);
+      }
+      out.row(k) /= static_cast<float>(step);
+    }
+    return out;
+  }
+  for (int k = 0; k < frames; ++k) {
+    const double t = std::clamp((k + 0.5) * n / frames - 0.5, 0.0, static_cast<double>(n - 1));
+    const Eigen::Index i = static_cast<Eigen::Index>(t);
+    const Eigen::Index j = std::min<Eigen::Index>(i + 1, n - 1);
+    const float f = static_cast<float>(t - static_cast<double>(i));
+    out.row(k) = (1 - f) * x.row(i) + f * x.row(j);
+  }
+  return out;
+}
+
+}  // namespace
+
+int LeafColumn(Node leaf) {
+  int col = 0;
+  for (int l = 0; l < static_cast<int>(leaf) - kFirstLeaf; ++l) col += kLeafDims[static_cast<size_t>(l)];
+  return col;
+}
+
+SequenceSignature SignatureOf(const SequenceFeatures& coarse, uint32_t begin, uint32_t end) {
+  end = std::clamp<uint32_t>(end, 1, coarse.frames);
+  begin = std::min(begin, end - 1);
+  const Eigen::Index n = end - begin;
+  SequenceSignature s;
+  s.frames = static_cast<uint32_t>(n);
+  FrameMatrix centred(n, kSignatureDims);
+  for (int l = 0; l < kLeafCount; ++l) {
+    const Node leaf = static_cast<Node>(kFirstLeaf + l);
+    const Eigen::MatrixXf stretch = coarse.Leaf(leaf).middleRows(begin, n);
+    const Eigen::MatrixXf moved = stretch.rowwise() - stretch.colwise().mean();
+    s.leaf_ms[static_cast<size_t>(l)] = moved.squaredNorm() / static_cast<float>(n);
+    centred.middleCols(LeafColumn(leaf), moved.cols()) = moved;
+  }
+  s.shape = Resample(centred, kSignatureFrames).unaryExpr([](float v) { return RoundToHalf(v); });
+  s.travel = TravelOf(coarse, begin, end);
+  return s;
+}
+
+namespace {
+
+float LeafMs(const std::array<float, kLeafCount>& ms, Node leaf) {
+  return ms[static_cast<size_t>(static_cast<int>(leaf) - kFirstLeaf)];
+}
+
+// The factor that normalises the leaves `part` taken together (see AspectsOf).
+float AspectScale(const std::array<float, kLeafCount>& leaf_ms, std::span<const Node> part) {
+  float ms = 0;
+  for (Node l : part) ms += LeafMs(leaf_ms, l);
+  const float k = static_cast<float>(part.size());
+  return 1.0f / ((std::sqrt(ms / k) + kStillnessFloor) * std::sqrt(k));
+}
+
+constexpr Node kTorsoAlone[] = {Node::kTorso};
+
+}  // namespace
+
+SignatureSummary SummaryOf(const SequenceSignature& s) {
+  SignatureSummary out;
+  const Eigen::Index part = kSignatureFrames / kPyramidParts;
+  for (int p = 0; p < kPyramidParts; ++p) {
+    const Eigen::RowVectorXf mean = s.shape.middleRows(p * part, part).colwise().mean();
+    std::copy(mean.data(), mean.data() + kSignatureDims, out.leaf_pyramid.begin() + p * kSignatureDims);
+  }
+  out.leaf_ms = s.leaf_ms;
+  out.travel = s.travel;
+  out.frames = s.frames;
+  return out;
+}
+
+NodeGlobals GlobalsOf(const SignatureSummary& s, Node node) {
+  NodeGlobals g;
+  GlobalsOf(s, node, &g);
+  return g;
+}
+
+void GlobalsOf(const SignatureSummary& s, Node node, NodeGlobals* out) {
+  NodeGlobals& g = *out;
+  g.shares.clear();
+  g.pyramid.clear();
+  const auto leaves = NodeLeaves(node);
+  float total = 0;
+  for (Node l : leaves) total += LeafMs(s.leaf_ms, l);
+  const bool moves = total > 0 && std::isfinite(total);
+  for (Node l : leaves) g.shares.push_back(moves ? std::sqrt(LeafMs(s.leaf_ms, l) / total) : 0.0f);
+  const float scale = AspectScale(s.leaf_ms, leaves) / std::sqrt(static_cast<float>(kPyramidParts));
+  for (int p = 0; p < kPyramidParts; ++p)
+    for (Node l : leaves) {
+      const float* from = s.leaf_pyramid.data() + p * kSignatureDims + LeafColumn(l);
+      for (int c = 0; c < NodeDim(l); ++c) g.pyramid.push_back(from[c] * scale);
+    }
+  g.log_seconds = std::log(static_cast<float>(std::max<uint32_t>(s.frames, 1)) / static_cast<float>(kCoarseFps));
+  g.travels = node == Node::kBody;
+  g.travel = s.travel;
+}
+
+std::vector<FrameMatrix> AspectsOf(const SequenceSignature& s, Node node) {
+  auto aspect = [&](std::span<const Node> part) {
+    int width = 0;
+    for (Node l : part) width += NodeDim(l);
+    const float scale = AspectScale(s.leaf_ms, part);
+    FrameMatrix m(s.shape.rows(), width);
+    int col = 0;
+    for (Node l : part) {
+      const int w = NodeDim(l);
+      m.middleCols(col, w) = s.shape.middleCols(LeafColumn(l), w) * scale;
+      col += w;
+    }
+    return m;
+  };
+  std::vector<FrameMatrix> out = {aspect(NodeLeaves(node))};
+  if (node == Node::kBody) out.push_back(aspect(kTorsoAlone));
+  return out;
+}
+
+NodeView ViewOf(const SequenceSignature& s, Node node) {
+  return {GlobalsOf(SummaryOf(s), node), AspectsOf(s, node)};
+}
+
+}  // namespace motiondb::features

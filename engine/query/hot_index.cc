@@ -1,0 +1,98 @@
+#include "engine/query/hot_index.h"
+
+#include <lmdb.h>
+
+#include "engine/index/index_records.h"
+#include "engine/store/catalog.h"
+#include "format/keys.h"
+
+namespace motiondb::query {
+
+uint64_t HotIndex::SnapshotId(const store::Txn& txn) { return mdb_txn_id(txn.raw()); }
+
+int64_t HotIndex::RowOf(uint64_t id) const {
+  auto it = row_of_.find(id);
+  return it == row_of_.end() ? -1 : static_cast<int64_t>(it->second);
+}
+
+Status HotIndex::Append(const store::Txn& txn, uint64_t id) {
+  const std::string key = format::IdKey(id);
+  std::string_view value;
+  MOTIONDB_RETURN_IF_ERROR(txn.Get(store::Table::kSegments, key, &value));
+  features::SequenceSignature signature;
+  MOTIONDB_RETURN_IF_ERROR(index::DecodeSequenceSignature(key, value, &signature));
+  store::SequenceRow sequence;
+  MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, id, &sequence));
+  row_of_[id] = rows_.size();
+  rows_.push_back({id, sequence.info.frame_count, features::SummaryOf(signature), std::move(sequence.info.tags)});
+  return Status::OK();
+}
+
+Status HotIndex::Load(const store::Txn& txn, uint64_t generation, std::shared_ptr<const HotIndex>* out) {
+  auto hot = std::make_shared<HotIndex>();
+  hot->txn_id_ = SnapshotId(txn);
+  hot->generation_ = generation;
+  std::vector<uint64_t> ids;
+  bool bad_key = false;
+  MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kSegments, "", [&](std::string_view key, std::string_view) {
+    const auto id = format::ParseIdKey(key);
+    if (id) ids.push_back(*id);
+    bad_key = !id;
+    return !bad_key;
+  }));
+  if (bad_key) return Status::Corruption("segments: a key that is not a sequence id");
+  hot->rows_.reserve(ids.size());
+  for (uint64_t id : ids) MOTIONDB_RETURN_IF_ERROR(hot->Append(txn, id));
+  *out = std::move(hot);
+  return Status::OK();
+}
+
+Status HotIndex::Advance(const store::Txn& txn, uint64_t generation, std::shared_ptr<const HotIndex>* out) const {
+  if (generation != generation_) return Load(txn, generation, out);
+  auto hot = std::make_shared<HotIndex>(*this);
+  hot->txn_id_ = SnapshotId(txn);
+  // Ids only grow: the sequences indexed since are those above the last row.
+  store::Meta meta;
+  MOTIONDB_RETURN_IF_ERROR(store::LoadMeta(txn, &meta));
+  const uint64_t last = rows_.empty() ? 0 : rows_.back().id;
+  for (uint64_t id = last + 1; id < meta.next_sequence_id; ++id) {
+    std::string_view value;
+    const Status s = txn.Get(store::Table::kSegments, format::IdKey(id), &value);
+    if (s.IsNotFound()) continue;
+    MOTIONDB_RETURN_IF_ERROR(s);
+    MOTIONDB_RETURN_IF_ERROR(hot->Append(txn, id));
+  }
+  // Anything else (a removal) shows in the count: read it all again.
+  MDB_stat st;
+  MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSegments, &st));
+  if (st.ms_entries != hot->rows_.size()) return Load(txn, generation, out);
+  *out = std::move(hot);
+  return Status::OK();
+}
+
+Status HotIndexCache::Get(const store::Txn& txn, uint64_t generation, std::shared_ptr<const HotIndex>* out) {
+  const uint64_t snapshot = HotIndex::SnapshotId(txn);
+  std::shared_ptr<const HotIndex> current;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    current = current_;
+  }
+  if (current && current->txn_id() == snapshot && current->generation() == generation) {
+    *out = std::move(current);
+    return Status::OK();
+  }
+  std::shared_ptr<const HotIndex> next;
+  if (current && current->txn_id() < snapshot) {
+    MOTIONDB_RETURN_IF_ERROR(current->Advance(txn, generation, &next));
+  } else {
+    MOTIONDB_RETURN_IF_ERROR(HotIndex::Load(txn, generation, &next));
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!current_ || current_->txn_id() < next->txn_id()) current_ = next;
+  }
+  *out = std::move(next);
+  return Status::OK();
+}
+
+}  // namespace motiondb::query

@@ -1,0 +1,78 @@
+// What every query reads of every indexed sequence, kept in memory: its id,
+// its signature's summary (features/signature.h: what the cheap terms of the
+// distance compare, ~1 KB), its length and its tags (for `where` filters).
+//
+// A HotIndex is the state of one LMDB snapshot, named by its transaction id
+// (mdb_txn_id: the last write committed before the snapshot), and never
+// changes once made: queries and threads share one through a shared_ptr.
+// HotIndexCache keeps the newest and moves it forward when a query runs on a
+// later snapshot (another process or thread ingested or removed): sequences
+// added since are read and appended; a removal or a new index generation
+// reloads it whole. A query on an older snapshot than the cache's gets a
+// HotIndex of its own, read from that snapshot, so every query sees exactly
+// its snapshot.
+//
+// Errors: those of reading the index's records (Corruption, I/O), and
+// NotSupported for an index whose records lack signatures (rebuild it).
+//
+// Thread safety: HotIndex is immutable; HotIndexCache::Get may be called from
+// any number of threads.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "engine/features/signature.h"
+#include "engine/store/lmdb_env.h"
+#include "motiondb/options.h"
+#include "motiondb/status.h"
+
+namespace motiondb::query {
+
+class HotIndex {
+ public:
+  struct Row {
+    uint64_t id = 0;
+    uint32_t source_frames = 0;  // the capture's frames
+    features::SignatureSummary summary;
+    Tags tags;
+  };
+
+  // Reads every indexed sequence of `txn`'s snapshot.
+  static Status Load(const store::Txn& txn, uint64_t generation, std::shared_ptr<const HotIndex>* out);
+  // This index moved forward to `txn`'s later snapshot (see above).
+  Status Advance(const store::Txn& txn, uint64_t generation, std::shared_ptr<const HotIndex>* out) const;
+
+  uint64_t txn_id() const { return txn_id_; }
+  uint64_t generation() const { return generation_; }
+  size_t size() const { return rows_.size(); }
+  const Row& row(size_t i) const { return rows_[i]; }
+  // The row of sequence `id`, or -1 when it is not indexed.
+  int64_t RowOf(uint64_t id) const;
+
+  // The transaction id of `txn`'s snapshot.
+  static uint64_t SnapshotId(const store::Txn& txn);
+
+ private:
+  Status Append(const store::Txn& txn, uint64_t id);
+  uint64_t txn_id_ = 0;
+  uint64_t generation_ = 0;
+  std::vector<Row> rows_;                 // in id order
+  std::unordered_map<uint64_t, size_t> row_of_;
+};
+
+class HotIndexCache {
+ public:
+  // The HotIndex of `txn`'s snapshot for index generation `generation`.
+  Status Get(const store::Txn& txn, uint64_t generation, std::shared_ptr<const HotIndex>* out);
+
+ private:
+  std::mutex mutex_;
+  std::shared_ptr<const HotIndex> current_;
+};
+
+}  // namespace motiondb::query

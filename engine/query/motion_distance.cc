@@ -1,0 +1,93 @@
+#include "engine/query/motion_distance.h"
+
+#include <cmath>
+
+namespace motiondb::query {
+
+namespace {
+
+float SquaredDistance(const std::vector<float>& a, const std::vector<float>& b) {
+  if (a.size() != b.size()) return kNoAlignment;
+  float sum = 0;
+  for (size_t i = 0; i < a.size(); ++i) sum += (a[i] - b[i]) * (a[i] - b[i]);
+  return sum;
+}
+
+float Square(float x) { return x * x; }
+
+const size_t kAlignmentRadius = BandRadius(features::kSignatureFrames, features::kSignatureFrames, kDefaultDtwBand);
+
+FrameView View(const FrameMatrix& m) {
+  return {m.data(), static_cast<size_t>(m.rows()), static_cast<size_t>(m.cols())};
+}
+
+}  // namespace
+
+float TravelDistance(const TravelSignature& q, const TravelSignature& h, const DistanceWeights& w) {
+  return w.moving * Square(q.moving - h.moving) +
+         w.gait * Square(0.5f * (q.stepping * q.gait - h.stepping * h.gait)) +
+         w.direction * (Square(q.moving * q.forward - h.moving * h.forward) + Square(q.moving * q.left - h.moving * h.left)) +
+         w.turn * Square(q.turn - h.turn);
+}
+
+float GlobalDistance(const NodeGlobals& q, const NodeGlobals& h, const DistanceWeights& w) {
+  float d = w.shares * SquaredDistance(q.shares, h.shares) + w.tempo * Square(q.log_seconds - h.log_seconds) +
+            w.pyramid * SquaredDistance(q.pyramid, h.pyramid);
+  if (q.travels && h.travels) d += TravelDistance(q.travel, h.travel, w);
+  return std::isfinite(d) ? d : kNoAlignment;
+}
+
+float SaturatedAlignment(float a, const DistanceWeights& w) {
+  return w.alignment_tau * -std::expm1(-a / w.alignment_tau);
+}
+
+float AlignmentBudget(float s, const DistanceWeights& w) {
+  if (!(s < w.alignment_tau)) return kNoAlignment;
+  if (s <= 0) return 0;
+  return -w.alignment_tau * std::log1p(-s / w.alignment_tau);
+}
+
+QueryView PrepareQuery(const SequenceSignature& s, Node node) {
+  QueryView v;
+  v.globals = features::GlobalsOf(features::SummaryOf(s), node);
+  v.aspects = features::AspectsOf(s, node);
+  const Eigen::Index r = static_cast<Eigen::Index>(kAlignmentRadius);
+  for (const FrameMatrix& a : v.aspects) {
+    FrameMatrix up(a.rows(), a.cols()), lo(a.rows(), a.cols());
+    for (Eigen::Index i = 0; i < a.rows(); ++i) {
+      const Eigen::Index first = std::max<Eigen::Index>(0, i - r), last = std::min<Eigen::Index>(a.rows() - 1, i + r);
+      up.row(i) = a.middleRows(first, last - first + 1).colwise().maxCoeff();
+      lo.row(i) = a.middleRows(first, last - first + 1).colwise().minCoeff();
+    }
+    v.upper.push_back(std::move(up));
+    v.lower.push_back(std::move(lo));
+  }
+  return v;
+}
+
+float AlignmentCost(const QueryView& q, const std::vector<FrameMatrix>& h, float abandon_above) {
+  if (h.size() != q.aspects.size()) return kNoAlignment;
+  const float pairs = 2.0f * features::kSignatureFrames;
+  float total = 0;
+  for (size_t k = 0; k < h.size(); ++k) {
+    const float left = abandon_above - total;
+    const float cost = DtwDistance(View(q.aspects[k]), View(h[k]), kAlignmentRadius,
+                                   std::isfinite(left) ? left * pairs : kNoAlignment);
+    total += cost / pairs;
+    if (!(total < abandon_above)) return kNoAlignment;
+  }
+  return total;
+}
+
+float AlignmentBound(const QueryView& q, const std::vector<FrameMatrix>& h, float abandon_above) {
+  if (h.size() != q.aspects.size()) return kNoAlignment;
+  const float pairs = 2.0f * features::kSignatureFrames;
+  float total = 0;
+  for (size_t k = 0; k < h.size(); ++k) {
+    total += LbKeogh(View(q.upper[k]), View(q.lower[k]), View(h[k]), (abandon_above - total) * pairs) / pairs;
+    if (!(total < abandon_above)) return total;
+  }
+  return total;
+}
+
+}  // namespace motiondb::query

@@ -1,0 +1,86 @@
+// The distance of the exact stage of a query: one weighted sum over the
+// groups of two signatures' node views (signature.h), with one table of
+// weights (kDistanceWeights):
+//
+//   d(q, h) = w_moving    (moving_q - moving_h)^2                    travel (whole body only)
+//           + w_gait      (gait'_q - gait'_h)^2      gait' = stepping * gait / 2
+//           + w_direction |v_q - v_h|^2              v = moving * (forward, left)
+//           + w_turn      (turn_q - turn_h)^2
+//           + w_shares    |shares_q - shares_h|^2    which parts carry the movement
+//           + w_tempo     (ln s_q - ln s_h)^2        duration in seconds
+//           + w_pyramid   |pyramid_q - pyramid_h|^2  the movement's course in four parts
+//           + tau (1 - exp(-A / tau))                 its alignment, saturated
+//   A = sum over the node's aspects of DTW(aspect_q, aspect_h) / (2 kSignatureFrames),
+//       DTW in a band of 10 % (4 frames) around the diagonal.
+//
+// Every group but the last is a squared Euclidean distance of fixed-size
+// vectors (computed from SignatureSummary, kept in memory for every
+// sequence); the alignment needs the signatures' shapes. Each term is >= 0,
+// so GlobalDistance (all but the alignment) is a lower bound of the distance,
+// and LB_Keogh of the aspects bounds A from below (the saturation is
+// monotone): the exact stage skips a candidate as soon as a bound shows it
+// cannot enter the best k.
+//
+// Why the alignment saturates: two takes of one action align at A ~0.1-0.3;
+// unrelated stretches at A around 0.5 (the median over four collections,
+// 0.52-0.55), and beyond that how badly two stretches align says nothing more
+// about them, while the other groups still tell walks from waves. tau is that
+// median; docs/experiments.md ("One distance") has the measurements.
+//
+// Thread safety: pure functions; a QueryView is read-only once made.
+#pragma once
+
+#include <vector>
+
+#include "engine/query/dtw.h"
+#include "engine/features/signature.h"
+
+namespace motiondb::query {
+
+using features::NodeGlobals;
+using features::FrameMatrix;
+using features::SequenceSignature;
+using features::TravelSignature;
+
+
+// One row per group (see above). Each weight is in units of the normalised
+// aspects' squared distance per aligned frame pair, where re-ranking measured
+// them; docs/experiments.md says how each was chosen.
+struct DistanceWeights {
+  float moving = 1.0f;      // travelling vs standing: a slow run is not a wave in place
+  float gait = 0.5f;        // walk vs run, by when the pelvis is high against the stride
+  float direction = 4.0f;   // forwards, backwards, sideways
+  float turn = 5.0f;        // turn rate, radians per step
+  float shares = 0.25f;     // one hand's wave against both hands'
+  float tempo = 0.1f;       // ~0 for the +-20 % between takes, 0.05 at 2x
+  float pyramid = 0.1f;     // raise-hold-lower against lower-hold-raise
+  float alignment_tau = 0.5f;
+};
+inline constexpr DistanceWeights kDistanceWeights{};
+
+// The travel group (whole body only), >= 0.
+float TravelDistance(const TravelSignature& q, const TravelSignature& h, const DistanceWeights& w = kDistanceWeights);
+
+// The distance's terms that need no alignment, for views of one node.
+float GlobalDistance(const NodeGlobals& q, const NodeGlobals& h, const DistanceWeights& w = kDistanceWeights);
+
+// tau (1 - exp(-a / tau)), and its inverse (+inf for s >= tau).
+float SaturatedAlignment(float a, const DistanceWeights& w = kDistanceWeights);
+float AlignmentBudget(float s, const DistanceWeights& w = kDistanceWeights);
+
+// The query's side of one node, prepared once per query: its view and each
+// aspect's LB_Keogh envelope.
+struct QueryView {
+  NodeGlobals globals;
+  std::vector<FrameMatrix> aspects;
+  std::vector<FrameMatrix> upper, lower;
+};
+QueryView PrepareQuery(const SequenceSignature& s, Node node);
+
+// A: the aspects' DTW per aligned frame pair, summed; +inf once it reaches
+// `abandon_above` (exact below it). Aspects must be AspectsOf the same node.
+float AlignmentCost(const QueryView& q, const std::vector<FrameMatrix>& h, float abandon_above = kNoAlignment);
+// LB_Keogh of A: <= AlignmentCost(q, h).
+float AlignmentBound(const QueryView& q, const std::vector<FrameMatrix>& h, float abandon_above = kNoAlignment);
+
+}  // namespace motiondb::query
