@@ -1,4 +1,4 @@
-# The library, one static target per pipeline stage (see DESIGN.md):
+# The library, one static target per pipeline stage (docs/design.md#the-pipeline):
 #   core -> io -> body -> features -> segment -> pattern -> store -> index -> query -> db -> ingest
 # Each stage folder has its own CMakeLists.txt calling motiondb_stage().
 motiondb_stage(motiondb_core

@@ -1,5 +1,5 @@
 // The body model: a skeleton's joints mapped onto the 10 leaves of the 18-node
-// tree (motion.h, DESIGN.md), plus the landmark joints that features are built
+// tree (motion.h, docs/design.md#the-body-hierarchy), plus the landmark joints that features are built
 // from.
 //
 // Mapping tries, in order: a user mapping file (--map), the built-in name tables

@@ -1,4 +1,4 @@
-# Joint-angle features (DESIGN.md step 2): Motion + BodyMap -> per-node feature
+# Joint-angle features (docs/design.md#features): Motion + BodyMap -> per-node feature
 # matrices at the analysis rate. See features.h.
 motiondb_stage(motiondb_features
   SOURCES

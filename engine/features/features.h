@@ -1,6 +1,6 @@
 // Joint-angle features: per analysis frame and per node of the 18-node tree, the
 // vector that segmentation (ISOMAP), pattern clustering (QT), query matching and
-// DTW re-ranking compare (DESIGN.md steps 1-2).
+// DTW re-ranking compare (docs/design.md#features).
 //
 // What a leaf's vector is. Forward kinematics gives the world positions of the
 // body's landmark points (body_points.h); each leaf is described by the unit

@@ -1,4 +1,4 @@
-// PatternLibrary: the motion patterns of one body node (DESIGN.md step 4) and
+// PatternLibrary: the motion patterns of one body node (docs/design.md#motion-patterns) and
 // the nearest-pattern search that maps a new segment onto them.
 //
 // A pattern keeps the descriptor of its representative segment (the cluster's

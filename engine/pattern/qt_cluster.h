@@ -1,4 +1,4 @@
-// Quality-threshold (QT) clustering of segment descriptors (DESIGN.md step 4).
+// Quality-threshold (QT) clustering of segment descriptors (docs/design.md#motion-patterns).
 //
 // The rule, made exact so that two implementations can agree bit for bit:
 //   * The diameter of a set is the largest pairwise distance in it (Euclidean,

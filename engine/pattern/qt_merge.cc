@@ -1,4 +1,4 @@
-// The second QT pass (DESIGN.md step 4): near-duplicate clusters — the same
+// The second QT pass (docs/design.md#motion-patterns): near-duplicate clusters — the same
 // motion split by the greedy order, or performed with small personal
 // differences — are united by clustering their representatives.
 #include <algorithm>

@@ -1,4 +1,4 @@
-# Query scoring primitives (DESIGN.md steps 6-7): KMP matching, pattern-list
+# Query scoring primitives (docs/design.md#queries): KMP matching, pattern-list
 # similarity, hierarchical fusion and ranking, the exact stage's distance. See README.md.
 motiondb_stage(motiondb_query
   SOURCES

@@ -1,5 +1,5 @@
-// Hierarchical fusion of per-node scores over the 18-node body tree (DESIGN.md
-// step 7) and the ranking of hits by a fused score.
+// Hierarchical fusion of per-node scores over the 18-node body tree
+// (docs/design.md#queries) and the ranking of hits by a fused score.
 //
 // A candidate gets one raw similarity per node (similarity.h). Fusion blends
 // each node's score with the rest of the tree, because "two motions may exhibit

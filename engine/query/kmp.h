@@ -1,4 +1,4 @@
-// Knuth-Morris-Pratt matching over pattern-id strings (DESIGN.md step 6).
+// Knuth-Morris-Pratt matching over pattern-id strings (docs/design.md#queries).
 //
 // A pattern list is a string of uint32 pattern ids; queries compare such strings
 // exactly, symbol by symbol, with KMP (Knuth, Morris & Pratt 1977): a failure

@@ -1,5 +1,5 @@
 // Similarity of a query pattern list to a stored one, computed with KMP
-// (DESIGN.md step 6; the exact definition is in engine/query/README.md,
+// (docs/design.md#queries; the exact definition is in engine/query/README.md,
 // section "Similarity").
 //
 // Both strings are pattern lists of one body node: pattern ids, each tied to the

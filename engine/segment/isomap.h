@@ -1,7 +1,7 @@
 // ISOMAP: a low-dimensional embedding of a sequence of frames that keeps the
 // geodesic (along-the-data) distances between them (Tenenbaum, de Silva &
 // Langford 2000), and its landmark variant for long sequences (L-ISOMAP, de Silva
-// & Tenenbaum 2003). This is step 3 of DESIGN.md: the curve it produces is what
+// & Tenenbaum 2003). This is the segmentation step of docs/design.md: the curve it produces is what
 // the segmenter cuts.
 //
 // Input: `frames` is frames x dim (one row per frame), any finite values.

@@ -1,5 +1,5 @@
 // SegmentSequence: cuts one body node's feature sequence into primitive clips
-// (DESIGN.md step 3) — ISOMAP embedding, then an automatic, deterministic cut
+// (docs/design.md#segmentation) — ISOMAP embedding, then an automatic, deterministic cut
 // rule on the embedded curve.
 //
 // The rule (details in curve_analysis.h and cut_rule.h):

@@ -1,11 +1,15 @@
 # The package as users meet it (cmake/motiondb_package.cmake): the public API
 # is the whole API, and the three ways to build against the library work.
 #   cli_public_includes  the CLI includes public headers only (cli_includes.cmake)
+#   docs_anchors         links into docs/*.md name sections that exist (docs_anchors.cmake)
 #   examples_in_tree     the examples, built in this tree against motiondb::motiondb, run
 #   package_install      install, then the examples by find_package and by pkg-config
 #   package_subproject   a parent project that add_subdirectory()s motiondb
 add_test(NAME cli_public_includes
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_includes.cmake)
+
+add_test(NAME docs_anchors
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/docs_anchors.cmake)
 
 if(MOTIONDB_EXAMPLES)
   add_test(NAME examples_in_tree

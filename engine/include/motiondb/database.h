@@ -65,7 +65,7 @@ struct VerifyReport {
   bool ok() const { return problems.empty(); }
 };
 
-// The hierarchical motion index (DESIGN.md steps 2-5).
+// The hierarchical motion index (docs/design.md#index-build).
 struct IndexBuildReport {
   uint64_t sequences = 0;
   uint64_t segments = 0;           // over all nodes

@@ -97,7 +97,7 @@ struct Motion {
   double fps() const { return frame_time > 0 ? 1.0 / frame_time : 0.0; }
 };
 
-// The 18 nodes of the body hierarchy (DESIGN.md). Persisted: DO NOT CHANGE THESE
+// The 18 nodes of the body hierarchy (docs/design.md#the-body-hierarchy). Persisted: DO NOT CHANGE THESE
 // VALUES. Leaves are kHead..kRightFoot.
 enum class Node : uint8_t {
   kBody = 0,
