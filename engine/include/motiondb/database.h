@@ -11,6 +11,15 @@
 // Every write (ingest, remove) is one LMDB transaction: it commits whole or not
 // at all, even if the process is killed mid-way. The map grows by itself.
 //
+// Errors: every call returns a Status (status.h) and leaves its outputs
+// unspecified when it is not OK, unless it says otherwise; a failed write
+// changes nothing. IOError means the operating system or LMDB failed;
+// Corruption that stored bytes failed verification (the message names the
+// record).
+//
+// Ownership: Open hands the caller the Database; snapshots it begins must be
+// destroyed before it.
+//
 // Thread safety: a Database may be shared by any number of threads; reads run
 // in parallel, writes are serialized (also across processes: many processes may
 // open the same database, one writes at a time).
@@ -129,24 +138,30 @@ class Database {
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;
 
-  // A read transaction (see transaction.h).
+  // Begins a read transaction (transaction.h) and sets *out to it.
   Status BeginSnapshot(std::unique_ptr<Snapshot>* out) const;
 
   // Stores `motion` under options.name in one transaction. When an identical
   // capture (same skeleton, frame time and values) is already stored, writes
   // nothing and reports it in *result. AlreadyExists when the name is taken by
-  // different content; InvalidArgument for an inconsistent Motion.
+  // different content; InvalidArgument for an inconsistent Motion or a
+  // skeleton that does not map onto the body (the message names the
+  // sequence); NotSupported when the database's index must be rebuilt first.
   Status Ingest(const Motion& motion, const IngestOptions& options, IngestResult* result);
 
-  // Deletes a sequence (by decimal id or name) and everything derived from it.
+  // Deletes a sequence (by decimal id or name) and everything derived from it
+  // (frames, index records, postings) in one transaction. NotFound when no
+  // sequence has that id or name.
   Status Remove(std::string_view id_or_name);
 
-  // Convenience wrappers, each in its own snapshot.
+  // Snapshot's List, Find and ReadMotion, each in a snapshot of its own (so
+  // two calls may see different states; use one Snapshot for reads that must
+  // agree).
   Status List(std::vector<SequenceInfo>* out) const;
   Status Find(std::string_view id_or_name, SequenceInfo* out) const;
   Status ReadMotion(uint64_t id, uint32_t begin, uint32_t end, Motion* out) const;
 
-  // Counts and sizes (`motiondb stat`).
+  // Counts and sizes of the whole database (`motiondb stat`).
   Status Stat(DatabaseStats* out) const;
   // Checks every record: envelopes, checksums, schemas, references and counts
   // (`motiondb verify`). Returns OK when it could run; findings are in *report.
@@ -162,11 +177,16 @@ class Database {
 
   // Builds (or rebuilds) the whole index in one transaction. Once an index
   // exists, Ingest indexes every new capture in its own transaction.
-  // `progress` (may be empty) gets (done, total, stage).
+  // `progress` (may be empty) gets (done, total, stage). Captures that cannot
+  // be analysed are listed in report->skipped, not an error; InvalidArgument
+  // for an option out of range (a pattern angle outside (0, 180]). On failure
+  // the previous index, if any, is unchanged.
   Status BuildIndex(const std::function<void(size_t, size_t, const char*)>& progress,
                     IndexBuildReport* report, const IndexBuildOptions& options = {});
+  // Counts of the index; out->exists is false (and the rest empty) without one.
   Status IndexStat(IndexStats* out) const;
-  // The pattern list of sequence `id` for `node`. NotFound without an index.
+  // The pattern list of sequence `id` for `node`. NotFound without an index
+  // or without that sequence.
   Status Segments(uint64_t id, Node node, std::vector<SegmentInfo>* out) const;
 
   // World positions of frames [begin, end) of sequence `id` (positions.h; end
