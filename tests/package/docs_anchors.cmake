@@ -1,7 +1,8 @@
 # Fails when code or docs point at a section of docs/*.md that does not exist:
 # every "docs/<page>.md#<anchor>" in the sources, and every "(#<anchor>)"
 # inside a docs page, must name a heading of that page (GitHub's anchor of a
-# heading: lower case, punctuation dropped, spaces as '-').
+# heading: lower case, punctuation dropped, spaces as '-'). A "DESIGN.md" (a
+# file outside the repository) fails too: the design is docs/design.md.
 #   cmake -DSOURCE_DIR=<project> -P docs_anchors.cmake
 cmake_minimum_required(VERSION 3.20)
 function(page_anchors page out)
@@ -24,6 +25,10 @@ file(GLOB_RECURSE sources ${SOURCE_DIR}/engine/* ${SOURCE_DIR}/format/* ${SOURCE
 set(bad "")
 set(count 0)
 foreach(file IN LISTS sources)
+  file(STRINGS ${file} outside REGEX "DESIGN\\.md")
+  foreach(line IN LISTS outside)
+    string(APPEND bad "\n  ${file}: points at DESIGN.md, which is not in the repository: ${line}")
+  endforeach()
   file(STRINGS ${file} lines REGEX "docs/[a-z_]+\\.md#|\\(#[a-z0-9_-]+\\)")
   foreach(line IN LISTS lines)
     string(REGEX MATCHALL "docs/[a-z_]+\\.md#[a-z0-9_-]+" refs "${line}")

@@ -49,7 +49,7 @@ struct JointPositions {
 // does not map). InvalidArgument for an inconsistent Motion.
 Status ComputePositions(const Motion& motion, JointPositions* out);
 
-// The ISOMAP curve that cut one node of a stored sequence (DESIGN.md step 3),
+// The ISOMAP curve that cut one node of a stored sequence (docs/design.md#segmentation),
 // recomputed from the stored frames with the index's own parameters, and the
 // sequence's stored pattern list for that node (Database::NodeCurve).
 struct NodeCurve {
