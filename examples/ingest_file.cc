@@ -1,12 +1,13 @@
 // Example 2: import capture files and store them.
 //
-//   ingest_file DB FILE.bvh|FILE.amc [KEY=VALUE]...
+//   ingest_file DB FILE.bvh|FILE.amc|FILE.glb [KEY=VALUE]...
 //
-// motiondb::io::ImportFile reads BVH and ASF/AMC (an .amc finds its .asf
-// beside it) into a Motion: the skeleton and every channel value exactly as
-// the file gives them. Database::Ingest stores it losslessly in one
-// transaction; once the database has an index, the same transaction indexes
-// it. The tags are free key/value labels that queries can report.
+// motiondb::io::ImportFile reads BVH, ASF/AMC (an .amc finds its .asf
+// beside it) and glTF into a Motion: the skeleton and every channel value
+// exactly as a BVH or AMC file gives them. Database::Ingest stores it
+// losslessly in one transaction; once the database has an index, the same
+// transaction indexes it. The tags are free key/value labels that queries
+// can filter on (QueryOptions::where).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
