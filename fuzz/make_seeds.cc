@@ -1,6 +1,6 @@
 // make_seeds OUTDIR: writes the seed corpus of every fuzz target into
 // OUTDIR/<target>/ (bvh_fuzz, asf_amc_fuzz, mapping_fuzz, frame_codec_fuzz,
-// record_fuzz, query_fuzz, gltf_fuzz). Every seed is made here, from text written in this file or from
+// record_fuzz, query_fuzz, gltf_fuzz, data_file_fuzz). Every seed is made here, from text written in this file or from
 // structures encoded by the project's own writers (synthetic motions from
 // tools/synth, the frame codec, the record encoders): nothing is copied from
 // third-party captures. Deterministic: same build, same bytes.
@@ -16,7 +16,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,7 @@
 #include "format/frame_codec.h"
 #include "format/varint.h"
 #include "fuzz/query_input.h"
+#include "motiondb/database.h"
 #include "fuzz/record_cases.h"
 #include "tools/synth/synth.h"
 
@@ -466,6 +469,48 @@ void QuerySeeds(const fs::path& dir) {
   }
 }
 
+// data_file_fuzz: the data.mdb of small databases made through the public
+// API (2 s synthetic captures): two captures with their index, the same with
+// one removed (free pages, an older snapshot that differs), three without an
+// index. 40-90 KB each.
+void DataFileSeeds(const fs::path& dir) {
+  struct Variant {
+    const char* name;
+    uint32_t captures;
+    bool index, remove;
+  };
+  for (const Variant& v : {Variant{"indexed", 2, true, false}, Variant{"removed", 3, true, true},
+                           Variant{"plain", 3, false, false}}) {
+    const fs::path db = dir / (std::string(v.name) + ".tmp");
+    std::error_code ec;
+    fs::remove_all(db, ec);
+    {
+      std::unique_ptr<Database> d;
+      OpenOptions open;
+      open.create_if_missing = true;
+      Require(Database::Open(db, open, &d), "seed database");
+      synth::SynthOptions options;
+      options.seed = 3;
+      options.min_seconds = options.max_seconds = 2;
+      options.chain_fraction = 0;
+      for (uint32_t i = 0; i < v.captures; ++i) {
+        synth::SynthSequence seq = synth::Generate(i, options);
+        IngestOptions ingest;
+        ingest.name = seq.name + ".bvh";
+        ingest.tags = {{"content", seq.label}};
+        IngestResult r;
+        Require(d->Ingest(seq.motion, ingest, &r), "seed ingest");
+      }
+      IndexBuildReport report;
+      if (v.index) Require(d->BuildIndex({}, &report), "seed index");
+      if (v.remove) Require(d->Remove("2"), "seed remove");
+    }
+    std::ifstream in(db / "data.mdb", std::ios::binary);
+    Write(dir, v.name, std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+    fs::remove_all(db, ec);
+  }
+}
+
 }  // namespace
 
 // ---- glTF (gltf_fuzz input: a .glb or .gltf file) ----
@@ -514,5 +559,6 @@ int main(int argc, char** argv) {
   RecordSeeds(out / "record_fuzz");
   QuerySeeds(out / "query_fuzz");
   GltfSeeds(out / "gltf_fuzz");
+  DataFileSeeds(out / "data_file_fuzz");
   return g_failed ? 1 : 0;
 }

@@ -43,6 +43,9 @@ max_len_for() {
     # query_fuzz: a 27-byte header, then BVH text; its seeds are 2 s of a
     # 21-joint human (~29 KB), and the target refuses queries longer than that.
     query_fuzz) echo 65536 ;;
+    # data_file_fuzz: whole data.mdb files; its seeds are small databases of
+    # 40-90 KB (make_seeds.cc), and room to grow by a few pages.
+    data_file_fuzz) echo 131072 ;;
     *) echo 65536 ;;
   esac
 }

@@ -52,48 +52,53 @@ const std::filesystem::path& Database::path() const { return impl_->path; }
 
 Status Database::Open(const std::filesystem::path& path, const OpenOptions& options,
                       std::unique_ptr<Database>* out) {
-  auto impl = std::make_unique<Impl>();
-  impl->path = path;
-  std::error_code ec;
-  const bool existed = std::filesystem::exists(path / "data.mdb", ec);
-  if (existed && options.error_if_exists) return Status::AlreadyExists(path.string() + ": database exists");
-  if (!existed && !options.create_if_missing) {
-    if (std::filesystem::is_directory(path, ec))
-      return Status::NotSupported(path.string() + ": not a motiondb database (no data.mdb)");
-    return Status::NotFound(path.string() + ": no such database");
-  }
-  store::EnvOptions env_options;
-  env_options.create_if_missing = options.create_if_missing;
-  env_options.read_only = options.read_only;
-  MOTIONDB_RETURN_IF_ERROR(store::Env::Open(path.string(), env_options, &impl->env).WithContext(path.string()));
-  if (!options.read_only && options.create_if_missing) {
-    bool created = false;
-    MOTIONDB_RETURN_IF_ERROR(InitializeIfEmpty(*impl->env, &created).WithContext(path.string()));
-  }
-  std::unique_ptr<store::ReadTxn> txn;
-  MOTIONDB_RETURN_IF_ERROR(impl->env->BeginRead(&txn));
-  MOTIONDB_RETURN_IF_ERROR(store::LoadMeta(*txn, &impl->meta).WithContext(path.string()));
-  txn.reset();
-  if (impl->meta.format_version > store::kFormatVersion)
-    return Status::NotSupported(path.string() + ": database format version " +
-                                std::to_string(impl->meta.format_version) +
-                                " is newer than this motiondb supports (" +
-                                std::to_string(store::kFormatVersion) + ")");
-  if (impl->meta.format_version < 1)
-    return Status::NotSupported(path.string() + ": unknown database format version " +
-                                std::to_string(impl->meta.format_version));
-  out->reset(new Database(std::move(impl)));
-  return Status::OK();
+  return ApiCallAt(path, [&]() -> Status {
+    auto impl = std::make_unique<Impl>();
+    impl->path = path;
+    impl->data_file = (path / "data.mdb").string();
+    std::error_code ec;
+    const bool existed = std::filesystem::exists(path / "data.mdb", ec);
+    if (existed && options.error_if_exists) return Status::AlreadyExists(path.string() + ": database exists");
+    if (!existed && !options.create_if_missing) {
+      if (std::filesystem::is_directory(path, ec))
+        return Status::NotSupported(path.string() + ": not a motiondb database (no data.mdb)");
+      return Status::NotFound(path.string() + ": no such database");
+    }
+    store::EnvOptions env_options;
+    env_options.create_if_missing = options.create_if_missing;
+    env_options.read_only = options.read_only;
+    MOTIONDB_RETURN_IF_ERROR(store::Env::Open(path.string(), env_options, &impl->env));
+    if (!options.read_only && options.create_if_missing) {
+      bool created = false;
+      MOTIONDB_RETURN_IF_ERROR(InitializeIfEmpty(*impl->env, &created).WithContext(path.string()));
+    }
+    std::unique_ptr<store::ReadTxn> txn;
+    MOTIONDB_RETURN_IF_ERROR(impl->env->BeginRead(&txn));
+    MOTIONDB_RETURN_IF_ERROR(store::LoadMeta(*txn, &impl->meta).WithContext(path.string()));
+    txn.reset();
+    if (impl->meta.format_version > store::kFormatVersion)
+      return Status::NotSupported(path.string() + ": database format version " +
+                                  std::to_string(impl->meta.format_version) +
+                                  " is newer than this motiondb supports (" +
+                                  std::to_string(store::kFormatVersion) + ")");
+    if (impl->meta.format_version < 1)
+      return Status::NotSupported(path.string() + ": unknown database format version " +
+                                  std::to_string(impl->meta.format_version));
+    out->reset(new Database(std::move(impl)));
+    return Status::OK();
+  });
 }
 
 Status Database::BeginSnapshot(std::unique_ptr<Snapshot>* out) const {
-  std::unique_ptr<store::ReadTxn> txn;
-  MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
-  auto impl = std::make_unique<Snapshot::Impl>();
-  impl->db = this;
-  impl->txn = std::move(txn);
-  out->reset(new Snapshot(std::move(impl)));
-  return Status::OK();
+  return impl_->Call([&] {
+    std::unique_ptr<store::ReadTxn> txn;
+    MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
+    auto impl = std::make_unique<Snapshot::Impl>();
+    impl->db = this;
+    impl->txn = std::move(txn);
+    out->reset(new Snapshot(std::move(impl)));
+    return Status::OK();
+  });
 }
 
 Status Database::List(std::vector<SequenceInfo>* out) const {
@@ -122,29 +127,35 @@ Snapshot::~Snapshot() = default;
 const Database& Snapshot::database() const { return *impl_->db; }
 
 Status Snapshot::List(std::vector<SequenceInfo>* out) const {
-  std::vector<store::SequenceRow> rows;
-  MOTIONDB_RETURN_IF_ERROR(store::ListSequences(*impl_->txn, &rows));
-  out->clear();
-  for (auto& r : rows) out->push_back(std::move(r.info));
-  return Status::OK();
+  return internal::Access::Of(*impl_->db).Call([&] {
+    std::vector<store::SequenceRow> rows;
+    MOTIONDB_RETURN_IF_ERROR(store::ListSequences(*impl_->txn, &rows));
+    out->clear();
+    for (auto& r : rows) out->push_back(std::move(r.info));
+    return Status::OK();
+  });
 }
 
 Status Snapshot::Find(std::string_view id_or_name, SequenceInfo* out) const {
-  store::SequenceRow row;
-  MOTIONDB_RETURN_IF_ERROR(store::FindSequence(*impl_->txn, id_or_name, &row));
-  *out = std::move(row.info);
-  return Status::OK();
+  return internal::Access::Of(*impl_->db).Call([&] {
+    store::SequenceRow row;
+    MOTIONDB_RETURN_IF_ERROR(store::FindSequence(*impl_->txn, id_or_name, &row));
+    *out = std::move(row.info);
+    return Status::OK();
+  });
 }
 
 Status Snapshot::ReadMotion(uint64_t id, uint32_t begin, uint32_t end, Motion* out) const {
-  store::SequenceRow row;
-  MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(*impl_->txn, id, &row));
-  end = std::min(end, row.info.frame_count);
-  if (begin > end || (begin == end && begin != 0 && begin >= row.info.frame_count))
-    return Status::InvalidArgument("frames " + std::to_string(begin) + ":" + std::to_string(end) +
-                                   " are outside sequence " + std::to_string(id) + " (" +
-                                   std::to_string(row.info.frame_count) + " frames)");
-  return store::LoadMotion(*impl_->txn, row, begin, end, out);
+  return internal::Access::Of(*impl_->db).Call([&] {
+    store::SequenceRow row;
+    MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(*impl_->txn, id, &row));
+    end = std::min(end, row.info.frame_count);
+    if (begin > end || (begin == end && begin != 0 && begin >= row.info.frame_count))
+      return Status::InvalidArgument("frames " + std::to_string(begin) + ":" + std::to_string(end) +
+                                     " are outside sequence " + std::to_string(id) + " (" +
+                                     std::to_string(row.info.frame_count) + " frames)");
+    return store::LoadMotion(*impl_->txn, row, begin, end, out);
+  });
 }
 
 }  // namespace motiondb

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/db/api_call.h"
 #include "engine/index/index_store.h"
 #include "engine/query/query_engine.h"
 #include "engine/store/lmdb_env.h"
@@ -33,6 +34,14 @@ struct Database::Impl {
   std::mutex writer_mutex;
   std::vector<pattern::PatternLibrary> writer_libraries;
   uint64_t writer_generation = 0;
+
+  std::string data_file;  // path / "data.mdb", named by every damage report
+
+  // Runs the body of a public call through ApiCall (api_call.h).
+  template <typename Body>
+  Status Call(Body&& body) const noexcept {
+    return ApiCall(data_file, std::forward<Body>(body));
+  }
 };
 
 struct Snapshot::Impl {

@@ -25,8 +25,8 @@ double ShortestAsDouble(float v) {
 }
 
 nlohmann::json TagsJson(const Tags& tags) {
-  nlohmann::json out = nlohmann::json::object();
-  for (const auto& [k, v] : tags) out[k] = v;
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& [k, v] : tags) out.push_back({k, v});
   return out;
 }
 
@@ -63,10 +63,10 @@ json SequenceJson(const store::SequenceRow& r) {
   const SequenceInfo& i = r.info;
   return {{"table", "sequences"}, {"id", i.id}, {"name", i.name}, {"skeleton", i.skeleton_id},
           {"source_format", static_cast<int>(i.source)}, {"frame_time", i.frame_time},
-          {"frames", i.frame_count}, {"channels", i.channel_count}, {"chunk_frames", r.chunk_frames},
+          {"frames", i.frame_count}, {"joints", i.joint_count}, {"channels", i.channel_count}, {"chunk_frames", r.chunk_frames},
           {"chunks", r.chunk_count}, {"content_hash", format::HexBytes(format::IdKey(i.content_hash))},
           {"tags", TagsJson(i.tags)}, {"source_path", i.source_path},
-          {"ingested_unix_ms", i.ingested_unix_ms}, {"stored_bytes", i.stored_bytes}};
+          {"ingested_unix_ms", i.ingested_unix_ms}, {"stored_bytes", i.stored_bytes}, {"landmarks", r.landmarks}};
 }
 
 class Dumper {
@@ -77,7 +77,7 @@ class Dumper {
   Status Run() {
     store::Meta meta;
     Status s = store::LoadMeta(txn_, &meta);
-    Emit(json{{"motiondb_dump", 1}, {"format_version", s.ok() ? meta.format_version : 0}});
+    Emit(json{{"motiondb_dump", dump::kDumpVersion}, {"format_version", s.ok() ? meta.format_version : 0}});
     if (!s.ok()) return Error(Table::kMeta, format::kMetaKey, s), Status::OK();
     Emit(json{{"table", "meta"}, {"magic", store::kMagic}, {"format_version", meta.format_version},
               {"library_version", meta.library_version}, {"created_unix_ms", meta.created_unix_ms},
@@ -141,7 +141,15 @@ class Dumper {
     MOTIONDB_RETURN_IF_ERROR(s);
     index::IndexMeta meta;
     s = index::DecodeIndexMeta(value, &meta);
-    if (s.ok()) Emit(dump::IndexMetaJson(meta)); else Error(Table::kMeta, format::kIndexMetaKey, s);
+    if (s.ok()) {
+      Emit(dump::IndexMetaJson(meta));
+      // Records of another layout are not read by today's rules: one line
+      // says which layout, and the records wait for a rebuild.
+      if (Status layout = index::CheckIndexLayout(meta.params); !layout.ok())
+        return Error(Table::kMeta, format::kIndexMetaKey, layout), Status::OK();
+    } else {
+      Error(Table::kMeta, format::kIndexMetaKey, s);
+    }
     MOTIONDB_RETURN_IF_ERROR(Each(Table::kSegments, [&](std::string_view k, std::string_view v) {
       index::SequenceIndex si;
       Status st = index::DecodeSequenceIndex(k, v, &si);
@@ -194,9 +202,11 @@ class Dumper {
 }  // namespace
 
 Status Database::Dump(const std::function<void(const std::string&)>& line) const {
-  std::unique_ptr<store::ReadTxn> txn;
-  MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
-  return Dumper(*txn, line).Run();
+  return impl_->Call([&] {
+    std::unique_ptr<store::ReadTxn> txn;
+    MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
+    return Dumper(*txn, line).Run();
+  });
 }
 
 }  // namespace motiondb

@@ -1,6 +1,9 @@
 // The JSON objects of `motiondb dump` (Database::Dump): one per record, each
 // with a "table" member naming the sub-database it came from. dump.cc writes
-// the store's records, dump_index.cc the index's.
+// the store's records, dump_index.cc the index's; load.cc reads the store's
+// back (`motiondb load`), so every field of a store record is printed
+// losslessly: doubles as the shortest text that reads back the same, tags as
+// [key, value] pairs in stored order. FORMAT.md ("Dump") specifies the lines.
 #pragma once
 
 #include <cstdint>
@@ -14,10 +17,15 @@
 
 namespace motiondb::dump {
 
+// The version of the dump's lines (its header {"motiondb_dump": N}): 2 since
+// tags became pairs and sequences print their landmarks (load reads 2 only).
+inline constexpr int kDumpVersion = 2;
+
 // The double whose shortest decimal form is the float's shortest form, so the
 // JSON shows "93.984", not "93.98400115966797", and reads back as the same float.
 double ShortestAsDouble(float v);
 
+// [[key, value], ...] in stored order (duplicates kept).
 nlohmann::json TagsJson(const Tags& tags);
 
 // `j` as JSON text (compact, or indented by `indent` spaces). Names and tags

@@ -12,7 +12,7 @@ namespace motiondb {
 using store::Table;
 
 Status Database::BuildIndex(const std::function<void(size_t, size_t, const char*)>& progress,
-                            IndexBuildReport* report, const IndexBuildOptions& options) {
+                            IndexBuildReport* report, const IndexBuildOptions& options) try {
   // A rebuild keeps the parameters the index was built with; a first build
   // takes the defaults.
   index::IndexParams params = index::DefaultIndexParams();
@@ -21,7 +21,7 @@ Status Database::BuildIndex(const std::function<void(size_t, size_t, const char*
     MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
     index::IndexMeta meta;
     bool exists = false;
-    MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(*txn, &meta, &exists));
+    MOTIONDB_RETURN_IF_ERROR(store::AsDamage(index::LoadIndexMeta(*txn, &meta, &exists), impl_->data_file));
     if (exists) params = meta.params;
   }
   if (options.pattern_angle_degrees != 0) {
@@ -31,18 +31,23 @@ Status Database::BuildIndex(const std::function<void(size_t, size_t, const char*
   }
   if (options.qt_exact_limit != 0) params.qt_exact_limit = options.qt_exact_limit;
   params.features_version = features::kFeaturesVersion;  // a build computes every feature anew
+  params.layout_version = index::kIndexLayoutVersion;     // and writes every record anew
   Status s = index::BuildIndex(*impl_->env, params, progress, report);
   {
     std::lock_guard<std::mutex> lock(impl_->writer_mutex);
     impl_->writer_generation = 0;
   }
-  return s;
+  return store::AsDamage(s, impl_->data_file);
+} catch (...) {
+  return CurrentExceptionStatus(impl_->data_file);
 }
 
-Status Database::IndexStat(IndexStats* out) const {
+namespace {
+
+Status IndexStatIn(const Database::Impl& impl, IndexStats* out) {
   *out = IndexStats();
   std::unique_ptr<store::ReadTxn> txn;
-  MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
+  MOTIONDB_RETURN_IF_ERROR(impl.env->BeginRead(&txn));
   index::IndexMeta meta;
   MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(*txn, &meta, &out->exists));
   if (!out->exists) return Status::OK();
@@ -76,11 +81,11 @@ Status Database::IndexStat(IndexStats* out) const {
   return inner;
 }
 
-Status Database::Segments(uint64_t id, Node node, std::vector<SegmentInfo>* out) const {
+Status SegmentsIn(const Database::Impl& impl, uint64_t id, Node node, std::vector<SegmentInfo>* out) {
   out->clear();
   MOTIONDB_RETURN_IF_ERROR(CheckNode(node));
   std::unique_ptr<store::ReadTxn> txn;
-  MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
+  MOTIONDB_RETURN_IF_ERROR(impl.env->BeginRead(&txn));
   store::SequenceRow row;
   MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(*txn, id, &row));
   index::IndexMeta meta;
@@ -91,6 +96,16 @@ Status Database::Segments(uint64_t id, Node node, std::vector<SegmentInfo>* out)
   MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(*txn, id, node, &list));
   for (size_t i = 0; i < list.patterns.size(); ++i) out->push_back({list.begins[i], list.ends[i], list.patterns[i]});
   return Status::OK();
+}
+
+}  // namespace
+
+Status Database::IndexStat(IndexStats* out) const {
+  return impl_->Call([&] { return IndexStatIn(*impl_, out); });
+}
+
+Status Database::Segments(uint64_t id, Node node, std::vector<SegmentInfo>* out) const {
+  return impl_->Call([&] { return SegmentsIn(*impl_, id, node, out); });
 }
 
 }  // namespace motiondb

@@ -1,4 +1,4 @@
-// Database::Ingest and Database::Remove: each is one write transaction.
+// Database::Ingest: one write transaction (Database::Remove is in remove.cc).
 //
 // Ingest does its CPU work (validation, content hash, frame encoding) before it
 // opens the write transaction, so the writer lock is held only for the puts.
@@ -54,7 +54,7 @@ Status IndexInTxn(Database::Impl& impl, store::WriteTxn& txn, uint64_t id, const
   bool exists = false;
   MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(txn, &meta, &exists));
   if (!exists) return Status::OK();
-  MOTIONDB_RETURN_IF_ERROR(index::CheckFeaturesVersion(meta.params));
+  MOTIONDB_RETURN_IF_ERROR(index::CheckIndexVersion(meta.params));
   if (!*analysed || index::ParamsToTags(meta.params) != index::ParamsToTags(analysed_with)) {
     MOTIONDB_RETURN_IF_ERROR(index::AnalyzeMotion(motion, map, meta.params, index::AllNodes(), analysis));
     *analysed = true;
@@ -75,7 +75,7 @@ Status IndexInTxn(Database::Impl& impl, store::WriteTxn& txn, uint64_t id, const
 
 }  // namespace
 
-Status Database::Ingest(const Motion& motion, const IngestOptions& options, IngestResult* result) {
+Status Database::Ingest(const Motion& motion, const IngestOptions& options, IngestResult* result) try {
   if (options.name.empty()) return Status::InvalidArgument("a sequence needs a name");
   if (options.name.size() > 400) return Status::InvalidArgument("sequence name longer than 400 bytes");
   MOTIONDB_RETURN_IF_ERROR(ValidateMotion(motion).WithContext(options.name));
@@ -91,9 +91,9 @@ Status Database::Ingest(const Motion& motion, const IngestOptions& options, Inge
   index::IndexMeta index_meta;
   bool indexed = false, analysed = false;
   index::SequenceAnalysis analysis;
-  MOTIONDB_RETURN_IF_ERROR(PeekIndex(*impl_->env, &index_meta, &indexed));
+  MOTIONDB_RETURN_IF_ERROR(store::AsDamage(PeekIndex(*impl_->env, &index_meta, &indexed), impl_->data_file));
   // An index of other features refuses in IndexInTxn: no analysis for it.
-  if (indexed && index::CheckFeaturesVersion(index_meta.params).ok()) {
+  if (indexed && index::CheckIndexVersion(index_meta.params).ok()) {
     MOTIONDB_RETURN_IF_ERROR(
         index::AnalyzeMotion(motion, map, index_meta.params, index::AllNodes(), &analysis).WithContext(options.name));
     analysed = true;
@@ -178,26 +178,9 @@ Status Database::Ingest(const Motion& motion, const IngestOptions& options, Inge
     std::lock_guard<std::mutex> lock(impl_->writer_mutex);
     impl_->writer_generation = 0;  // the libraries may hold this failed write's patterns
   }
-  return s;
-}
-
-Status Database::Remove(std::string_view id_or_name) {
-  return impl_->env->Write([&](store::WriteTxn& txn) -> Status {
-    store::SequenceRow row;
-    MOTIONDB_RETURN_IF_ERROR(store::FindSequence(txn, id_or_name, &row));
-    const uint64_t id = row.info.id;
-    MOTIONDB_RETURN_IF_ERROR(txn.DeletePrefix(Table::kFrames, format::IdKey(id)));
-    MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kSequences, format::IdKey(id)));
-    MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kNames, row.info.name));
-    MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kHashes, format::IdKey(row.info.content_hash)));
-    index::IndexMeta meta;
-    bool exists = false;
-    MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(txn, &meta, &exists));
-    if (!exists) return Status::OK();
-    MOTIONDB_RETURN_IF_ERROR(index::UnindexSequence(txn, id));
-    ++meta.generation;
-    return txn.Put(Table::kMeta, format::kIndexMetaKey, index::EncodeIndexMeta(meta));
-  });
+  return store::AsDamage(s, impl_->data_file);
+} catch (...) {
+  return CurrentExceptionStatus(impl_->data_file);
 }
 
 }  // namespace motiondb

@@ -52,22 +52,25 @@ Status RunInOwnSnapshot(Database::Impl& impl, const query::QueryExample& ex, con
 
 Status Database::Query(const Motion& example, const QueryOptions& options, std::vector<QueryHit>* hits,
                        QueryStats* stats) const {
-  return RunInOwnSnapshot(*impl_, MotionExample(example), options, hits, stats);
+  return impl_->Call([&] { return RunInOwnSnapshot(*impl_, MotionExample(example), options, hits, stats); });
 }
 
 Status Database::QueryStored(uint64_t id, uint32_t begin, uint32_t end, const QueryOptions& options,
                              std::vector<QueryHit>* hits, QueryStats* stats) const {
-  return RunInOwnSnapshot(*impl_, StoredExample(id, begin, end), options, hits, stats);
+  return impl_->Call([&] { return RunInOwnSnapshot(*impl_, StoredExample(id, begin, end), options, hits, stats); });
 }
 
 Status Snapshot::Query(const Motion& example, const QueryOptions& options, std::vector<QueryHit>* hits,
                        QueryStats* stats) const {
-  return Run(SnapshotTxn(*this), internal::Access::Of(database()), MotionExample(example), options, hits, stats);
+  Database::Impl& impl = internal::Access::Of(database());
+  return impl.Call([&] { return Run(SnapshotTxn(*this), impl, MotionExample(example), options, hits, stats); });
 }
 
 Status Snapshot::QueryStored(uint64_t id, uint32_t begin, uint32_t end, const QueryOptions& options,
                              std::vector<QueryHit>* hits, QueryStats* stats) const {
-  return Run(SnapshotTxn(*this), internal::Access::Of(database()), StoredExample(id, begin, end), options, hits, stats);
+  Database::Impl& impl = internal::Access::Of(database());
+  return impl.Call(
+      [&] { return Run(SnapshotTxn(*this), impl, StoredExample(id, begin, end), options, hits, stats); });
 }
 
 }  // namespace motiondb

@@ -7,12 +7,12 @@
 
 namespace motiondb {
 
-Status Database::Stat(DatabaseStats* out) const {
+Status Database::Stat(DatabaseStats* out) const try {
   *out = DatabaseStats();
   std::unique_ptr<store::ReadTxn> txn;
   MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
   store::Meta meta;
-  MOTIONDB_RETURN_IF_ERROR(store::LoadMeta(*txn, &meta));
+  MOTIONDB_RETURN_IF_ERROR(store::AsDamage(store::LoadMeta(*txn, &meta), impl_->data_file));
   out->format_version = meta.format_version;
   for (int t = 0; t < store::kTableCount; ++t) {
     MDB_stat st;
@@ -24,7 +24,7 @@ Status Database::Stat(DatabaseStats* out) const {
     out->tables.push_back(ts);
   }
   std::vector<store::SequenceRow> rows;
-  MOTIONDB_RETURN_IF_ERROR(store::ListSequences(*txn, &rows));
+  MOTIONDB_RETURN_IF_ERROR(store::AsDamage(store::ListSequences(*txn, &rows), impl_->data_file));
   out->sequences = rows.size();
   for (const auto& r : rows) {
     out->frames += r.info.frame_count;
@@ -36,6 +36,8 @@ Status Database::Stat(DatabaseStats* out) const {
   out->file_bytes = std::filesystem::file_size(impl_->path / "data.mdb", ec);
   out->map_bytes = impl_->env->map_bytes();
   return Status::OK();
+} catch (...) {
+  return CurrentExceptionStatus(impl_->data_file);
 }
 
 }  // namespace motiondb

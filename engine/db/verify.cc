@@ -1,7 +1,12 @@
-// Database::Verify: every record decodes, every checksum matches, every
-// reference holds in both directions, and every sequence's frames decode to the
-// content hash it was ingested with (`motiondb verify`).
+// Database::Verify: every page of the LMDB file is sound (store/page_walk.h),
+// every record decodes, every checksum matches, every reference holds in both
+// directions, and every sequence's frames decode to the content hash it was
+// ingested with (`motiondb verify`). A failure of one check, LMDB's own
+// included, is reported and the others still run: the report lists all that
+// was found.
+#include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <unordered_map>
 #include <unordered_set>
@@ -9,9 +14,11 @@
 #include "engine/store/catalog.h"
 #include "engine/db/database_impl.h"
 #include "engine/db/verify_index.h"
+#include "engine/store/data_file.h"
 #include "engine/store/frame_store.h"
 #include "format/keys.h"
 #include "motiondb/database.h"
+#include "motiondb/maintenance.h"
 
 namespace motiondb {
 
@@ -24,25 +31,31 @@ class Verifier {
  public:
   Verifier(const store::Txn& txn, VerifyReport* report) : txn_(txn), report_(report) {}
 
-  Status Run() {
+  void Run() {
     store::Meta meta;
     Status s = store::LoadMeta(txn_, &meta);
     ++report_->records;
     if (!s.ok()) {
       Problem("meta: " + s.message());
-      return Status::OK();
+      meta.next_sequence_id = meta.next_skeleton_id = UINT64_MAX;  // check the rest against no counter
     }
-    MOTIONDB_RETURN_IF_ERROR(CheckSkeletons(meta));
-    MOTIONDB_RETURN_IF_ERROR(CheckSequences(meta));
-    MOTIONDB_RETURN_IF_ERROR(CheckRefs(Table::kNames, RecordType::kNameRef));
-    MOTIONDB_RETURN_IF_ERROR(CheckRefs(Table::kHashes, RecordType::kHashRef));
-    MOTIONDB_RETURN_IF_ERROR(CheckOrphanChunks());
-    return VerifyIndex(txn_, frames_, [this](std::string line) { Problem(std::move(line)); }, &report_->records);
+    Report(CheckSkeletons(meta));
+    Report(CheckSequences(meta));
+    Report(CheckRefs(Table::kNames, RecordType::kNameRef));
+    Report(CheckRefs(Table::kHashes, RecordType::kHashRef));
+    Report(CheckOrphanChunks());
+    Report(VerifyIndex(txn_, frames_, [this](std::string line) { Problem(std::move(line)); }, &report_->records));
+  }
+
+  void Problem(std::string line) {
+    if (report_->problems.size() < kMaxProblems) report_->problems.push_back(std::move(line));
   }
 
  private:
-  void Problem(std::string line) {
-    if (report_->problems.size() < kMaxProblems) report_->problems.push_back(std::move(line));
+  // A check that could not run to its end (LMDB failed under it) is one
+  // finding; the other checks still run.
+  void Report(const Status& s) {
+    if (!s.ok()) Problem(s.message());
   }
 
   Status CheckSkeletons(const store::Meta& meta) {
@@ -72,10 +85,11 @@ class Verifier {
 
   Status CheckSequences(const store::Meta& meta) {
     std::vector<std::pair<std::string, std::string>> records;
-    MOTIONDB_RETURN_IF_ERROR(txn_.Scan(Table::kSequences, "", [&](std::string_view k, std::string_view v) {
+    // The records read before a failed scan are still checked.
+    const Status scan = txn_.Scan(Table::kSequences, "", [&](std::string_view k, std::string_view v) {
       records.emplace_back(std::string(k), std::string(v));
       return true;
-    }));
+    });
     for (const auto& [k, v] : records) {
       ++report_->records;
       store::SequenceRow row;
@@ -98,9 +112,9 @@ class Verifier {
         continue;
       }
       if (sk->second != row.info.channel_count) Problem(what + " disagrees with its skeleton's channel count");
-      CheckFrames(row, what);
+      else CheckFrames(row, what);
     }
-    return Status::OK();
+    return scan;
   }
 
   void CheckFrames(const store::SequenceRow& row, const std::string& what) {
@@ -170,13 +184,104 @@ class Verifier {
   std::map<uint64_t, uint32_t> frames_;  // sequence id -> frame count
 };
 
+// The page walk of the snapshot `txn` reads (so no writer reuses its pages
+// while it is walked).
+void WalkPages(const Database::Impl& impl, const store::ReadTxn& txn, VerifyReport* report) {
+  store::PageWalkOptions options;
+  store::PageWalkReport walk;
+  bool found = false;
+  Status s = store::WalkSnapshot(impl.data_file, txn.id(), options, &walk, &found);
+  if (!s.ok()) return void(report->problems.push_back("pages: " + s.message()));
+  if (!found) return;  // overwritten by two commits since the snapshot: the records are still checked
+  report->pages = walk.pages_walked;
+  for (const std::string& p : walk.problems) report->problems.push_back("pages: " + p);
+  if (walk.problem_count > walk.problems.size())
+    report->problems.push_back("pages: " + std::to_string(walk.problem_count - walk.problems.size()) +
+                               " more problems");
+}
+
+// The record type every value of `table` must have (the meta table holds two).
+std::optional<RecordType> TableRecordType(std::string_view table, std::string_view key) {
+  static const std::pair<std::string_view, RecordType> kTypes[] = {
+      {"skeletons", RecordType::kSkeleton},   {"skeleton_hashes", RecordType::kSkeletonHashRef},
+      {"sequences", RecordType::kSequence},   {"names", RecordType::kNameRef},
+      {"hashes", RecordType::kHashRef},       {"frames", RecordType::kFrameChunk},
+      {"segments", RecordType::kSegments},    {"patterns", RecordType::kPattern},
+      {"pattern_lists", RecordType::kPatternList}, {"postings", RecordType::kPosting}};
+  if (table == "meta") return key == format::kIndexMetaKey ? RecordType::kIndexMeta : RecordType::kMeta;
+  for (const auto& [name, type] : kTypes)
+    if (name == table) return type;
+  return std::nullopt;
+}
+
+// Verify of a database LMDB cannot open: the page walk from each readable
+// meta page, and every record it reaches checked by its envelope (type,
+// version, checksum over the key).
+void VerifyUnopenable(const std::filesystem::path& path, const Status& why, VerifyReport* report) {
+  report->problems.push_back(why.message());
+  std::unique_ptr<store::DataFile> file;
+  if (Status s = store::DataFile::Open((path / "data.mdb").string(), &file); !s.ok())
+    return void(report->problems.push_back(s.message()));
+  // The snapshot LMDB would read: the newer readable meta page's.
+  const store::DataFile::Meta m0 = file->meta(0), m1 = file->meta(1);
+  const int newer = !m1.readable() || (m0.readable() && m0.page.txnid >= m1.page.txnid) ? 0 : 1;
+  for (int i : {newer}) {
+    const store::DataFile::Meta& m = i == 0 ? m0 : m1;
+    const std::string where = "pages (meta page " + std::to_string(i) + ", txn " + std::to_string(m.page.txnid) + "): ";
+    if (!m.readable()) {
+      report->problems.push_back("pages: neither meta page is readable: nothing more to check");
+      continue;
+    }
+    store::PageWalkOptions options;
+    uint64_t bad_records = 0;
+    std::string first_bad;
+    options.on_record = [&](std::string_view table, std::string_view k, std::string_view v) {
+      ++report->records;
+      std::string_view payload;
+      const auto type = TableRecordType(table, k);
+      Status st = type ? format::OpenRecord(*type, k, v, &payload)
+                       : Status::Corruption("a record of unknown table '" + std::string(table) + "'");
+      if (!st.ok() && bad_records++ == 0) first_bad = st.message();
+    };
+    store::PageWalkReport walk;
+    store::WalkPages(file->bytes(), m.page, options, &walk);
+    report->pages += walk.pages_walked;
+    for (const std::string& p : walk.problems) report->problems.push_back(where + p);
+    if (walk.problem_count > walk.problems.size())
+      report->problems.push_back(where + std::to_string(walk.problem_count - walk.problems.size()) + " more problems");
+    if (bad_records)
+      report->problems.push_back(where + std::to_string(bad_records) + " records fail their checksum (the first: " +
+                                 first_bad + ")");
+  }
+  report->problems.push_back("records were checked by their envelopes only (LMDB cannot open the file): "
+                             "`motiondb recover` copies the intact captures into a new database");
+}
+
 }  // namespace
 
+Status VerifyDatabase(const std::filesystem::path& path, VerifyReport* report) {
+  return ApiCallAt(path, [&] {
+    *report = VerifyReport();
+    std::unique_ptr<Database> db;
+    OpenOptions read_only;
+    read_only.read_only = true;
+    Status s = Database::Open(path, read_only, &db);
+    if (s.ok()) return db->Verify(report);
+    if (!s.IsCorruption()) return s;
+    VerifyUnopenable(path, s, report);
+    return Status::OK();
+  });
+}
+
 Status Database::Verify(VerifyReport* report) const {
-  *report = VerifyReport();
-  std::unique_ptr<store::ReadTxn> txn;
-  MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
-  return Verifier(*txn, report).Run();
+  return impl_->Call([&] {
+    *report = VerifyReport();
+    std::unique_ptr<store::ReadTxn> txn;
+    MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
+    WalkPages(*impl_, *txn, report);
+    Verifier(*txn, report).Run();
+    return Status::OK();
+  });
 }
 
 }  // namespace motiondb

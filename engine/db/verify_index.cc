@@ -31,7 +31,9 @@ Status VerifyIndex(const store::Txn& txn, const std::map<uint64_t, uint32_t>& se
     return Status::OK();
   }
   ++*records;
-  if (Status v = index::CheckFeaturesVersion(meta.params); !v.ok()) problem(v.message());
+  // An index of another version is one problem (rebuild it): its records are
+  // not checked by this motiondb's rules.
+  if (Status v = index::CheckIndexVersion(meta.params); !v.ok()) return problem(v.message()), Status::OK();
   for (int n = 0; n < kNodeCount; ++n) {
     pattern::PatternLibrary lib(1);
     Status ls = index::LoadLibrary(txn, static_cast<Node>(n), meta, &lib);
@@ -85,15 +87,12 @@ Status VerifyIndex(const store::Txn& txn, const std::map<uint64_t, uint32_t>& se
   }));
   if (lists != indexed.size() * kNodeCount)
     problem(std::to_string(lists) + " pattern lists for " + std::to_string(indexed.size()) + " indexed sequences");
-  bool old_layout = false;
   std::string previous_pattern;
   uint64_t previous_last = 0;
   MOTIONDB_RETURN_IF_ERROR(txn.Scan(Table::kPostings, "", [&](std::string_view k, std::string_view v) {
     ++*records;
     std::vector<index::PostingEntry> entries;
     Status st = index::DecodePosting(k, v, &entries);
-    // An index of an older layout is one problem (rebuild it), not one per record.
-    if (st.IsNotSupported()) return old_layout = true, problem(st.message()), false;
     if (!st.ok()) return problem(st.message()), true;
     auto parts = format::ParsePostingChunkKey(k);
     const std::string pattern_key(k.substr(0, 5));
@@ -103,7 +102,7 @@ Status VerifyIndex(const store::Txn& txn, const std::map<uint64_t, uint32_t>& se
     for (const auto& e : entries) from_postings.insert({parts->node, parts->pattern, e.sequence_id, e.position});
     return true;
   }));
-  if (!old_layout && from_lists != from_postings) {
+  if (from_lists != from_postings) {
     size_t missing = 0, extra = 0;
     for (const Symbol& x : from_lists) missing += !from_postings.count(x);
     for (const Symbol& x : from_postings) extra += !from_lists.count(x);

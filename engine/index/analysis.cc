@@ -1,7 +1,7 @@
 #include "engine/index/analysis.h"
 
-#include <thread>
 
+#include "engine/core/parallel.h"
 #include "engine/pattern/descriptor.h"
 #include "engine/segment/segment.h"
 
@@ -73,9 +73,7 @@ Status AnalyzeMotion(const Motion& motion, const body::BodyMap& map, const Index
       a.analysed[n] = status[n].ok();
     }
   };
-  std::thread helper(work, 1);
-  work(0);
-  helper.join();
+  RunOnThreads(2, work);
   for (const Status& s : status) MOTIONDB_RETURN_IF_ERROR(s);
   if (timings) *timings += spent[0], *timings += spent[1];
   *out = std::move(a);

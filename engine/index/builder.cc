@@ -4,9 +4,9 @@
 #include <atomic>
 #include <chrono>
 #include <map>
-#include <thread>
 
 #include "engine/body/body_map.h"
+#include "engine/core/parallel.h"
 #include "engine/index/analysis.h"
 #include "engine/index/index_records.h"
 #include "engine/index/index_store.h"
@@ -104,10 +104,7 @@ Status AnalyseBatch(const store::Txn& txn, const std::vector<store::SequenceRow>
       }
     }
   };
-  std::vector<std::thread> workers;
-  for (size_t t = 1; t < threads; ++t) workers.emplace_back(work, t);
-  if (threads > 0) work(0);
-  for (std::thread& w : workers) w.join();
+  if (threads > 0) RunOnThreads(threads, work);
   for (const AnalysisTimings& t : spent) *timings += t;
   for (size_t i = 0; i < count; ++i) {
     if (!loaded[i].status.ok()) {

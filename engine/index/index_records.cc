@@ -282,10 +282,6 @@ Status DecodePosting(std::string_view key, std::string_view value, std::vector<P
   const fb::PostingRecord* r = nullptr;
   MOTIONDB_RETURN_IF_ERROR(store::OpenTable(RecordType::kPosting, key, value, &scratch, &r));
   auto parts = format::ParsePostingChunkKey(key);
-  if (!parts && format::ParsePatternKey(key))
-    return Status::NotSupported("posting record " + format::HexBytes(key) +
-                                ": a whole posting of the layout before chunked postings; " +
-                                std::string(kRebuildIndex));
   if (!parts || parts->node != r->node() || parts->pattern != r->pattern())
     return store::BadRecord(RecordType::kPosting, "stored under another key");
   if (r->entries() == 0) return store::BadRecord(RecordType::kPosting, "empty chunk");

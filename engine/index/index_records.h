@@ -60,8 +60,8 @@ struct PostingEntry {
   auto operator<=>(const PostingEntry&) const = default;
 };
 
-// The end of the message of every reader that refuses an index written in a
-// layout this motiondb no longer reads (NotSupported; verify reports it once).
+// The end of the message that refuses an index of another version
+// (params.h: CheckIndexLayout, CheckIndexVersion; verify reports it once).
 inline constexpr std::string_view kRebuildIndex = "rebuild the index (motiondb index build)";
 
 std::string EncodeIndexMeta(const IndexMeta& meta);

@@ -25,6 +25,7 @@ IndexParams DefaultIndexParams() {
   p.segment.fps = features::kAnalysisFps;
   p.qt_exact_limit = kDefaultQtExactLimit;
   p.features_version = features::kFeaturesVersion;
+  p.layout_version = kIndexLayoutVersion;
   // Every node's per-frame feature has unit scale: each leaf's terms are unit
   // vectors weighted 1/sqrt(terms) and an inner node divides its leaves by
   // sqrt(leaves) (features.h). So one chord serves all nodes: the threshold of
@@ -66,7 +67,8 @@ Tags ParamsToTags(const IndexParams& p) {
             {"segment.landmark_threshold", Num(p.segment.landmark_threshold)},
             {"segment.landmarks", Num(p.segment.landmarks)},
             {"qt.exact_limit", Num(p.qt_exact_limit)},
-            {"features.version", Num(p.features_version)}};
+            {"features.version", Num(p.features_version)},
+            {"layout.version", Num(p.layout_version)}};
   for (int n = 0; n < kNodeCount; ++n) {
     const std::string node(NodeName(static_cast<Node>(n)));
     t.emplace_back("qt.max_diameter." + node, Num(p.max_diameter[n]));
@@ -80,6 +82,7 @@ Status ParamsFromTags(const Tags& tags, IndexParams* out) {
   IndexParams p = DefaultIndexParams();
   p.qt_exact_limit = kUnrecordedQtExactLimit;  // unless the tags say otherwise
   p.features_version = kUnrecordedFeaturesVersion;
+  p.layout_version = 0;  // unrecorded, decided below
   for (const auto& [key, text] : tags) {
     double v = 0;
     if (!ParseNum(text, &v)) return Status::Corruption("index parameter " + key + " = '" + text + "'");
@@ -92,6 +95,7 @@ Status ParamsFromTags(const Tags& tags, IndexParams* out) {
     else if (key == "segment.landmarks") p.segment.landmarks = static_cast<uint32_t>(v);
     else if (key == "qt.exact_limit") MOTIONDB_RETURN_IF_ERROR(PositiveCount(key, text, v, &p.qt_exact_limit));
     else if (key == "features.version") MOTIONDB_RETURN_IF_ERROR(PositiveCount(key, text, v, &p.features_version));
+    else if (key == "layout.version") MOTIONDB_RETURN_IF_ERROR(PositiveCount(key, text, v, &p.layout_version));
     else {
       bool known = false;
       for (int n = 0; n < kNodeCount && !known; ++n) {
@@ -103,12 +107,24 @@ Status ParamsFromTags(const Tags& tags, IndexParams* out) {
       if (!known) return Status::NotSupported("unknown index parameter " + key);
     }
   }
+  // Before the key existed: every index with features version 2 was written
+  // in layout 2 (both predate it); one without could be of either, so it is
+  // taken for the oldest and rebuilt.
+  if (p.layout_version == 0) p.layout_version = p.features_version >= 2 ? 2 : 1;
   MOTIONDB_RETURN_IF_ERROR(segment::ValidateOptions(p.segment));
   *out = p;
   return Status::OK();
 }
 
-Status CheckFeaturesVersion(const IndexParams& params) {
+Status CheckIndexLayout(const IndexParams& params) {
+  if (params.layout_version == kIndexLayoutVersion) return Status::OK();
+  return Status::NotSupported("the index was written in layout " + std::to_string(params.layout_version) +
+                              ", this motiondb reads layout " + std::to_string(kIndexLayoutVersion) + "; " +
+                              std::string(kRebuildIndex));
+}
+
+Status CheckIndexVersion(const IndexParams& params) {
+  MOTIONDB_RETURN_IF_ERROR(CheckIndexLayout(params));
   if (params.features_version == features::kFeaturesVersion) return Status::OK();
   return Status::NotSupported("the index was computed from features of version " +
                               std::to_string(params.features_version) + ", this motiondb computes version " +

@@ -25,7 +25,18 @@ struct IndexParams {
   // The feature definition the index was computed from (features.h's
   // kFeaturesVersion when built by this motiondb).
   uint32_t features_version = 0;
+  // The layout of the index's records (kIndexLayoutVersion when written by
+  // this motiondb).
+  uint32_t layout_version = 0;
 };
+
+// The layout of the index's records, the one version number of it
+// (FORMAT.md, "Index"): 1, a pattern's posting whole under its pattern key
+// and no re-ranking features in the sequence records; 2 (since the key
+// "layout.version" was recorded), chunked postings and every sequence record
+// holding its coarse features. Bump it with any change to how an index record
+// is laid out or what it must hold; CheckIndexLayout is where it is checked.
+inline constexpr uint32_t kIndexLayoutVersion = 2;
 
 // How kDefaultQtExactLimit (motiondb/options.h) was chosen. Exact QT's
 // threshold graph holds every pair of a node's segments within one
@@ -57,10 +68,15 @@ inline constexpr uint32_t kUnrecordedQtExactLimit = 8192;
 // key existed).
 inline constexpr uint32_t kUnrecordedFeaturesVersion = 1;
 
-// NotSupported, asking for a rebuild, unless the index was computed from this
-// motiondb's features: comparing stored patterns and features with features of
-// another definition would rank by the difference between the definitions.
-Status CheckFeaturesVersion(const IndexParams& params);
+// NotSupported, asking for a rebuild, unless the index's records are of this
+// motiondb's layout: the check every reader of index records makes first
+// (verify, dump, remove), instead of guessing a layout from a record.
+Status CheckIndexLayout(const IndexParams& params);
+// CheckIndexLayout, and NotSupported, asking for a rebuild, unless the index
+// was computed from this motiondb's features too: comparing stored patterns
+// and features with features of another definition would rank by the
+// difference between the definitions. Queries and indexing ingests check it.
+Status CheckIndexVersion(const IndexParams& params);
 
 // The defaults (see params.cc for how each was chosen).
 IndexParams DefaultIndexParams();

@@ -61,6 +61,9 @@ void IngestImported(Database& db, const Motion& motion, const BulkOptions& optio
   outcome->frames = motion.frame_count;
   // Database::Ingest names the sequence in its errors; name the file too.
   outcome->status = db.Ingest(motion, ingest, &outcome->result);
+  // The database itself failed (a full disk, an I/O error, damage): every
+  // later capture would fail the same way, so the ingest stops here.
+  outcome->stops = outcome->status.IsIOError() || outcome->status.IsCorruption();
   if (!outcome->status.ok()) outcome->status = outcome->status.WithContext(file.path.string());
 }
 
@@ -112,6 +115,11 @@ Status IngestFiles(Database& db, const std::vector<PlannedFile>& files, const Bu
       if (imported.ok()) IngestImported(db, captures[c].motion, options, &outcome);
       Count(outcome, summary, &first_failure);
       if (progress) progress(outcome, i + 1, files.size());
+      if (outcome.stops) {
+        summary->not_attempted = files.size() - i - 1;
+        summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return first_failure;
+      }
     }
   }
   summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

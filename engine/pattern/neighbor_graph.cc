@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
-#include <thread>
 
+#include "engine/core/parallel.h"
 #include "engine/pattern/ball_tree.h"
 
 namespace motiondb::pattern {
@@ -45,10 +45,7 @@ NeighborGraph::NeighborGraph(const PointSet& points, float radius2, int threads)
     }
     edges += mine;
   };
-  std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) workers.emplace_back(work);
-  work();
-  for (std::thread& w : workers) w.join();
+  RunOnThreads(static_cast<size_t>(std::max(threads, 1)), [&](size_t) { work(); });
   edges_ = edges;
   locality_order_ = tree.order();
 }

@@ -43,8 +43,8 @@
 #include <cstdint>
 #include <limits>
 #include <queue>
-#include <thread>
 
+#include "engine/core/parallel.h"
 #include "engine/pattern/neighbor_graph.h"
 #include "engine/pattern/qt_internal.h"
 
@@ -254,10 +254,7 @@ class FastQt {
         scan_[s] = builders_[first].Build(s, cap, &members_[first], &checks[first]);
       }
     };
-    std::vector<std::thread> threads;
-    for (size_t t = 1; t < workers; ++t) threads.emplace_back(work, t);
-    work(0);
-    for (std::thread& th : threads) th.join();
+    RunOnThreads(workers, work);
     for (uint32_t s : batch) {
       ++(known_[s] == Known::kBounds ? stats_->probes : stats_->evaluations);
       known_[s] = scan_[s].exact ? Known::kExact : Known::kProbed;

@@ -339,7 +339,7 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
   bool exists = false;
   MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(txn, &meta, &exists));
   if (!exists) return Status::NotFound("the database has no index (run `motiondb index build`)");
-  MOTIONDB_RETURN_IF_ERROR(index::CheckFeaturesVersion(meta.params));
+  MOTIONDB_RETURN_IF_ERROR(index::CheckIndexVersion(meta.params));
   const Node node = options.node;
   const int qn = static_cast<int>(node);
   const index::NodeMask mask = NeededNodes(node);

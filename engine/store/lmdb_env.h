@@ -9,6 +9,25 @@
 // more than once and only the last run commits. A map enlarged by another
 // process shows up as MDB_MAP_RESIZED and is adopted the same way.
 //
+// Damage (data_file.h, lmdb_guard.h): Open checks data.mdb before LMDB maps
+// it (meta pages, file size, table directory), and a writable Open walks every
+// page of the snapshot once, so no write starts on a damaged file. Every LMDB
+// call that reads pages is guarded, and every key and value LMDB hands back
+// is checked to lie inside the file. Damage met at any time — an LMDB
+// assertion or fault, MDB_CORRUPTED, MDB_PAGE_NOTFOUND, a value past the end
+// of the file — is a Corruption status "database damaged: <file>: ..." and
+// marks the Env damaged: from then on it refuses every write.
+//
+// Readers: stale reader slots (a process that died holding a read
+// transaction pins the pages it saw, and the file grows) are cleared at Open
+// and before every write transaction (mdb_reader_check).
+//
+// Read-only use: a read-only Open of a database whose lock file this user
+// cannot write (or create) opens without it (MDB_NOLOCK): LMDB then records no
+// reader, so a writer in another process may reuse pages this one is reading.
+// The checksum of every record catches what such a reader would see torn;
+// the caveat is in the README.
+//
 // Thread safety: an Env may be shared by threads. A ReadTxn belongs to one
 // thread at a time (MDB_NOTLS lets it move between threads); many may be open at
 // once. Writes are serialized by LMDB across threads and processes.
@@ -17,6 +36,7 @@
 #include <lmdb.h>
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -24,6 +44,7 @@
 #include <shared_mutex>
 #include <string>
 #include <string_view>
+#include <mutex>
 
 #include "motiondb/status.h"
 
@@ -46,9 +67,6 @@ enum class Table : int {
 inline constexpr int kTableCount = 11;
 std::string_view TableName(Table t);
 
-// Converts an LMDB return code into a Status ("<what>: <mdb_strerror>").
-Status LmdbStatus(int rc, std::string_view what);
-
 class Env;
 
 // Operations common to read and write transactions.
@@ -68,12 +86,24 @@ class Txn {
                std::string_view* value) const;
   // Records and bytes of a table (mdb_stat).
   Status TableStat(Table t, MDB_stat* out) const;
+  // The id of the snapshot this transaction reads (mdb_txn_id).
+  uint64_t id() const;
   MDB_txn* raw() const { return txn_; }
 
  protected:
-  Txn(Env* env, MDB_txn* txn) : env_(env), txn_(txn) {}
+  Txn(Env* env, MDB_txn* txn);
+  // Runs an LMDB call under the guard (lmdb_guard.h) and turns a failure into
+  // a Status naming `what`; an earlier failure of this transaction is
+  // reported instead of the MDB_BAD_TXN that LMDB gives every later call.
+  template <typename Call>
+  Status Run(std::string_view what, Call&& call) const;
+  // Corruption when a view LMDB returned reaches past the end of the file.
+  Status CheckInFile(Table t, const MDB_val& key, const MDB_val& value) const;
+
   Env* env_;
   MDB_txn* txn_;
+  const char* file_end_;  // the map address past the snapshot's last page
+  mutable Status first_error_;
 };
 
 class ReadTxn : public Txn {
@@ -84,8 +114,7 @@ class ReadTxn : public Txn {
 
  private:
   friend class Env;
-  ReadTxn(Env* env, MDB_txn* txn, std::shared_lock<std::shared_timed_mutex> lock)
-      : Txn(env, txn), lock_(std::move(lock)) {}
+  ReadTxn(Env* env, MDB_txn* txn, std::shared_lock<std::shared_timed_mutex> lock);
   std::shared_lock<std::shared_timed_mutex> lock_;
 };
 
@@ -101,7 +130,7 @@ class WriteTxn : public Txn {
 
  private:
   friend class Env;
-  WriteTxn(Env* env, MDB_txn* txn) : Txn(env, txn) {}
+  WriteTxn(Env* env, MDB_txn* txn);
   bool map_full_ = false;  // a Put failed for lack of map space
 };
 
@@ -111,9 +140,17 @@ struct EnvOptions {
   uint64_t initial_map_bytes = uint64_t{1} << 30;  // grows by doubling when full
 };
 
+// Converts an LMDB or errno return code of environment `path` into a Status:
+// a full disk (ENOSPC, or EIO — LMDB's code for a short write — while the
+// filesystem is all but full) is "no space left on device (DB <path>)",
+// ENOMEM is ResourceLimit, MDB_CORRUPTED and MDB_PAGE_NOTFOUND are damage.
+Status LmdbError(int rc, const std::string& path, std::string_view what);
+
 class Env {
  public:
-  // Opens the environment in directory `path`.
+  // Opens the environment in directory `path`, after the checks of
+  // data_file.h (and, unless read-only, the walk of every page): a damaged
+  // file is Corruption "database damaged: <path>/data.mdb: ...".
   static Status Open(const std::string& path, const EnvOptions& options, std::unique_ptr<Env>* out);
   ~Env();
   Env(const Env&) = delete;
@@ -123,25 +160,59 @@ class Env {
   Status BeginRead(std::unique_ptr<ReadTxn>* out);
 
   // Runs `fn` in a write transaction and commits it if fn returns OK; otherwise
-  // aborts and returns fn's status. See the file comment on retries.
+  // aborts and returns fn's status. See the file comment on retries. Refused
+  // (Corruption) once the environment is marked damaged.
   Status Write(const std::function<Status(WriteTxn&)>& fn);
+
+  // Writes a compacted copy of the database into directory `dir` (which must
+  // exist and hold no data.mdb) from one read snapshot (mdb_env_copy2 with
+  // MDB_CP_COMPACT), while writers go on. The caller checks the source first
+  // (LMDB's copy walks every page and is not guarded).
+  Status CopyCompacted(const std::string& dir);
+
+  // Clears reader slots left by processes that died (mdb_reader_check);
+  // *cleared (may be null) gets their number.
+  Status ClearStaleReaders(int* cleared = nullptr);
+
+  // Damage met by this environment (see the file comment), or OK.
+  Status damage() const;
+  bool damaged() const { return damaged_.load(std::memory_order_acquire); }
+  // Marks the environment damaged (the first finding is kept) and returns it.
+  Status NoteDamage(const Status& s);
+  // Converts a failed LMDB code of a call on this environment (see LmdbError;
+  // kTripped and damage codes mark it damaged).
+  Status Failure(int rc, std::string_view what, const std::string& trip = {});
 
   MDB_dbi dbi(Table t) const { return dbis_[static_cast<int>(t)]; }
   const std::string& path() const { return path_; }
+  const std::string& data_path() const { return data_path_; }
   uint64_t map_bytes() const { return map_bytes_; }
+  bool lockless() const { return lockless_; }
   MDB_env* raw() const { return env_; }
+  // The map (for the guard) and where the file's pages end in it.
+  uintptr_t map_begin() const { return map_begin_.load(std::memory_order_acquire); }
+  uintptr_t map_end() const { return map_end_.load(std::memory_order_acquire); }
+  const char* file_end() const;
 
  private:
   Env() = default;
   Status Grow(uint64_t new_size);  // new_size 0: adopt another process's size
   Status OpenTables(bool create);
+  Status CheckAllPages();
+  void UpdateMapRange();
 
   MDB_env* env_ = nullptr;
   std::array<MDB_dbi, kTableCount> dbis_{};
-  std::string path_;
+  std::string path_, data_path_;
   bool read_only_ = false;
+  bool lockless_ = false;
   uint64_t map_bytes_ = 0;
+  uint32_t page_size_ = 4096;
+  std::atomic<uintptr_t> map_begin_{0}, map_end_{0};
   std::shared_timed_mutex resize_mutex_;  // shared: any open txn; exclusive: resizing
+  std::atomic<bool> damaged_{false};
+  mutable std::mutex damage_mutex_;
+  Status damage_;
 };
 
 }  // namespace motiondb::store

@@ -210,8 +210,10 @@ TEST(Index, VerifyCatchesOverlappingPostingChunks) {
   EXPECT_NE(problems[0].find("overlaps the chunk before"), std::string::npos) << problems[0];
 }
 
-TEST(Index, VerifyReportsAnOldPostingLayoutOnce) {
-  // Two whole postings under the 5-byte pattern keys of the layout before chunks.
+TEST(Index, AWholePostingInAnIndexOfChunkedPostingsIsDamage) {
+  // Two whole postings under the 5-byte pattern keys of layout 1: an index of
+  // layout 2 cannot hold one (its layout version says what its records are;
+  // Index.AnIndexOfAnOlderLayoutAsksForARebuild), so each is a damaged record.
   const std::vector<std::string> problems = ProblemsAfter([](store::WriteTxn& txn) {
     for (uint32_t pattern : {0u, 1u}) {
       const std::string key = format::PatternKey(0, pattern);
@@ -219,8 +221,8 @@ TEST(Index, VerifyReportsAnOldPostingLayoutOnce) {
     }
     return Status::OK();
   });
-  ASSERT_EQ(problems.size(), 1u);
-  EXPECT_NE(problems[0].find("rebuild the index"), std::string::npos) << problems[0];
+  ASSERT_EQ(problems.size(), 2u);
+  for (const auto& p : problems) EXPECT_NE(p.find("stored under another key"), std::string::npos) << p;
 }
 
 TEST(Index, RemovingASequenceWithACorruptPatternListChangesNothing) {
@@ -318,6 +320,40 @@ TEST(Index, AnIndexWithoutSignaturesAsksForARebuild) {
   const Status s = db->QueryStored(1, 0, UINT32_MAX, q, &hits);
   EXPECT_TRUE(s.IsNotSupported()) << s.ToString();
   EXPECT_NE(s.message().find("motiondb index build"), std::string::npos) << s.message();
+  IndexBuildReport report;
+  ASSERT_TRUE(db->BuildIndex({}, &report).ok());
+  ExpectVerifies(*db);
+  ASSERT_TRUE(db->QueryStored(1, 0, UINT32_MAX, q, &hits).ok());
+  ASSERT_FALSE(hits.empty());
+  EXPECT_EQ(hits[0].id, 1u);
+}
+
+// An index of an older layout (one version number, params.h's
+// kIndexLayoutVersion): verify says so once, queries refuse, rm still
+// removes the capture, and a rebuild mends it.
+TEST(Index, AnIndexOfAnOlderLayoutAsksForARebuild) {
+  TempDir dir;
+  const auto path = dir.path() / "db";
+  MakeIndexedDatabase(path, 4);
+  Tamper(path, [](store::WriteTxn& txn) {
+    index::IndexMeta meta;
+    bool exists = false;
+    MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(txn, &meta, &exists));
+    meta.params.layout_version = 1;
+    return txn.Put(store::Table::kMeta, format::kIndexMetaKey, index::EncodeIndexMeta(meta));
+  });
+  const std::vector<std::string> problems = VerifyProblems(path);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("written in layout 1"), std::string::npos) << problems[0];
+  EXPECT_NE(problems[0].find("rebuild the index"), std::string::npos) << problems[0];
+
+  auto db = Open(path);
+  QueryOptions q;
+  std::vector<QueryHit> hits;
+  const Status s = db->QueryStored(1, 0, UINT32_MAX, q, &hits);
+  EXPECT_TRUE(s.IsNotSupported()) << s.ToString();
+  EXPECT_NE(s.message().find("motiondb index build"), std::string::npos) << s.message();
+  EXPECT_TRUE(db->Remove("4").ok());
   IndexBuildReport report;
   ASSERT_TRUE(db->BuildIndex({}, &report).ok());
   ExpectVerifies(*db);

@@ -42,11 +42,30 @@ TEST(IndexParams, AnIndexWithoutAFeaturesVersionIsOfTheFirstAndAsksForARebuild) 
   IndexParams back;
   ASSERT_TRUE(ParamsFromTags(Without(ParamsToTags(DefaultIndexParams()), "features.version"), &back).ok());
   EXPECT_EQ(back.features_version, 1u);
-  const Status s = CheckFeaturesVersion(back);
+  const Status s = CheckIndexVersion(back);
   EXPECT_TRUE(s.IsNotSupported()) << s.ToString();
   EXPECT_NE(s.message().find("version 1, this motiondb computes version"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("motiondb index build"), std::string::npos) << s.message();
-  EXPECT_TRUE(CheckFeaturesVersion(DefaultIndexParams()).ok());
+  EXPECT_TRUE(CheckIndexVersion(DefaultIndexParams()).ok());
+}
+
+TEST(IndexParams, OneLayoutVersionIsRecordedAndCheckedInOnePlace) {
+  IndexParams back;
+  ASSERT_TRUE(ParamsFromTags(ParamsToTags(DefaultIndexParams()), &back).ok());
+  EXPECT_EQ(back.layout_version, kIndexLayoutVersion);
+  EXPECT_TRUE(CheckIndexLayout(back).ok());
+  // Written before the key: layout 2 when the features are of version 2 (both predate the key), else the oldest.
+  ASSERT_TRUE(ParamsFromTags(Without(ParamsToTags(DefaultIndexParams()), "layout.version"), &back).ok());
+  EXPECT_EQ(back.layout_version, 2u);
+  ASSERT_TRUE(ParamsFromTags(Without(Without(ParamsToTags(DefaultIndexParams()), "layout.version"), "features.version"),
+                             &back)
+                  .ok());
+  EXPECT_EQ(back.layout_version, 1u);
+  const Status s = CheckIndexLayout(back);
+  EXPECT_TRUE(s.IsNotSupported()) << s.ToString();
+  EXPECT_NE(s.message().find("written in layout 1, this motiondb reads layout"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("motiondb index build"), std::string::npos) << s.message();
+  EXPECT_EQ(CheckIndexVersion(back).message(), s.message()) << "the layout is checked first";
 }
 
 TEST(IndexParams, NewBuildsRecordTheDefaultLimit) {

@@ -139,11 +139,12 @@ TEST(Posting, BrokenChunkLayoutsAreRefused) {
   EXPECT_TRUE(DecodePosting(key, EncodePosting(n, kPattern, {}, key), &out).IsCorruption());
   EXPECT_TRUE(DecodePosting(key, EncodePosting(n, kPattern, entries, key), &out).ok());
   EXPECT_EQ(out, entries);
-  // The whole-posting layout of earlier indexes: a clear request to rebuild.
+  // A whole posting under its pattern key (layout 1): damage in an index of
+  // this layout (the layout version refuses a layout-1 index before any
+  // posting is read: params.h, CheckIndexLayout).
   key = format::PatternKey(n, kPattern);
   Status s = DecodePosting(key, EncodePosting(n, kPattern, entries, key), &out);
-  EXPECT_TRUE(s.IsNotSupported()) << s.ToString();
-  EXPECT_NE(s.message().find("index build"), std::string::npos) << s.message();
+  EXPECT_TRUE(s.IsCorruption()) << s.ToString();
 
   // Two chunks whose ranges overlap.
   TempDir dir;

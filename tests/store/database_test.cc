@@ -187,7 +187,7 @@ TEST(Database, DumpWritesOneJsonObjectPerRecord) {
   ASSERT_TRUE(db->Dump([&](const std::string& l) { lines.push_back(l); }).ok());
   // header, meta, skeleton, skeleton hash, sequence, name, hash, one chunk
   ASSERT_EQ(lines.size(), 8u);
-  EXPECT_NE(lines[0].find("\"motiondb_dump\":1"), std::string::npos);
+  EXPECT_NE(lines[0].find("\"motiondb_dump\":2"), std::string::npos);
   EXPECT_NE(lines.back().find("\"table\":\"frames\""), std::string::npos);
 }
 

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <system_error>
 
 namespace motiondb::testing {
@@ -48,9 +50,14 @@ std::vector<fs::path> FilesUnder(const fs::path& dir, const std::vector<std::str
   return out;
 }
 
-TempDir::TempDir() {
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TempDir::TempDir(const fs::path& parent) {
   static std::atomic<int> counter{0};
-  fs::path base = fs::temp_directory_path();
+  fs::path base = parent.empty() ? fs::temp_directory_path() : parent;
   path_ = base / ("motiondb-test-" + std::to_string(::getpid()) + "-" +
                   std::to_string(counter.fetch_add(1)));
   fs::remove_all(path_);
@@ -60,6 +67,11 @@ TempDir::TempDir() {
 TempDir::~TempDir() {
   std::error_code ec;
   fs::remove_all(path_, ec);
+}
+
+fs::path MemoryTempParent() {
+  std::error_code ec;
+  return fs::is_directory("/dev/shm", ec) && access("/dev/shm", W_OK) == 0 ? fs::path("/dev/shm") : fs::path();
 }
 
 }  // namespace motiondb::testing

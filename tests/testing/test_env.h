@@ -19,10 +19,13 @@ bool InCi();
 // Every file under `dir` (recursively) whose extension is one of `exts`, sorted.
 std::vector<std::filesystem::path> FilesUnder(const std::filesystem::path& dir,
                                               const std::vector<std::string>& exts);
-// A fresh, empty temporary directory, removed when the object dies.
+// The whole contents of file `path` (empty when it cannot be read).
+std::string ReadFile(const std::filesystem::path& path);
+// A fresh, empty temporary directory (under `parent`, default the system's
+// temporary folder), removed when the object dies.
 class TempDir {
  public:
-  TempDir();
+  explicit TempDir(const std::filesystem::path& parent = {});
   ~TempDir();
   TempDir(const TempDir&) = delete;
   TempDir& operator=(const TempDir&) = delete;
@@ -31,6 +34,10 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// A folder in memory (/dev/shm) for tests that write many small databases,
+// whose fsyncs would otherwise dominate their time; empty when there is none.
+std::filesystem::path MemoryTempParent();
 
 }  // namespace motiondb::testing
 

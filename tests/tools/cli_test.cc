@@ -137,7 +137,7 @@ TEST_F(CliTest, ShowStatVerifyDumpRemove) {
   EXPECT_EQ(verify.exit_code, 0) << verify.err;
   auto dump = RunMotiondb({"dump", db_});
   ASSERT_EQ(dump.exit_code, 0);
-  EXPECT_EQ(dump.out.rfind("{\"format_version\":1,\"motiondb_dump\":1}", 0), 0u) << dump.out.substr(0, 80);
+  EXPECT_EQ(dump.out.rfind("{\"format_version\":1,\"motiondb_dump\":2}", 0), 0u) << dump.out.substr(0, 80);
   EXPECT_EQ(RunMotiondb({"rm", db_, "1"}).exit_code, 0);
   EXPECT_EQ(RunMotiondb({"rm", db_, "1"}).exit_code, 1);
   EXPECT_EQ(RunMotiondb({"verify", db_}).exit_code, 0);

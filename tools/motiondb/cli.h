@@ -72,6 +72,9 @@ void AddQuery(CLI::App& app, Outcome& out);
 void AddEval(CLI::App& app, Outcome& out);
 void AddRender(CLI::App& app, Outcome& out);
 void AddServe(CLI::App& app, Outcome& out);
+void AddBackup(CLI::App& app, Outcome& out);
+void AddRecover(CLI::App& app, Outcome& out);
+void AddLoad(CLI::App& app, Outcome& out);
 
 // Reads a whole (small) file, such as a mapping file; IOError naming it.
 Status ReadTextFile(const std::string& path, std::string* out);

@@ -3,6 +3,7 @@
 #include <iomanip>
 #include <iostream>
 
+#include "motiondb/maintenance.h"
 #include "tools/motiondb/cli.h"
 
 namespace motiondb::cli {
@@ -75,14 +76,12 @@ void AddVerify(CLI::App& app, Outcome& out) {
   auto db_path = std::make_shared<std::string>();
   cmd->add_option("DB", *db_path, "Database directory")->required();
   cmd->callback([&out, db_path] {
-    std::unique_ptr<Database> db;
     VerifyReport report;
-    Status s = OpenDatabase(*db_path, true, &db);
-    if (s.ok()) s = db->Verify(&report);
+    Status s = VerifyDatabase(*db_path, &report);  // also when the database is too damaged to open
     if (!s.ok()) return void(out.exit_code = Report("verify", s));
     for (const auto& p : report.problems) std::cerr << "motiondb verify: " << p << "\n";
-    std::cout << (report.ok() ? "ok" : "FAILED") << ": " << report.records << " records checked, "
-              << report.problems.size() << " problems\n";
+    std::cout << (report.ok() ? "ok" : "FAILED") << ": " << report.records << " records and " << report.pages
+              << " pages checked, " << report.problems.size() << " problems\n";
     out.exit_code = report.ok() ? kExitOk : kExitFailed;
   });
 }

@@ -86,7 +86,11 @@ int Run(const IngestArgs& args) {
   ProgressBar bar("ingest");
   ingest::BulkSummary summary;
   const ingest::ProgressFn report = [&](const ingest::FileOutcome& o, size_t done, size_t total) {
-    if (!o.status.ok()) {
+    if (!o.status.ok() && o.stops) {
+      bar.Finish();
+      std::cerr << "motiondb ingest: stopped: " << o.status.message() << " (" << total - done
+                << " files not ingested)\n";
+    } else if (!o.status.ok()) {
       bar.Finish();
       std::cerr << "motiondb ingest: skipped " << o.status.message() << "\n";
     } else if (args.verbose && !o.result.duplicate) {

@@ -29,6 +29,9 @@ int main(int argc, char** argv) {
   AddEval(app, outcome);
   AddRender(app, outcome);
   AddServe(app, outcome);
+  AddBackup(app, outcome);
+  AddRecover(app, outcome);
+  AddLoad(app, outcome);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -70,6 +70,7 @@ struct DatabaseStats {
 
 struct VerifyReport {
   uint64_t records = 0;
+  uint64_t pages = 0;                 // LMDB pages walked (branch, leaf, overflow)
   std::vector<std::string> problems;  // one line each; empty when clean
   bool ok() const { return problems.empty(); }
 };
@@ -163,8 +164,11 @@ class Database {
 
   // Counts and sizes of the whole database (`motiondb stat`).
   Status Stat(DatabaseStats* out) const;
-  // Checks every record: envelopes, checksums, schemas, references and counts
-  // (`motiondb verify`). Returns OK when it could run; findings are in *report.
+  // Checks every page of the LMDB file (headers, bounds, B-tree order, the
+  // free list) and every record: envelopes, checksums, schemas, references and
+  // counts (`motiondb verify`). Returns OK when it could run; findings are in
+  // *report, all of them, also after a check failed (VerifyDatabase, in
+  // maintenance.h, verifies a database too damaged to open).
   Status Verify(VerifyReport* report) const;
   // Calls `line` with every record as one JSON object per line (`motiondb dump`):
   // a header {"motiondb_dump": 1, "format_version"}, then the store's records
@@ -209,6 +213,12 @@ class Database {
   // runs past the sequence.
   Status QueryStored(uint64_t id, uint32_t begin, uint32_t end, const QueryOptions& options,
                      std::vector<QueryHit>* hits, QueryStats* stats = nullptr) const;
+
+  // Writes a consistent, compacted copy of the database into directory `to`
+  // (created; it must not hold a database) from one snapshot, while writers
+  // go on (`motiondb backup`). The pages are checked first: a damaged
+  // database is refused (Corruption) — `RecoverDatabase` salvages it.
+  Status Backup(const std::filesystem::path& to) const;
 
   // The directory the database was opened in.
   const std::filesystem::path& path() const;

@@ -83,10 +83,12 @@ struct FileOutcome {
   IngestResult result;
   uint32_t frames = 0;
   uint64_t bytes = 0;     // size of the file read
+  bool stops = false;     // the database failed (IOError, Corruption): no later file is tried
 };
 
 struct BulkSummary {
   size_t ingested = 0, duplicates = 0, failed = 0;
+  size_t not_attempted = 0;  // files left when the database failed (FileOutcome::stops)
   uint64_t frames = 0, bytes = 0;
   double seconds = 0;
 };
@@ -96,7 +98,9 @@ using ProgressFn = std::function<void(const FileOutcome& outcome, size_t done, s
 
 // Imports and ingests every file, in order. Returns OK when every file was
 // ingested or found already stored; otherwise the first failure (all outcomes
-// are reported through `progress`, which may be empty, either way).
+// are reported through `progress`, which may be empty, either way). A bad
+// file is skipped; a failure of the database itself (FileOutcome::stops)
+// ends the ingest.
 Status IngestFiles(Database& db, const std::vector<PlannedFile>& files, const BulkOptions& options,
                    const ProgressFn& progress, BulkSummary* summary);
 
