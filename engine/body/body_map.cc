@@ -9,6 +9,7 @@
 // shin and below is *_foot; between the chest and the head, and the head's
 // subtree, is head; everything else (root, pelvis, spine, chest) is torso.
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <unordered_map>
 
@@ -91,22 +92,30 @@ void SkipCoincident(const Rig& rig, LandmarkSet* lm) {
 }
 
 // The first body joint strictly between top and bottom that is at neither's
-// position, or -1.
-int FirstDistinctBetween(const Rig& rig, int top, int bottom) {
-  for (int j : rig.PathBetween(top, bottom))
-    if (rig.IsCandidate(j) && !rig.Coincident(j, top) && !rig.Coincident(j, bottom)) return j;
+// position, or -1. With `helpers`, a helper-named joint (pass-through) will do
+// when no other is there: Character Creator's only neck joints are
+// NeckTwist01/02, and the neck point is wherever the neck bends.
+int FirstDistinctBetween(const Rig& rig, int top, int bottom, bool helpers = false) {
+  const std::vector<int> path = rig.PathBetween(top, bottom);
+  for (bool any : {false, true}) {
+    if (any && !helpers) break;
+    for (int j : path)
+      if ((any ? !rig.excluded[static_cast<size_t>(j)] : rig.IsCandidate(j)) && !rig.Coincident(j, top) &&
+          !rig.Coincident(j, bottom))
+        return j;
+  }
   return -1;
 }
 
-// The spine joint nearest the middle of the pelvis-chest segment.
+// The spine joint nearest the middle of the pelvis-chest segment, measured
+// along the bones (so a rig's rest frames cannot move it).
 int MidSpine(const Rig& rig, int pelvis, int chest) {
   int lca = rig.Lca(pelvis, chest);
-  Eigen::Vector3d mid = 0.5 * (rig.rest[static_cast<size_t>(pelvis)] + rig.rest[static_cast<size_t>(chest)]);
   int best = -1;
   double best_d = 0;
   for (int j : rig.PathBetween(lca, chest)) {
     if (!rig.IsCandidate(j) || rig.Coincident(j, pelvis) || rig.Coincident(j, chest)) continue;
-    double d = (rig.rest[static_cast<size_t>(j)] - mid).norm();
+    double d = std::abs(rig.TreeDistance(pelvis, j) - rig.TreeDistance(j, chest));
     if (best < 0 || d < best_d) best = j, best_d = d;
   }
   return best;
@@ -118,7 +127,7 @@ void DeriveOptional(const Rig& rig, const Overlay& fixed, LandmarkSet* lm) {
   };
   int pelvis = At(*lm, L::kPelvis), chest = At(*lm, L::kChest);
   derive(L::kSpine, MidSpine(rig, pelvis, chest));
-  derive(L::kNeck, FirstDistinctBetween(rig, chest, At(*lm, L::kHead)));
+  derive(L::kNeck, FirstDistinctBetween(rig, chest, At(*lm, L::kHead), /*helpers=*/true));
   derive(L::kLeftClavicle, FirstDistinctBetween(rig, chest, At(*lm, L::kLeftUpperArm)));
   derive(L::kRightClavicle, FirstDistinctBetween(rig, chest, At(*lm, L::kRightUpperArm)));
   for (auto [toe, foot] : {std::pair{L::kLeftToe, L::kLeftFoot}, std::pair{L::kRightToe, L::kRightFoot}})
@@ -205,11 +214,9 @@ void AssignLeaves(const Rig& rig, const LandmarkSet& lm, const Overlay& overlay,
   }
 }
 
-}  // namespace
-
-Status MapSkeleton(const Skeleton& skeleton, const MappingOverride* override, BodyMap* out) {
+Status MapRig(const Skeleton& skeleton, const Motion* motion, const MappingOverride* override, BodyMap* out) {
   Rig rig;
-  MOTIONDB_RETURN_IF_ERROR(BuildRig(skeleton, &rig));
+  MOTIONDB_RETURN_IF_ERROR(BuildRig(skeleton, motion, &rig));
   const Overlay overlay = Resolve(rig, override);
 
   LandmarkSet lm = EmptyLandmarks();
@@ -217,7 +224,7 @@ Status MapSkeleton(const Skeleton& skeleton, const MappingOverride* override, Bo
   Status automatic;
   if (!MatchNameTables(rig, &lm, &method)) {
     method = "topology";
-    automatic = MapByTopology(rig, &lm);
+    automatic = MapByTopology(rig, &lm, &method);
     if (!automatic.ok()) lm = EmptyLandmarks();
   }
   for (int i = 0; i < kLandmarkCount; ++i)
@@ -239,6 +246,16 @@ Status MapSkeleton(const Skeleton& skeleton, const MappingOverride* override, Bo
   out->method = method;
   AssignLeaves(rig, lm, overlay, out);
   return Status::OK();
+}
+
+}  // namespace
+
+Status MapSkeleton(const Skeleton& skeleton, const MappingOverride* override, BodyMap* out) {
+  return MapRig(skeleton, nullptr, override, out);
+}
+
+Status MapMotion(const Motion& motion, const MappingOverride* override, BodyMap* out) {
+  return MapRig(motion.skeleton, &motion, override, out);
 }
 
 }  // namespace motiondb::body

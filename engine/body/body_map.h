@@ -6,7 +6,12 @@
 // of known conventions (CMU BVH and ASF, DAZ, Bandai Namco, Mixamo with any
 // "mixamorig*:" prefix, LaFAN), and finally topology plus name cues (side markers,
 // the chains that leave the hips and the chest), so unknown conventions map too.
-// A rig that is not a human body is refused with the list of unmapped leaves.
+// Names and bone lengths decide wherever they can; what they leave open (which
+// chest branch is the neck, which limb is the left one) is read from a
+// standing pose: the rest pose when it is one, else the capture's own frames
+// (MapMotion), so rigs whose joint frames are rotated in the rest pose map too
+// (engine/body/README.md). A rig that is not a human body is refused with the
+// list of unmapped leaves.
 #pragma once
 
 #include <array>
@@ -88,8 +93,17 @@ Status ReadMappingFile(std::string_view text, std::string_view source, MappingOv
 // returns InvalidArgument naming the unmapped leaves/landmarks, and *out is
 // unspecified. Every required landmark of a successful map is set, and a
 // present landmark never sits at its predecessor's rest position (zero-length
-// helpers are skipped). O(joints) time.
+// helpers are skipped). O(joints) time. Reads geometry from the rest pose
+// only: a rig whose rest pose does not stand maps only if its names make the
+// body clear.
 Status MapSkeleton(const Skeleton& skeleton, const MappingOverride* override, BodyMap* out);
+
+// As MapSkeleton for motion.skeleton, reading geometry from up to
+// kPoseSamples (rig.h) evenly spaced frames of the capture when the rest pose
+// does not stand. Deterministic: the same motion always maps the same way.
+// InvalidArgument also when motion.values does not fit the skeleton.
+// O(joints * kPoseSamples) time.
+Status MapMotion(const Motion& motion, const MappingOverride* override, BodyMap* out);
 
 // A human-readable table of the mapping (for `motiondb skeleton FILE`).
 std::string DescribeMapping(const Skeleton& skeleton, const BodyMap& map);

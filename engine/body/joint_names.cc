@@ -89,14 +89,24 @@ Side TakeSide(std::string& w) {
   return Side::kNone;
 }
 
-void Classify(const Words& words, JointName* out) {
+// Character Creator names its middle finger "Mid" ("CC_Base_L_Mid1"): "mid"
+// followed by a number is a finger, while "SpineMid" (Kinect) is not.
+bool NamesMidFinger(std::string_view name) {
+  const Words all = SplitWords(StripNamespace(name));
+  for (size_t i = 0; i + 1 < all.size(); ++i)
+    if (all[i] == "mid" && IsDigits(all[i + 1])) return true;
+  return false;
+}
+
+void Classify(const Words& words, bool mid_finger, JointName* out) {
   auto any_word = [&](const auto& set) {
     return std::any_of(words.begin(), words.end(), [&](const std::string& w) { return OneOf(w, set); });
   };
   struct Rule { bool hit; NameClass cls; std::string_view why; };
   const Rule rules[] = {
       {any_word(kEndWords), NameClass::kIgnoredSubtree, "end marker"},
-      {any_word(kFingerWords) || ContainsAny(out->base, kFingerStems), NameClass::kIgnoredSubtree, "finger"},
+      {any_word(kFingerWords) || ContainsAny(out->base, kFingerStems) || mid_finger, NameClass::kIgnoredSubtree,
+       "finger"},
       {any_word(kFaceWords) || ContainsAny(out->base, kFaceStems), NameClass::kIgnoredSubtree, "face"},
       {any_word(kPropWords), NameClass::kIgnoredSubtree, "prop"},
       {any_word(kSoftWords), NameClass::kIgnoredSubtree, "hair/cloth"},
@@ -162,7 +172,7 @@ JointName AnalyzeJointName(std::string_view name) {
   }
   std::erase_if(words, [](const std::string& w) { return w.empty(); });
   for (const std::string& w : words) out.base += w;
-  Classify(words, &out);
+  Classify(words, NamesMidFinger(name), &out);
   return out;
 }
 

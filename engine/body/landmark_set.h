@@ -27,7 +27,9 @@ inline int At(const LandmarkSet& s, Landmark l) { return s[static_cast<size_t>(l
 bool MatchNameTables(const Rig& rig, LandmarkSet* landmarks, std::string* method);
 
 // Topology plus name cues (topology_mapper.cc). Fills the same landmarks as
-// MatchNameTables; on failure returns InvalidArgument saying what is missing.
-Status MapByTopology(const Rig& rig, LandmarkSet* landmarks);
+// MatchNameTables and sets *how to the method's name ("topology", or how the
+// geometry was read when the rest pose does not stand); on failure returns
+// InvalidArgument saying what is missing.
+Status MapByTopology(const Rig& rig, LandmarkSet* landmarks, std::string* how);
 
 }  // namespace motiondb::body

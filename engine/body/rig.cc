@@ -57,8 +57,26 @@ void EulerTour(Rig* rig) {
   }
 }
 
-double BoneLength(const Rig& rig, int c) {
-  return (rig.rest[static_cast<size_t>(c)] - rig.rest[static_cast<size_t>(rig.parent(c))]).norm();
+Status CheckValues(const Motion& m) {
+  const size_t channels = m.skeleton.channel_count();
+  if (m.values.size() != static_cast<size_t>(m.frame_count) * channels)
+    return Status::InvalidArgument("motion has " + std::to_string(m.values.size()) + " values, not " +
+                                   std::to_string(m.frame_count) + " frames x " + std::to_string(channels) +
+                                   " channels");
+  return Status::OK();
+}
+
+// kPoseSamples frames spread evenly over the take, first and last included.
+std::vector<Pose> SampleFrames(const Motion& m) {
+  std::vector<Pose> poses;
+  if (m.frame_count == 0) return poses;
+  const uint32_t n = std::min<uint32_t>(m.frame_count, kPoseSamples);
+  poses.resize(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    const uint32_t f = n == 1 ? 0 : static_cast<uint32_t>(uint64_t{i} * (m.frame_count - 1) / (n - 1));
+    ForwardKinematics(m.skeleton, m.frame(f), &poses[i]);
+  }
+  return poses;
 }
 
 }  // namespace
@@ -68,7 +86,10 @@ int Rig::Lca(int a, int b) const {
   return a;
 }
 
-double Rig::BranchLength(int c) const { return BoneLength(*this, c) + reach[static_cast<size_t>(c)]; }
+double Rig::TreeDistance(int a, int b) const {
+  const auto d = [&](int j) { return root_distance[static_cast<size_t>(j)]; };
+  return d(a) + d(b) - 2 * d(Lca(a, b));
+}
 
 std::vector<int> Rig::PathBetween(int top, int bottom) const {
   std::vector<int> path;
@@ -78,8 +99,9 @@ std::vector<int> Rig::PathBetween(int top, int bottom) const {
   return path;
 }
 
-Status BuildRig(const Skeleton& skeleton, Rig* out) {
+Status BuildRig(const Skeleton& skeleton, const Motion* motion, Rig* out) {
   MOTIONDB_RETURN_IF_ERROR(CheckParents(skeleton));
+  if (motion != nullptr) MOTIONDB_RETURN_IF_ERROR(CheckValues(*motion));
   const size_t n = skeleton.joints.size();
   Rig& rig = *out;
   rig = Rig();
@@ -101,11 +123,18 @@ Status BuildRig(const Skeleton& skeleton, Rig* out) {
   }
   EulerTour(&rig);
 
-  Pose pose;
-  std::vector<float> frame = RestFrame(skeleton);
-  ForwardKinematics(skeleton, frame, &pose);
-  rig.rest = std::move(pose.position);
+  ForwardKinematics(skeleton, RestFrame(skeleton), &rig.rest_pose);
+  rig.rest = rig.rest_pose.position;
+  if (motion != nullptr) rig.frames = SampleFrames(*motion);
 
+  // A bone's length is the same in every pose; parents come first.
+  rig.bone.assign(n, 0.0);
+  rig.root_distance.assign(n, 0.0);
+  for (size_t j = 1; j < n; ++j) {
+    const size_t p = static_cast<size_t>(skeleton.joints[j].parent);
+    rig.bone[j] = (rig.rest[j] - rig.rest[p]).norm();
+    rig.root_distance[j] = rig.root_distance[p] + rig.bone[j];
+  }
   // Parents come before children, so one backward sweep computes reach.
   rig.reach.assign(n, 0.0);
   for (size_t j = n; j-- > 1;) {

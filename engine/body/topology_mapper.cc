@@ -2,8 +2,12 @@
 // two junctions by structure — the pelvis, where the legs leave, and the
 // chest, where the arms and the neck leave — follows each limb down its
 // longest chain, and places the landmarks on each chain by name cues where the
-// names have them and by bone lengths where they do not. Left and right come
-// from side markers in the names, else from rest-pose geometry.
+// names have them and by bone lengths where they do not. Which chest branch is
+// the neck, and which limb is the left one, come from the names where they
+// say it, else from the geometry of standing poses: the rest pose when it is
+// one, else the capture's frames that are (rig.h). A rig that has no standing
+// pose and whose names do not make the body clear is refused: that is what
+// tells a quadruped from a person.
 //
 // Thresholds are fractions of the body's size (Rig::scale, the longest chain
 // from the first branching joint, i.e. roughly pelvis to fingertip, 0.8 of the
@@ -12,6 +16,7 @@
 // forearm 0.146, hand 0.108, neck with head joint at the skull base >= 0.05).
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -31,10 +36,16 @@ constexpr double kLimbFraction = 0.2;
 // sits at the skull base with no end site (>= 0.05 H, about 0.06 of scale);
 // anything under 2 % of the scale (~3 cm) is a helper stub, not a neck.
 constexpr double kBranchFraction = 0.02;
-// In any rest pose (T, A or standing) a leg hangs within 60 degrees of
-// straight down from the hip; a quadruped's hind legs are perpendicular to
-// its spine, so this tells the two apart.
+// In any rest pose (T, A or standing), and in the standing and walking frames
+// of a capture, a leg hangs within 60 degrees of straight down from the hip
+// (the pelvis->chest axis reversed); a quadruped's hind legs are
+// perpendicular to its spine, so this tells the two apart.
 const double kLegDownCosine = std::cos(60.0 * 3.14159265358979323846 / 180.0);
+// A standing leg is straight: its hip-ankle distance is at least this share
+// of its bones' lengths, i.e. the knee is bent by less than ~74 degrees for
+// equal thigh and shin (a walk's swing knee peaks at 60-70). A crouch, a
+// sitting frame, or a zero frame whose rest frames fold the leg falls below.
+constexpr double kStraightLegFraction = 0.8;
 
 using Words = std::initializer_list<std::string_view>;
 
@@ -166,8 +177,9 @@ std::vector<Point> LimbPoints(const Rig& rig, int junction, const std::vector<in
   return points;
 }
 
+// Along the bones, so helpers skipped between two points still count.
 double Span(const Rig& rig, const std::vector<Point>& p, size_t a, size_t b) {
-  return (rig.rest[static_cast<size_t>(p[a].joint)] - rig.rest[static_cast<size_t>(p[b].joint)]).norm();
+  return rig.TreeDistance(p[a].joint, p[b].joint);
 }
 
 size_t FirstWithRole(const std::vector<Point>& p, Role r, size_t from) {
@@ -218,44 +230,118 @@ Side NamedSide(const Rig& rig, const std::vector<int>& chain) {
   return votes > 0 ? Side::kLeft : votes < 0 ? Side::kRight : Side::kNone;
 }
 
-Eigen::Vector3d Rest(const Rig& rig, int j) { return rig.rest[static_cast<size_t>(j)]; }
+// Whether the names tell which of chains A and B is the left one: true when A
+// is, false when B is, nullopt when they do not say.
+std::optional<bool> NamedLeft(const Rig& rig, const std::vector<int>& a, const std::vector<int>& b) {
+  Side sa = NamedSide(rig, a), sb = NamedSide(rig, b);
+  if (sa != sb && (sa == Side::kLeft || sb == Side::kRight)) return true;
+  if (sa != sb && (sa == Side::kRight || sb == Side::kLeft)) return false;
+  return std::nullopt;
+}
 
-// Where a joint's end site sits in the rest pose (rotations are zero there,
-// so the end offset adds as it is); the joint itself when it has none.
-Eigen::Vector3d RestEndSite(const Rig& rig, int j) {
-  const auto& site = rig.skeleton->joints[static_cast<size_t>(j)].end_site;
-  return site ? Eigen::Vector3d(Rest(rig, j) + Eigen::Vector3d((*site)[0], (*site)[1], (*site)[2]))
-              : Rest(rig, j);
+bool NamesHead(std::string_view base) {
+  return base == "head" || base == "skull" || base.starts_with("neck") || base.ends_with("neck");
+}
+
+// The one chest branch whose chain names a head or neck joint, or -1.
+int NamedNeckBranch(const Rig& rig, const std::vector<int>& branches) {
+  int found = -1;
+  for (int c : branches)
+    for (int j : MainChain(rig, c)) {
+      if (!NamesHead(rig.names[static_cast<size_t>(j)].base)) continue;
+      if (found >= 0) return -1;
+      found = c;
+      break;
+    }
+  return found;
+}
+
+// Names make the body clear when each limb's side is named and its knee or
+// elbow and its ankle or wrist are named as such: no pose is then needed to
+// tell a person from a quadruped, or left from right.
+bool NamesSayBody(const Rig& rig, const std::vector<int> (&leg_chain)[2], const int (&legs)[2][4],
+                  const std::vector<int> (&arm_chain)[2], const int (&arms)[2][4]) {
+  auto role = [&](Role (*of)(std::string_view), int j) { return of(rig.names[static_cast<size_t>(j)].base); };
+  for (int i = 0; i < 2; ++i)
+    if (role(LegRole, legs[i][1]) != Role::kMiddle || role(LegRole, legs[i][2]) != Role::kDistal ||
+        role(ArmRole, arms[i][1]) != Role::kMiddle || role(ArmRole, arms[i][2]) != Role::kDistal)
+      return false;
+  return NamedLeft(rig, leg_chain[0], leg_chain[1]) && NamedLeft(rig, arm_chain[0], arm_chain[1]);
+}
+
+using Poses = std::vector<const Pose*>;
+
+Eigen::Vector3d Pos(const Pose& pose, int j) { return pose.position[static_cast<size_t>(j)]; }
+
+// See kLegDownCosine and kStraightLegFraction.
+bool IsStanding(const Rig& rig, const Pose& pose, int pelvis, int chest, const int (&legs)[2][4]) {
+  Eigen::Vector3d up = Pos(pose, chest) - Pos(pose, pelvis);
+  if (!(up.norm() > 0)) return false;
+  up.normalize();
+  for (const int* leg : legs) {
+    const Eigen::Vector3d d = Pos(pose, leg[2]) - Pos(pose, leg[0]);
+    if (!(d.norm() >= kStraightLegFraction * rig.TreeDistance(leg[0], leg[2]))) return false;
+    if (!(d.dot(up) <= -kLegDownCosine * d.norm())) return false;
+  }
+  return true;
+}
+
+// The poses geometry is read from: the rest pose if it stands, else every
+// sampled frame of the capture that does (possibly none).
+Poses StandingPoses(const Rig& rig, int pelvis, int chest, const int (&legs)[2][4]) {
+  if (IsStanding(rig, rig.rest_pose, pelvis, chest, legs)) return {&rig.rest_pose};
+  Poses out;
+  for (const Pose& p : rig.frames)
+    if (IsStanding(rig, p, pelvis, chest, legs)) out.push_back(&p);
+  return out;
+}
+
+// How far a chest branch rises toward the head, summed over the poses: the
+// cosine between chest -> the end of its chain and pelvis -> chest.
+double Rise(const Rig& rig, const Poses& poses, int pelvis, int chest, int branch) {
+  const int end = MainChain(rig, branch).back();
+  double sum = 0;
+  for (const Pose* p : poses) {
+    const Eigen::Vector3d up = (Pos(*p, chest) - Pos(*p, pelvis)).normalized();
+    const Eigen::Vector3d d = Pos(*p, end) - Pos(*p, chest);
+    if (d.norm() > 0) sum += d.dot(up) / d.norm();
+  }
+  return sum;
 }
 
 Eigen::Vector3d Horizontal(const Eigen::Vector3d& v, const Eigen::Vector3d& up) { return v - v.dot(up) * up; }
 
-// The actor's left in the rest pose: up x forward, with forward the way the
-// feet point (ankle -> toe). A rig with neither toes nor foot end sites is
-// taken to face +Z, the BVH convention of CMU and Mixamo.
-Eigen::Vector3d LeftAxis(const Rig& rig, const Eigen::Vector3d& up, const int legs[2][4]) {
+// The actor's left in `pose`: up (pelvis -> head) x forward, with forward the
+// way the feet point (ankle -> toe, or the ankle's end site). A rig with
+// neither toes nor foot end sites is taken to face +Z, the BVH convention of
+// CMU and Mixamo.
+Eigen::Vector3d LeftAxis(const Rig& rig, const Pose& pose, int pelvis, int head, const int (&legs)[2][4]) {
+  const Eigen::Vector3d up = (Pos(pose, head) - Pos(pose, pelvis)).normalized();
   Eigen::Vector3d forward = Eigen::Vector3d::Zero();
-  for (int i = 0; i < 2; ++i) {
-    int ankle = legs[i][2], toe = legs[i][3];
-    if (toe >= 0) forward += Horizontal(Rest(rig, toe) - Rest(rig, ankle), up);
-    else forward += Horizontal(RestEndSite(rig, ankle) - Rest(rig, ankle), up);
+  for (const int* leg : legs) {
+    const int ankle = leg[2], toe = leg[3];
+    const Eigen::Vector3d tip = toe >= 0 ? Pos(pose, toe) : EndSitePosition(*rig.skeleton, pose, ankle);
+    forward += Horizontal(tip - Pos(pose, ankle), up);
   }
   if (forward.norm() <= rig.coincide_tolerance) forward = Horizontal(Eigen::Vector3d::UnitZ(), up);
   return up.cross(forward).normalized();
 }
 
-// True when chain A is the left one of the pair (A, B).
-bool IsLeft(const Rig& rig, const std::vector<int>& a, const std::vector<int>& b, int joint_a,
-            int joint_b, const Eigen::Vector3d& left) {
-  Side sa = NamedSide(rig, a), sb = NamedSide(rig, b);
-  if (sa != sb && (sa == Side::kLeft || sb == Side::kRight)) return true;
-  if (sa != sb && (sa == Side::kRight || sb == Side::kLeft)) return false;
-  return (Rest(rig, joint_a) - Rest(rig, joint_b)).dot(left) > 0;
+// True when chain A is the left one of the pair (A, B): by names, else by
+// where joint_a lies against joint_b along the actor's left, summed over the
+// poses.
+bool IsLeft(const Rig& rig, const Poses& poses, const std::vector<Eigen::Vector3d>& lefts,
+            const std::vector<int>& a, const std::vector<int>& b, int joint_a, int joint_b, bool* by_pose) {
+  if (std::optional<bool> named = NamedLeft(rig, a, b)) return *named;
+  *by_pose = true;
+  double sum = 0;
+  for (size_t i = 0; i < poses.size(); ++i) sum += (Pos(*poses[i], joint_a) - Pos(*poses[i], joint_b)).dot(lefts[i]);
+  return sum > 0;
 }
 
 }  // namespace
 
-Status MapByTopology(const Rig& rig, LandmarkSet* lm) {
+Status MapByTopology(const Rig& rig, LandmarkSet* lm, std::string* how) {
   Junctions jn;
   MOTIONDB_RETURN_IF_ERROR(FindJunctions(rig, &jn));
 
@@ -267,17 +353,22 @@ Status MapByTopology(const Rig& rig, LandmarkSet* lm) {
       return Status::InvalidArgument("a leg has fewer than three joints below the hips");
   }
 
-  // The chest's branches: the neck is the one that goes up (away from the
-  // pelvis), the arms are the two longest others.
+  const Poses standing = StandingPoses(rig, jn.pelvis, jn.chest, legs);
+  const char* not_biped =
+      "the legs do not hang down from the hips in the rest pose or in any frame, and the names do not "
+      "say which limb is which (not a biped)";
+
+  // The chest's branches: the neck is the one its names call so, else the
+  // one that rises (away from the pelvis); the arms are the two longest others.
   std::vector<int> branches = BodyChildren(rig, jn.chest, kBranchFraction * rig.scale);
-  Eigen::Vector3d spine_up = (Rest(rig, jn.chest) - Rest(rig, jn.pelvis)).normalized();
-  auto rise = [&](int c) {
-    std::vector<int> chain = MainChain(rig, c);
-    Eigen::Vector3d d = Rest(rig, chain.back()) - Rest(rig, jn.chest);
-    return d.norm() > 0 ? d.dot(spine_up) / d.norm() : 0.0;
-  };
-  int neck_branch = *std::max_element(branches.begin(), branches.end(),
-                                      [&](int a, int b) { return rise(a) < rise(b); });
+  int neck_branch = NamedNeckBranch(rig, branches);
+  bool by_pose = neck_branch < 0;  // whether any decision read a pose
+  if (neck_branch < 0) {
+    if (standing.empty()) return Status::InvalidArgument(not_biped);
+    neck_branch = *std::max_element(branches.begin(), branches.end(), [&](int a, int b) {
+      return Rise(rig, standing, jn.pelvis, jn.chest, a) < Rise(rig, standing, jn.pelvis, jn.chest, b);
+    });
+  }
   std::erase(branches, neck_branch);
   int arm_branch[2];
   if (!TwoLongest(rig, branches, arm_branch)) return Status::InvalidArgument("no pair of arms at the chest");
@@ -298,27 +389,24 @@ Status MapByTopology(const Rig& rig, LandmarkSet* lm) {
     head = j;
   }
   if (head < 0) return Status::InvalidArgument("no head above the chest");
+  if (standing.empty() && !NamesSayBody(rig, leg_chain, legs, arm_chain, arms))
+    return Status::InvalidArgument(not_biped);
 
-  Eigen::Vector3d up = (Rest(rig, head) - Rest(rig, jn.pelvis)).normalized();
-  for (int i = 0; i < 2; ++i) {
-    Eigen::Vector3d leg = Rest(rig, legs[i][2]) - Rest(rig, legs[i][0]);
-    if (leg.dot(up) > -kLegDownCosine * leg.norm())
-      return Status::InvalidArgument("the legs do not hang down from the hips (not a biped)");
-  }
-
-  Eigen::Vector3d left = LeftAxis(rig, up, legs);
-  int l = IsLeft(rig, leg_chain[0], leg_chain[1], legs[0][0], legs[1][0], left) ? 0 : 1;
+  std::vector<Eigen::Vector3d> lefts;
+  for (const Pose* p : standing) lefts.push_back(LeftAxis(rig, *p, jn.pelvis, head, legs));
+  int l = IsLeft(rig, standing, lefts, leg_chain[0], leg_chain[1], legs[0][0], legs[1][0], &by_pose) ? 0 : 1;
   using L = Landmark;
   At(*lm, L::kLeftThigh) = legs[l][0], At(*lm, L::kLeftShin) = legs[l][1];
   At(*lm, L::kLeftFoot) = legs[l][2], At(*lm, L::kLeftToe) = legs[l][3];
   At(*lm, L::kRightThigh) = legs[1 - l][0], At(*lm, L::kRightShin) = legs[1 - l][1];
   At(*lm, L::kRightFoot) = legs[1 - l][2], At(*lm, L::kRightToe) = legs[1 - l][3];
-  int a = IsLeft(rig, arm_chain[0], arm_chain[1], arms[0][0], arms[1][0], left) ? 0 : 1;
+  int a = IsLeft(rig, standing, lefts, arm_chain[0], arm_chain[1], arms[0][0], arms[1][0], &by_pose) ? 0 : 1;
   At(*lm, L::kLeftUpperArm) = arms[a][0], At(*lm, L::kLeftForearm) = arms[a][1];
   At(*lm, L::kLeftHand) = arms[a][2];
   At(*lm, L::kRightUpperArm) = arms[1 - a][0], At(*lm, L::kRightForearm) = arms[1 - a][1];
   At(*lm, L::kRightHand) = arms[1 - a][2];
   At(*lm, L::kHead) = head;
+  *how = by_pose && standing.front() != &rig.rest_pose ? "topology, from the capture's standing frames" : "topology";
   return Status::OK();
 }
 

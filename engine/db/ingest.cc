@@ -85,7 +85,7 @@ Status Database::Ingest(const Motion& motion, const IngestOptions& options, Inge
   body::MappingOverride mapping;
   if (!options.body_mapping.empty())
     MOTIONDB_RETURN_IF_ERROR(body::ReadMappingFile(options.body_mapping, "mapping file", &mapping));
-  MOTIONDB_RETURN_IF_ERROR(body::MapSkeleton(motion.skeleton, options.body_mapping.empty() ? nullptr : &mapping, &map)
+  MOTIONDB_RETURN_IF_ERROR(body::MapMotion(motion, options.body_mapping.empty() ? nullptr : &mapping, &map)
                                .WithContext(options.name));
   // With an index, analyse before taking the writer lock.
   index::IndexMeta index_meta;

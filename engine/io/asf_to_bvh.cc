@@ -1,8 +1,6 @@
 #include "engine/io/asf_to_bvh.h"
 
 #include <algorithm>
-#include <cmath>
-#include <numbers>
 
 #include "engine/core/rotation.h"
 

@@ -125,7 +125,7 @@ Status StoredExample(const store::Txn& txn, const QueryExample& ex, const index:
 Status MotionExample(const store::Txn& txn, index::LibraryCache& libraries, const index::IndexMeta& meta,
                      const Motion& motion, const index::NodeMask& mask, Example* out) {
   body::BodyMap map;
-  MOTIONDB_RETURN_IF_ERROR(body::MapSkeleton(motion.skeleton, nullptr, &map));
+  MOTIONDB_RETURN_IF_ERROR(body::MapMotion(motion, nullptr, &map));
   index::SequenceAnalysis analysis;
   MOTIONDB_RETURN_IF_ERROR(index::AnalyzeMotion(motion, map, meta.params, mask, &analysis));
   for (int n = 0; n < kNodeCount; ++n) {

@@ -46,7 +46,8 @@ TEST(JointNames, ClassifiesJointsThatAreNotBody) {
   auto cls = [](const char* n) { return AnalyzeJointName(n).cls; };
   for (const char* n : {"LeftHandIndex1", "LThumb", "lfingers", "finger1-2.L", "ThumbLeft", "RightHandPinky3",
                         "LeftEye", "jaw", "CC_Base_FacialBone", "Tongue01", "HeadTop_End", "HandTipLeft",
-                        "Prop1", "weapon_r", "Hair01", "IK_Foot_L", "breast.L", "Tail3"})
+                        "Prop1", "weapon_r", "Hair01", "IK_Foot_L", "breast.L", "Tail3", "CC_Base_L_Mid1",
+                        "CC_Base_R_Mid3"})
     EXPECT_EQ(cls(n), NameClass::kIgnoredSubtree) << n;
   for (const char* n : {"LeftArmTwist", "UpperArmRoll_L", "CC_Base_L_ForearmTwist01", "Helper_Knee"})
     EXPECT_EQ(cls(n), NameClass::kPassThrough) << n;

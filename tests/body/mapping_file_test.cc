@@ -102,9 +102,12 @@ TEST(MappingFile, OverridesLandmarksAndIgnoresJoints) {
 }
 
 TEST(MappingFile, CompletesARigTheAutomaticMappersRefuse) {
-  // A rig whose legs stick out sideways (a "star" pose): topology refuses it,
-  // a file naming every required landmark maps it.
+  // A rig whose legs stick out sideways (a "star" pose) and whose names do not
+  // say where the knees and ankles are: topology refuses it, a file naming
+  // every required landmark maps it.
   HumanNames n = Biped();
+  n.shin[0] = "Bip01 L Link1", n.shin[1] = "Bip01 R Link1";
+  n.foot[0] = "Bip01 L Link2", n.foot[1] = "Bip01 R Link2";
   auto b = BuildHuman(n);
   Skeleton s = b.Take();
   for (int side = 0; side < 2; ++side) {

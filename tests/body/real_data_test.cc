@@ -153,5 +153,40 @@ TEST(RealData, CmuRestPoseAndTopologyAgreeWithTables) {
   }
 }
 
+// Bandai Namco's rig rotates every joint's rest frame (each bone lies along
+// its local X), so its zero frame is no standing pose. With its names hidden,
+// the topology mapper must read the body from the capture's own standing
+// frames and agree with the name table, landmark for landmark. Every 8th take
+// keeps it quick under the sanitizers.
+TEST(RealData, BandaiTopologyFromTheCaptureAgreesWithItsTable) {
+  MOTIONDB_REQUIRE_DATA();
+  auto files = motiondb::testing::FilesUnder(motiondb::testing::DataDir() / "bandai", {".bvh"});
+  ASSERT_FALSE(files.empty());
+  for (size_t i = 0; i < files.size(); i += 8) {
+    const std::string where = files[i].filename().string();
+    Motion motion;
+    ASSERT_TRUE(io::ImportFile(files[i], io::ImportOptions(), &motion).ok()) << where;
+    BodyMap by_table;
+    ASSERT_TRUE(MapSkeleton(motion.skeleton, nullptr, &by_table).ok()) << where;
+    Motion hidden = motion;
+    for (size_t j = 0; j < hidden.skeleton.joints.size(); ++j) {
+      std::string& name = hidden.skeleton.joints[j].name;
+      name = std::to_string(j);
+      name.insert(0, 1, 'n');  // not "n" + ...: g++ 12 warns falsely (-Wrestrict)
+    }
+    BodyMap bare;
+    EXPECT_FALSE(MapSkeleton(hidden.skeleton, nullptr, &bare).ok()) << where << ": the zero frame does not stand";
+    BodyMap by_topology;
+    Status st = MapMotion(hidden, nullptr, &by_topology);
+    ASSERT_TRUE(st.ok()) << where << ": " << st.ToString();
+    EXPECT_EQ(by_topology.method, "topology, from the capture's standing frames") << where;
+    for (int l = 0; l < kLandmarkCount; ++l) {
+      if (IsOptional(static_cast<Landmark>(l))) continue;
+      EXPECT_EQ(by_topology.landmarks[static_cast<size_t>(l)], by_table.landmarks[static_cast<size_t>(l)])
+          << where << " " << LandmarkName(static_cast<Landmark>(l));
+    }
+  }
+}
+
 }  // namespace
 }  // namespace motiondb::body
