@@ -12,3 +12,9 @@ motiondb_test(body_test
 if(TARGET motiondb_io)
   motiondb_test(body_data_test SOURCES real_data_test.cc DEPS motiondb_body motiondb_io)
 endif()
+
+# Captures of the synthetic performer on other rig conventions (tools/synth/rig_variant.h).
+if(TARGET motiondb_synth)
+  motiondb_test(rig_variants_test SOURCES rig_variants_test.cc
+                DEPS motiondb_synth motiondb_features motiondb_body motiondb_io body_test_rigs)
+endif()

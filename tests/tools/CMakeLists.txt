@@ -23,3 +23,4 @@ target_include_directories(render_cli_test PRIVATE ${PROJECT_SOURCE_DIR} ${PROJE
 target_link_libraries(render_cli_test PRIVATE motiondb_cli_runner GTest::gtest GTest::gtest_main)
 add_test(NAME render_cli_test COMMAND render_cli_test)
 add_dependencies(render_cli_test motiondb)
+motiondb_test(rig_retrieval_test SOURCES rig_retrieval_test.cc DEPS motiondb_synth motiondb_db motiondb_testing)

@@ -189,12 +189,13 @@ TEST(SynthTest, WriteDatasetWritesFilesAndLabels) {
   EXPECT_EQ(last_done, o.count);
   const auto rows = ReadTsv(dir.path() / "out" / "labels.tsv");
   ASSERT_EQ(rows.size(), o.count + 1);
-  EXPECT_EQ(rows[0], (std::vector<std::string>{"file", "content", "style", "segments"}));
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"file", "content", "style", "segments", "rig"}));
   for (uint32_t i = 0; i < o.count; ++i) {
     const SynthSequence s = Generate(i, o);
     const auto& row = rows[i + 1];
-    ASSERT_EQ(row.size(), 4u);
-    EXPECT_EQ(row, (std::vector<std::string>{s.name + ".bvh", s.label, s.style, FormatSegments(s)}));
+    ASSERT_EQ(row.size(), 5u);
+    EXPECT_EQ(row, (std::vector<std::string>{s.name + ".bvh", s.label, s.style, FormatSegments(s),
+                                             "standard/identity"}));
     Motion back;
     ASSERT_TRUE(io::ImportFile(dir.path() / "out" / row[0], io::ImportOptions{}, &back).ok());
     EXPECT_TRUE(BitEqual(back.values, s.motion.values)) << row[0];
@@ -202,6 +203,33 @@ TEST(SynthTest, WriteDatasetWritesFilesAndLabels) {
   // Nothing temporary is left behind.
   for (const auto& e : std::filesystem::directory_iterator(dir.path() / "out"))
     EXPECT_NE(e.path().extension(), ".tmp");
+}
+
+// A mixed collection: file i on MixedVariant(i), named in the rig column; the
+// rig's own files (identity rest frames, no helpers, scale 1) keep the
+// performer's values bit for bit.
+TEST(SynthTest, MixedRigsAreWrittenAndLabelled) {
+  testing::TempDir dir;
+  SynthOptions o = Small();
+  o.count = 9;
+  o.mixed_rigs = true;
+  ASSERT_TRUE(WriteDataset(dir.path() / "out", o).ok());
+  const auto rows = ReadTsv(dir.path() / "out" / "labels.tsv");
+  ASSERT_EQ(rows.size(), o.count + 1);
+  for (uint32_t i = 0; i < o.count; ++i) {
+    const RigVariant v = MixedVariant(i);
+    EXPECT_EQ(rows[i + 1][4], VariantName(v));
+    Motion back, expected;
+    ASSERT_TRUE(io::ImportFile(dir.path() / "out" / rows[i + 1][0], io::ImportOptions{}, &back).ok());
+    ASSERT_TRUE(ToRig(Generate(i, o).motion, v, &expected).ok());
+    EXPECT_TRUE(BitEqual(back.values, expected.values)) << rows[i + 1][0];
+    EXPECT_EQ(back.skeleton.joints.size(), expected.skeleton.joints.size());
+  }
+  RigVariant plain;
+  Motion same;
+  const SynthSequence s = Generate(0, o);
+  ASSERT_TRUE(ToRig(s.motion, plain, &same).ok());
+  EXPECT_TRUE(BitEqual(same.values, s.motion.values));
 }
 
 TEST(SynthTest, RejectsBadOptions) {

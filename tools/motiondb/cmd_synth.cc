@@ -1,4 +1,4 @@
-// motiondb synth OUTDIR [--count N] [--seed S]: labelled procedural captures.
+// motiondb synth OUTDIR [--count N] [--seed S] [--rig R ...]: labelled procedural captures.
 // motiondb variants SRC OUTDIR [--per-take N]: plausible relatives of real captures.
 #include <cstdio>
 
@@ -8,25 +8,77 @@
 
 namespace motiondb::cli {
 
+namespace {
+
+struct SynthArgs {
+  std::string dir;
+  synth::SynthOptions options;
+  std::string rig = "standard", rest_frames = "identity";
+};
+
+std::vector<std::string> RigChoices() {
+  std::vector<std::string> names = {"mixed"};
+  for (int i = 0; i < synth::kNamingSchemeCount; ++i)
+    names.emplace_back(synth::NamingSchemeName(static_cast<synth::NamingScheme>(i)));
+  return names;
+}
+
+std::vector<std::string> RestFramesChoices() {
+  std::vector<std::string> names;
+  for (int i = 0; i < synth::kRestFramesCount; ++i)
+    names.emplace_back(synth::RestFramesName(static_cast<synth::RestFrames>(i)));
+  return names;
+}
+
+int Run(SynthArgs& a, bool tuned) {
+  synth::SynthOptions& o = a.options;
+  o.mixed_rigs = a.rig == "mixed";
+  if (o.mixed_rigs && tuned)
+    return Report("synth", Status::InvalidArgument("--rig mixed chooses the rest frames, scale and helpers itself")),
+           kExitUsage;
+  if (!o.mixed_rigs) synth::ParseNamingScheme(a.rig, &o.rig.naming);
+  synth::ParseRestFrames(a.rest_frames, &o.rig.rest_frames);
+  Status s = synth::ValidateOptions(o);
+  if (!s.ok()) return Report("synth", s), kExitUsage;
+  ProgressBar bar("synth");
+  s = synth::WriteDataset(a.dir, o, [&](uint64_t done, uint64_t total) { bar.Update(done, total); });
+  bar.Finish();
+  if (!s.ok()) return Report("synth", s);
+  std::printf("wrote %u sequences and labels.tsv to %s\n", o.count, a.dir.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
 void AddSynth(CLI::App& app, Outcome& out) {
   auto* cmd = app.add_subcommand("synth", "Write labelled synthetic BVH captures and a labels.tsv");
-  auto dir = std::make_shared<std::string>();
-  auto options = std::make_shared<synth::SynthOptions>();
-  cmd->add_option("OUTDIR", *dir, "Output directory (created)")->required();
-  cmd->add_option("--count", options->count, "Number of sequences")->capture_default_str();
-  cmd->add_option("--seed", options->seed, "Random seed (same seed, same files)")->capture_default_str();
-  cmd->add_option("--fps", options->fps, "Frames per second")->capture_default_str();
-  cmd->add_option("--chain-fraction", options->chain_fraction, "Share of sequences that chain several classes")
+  auto a = std::make_shared<SynthArgs>();
+  synth::SynthOptions& o = a->options;
+  cmd->add_option("OUTDIR", a->dir, "Output directory (created)")->required();
+  cmd->add_option("--count", o.count, "Number of sequences")->capture_default_str();
+  cmd->add_option("--seed", o.seed, "Random seed (same seed, same files)")->capture_default_str();
+  cmd->add_option("--fps", o.fps, "Frames per second")->capture_default_str();
+  cmd->add_option("--chain-fraction", o.chain_fraction, "Share of sequences that chain several classes")
       ->capture_default_str();
-  cmd->add_option("--noise", options->noise, "Scale of the smooth perturbations")->capture_default_str();
-  cmd->callback([&out, dir, options] {
-    Status s = synth::ValidateOptions(*options);
-    if (!s.ok()) return void(out.exit_code = (Report("synth", s), kExitUsage));
-    ProgressBar bar("synth");
-    s = synth::WriteDataset(*dir, *options, [&](uint64_t done, uint64_t total) { bar.Update(done, total); });
-    bar.Finish();
-    if (!s.ok()) return void(out.exit_code = Report("synth", s));
-    std::printf("wrote %u sequences and labels.tsv to %s\n", options->count, dir->c_str());
+  cmd->add_option("--noise", o.noise, "Scale of the smooth perturbations")->capture_default_str();
+  cmd->add_option("--rig", a->rig,
+                  "Rig convention of the files: joint names as Mixamo, Character Creator (cc), 3ds Max Biped, "
+                  "Blender, Unreal, anatomical, none (anonymous); mixed: every convention in turn, with every "
+                  "kind of rest frames, units and helpers")
+      ->capture_default_str()
+      ->check(CLI::IsMember(RigChoices()));
+  auto* frames = cmd->add_option("--rest-frames", a->rest_frames,
+                                 "Joint frames at rest: identity (the zero pose stands), along-x or along-y "
+                                 "(each bone along its joint's local axis, the zero pose folded), random")
+                     ->capture_default_str()
+                     ->check(CLI::IsMember(RestFramesChoices()));
+  auto* scale = cmd->add_option("--rig-scale", o.rig.scale, "Length unit factor (0.01: centimetres to metres)")
+                    ->capture_default_str();
+  auto* helpers = cmd->add_flag("--rig-helpers", o.rig.helpers,
+                                "Add twist joints, fingers and a joint above the pelvis where the convention has one");
+  cmd->callback([&out, a, frames, scale, helpers] {
+    const bool tuned = frames->count() + scale->count() + helpers->count() > 0;
+    out.exit_code = Run(*a, tuned);
   });
 }
 

@@ -10,6 +10,7 @@ motiondb_stage(motiondb_synth
     solver.cc
     generate.cc
     dataset.cc
+    rig_variant.cc
   DEPS motiondb_io motiondb_core)
 
 # Variants of real captures for larger retrieval collections (variants.h).

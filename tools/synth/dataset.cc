@@ -64,6 +64,7 @@ Status ValidateOptions(const SynthOptions& o) {
   if (!InRange(o.chain_fraction, 0, 1))
     return Status::InvalidArgument("chain_fraction must be in [0, 1]");
   if (!InRange(o.noise, 0, 10)) return Status::InvalidArgument("noise must be in [0, 10]");
+  if (!InRange(o.rig.scale, 1e-9, 1000)) return Status::InvalidArgument("rig scale must be in (0, 1000]");
   for (const std::string& name : o.classes) {
     bool known = false;
     for (const std::string& c : ClassNames()) known = known || c == name;
@@ -81,8 +82,12 @@ std::string FormatSegments(const SynthSequence& seq) {
   return out;
 }
 
-std::string LabelsRow(const SynthSequence& seq, const std::string& file) {
-  return file + '\t' + seq.label + '\t' + seq.style + '\t' + FormatSegments(seq);
+std::string LabelsRow(const SynthSequence& seq, const std::string& file, const std::string& rig) {
+  return file + '\t' + seq.label + '\t' + seq.style + '\t' + FormatSegments(seq) + '\t' + rig;
+}
+
+RigVariant RigOf(uint64_t index, const SynthOptions& options) {
+  return options.mixed_rigs ? MixedVariant(index) : options.rig;
 }
 
 Status WriteDataset(const std::filesystem::path& outdir, const SynthOptions& options,
@@ -95,9 +100,11 @@ Status WriteDataset(const std::filesystem::path& outdir, const SynthOptions& opt
   for (uint32_t i = 0; i < options.count; ++i) {
     const SynthSequence seq = Generate(i, options);
     const std::string file = seq.name + ".bvh";
-    MOTIONDB_RETURN_IF_ERROR(
-        WriteFileAtomically(outdir / file, io::WriteBvh(seq.motion, 0, seq.motion.frame_count)));
-    labels += LabelsRow(seq, file) + '\n';
+    const RigVariant rig = RigOf(i, options);
+    Motion on_rig;
+    MOTIONDB_RETURN_IF_ERROR(ToRig(seq.motion, rig, &on_rig));
+    MOTIONDB_RETURN_IF_ERROR(WriteFileAtomically(outdir / file, io::WriteBvh(on_rig, 0, on_rig.frame_count)));
+    labels += LabelsRow(seq, file, VariantName(rig)) + '\n';
     if (progress) progress(i + 1, options.count);
   }
   return WriteFileAtomically(outdir / "labels.tsv", labels);

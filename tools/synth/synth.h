@@ -30,6 +30,7 @@
 
 #include "motiondb/motion.h"
 #include "motiondb/status.h"
+#include "tools/synth/rig_variant.h"
 
 namespace motiondb::synth {
 
@@ -47,10 +48,16 @@ struct SynthOptions {
   double noise = 1;
   // Classes to draw from, by name (ClassNames()); empty = all eight.
   std::vector<std::string> classes;
+  // The rig WriteDataset writes the files on (rig_variant.h): the performer's
+  // own by default; with `mixed_rigs`, sequence i is on MixedVariant(i), a
+  // collection of every convention. Generate() always gives the performer's.
+  RigVariant rig;
+  bool mixed_rigs = false;
 };
 
 // Checks ranges: fps in (0, 1000], 0.5 <= min_seconds <= max_seconds <= 600,
-// chain_fraction in [0, 1], noise in [0, 10], known class names.
+// chain_fraction in [0, 1], noise in [0, 10], known class names, rig.scale
+// in (0, 1000].
 Status ValidateOptions(const SynthOptions& options);
 
 // The class names, in the order single-class sequences cycle through them.
@@ -76,16 +83,20 @@ SynthSequence Generate(uint64_t index, const SynthOptions& options);
 
 // "0:walk,90:run,180:walk".
 std::string FormatSegments(const SynthSequence& sequence);
-// The labels.tsv header and one row (tab-separated; `file` relative to the dataset).
-inline constexpr char kLabelsHeader[] = "file\tcontent\tstyle\tsegments";
-std::string LabelsRow(const SynthSequence& sequence, const std::string& file);
+// The labels.tsv header and one row (tab-separated; `file` relative to the
+// dataset; `rig` is VariantName of the rig the file is on).
+inline constexpr char kLabelsHeader[] = "file\tcontent\tstyle\tsegments\trig";
+std::string LabelsRow(const SynthSequence& sequence, const std::string& file, const std::string& rig);
+// The rig WriteDataset writes sequence `index` on.
+RigVariant RigOf(uint64_t index, const SynthOptions& options);
 
 // Called after each sequence written: (done, total).
 using ProgressFn = std::function<void(uint64_t done, uint64_t total)>;
 
 // Writes options.count sequences to `outdir` (created if missing) as
-// <name>.bvh, plus labels.tsv (kLabelsHeader, then one row per file in index
-// order) — the columns of the Bandai Namco dataset's labels.tsv plus segments.
+// <name>.bvh on RigOf(index), plus labels.tsv (kLabelsHeader, then one row per
+// file in index order) — the columns of the Bandai Namco dataset's labels.tsv
+// plus segments and rig.
 // Existing files of the same names are replaced. `progress` may be empty.
 Status WriteDataset(const std::filesystem::path& outdir, const SynthOptions& options,
                     const ProgressFn& progress = {});
