@@ -104,13 +104,17 @@ Status IngestFiles(Database& db, const std::vector<PlannedFile>& files, const Bu
     std::error_code ec;
     const uint64_t bytes = fs::file_size(files[i].path, ec);
     std::vector<io::ImportedCapture> captures;  // one per file, one per animation of a glTF
-    const Status imported = io::ImportCaptures(files[i].path, options.import, &captures);
+    io::ImportWarnings warnings;
+    io::ImportOptions import = options.import;
+    import.warnings = &warnings;
+    const Status imported = io::ImportCaptures(files[i].path, import, &captures);
     if (!imported.ok()) captures.clear();
     for (size_t c = 0; c < std::max<size_t>(captures.size(), 1); ++c) {
       FileOutcome outcome;
       outcome.file = &files[i];
       outcome.name = files[i].name + (imported.ok() ? captures[c].suffix : "");
       outcome.bytes = c == 0 ? bytes : 0;  // a file's bytes count once
+      if (c == 0) outcome.warnings = std::move(warnings);  // and its warnings are told once
       outcome.status = imported;
       if (imported.ok()) IngestImported(db, captures[c].motion, options, &outcome);
       Count(outcome, summary, &first_failure);
@@ -146,7 +150,9 @@ Status IngestStream(Database& db, std::FILE* stream, const PlannedFile& source,
           where + ": not a BVH, AMC or glTF capture (BVH begins with HIERARCHY; AMC with :FULLY-SPECIFIED, "
                   ":DEGREES or a frame number; glTF with a GLB header or '{'); name its format");
   }
-  if (outcome.status.ok()) outcome.status = io::ImportText(text, *format, where, options.import, &motion);
+  io::ImportOptions import = options.import;
+  import.warnings = &outcome.warnings;
+  if (outcome.status.ok()) outcome.status = io::ImportText(text, *format, where, import, &motion);
   text = std::string();  // the motion holds what is needed: free the text before the write
   if (outcome.status.ok()) IngestImported(db, motion, options, &outcome);
   Status failure;

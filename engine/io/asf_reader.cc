@@ -7,6 +7,8 @@
 // direction * length (zero under the root, whose offset is ":root position"),
 // and a leaf bone's own direction * length is its end site. "limits" are
 // parsed for shape and ignored. Rotation orders are stored reversed (acclaim.h).
+// A section, :root entry, bone entry or unit of another dialect (":skin",
+// "bodymass" ...) is skipped with a warning naming its line (import.h).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -55,8 +57,8 @@ struct Root {
 
 class AsfParser {
  public:
-  AsfParser(std::string_view text, std::string_view source, const ImportLimits& limits)
-      : in_(text, source), limits_(limits) {}
+  AsfParser(std::string_view text, std::string_view source, const ImportLimits& limits, ImportWarnings* warnings)
+      : in_(text, source), limits_(limits), warnings_(warnings) {}
 
   Status Parse(Skeleton* out) {
     *out = Skeleton();
@@ -79,6 +81,12 @@ class AsfParser {
 
   Status Err(std::string_view reason) const { return in_.ErrorAt(line_, reason); }
 
+  // A line of another dialect: skipped, with a warning.
+  Status Skip(std::string_view what) {
+    if (warnings_ != nullptr) warnings_->push_back(Located(in_.source(), line_, std::string(what) + " (skipped)"));
+    return Status::OK();
+  }
+
   Status Section(const std::vector<std::string_view>& t) {
     if (open_bone_) return Err("section " + Quote(t[0]) + " inside a bone's begin/end");
     std::string_view k = t[0];
@@ -92,7 +100,10 @@ class AsfParser {
     }
     else if (k == ":bonedata") section_ = kBones;
     else if (k == ":hierarchy") section_ = kHierarchy;
-    else return Err("unknown ASF section " + Quote(k));
+    else {
+      section_ = kSkip;
+      return Skip("unknown ASF section " + Quote(k) + ", with its lines");
+    }
     return Status::OK();
   }
 
@@ -118,6 +129,7 @@ class AsfParser {
   }
 
   Status Units(const std::vector<std::string_view>& t) {
+    if (t[0] != "angle" && t[0] != "length" && t[0] != "mass") return Skip("unknown unit " + Quote(t[0]));
     if (t.size() != 2) return Err("expected '<unit> <value>' in :units");
     if (t[0] == "angle") {
       if (EqualsIgnoreCase(t[1], "deg") || EqualsIgnoreCase(t[1], "degree") || EqualsIgnoreCase(t[1], "degrees"))
@@ -131,7 +143,6 @@ class AsfParser {
     MOTIONDB_RETURN_IF_ERROR(Numbers(t, 1, &v, 1));
     if (!(v > 0)) return Err("unit " + Quote(t[0]) + " must be positive");
     if (t[0] == "length") skeleton_->length_unit = v;
-    else if (t[0] != "mass") return Err("unknown unit " + Quote(t[0]));
     return Status::OK();
   }
 
@@ -169,7 +180,7 @@ class AsfParser {
     }
     if (t[0] == "position") return Numbers(t, 1, root_.position.data(), 3);
     if (t[0] == "orientation") return Numbers(t, 1, root_.orientation.data(), 3);
-    return Err("unknown :root entry " + Quote(t[0]));
+    return Skip("unknown :root entry " + Quote(t[0]));
   }
 
   Status BoneEntry(const std::vector<std::string_view>& t) {
@@ -219,7 +230,7 @@ class AsfParser {
       in_limits_ = true;
       return Status::OK();
     }
-    return Err("unknown bone entry " + Quote(t[0]));
+    return Skip("unknown bone entry " + Quote(t[0]));
   }
 
   Status HierarchyEntry(const std::vector<std::string_view>& t) {
@@ -296,6 +307,7 @@ class AsfParser {
 
   TextScanner in_;
   const ImportLimits& limits_;
+  ImportWarnings* warnings_;
   Skeleton* skeleton_ = nullptr;
   size_t line_ = 1;
   SectionKind section_ = kNone;
@@ -311,8 +323,8 @@ class AsfParser {
 }  // namespace
 
 Status ReadAsf(std::string_view text, std::string_view source, const ImportLimits& limits,
-               Skeleton* out) {
-  AsfParser parser(text, source, limits);
+               Skeleton* out, ImportWarnings* warnings) {
+  AsfParser parser(text, source, limits, warnings);
   return parser.Parse(out);
 }
 

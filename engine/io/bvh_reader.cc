@@ -38,23 +38,61 @@ struct Block {
   bool has_channels = false;
 };
 
+// A word that may be another exporter's keyword: a letter or '_', then
+// letters, digits and '_' ("JOINT_ORIENT", "RotationOrder"), and not one of
+// BVH's own in another case ("offset" is a malformed OFFSET line, not an
+// unknown one).
+bool IsUnknownWord(std::string_view t) {
+  auto letter = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; };
+  if (t.empty() || !letter(t[0])) return false;
+  for (char c : t)
+    if (!letter(c) && !(c >= '0' && c <= '9')) return false;
+  for (std::string_view k : {"HIERARCHY", "ROOT", "JOINT", "OFFSET", "CHANNELS", "End", "Site", "MOTION"})
+    if (EqualsIgnoreCase(t, k)) return false;
+  return true;
+}
+
 class HierarchyParser {
  public:
-  HierarchyParser(TextScanner* in, const ImportLimits& limits, Skeleton* out)
-      : in_(*in), limits_(limits), skeleton_(*out) {}
+  HierarchyParser(std::string_view text, TextScanner* in, const ImportLimits& limits, Skeleton* out,
+                  ImportWarnings* warnings)
+      : in_(*in), limits_(limits), skeleton_(*out), warnings_(warnings), text_begin_(text.data()) {}
 
   // Parses "HIERARCHY ROOT ... }" and stops before "MOTION".
   Status Parse() {
     std::string_view t = in_.Token();
     if (t != "HIERARCHY") return in_.Unexpected(t, "'HIERARCHY' at the start of a BVH file");
-    t = in_.Token();
-    if (t != "ROOT") return in_.Unexpected(t, "'ROOT'");
+    for (t = in_.Token(); t != "ROOT"; t = in_.Token())
+      if (!StartsLine(t) || !IsUnknownWord(t)) return in_.Unexpected(t, "'ROOT'");
+      else MOTIONDB_RETURN_IF_ERROR(SkipUnknownLine(t, "before ROOT"));
     MOTIONDB_RETURN_IF_ERROR(OpenJoint(-1));
     while (!stack_.empty()) MOTIONDB_RETURN_IF_ERROR(Step());
     return Status::OK();
   }
 
  private:
+  // True when nothing but blanks precedes `token` on its line (tokens are
+  // views into the text).
+  bool StartsLine(std::string_view token) const {
+    const char* p = token.data();
+    while (p > text_begin_ && IsInlineSpace(p[-1])) --p;
+    return p == text_begin_ || p[-1] == '\n';
+  }
+
+  // An exporter's line the format does not define: skipped with a warning,
+  // unless it opens or closes a block.
+  Status SkipUnknownLine(std::string_view keyword, std::string_view where) {
+    const size_t line = in_.line();
+    std::string_view rest = in_.RestOfLine();
+    if (rest.find_first_of("{}") != std::string_view::npos)
+      return in_.ErrorAt(line, "unknown keyword " + Quote(keyword) + " " + std::string(where) +
+                                   " with a block that cannot be skipped");
+    if (warnings_ != nullptr)
+      warnings_->push_back(Located(in_.source(), line, "unknown keyword " + Quote(keyword) + " " +
+                                                           std::string(where) + " (line skipped)"));
+    return Status::OK();
+  }
+
   // Handles one token inside the open blocks.
   Status Step() {
     std::string_view t = in_.Token();
@@ -77,7 +115,8 @@ class HierarchyParser {
     if (t == "MOTION") return in_.Error("MOTION before " + BlockName(top) + " is closed (missing '}')");
     if (t == "{") return in_.Error("unexpected '{' in " + BlockName(top));
     if (HasBinaryByte(t)) return in_.Unexpected(t, "");
-    return in_.Error("unknown keyword " + Quote(t) + " in " + BlockName(top));
+    if (StartsLine(t) && IsUnknownWord(t)) return SkipUnknownLine(t, "in " + BlockName(top));
+    return in_.Error("unexpected " + Quote(t) + " in " + BlockName(top));
   }
 
   std::string BlockName(const Block& b) const {
@@ -181,6 +220,8 @@ class HierarchyParser {
   Skeleton& skeleton_;
   std::vector<Block> stack_;
   std::unordered_set<std::string> names_;
+  ImportWarnings* warnings_;
+  const char* text_begin_;
   bool awaiting_brace_ = false;
 };
 
@@ -289,11 +330,11 @@ Status ParseFrames(TextScanner* in, uint64_t frames, size_t channels, Motion* ou
 }  // namespace
 
 Status ReadBvh(std::string_view text, std::string_view source, const ImportLimits& limits,
-               Motion* out) {
+               Motion* out, ImportWarnings* warnings) {
   *out = Motion();
   out->source = SourceFormat::kBvh;
   TextScanner in(text, source);
-  HierarchyParser hierarchy(&in, limits, &out->skeleton);
+  HierarchyParser hierarchy(text, &in, limits, &out->skeleton, warnings);
   MOTIONDB_RETURN_IF_ERROR(hierarchy.Parse());
   const size_t channels = out->skeleton.channel_count();
   uint64_t frames = 0;

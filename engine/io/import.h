@@ -7,6 +7,9 @@
 // beyond ImportLimits); on failure the output is left unspecified and nothing
 // else is touched. Readers never crash, hang or allocate without bound,
 // whatever the bytes.
+//
+// Lines of another exporter's dialect are skipped with warnings
+// (motiondb/import.h, ImportWarnings).
 #pragma once
 
 #include <string>
@@ -21,13 +24,13 @@ namespace motiondb::io {
 
 // Parses BVH text. `source` names the input in error messages.
 Status ReadBvh(std::string_view text, std::string_view source, const ImportLimits& limits,
-               Motion* out);
+               Motion* out, ImportWarnings* warnings = nullptr);
 
 // Parses an ASF skeleton: joint 0 is "root" (offset = :root position), then one
 // joint per bone at the bone's start, depth-first in :hierarchy order; offsets
 // are the parent bone's direction * length, leaf bones get an end site.
 Status ReadAsf(std::string_view text, std::string_view source, const ImportLimits& limits,
-               Skeleton* out);
+               Skeleton* out, ImportWarnings* warnings = nullptr);
 
 // Parses AMC frames for `skeleton` (from ReadAsf). Values are stored raw, in
 // the AMC's angle unit; each joint's rotation channels are stored in reversed

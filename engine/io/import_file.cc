@@ -77,7 +77,7 @@ Status ImportAmc(std::string_view text, std::string_view source, const fs::path&
   std::string asf_text;
   MOTIONDB_RETURN_IF_ERROR(ReadWholeFile(asf_path, options.limits, &asf_text));
   Skeleton skeleton;
-  MOTIONDB_RETURN_IF_ERROR(ReadAsf(asf_text, asf_path.string(), options.limits, &skeleton));
+  MOTIONDB_RETURN_IF_ERROR(ReadAsf(asf_text, asf_path.string(), options.limits, &skeleton, options.warnings));
   MOTIONDB_RETURN_IF_ERROR(ReadAmc(text, source, skeleton, options.limits, out));
   if (options.amc_frames_per_second > 0) out->frame_time = 1.0 / options.amc_frames_per_second;
   return Status::OK();
@@ -182,7 +182,7 @@ Status ImportFile(const fs::path& path, const ImportOptions& options, Motion* ou
   }
   std::string text;
   MOTIONDB_RETURN_IF_ERROR(ReadWholeFile(path, options.limits, &text));
-  if (ext == ".bvh") return ReadBvh(text, path.string(), options.limits, out);
+  if (ext == ".bvh") return ReadBvh(text, path.string(), options.limits, out, options.warnings);
   fs::path asf_path = options.asf_override;
   if (asf_path.empty()) MOTIONDB_RETURN_IF_ERROR(FindSkeletonFor(path, &asf_path));
   return ImportAmc(text, path.string(), asf_path, options, out);
@@ -215,7 +215,7 @@ Status ImportText(std::string_view text, SourceFormat format, std::string_view s
                                  " bytes, beyond the limit of " + std::to_string(options.limits.max_file_bytes));
   switch (format) {
     case SourceFormat::kBvh:
-      return ReadBvh(text, source, options.limits, out);
+      return ReadBvh(text, source, options.limits, out, options.warnings);
     case SourceFormat::kAsfAmc:
       if (options.asf_override.empty())
         return Status::InvalidArgument(std::string(source) +

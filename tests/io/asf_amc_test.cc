@@ -248,6 +248,35 @@ TEST(AsfAmcWriters, BvhExportKeepsThePoses) {
   }
 }
 
+// Sections, entries and units of other dialects are skipped with a warning
+// naming their line; the skeleton reads as if they were not there.
+TEST(AsfReader, UnknownLinesAreWarnings) {
+  std::string text = kAsf;
+  auto insert_after = [&](const std::string& line, const std::string& extra) {
+    text.insert(text.find(line) + line.size(), extra);
+  };
+  insert_after("  angle deg\n", "  time 1\n");
+  insert_after("   orientation 0 0 0\n", "   scale 1 1 1\n");
+  insert_after("     name b\n", "     color red\n");
+  text += ":skin\n  body.skin\n";
+  Skeleton sk;
+  ImportWarnings warnings;
+  Status s = ReadAsf(text, "t.asf", ImportLimits(), &sk, &warnings);
+  ASSERT_TRUE(s.ok()) << s.ToString();
+  const Skeleton plain = MustReadAsf(kAsf);
+  ASSERT_EQ(sk.joints.size(), plain.joints.size());
+  for (size_t j = 0; j < sk.joints.size(); ++j) {
+    EXPECT_EQ(sk.joints[j].offset, plain.joints[j].offset);
+    EXPECT_EQ(sk.joints[j].channels, plain.joints[j].channels);
+  }
+  const size_t last = static_cast<size_t>(std::count(text.begin(), text.end(), '\n')) - 1;
+  EXPECT_EQ(warnings, (ImportWarnings{"t.asf:8: unknown unit 'time' (skipped)",
+                                      "t.asf:16: unknown :root entry 'scale' (skipped)",
+                                      "t.asf:32: unknown bone entry 'color' (skipped)",
+                                      "t.asf:" + std::to_string(last) +
+                                          ": unknown ASF section ':skin', with its lines (skipped)"}));
+}
+
 TEST(AsfReader, Errors) {
   struct Case { std::string from, to; const char* message; };
   const Case cases[] = {
@@ -258,7 +287,8 @@ TEST(AsfReader, Errors) {
       {"    a b\n", "    a b\n    c b\n", "t.asf:47: bone 'b' has two parents"},
       {"    root a c\n", "    root a\n", "t.asf:36: bone 'c' is not in :hierarchy"},
       {"axis 0 0 90  XYZ", "axis 0 0 90 XXZ", "t.asf:21: bad axis order 'XXZ' (a permutation of XYZ)"},
-      {":hierarchy", ":skin", "t.asf:43: unknown ASF section ':skin'"},
+      // The hierarchy under a section of another dialect is skipped with it.
+      {":hierarchy", ":skin", "t.asf:16: bone 'a' is not in :hierarchy"},
       {"length 2\n", "length nan\n", "t.asf:20: bad number 'nan' in 'length'"},
   };
   for (const Case& c : cases) {

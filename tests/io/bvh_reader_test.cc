@@ -237,5 +237,49 @@ TEST(BvhReader, ErrorsNameFileAndLine) {
   EXPECT_EQ(s.message(), "t.bvh:18: bad frame time '0' (must be a positive number)");
 }
 
+// Lines other exporters add (an unknown keyword first on its line) are
+// skipped with a warning naming their line, as DCC importers skip them; the
+// file reads as if they were not there.
+TEST(BvhReader, UnknownHierarchyLinesAreWarnings) {
+  std::string text = TwoJoints("1", "1 2 3 4 5 6 7 8 9\n");
+  auto insert_after = [&](const std::string& line, const std::string& extra) {
+    text.insert(text.find(line) + line.size(), extra);
+  };
+  insert_after("HIERARCHY\n", "Exporter_Version 3.2\n");
+  insert_after("\tOFFSET 1 -2 0.5\n", "\t\tJOINT_ORIENT 90 0 0\n\t\tRotationOrder ZXY\n");
+  insert_after("\t\t\tOFFSET 0 -3 0\n", "\t\t\tscale_hint 1\n");
+  Motion m;
+  ImportWarnings warnings;
+  Status s = ReadBvh(text, "t.bvh", ImportLimits(), &m, &warnings);
+  ASSERT_TRUE(s.ok()) << s.ToString();
+  Motion plain = MustRead(TwoJoints("1", "1 2 3 4 5 6 7 8 9\n"));
+  EXPECT_EQ(m.values, plain.values);
+  EXPECT_EQ(m.skeleton.joints[1].channels, plain.skeleton.joints[1].channels);
+  EXPECT_EQ(m.skeleton.joints[1].end_site, plain.skeleton.joints[1].end_site);
+  EXPECT_EQ(warnings, (ImportWarnings{
+                          "t.bvh:2: unknown keyword 'Exporter_Version' before ROOT (line skipped)",
+                          "t.bvh:10: unknown keyword 'JOINT_ORIENT' in joint 'Leg' (line skipped)",
+                          "t.bvh:11: unknown keyword 'RotationOrder' in joint 'Leg' (line skipped)",
+                          "t.bvh:16: unknown keyword 'scale_hint' in the End Site of joint 'Leg' (line skipped)"}));
+  // Without a place for warnings the file reads the same.
+  EXPECT_EQ(MustRead(text).values, plain.values);
+}
+
+// Still errors: an unknown line that opens a block, a known keyword in the
+// wrong case, a word that is not first on its line (a malformed known line).
+TEST(BvhReader, MalformedKnownLinesStillFail) {
+  const std::string good = TwoJoints("1", "1 2 3 4 5 6 7 8 9\n");
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    t.replace(t.find(from), from.size(), to);
+    return ReadStatus(t).message();
+  };
+  EXPECT_EQ(with("\t\tCHANNELS 3", "\t\tProperties {\n\t\tCHANNELS 3"),
+            "t.bvh:9: unknown keyword 'Properties' in joint 'Leg' with a block that cannot be skipped");
+  EXPECT_EQ(with("\t\tOFFSET 1 -2 0.5", "\t\toffset 1 -2 0.5"), "t.bvh:8: unexpected 'offset' in joint 'Leg'");
+  EXPECT_EQ(with("Zrotation\n\t\tEnd", "Zrotation Wrotation\n\t\tEnd"),
+            "t.bvh:9: unexpected 'Wrotation' in joint 'Leg'");
+}
+
 }  // namespace
 }  // namespace motiondb::io

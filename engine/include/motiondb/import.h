@@ -22,6 +22,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "motiondb/motion.h"
 #include "motiondb/status.h"
@@ -42,8 +43,19 @@ struct ImportLimits {
 // this rate unless ImportOptions::amc_frames_per_second says otherwise.
 inline constexpr double kDefaultAmcFramesPerSecond = 120.0;
 
+// Lines of other exporters' dialects that the readers skip, one message each:
+// a BVH hierarchy line whose first word is no BVH keyword ("JOINT_ORIENT ...",
+// before ROOT or inside a joint or End Site), an ASF section, :root or bone
+// entry, or unit of another dialect (":skin", "scale 1 1 1"). Each reads
+// "<source>:<line>: unknown ... (skipped)". A malformed line with a known
+// keyword still fails, and so does an unknown line that opens or closes a
+// block (what it would enclose cannot be known).
+using ImportWarnings = std::vector<std::string>;
+
 struct ImportOptions {
   ImportLimits limits;
+  // Where the readers report the lines they skipped; null: not reported.
+  ImportWarnings* warnings = nullptr;
   // For AMC: the skeleton to use. Empty: ImportFile looks for the .asf beside
   // the .amc (see ImportFile); ImportText has no folder to look in and needs it.
   std::filesystem::path asf_override;

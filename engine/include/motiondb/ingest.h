@@ -80,6 +80,7 @@ struct FileOutcome {
   const PlannedFile* file = nullptr;
   std::string name;       // the sequence's name
   Status status;          // why it was skipped, when not OK
+  io::ImportWarnings warnings;  // lines the reader skipped (import.h), also when not OK
   IngestResult result;
   uint32_t frames = 0;
   uint64_t bytes = 0;     // size of the file read
