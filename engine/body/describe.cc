@@ -3,6 +3,7 @@
 
 #include "engine/body/body_map.h"
 #include "engine/body/joint_names.h"
+#include "motiondb/printable.h"
 
 namespace motiondb::body {
 
@@ -14,7 +15,8 @@ std::string Pad(std::string_view s, size_t width) {
   return out;
 }
 
-const std::string& NameOf(const Skeleton& s, int j) { return s.joints[static_cast<size_t>(j)].name; }
+// Joint names are the file's bytes: escaped so that none can act on a terminal.
+std::string NameOf(const Skeleton& s, int j) { return Printable(s.joints[static_cast<size_t>(j)].name); }
 
 }  // namespace
 
@@ -35,8 +37,8 @@ std::string DescribeMapping(const Skeleton& skeleton, const BodyMap& map) {
   }
   os << "\nignored (" << map.ignored.size() << ")";
   for (size_t k = 0; k < map.ignored.size(); ++k) {
-    const std::string& name = NameOf(skeleton, map.ignored[k]);
-    JointName cue = AnalyzeJointName(name);
+    const std::string name = NameOf(skeleton, map.ignored[k]);
+    JointName cue = AnalyzeJointName(skeleton.joints[static_cast<size_t>(map.ignored[k])].name);
     os << (k ? ", " : ": ") << name;
     if (!cue.why.empty()) os << " (" << cue.why << ")";
   }

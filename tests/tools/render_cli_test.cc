@@ -76,7 +76,10 @@ TEST_F(RenderCliTest, RenderRefusesBadRequests) {
   r = RunMotiondb({"render", db_, "nope", "-o", Out("x.svg")});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(Count(r.err, "\n"), 1u) << r.err;
-  EXPECT_EQ(RunMotiondb({"render", db_, "1", "--frames", "100000:", "-o", Out("x.svg")}).exit_code, 1);
+  // A range past the end is a usage error, as for query and export (cli_args.h).
+  r = RunMotiondb({"render", db_, "1", "--frames", "100000:", "-o", Out("x.svg")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("which has frames 0:"), std::string::npos) << r.err;
   r = RunMotiondb({"render", db_, "1", "-o", Out("no/such/dir/x.svg")});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("no/such/dir/x.svg"), std::string::npos);

@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -13,8 +12,12 @@ namespace motiondb::cli {
 
 int Report(std::string_view command, const Status& status) {
   if (status.ok()) return kExitOk;
-  std::cerr << "motiondb " << command << ": " << status.message() << "\n";
+  std::cerr << "motiondb " << command << ": " << Printable(status.message()) << "\n";
   return kExitFailed;
+}
+
+void Warn(std::string_view command, std::string_view message) {
+  std::cerr << "motiondb " << command << ": warning: " << Printable(message) << "\n";
 }
 
 Status OpenDatabase(const std::string& path, bool read_only, std::unique_ptr<Database>* db) {
@@ -34,20 +37,6 @@ Status ParseWhere(const std::vector<std::string>& args, Tags* out) {
   return Status::OK();
 }
 
-Status ParseFrameRange(const std::string& text, uint32_t* begin, uint32_t* end) {
-  const size_t colon = text.find(':');
-  if (colon == std::string::npos) return Status::InvalidArgument("--frames wants A:B, got '" + text + "'");
-  auto parse = [](std::string_view s, uint32_t fallback, uint32_t* v) {
-    if (s.empty()) return (*v = fallback), true;
-    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), *v);
-    return ec == std::errc() && p == s.data() + s.size();
-  };
-  if (!parse(std::string_view(text).substr(0, colon), 0, begin) ||
-      !parse(std::string_view(text).substr(colon + 1), UINT32_MAX, end) || *begin > *end)
-    return Status::InvalidArgument("--frames wants A:B with 0 <= A <= B, got '" + text + "'");
-  return Status::OK();
-}
-
 ProgressBar::ProgressBar(std::string label) : label_(std::move(label)), enabled_(isatty(STDERR_FILENO)) {}
 ProgressBar::~ProgressBar() { Finish(); }
 
@@ -62,7 +51,7 @@ void ProgressBar::Update(size_t done, size_t total, std::string_view detail) {
   const int filled = static_cast<int>(kWidth * done / total);
   std::string bar(static_cast<size_t>(filled), '#');
   bar.resize(kWidth, '.');
-  std::string tail(detail.substr(0, 40));
+  const std::string tail = Printable(detail.substr(0, 40));
   std::fprintf(stderr, "\r%s [%s] %zu/%zu %-40s", label_.c_str(), bar.c_str(), done, total, tail.c_str());
   std::fflush(stderr);
   drawn_ = true;

@@ -1,8 +1,10 @@
 // Shared pieces of the `motiondb` subcommands: exit statuses, error output,
-// opening a database, a progress bar, JSON output.
+// opening a database, a progress bar, JSON output (argument checks:
+// cli_args.h).
 //
 // Exit status: 0 success, 1 a failed operation, 2 bad usage. Errors go to
-// stderr as one line "motiondb <command>: <message>".
+// stderr as one line "motiondb <command>: <message>", usage errors included;
+// warnings as lines "motiondb <command>: warning: <message>".
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -12,7 +14,9 @@
 #include <string>
 
 #include "motiondb/database.h"
+#include "motiondb/printable.h"
 #include "motiondb/status.h"
+#include "tools/motiondb/cli_args.h"
 
 namespace motiondb::cli {
 
@@ -25,20 +29,22 @@ struct Outcome {
   int exit_code = kExitOk;
 };
 
-// Prints "motiondb <command>: <status message>" to stderr; returns the exit code
-// (2 for InvalidArgument raised by the command line itself is the caller's call).
+// Prints "motiondb <command>: <status message>" to stderr, the message made
+// Printable (so a name in it cannot act on the terminal or break the line);
+// returns the exit code (2 for InvalidArgument raised by the command line
+// itself is the caller's call).
 int Report(std::string_view command, const Status& status);
+// Prints "motiondb <command>: warning: <message>" to stderr, Printable.
+void Warn(std::string_view command, std::string_view message);
 
 // Opens an existing database (read-only when `read_only`).
 Status OpenDatabase(const std::string& path, bool read_only, std::unique_ptr<Database>* db);
 
-// Parses "A:B" (either side optional) into [begin, end).
-Status ParseFrameRange(const std::string& text, uint32_t* begin, uint32_t* end);
-
 // Parses --where KEY=VALUE arguments (each needs a non-empty key and a '=').
 Status ParseWhere(const std::vector<std::string>& args, Tags* out);
 
-// A one-line progress bar on stderr, drawn only when stderr is a terminal.
+// A one-line progress bar on stderr, drawn only when stderr is a terminal;
+// `detail` (a file name) is shown Printable.
 class ProgressBar {
  public:
   explicit ProgressBar(std::string label);

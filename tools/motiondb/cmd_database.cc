@@ -45,7 +45,7 @@ void AddStat(CLI::App& app, Outcome& out) {
                                {"map_bytes", st.map_bytes}, {"tables", tables}});
       return;
     }
-    std::printf("database     %s (format %u)\n", db_path->c_str(), st.format_version);
+    std::printf("database     %s (format %u)\n", Printable(*db_path).c_str(), st.format_version);
     std::printf("sequences    %llu\nskeletons    %llu\nframes       %llu\n", (unsigned long long)st.sequences,
                 (unsigned long long)st.skeletons, (unsigned long long)st.frames);
     std::printf("frame data   %.2f MB as float32, %.2f MB stored (%.1fx)\n", st.raw_frame_bytes / 1e6,
@@ -79,7 +79,7 @@ void AddVerify(CLI::App& app, Outcome& out) {
     VerifyReport report;
     Status s = VerifyDatabase(*db_path, &report);  // also when the database is too damaged to open
     if (!s.ok()) return void(out.exit_code = Report("verify", s));
-    for (const auto& p : report.problems) std::cerr << "motiondb verify: " << p << "\n";
+    for (const auto& p : report.problems) std::cerr << "motiondb verify: " << Printable(p) << "\n";
     std::cout << (report.ok() ? "ok" : "FAILED") << ": " << report.records << " records and " << report.pages
               << " pages checked, " << report.problems.size() << " problems\n";
     out.exit_code = report.ok() ? kExitOk : kExitFailed;

@@ -35,11 +35,12 @@ void AddIndexBuild(CLI::App& parent, Outcome& out) {
   cmd->add_option("DB", *db_path, "Database directory")->required();
   cmd->add_option("--pattern-angle", options->pattern_angle_degrees,
                   "QT diameter as a per-bone angle in degrees (default " +
-                      std::to_string(static_cast<int>(kDefaultPatternAngleDegrees)) + "; kept by later rebuilds)");
+                      std::to_string(static_cast<int>(kDefaultPatternAngleDegrees)) + "; kept by later rebuilds)")
+      ->check(RealIn(0, 180, /*open_lo=*/true));
   cmd->add_option("--exact-limit", options->qt_exact_limit,
                   "Segments per node clustered by exact QT; above it a sample is, and the rest join "
                   "as at ingest (default " + std::to_string(kDefaultQtExactLimit) + "; kept by later rebuilds)")
-      ->check(CLI::Range(1u, 4294967295u));
+      ->check(WholeIn(1, 4294967295u));
   cmd->add_flag("-v,--verbose", *verbose, "Print the time of every stage (wall and CPU seconds)");
   cmd->callback([&out, db_path, options, verbose] {
     std::unique_ptr<Database> db;
@@ -51,7 +52,8 @@ void AddIndexBuild(CLI::App& parent, Outcome& out) {
                        *options);
     bar.Finish();
     if (!s.ok()) return void(out.exit_code = Report("index build", s));
-    for (const auto& skipped : r.skipped) std::cerr << "motiondb index build: skipped " << skipped << "\n";
+    for (const auto& skipped : r.skipped)
+      std::cerr << "motiondb index build: skipped " << Printable(skipped) << "\n";
     std::printf("indexed %llu sequences: %llu segments (%llu by exact QT), %llu patterns over 18 nodes "
                 "(analysis %.2f s, clustering %.2f s, assignment %.2f s, write %.2f s)\n",
                 (unsigned long long)r.sequences, (unsigned long long)r.segments,
@@ -83,7 +85,8 @@ void AddIndexStat(CLI::App& parent, Outcome& out) {
                                {"sequences", st.sequences}, {"nodes", nodes}});
       return;
     }
-    if (!st.exists) return void(std::printf("no index (run `motiondb index build %s`)\n", db_path->c_str()));
+    if (!st.exists)
+      return void(std::printf("no index (run `motiondb index build %s`)\n", Printable(*db_path).c_str()));
     std::printf("index generation %llu, %llu sequences\n\n", (unsigned long long)st.generation,
                 (unsigned long long)st.sequences);
     std::printf("%-16s %9s %10s %12s %10s %13s %7s\n", "node", "patterns", "segments", "mean list", "postings",

@@ -30,7 +30,8 @@ struct IngestArgs {
 Status ParseTags(const std::vector<std::string>& raw, Tags* out) {
   for (const std::string& t : raw) {
     const size_t eq = t.find('=');
-    if (eq == std::string::npos || eq == 0) return Status::InvalidArgument("--tag wants K=V, got '" + t + "'");
+    if (eq == std::string::npos || eq == 0)
+      return Status::InvalidArgument("--tag wants K=V, got '" + Printable(t) + "'");
     out->emplace_back(t.substr(0, eq), t.substr(eq + 1));
   }
   return Status::OK();
@@ -50,7 +51,7 @@ Status CheckStdinArgs(const IngestArgs& args, bool* from_stdin, std::optional<So
   else if (args.format == "asf-amc") *format = SourceFormat::kAsfAmc;
   else if (args.format == "gltf") *format = SourceFormat::kGltf;
   else if (!args.format.empty())
-    return Status::InvalidArgument("--format wants bvh, asf-amc or gltf, got '" + args.format + "'");
+    return Status::InvalidArgument("--format wants bvh, asf-amc or gltf, got '" + Printable(args.format) + "'");
   return Status::OK();
 }
 
@@ -85,22 +86,25 @@ int Run(const IngestArgs& args) {
 
   ProgressBar bar("ingest");
   ingest::BulkSummary summary;
+  // Every name is Printable: a file or sequence name cannot act on the terminal.
   const ingest::ProgressFn report = [&](const ingest::FileOutcome& o, size_t done, size_t total) {
+    if (!o.warnings.empty()) bar.Finish();
+    for (const std::string& w : o.warnings) Warn("ingest", w);
     if (!o.status.ok() && o.stops) {
       bar.Finish();
-      std::cerr << "motiondb ingest: stopped: " << o.status.message() << " (" << total - done
+      std::cerr << "motiondb ingest: stopped: " << Printable(o.status.message()) << " (" << total - done
                 << " files not ingested)\n";
     } else if (!o.status.ok()) {
       bar.Finish();
-      std::cerr << "motiondb ingest: skipped " << o.status.message() << "\n";
+      std::cerr << "motiondb ingest: skipped " << Printable(o.status.message()) << "\n";
     } else if (args.verbose && !o.result.duplicate) {
       // Printed after the commit: a line here means the capture is durable.
-      std::printf("ingested %s as %llu\n", o.name.c_str(), (unsigned long long)o.result.id);
+      std::printf("ingested %s as %llu\n", Printable(o.name).c_str(), (unsigned long long)o.result.id);
       std::fflush(stdout);
     } else if (o.result.duplicate && !args.quiet) {
       bar.Finish();
-      std::cerr << "motiondb ingest: " << o.name << " is already stored as '" << o.result.duplicate_name
-                << "' (id " << o.result.id << ")\n";
+      std::cerr << "motiondb ingest: " << Printable(o.name) << " is already stored as '"
+                << Printable(o.result.duplicate_name) << "' (id " << o.result.id << ")\n";
     }
     bar.Update(done, total, o.name);
   };
@@ -136,7 +140,7 @@ void AddIngest(CLI::App& app, Outcome& out) {
   cmd->add_option("--map", args->map, "Joint mapping file overriding the built-in body mapping");
   cmd->add_option("--gltf-fps", args->gltf_fps,
                   "Rate glTF animations with uneven keys are resampled at (default 30; even keys are kept)")
-      ->check(CLI::Range(0.001, 10000.0));
+      ->check(RealIn(0.001, 10000));
   cmd->add_option("--name", args->name, "With -: the name of the capture read from stdin");
   cmd->add_option("--format", args->format, "With -: bvh, asf-amc or gltf (default: told from the bytes)");
   cmd->add_flag("-q,--quiet", args->quiet, "Do not report duplicates");

@@ -13,6 +13,11 @@ namespace motiondb::cli {
 
 namespace {
 
+// A ranked list of more than this many hits is no query result; the
+// candidates scored are capped far below it by default (--max-candidates).
+constexpr uint64_t kMaxTop = 100000;
+constexpr uint64_t kMaxCandidates = 100000000;
+
 struct QueryArgs {
   std::string db, file, seq, frames, render;
   std::string node = std::string(NodeName(QueryOptions().node));
@@ -37,8 +42,7 @@ Status ParseNodeArg(const std::string& name, Node* out) {
 int RunQueryCommand(const QueryArgs& a) {
   QueryOptions options;
   Status s = ParseNodeArg(a.node, &options.node);
-  uint32_t begin = 0, end = UINT32_MAX;
-  if (s.ok() && !a.frames.empty()) s = ParseFrameRange(a.frames, &begin, &end);
+  uint32_t begin = 0, end = 0;
   if (s.ok() && a.file.empty() == a.seq.empty()) s = Status::InvalidArgument("give either FILE or --seq SEQ");
   view::ImageFormat picture;
   if (s.ok() && !a.render.empty()) s = view::FormatFromPath(a.render, &picture);
@@ -54,20 +58,23 @@ int RunQueryCommand(const QueryArgs& a) {
   std::vector<QueryHit> hits;
   QueryStats stats;
   view::Take example;  // for --render
+  // --frames is checked against the example's own length: a usage error.
+  Status range;
   if (s.ok() && !a.file.empty()) {
     Motion m;
-    s = io::ImportFile(a.file, {}, &m);
-    if (s.ok() && (begin > 0 || end < m.frame_count)) {
-      end = std::min(end, m.frame_count);
-      if (begin >= end) s = Status::InvalidArgument("--frames " + a.frames + " is outside " + a.file);
-      else {
-        const size_t c = m.channel_count();
-        m.values = std::vector<float>(m.values.begin() + begin * c, m.values.begin() + end * c);
-        m.frame_count = end - begin;
-      }
+    io::ImportOptions import;
+    io::ImportWarnings warnings;
+    import.warnings = &warnings;
+    s = io::ImportFile(a.file, import, &m);
+    for (const std::string& w : warnings) Warn("query", w);
+    if (s.ok()) range = FrameRange(a.frames, m.frame_count, a.file, &begin, &end);
+    if (s.ok() && range.ok() && (begin > 0 || end < m.frame_count)) {
+      const size_t c = m.channel_count();
+      m.values = std::vector<float>(m.values.begin() + begin * c, m.values.begin() + end * c);
+      m.frame_count = end - begin;
     }
-    if (s.ok()) s = db->Query(m, options, &hits, &stats);
-    if (s.ok() && !a.render.empty()) {
+    if (s.ok() && range.ok()) s = db->Query(m, options, &hits, &stats);
+    if (s.ok() && range.ok() && !a.render.empty()) {
       s = ComputePositions(m, &example.positions);
       example.positions.first_frame = begin;
       example.label = "example  " + a.file + "  " + RangeText(begin, begin + m.frame_count);
@@ -76,13 +83,15 @@ int RunQueryCommand(const QueryArgs& a) {
     SequenceInfo info;
     s = db->Find(a.seq, &info);
     options.exclude_self = true;
-    if (s.ok()) s = db->QueryStored(info.id, begin, end, options, &hits, &stats);
-    if (s.ok() && !a.render.empty()) {
+    if (s.ok()) range = FrameRange(a.frames, info.frame_count, "sequence '" + info.name + "'", &begin, &end);
+    if (s.ok() && range.ok()) s = db->QueryStored(info.id, begin, end, options, &hits, &stats);
+    if (s.ok() && range.ok() && !a.render.empty()) {
       s = db->Positions(info.id, begin, end, &example.positions);
       const uint32_t first = example.positions.first_frame;
       example.label = "example  " + info.name + "  " + RangeText(first, first + example.positions.frame_count);
     }
   }
+  if (!range.ok()) return Report("query", range), kExitUsage;
   if (s.ok() && !a.render.empty()) s = RenderHits(*db, std::move(example), hits, options.node, a.render);
   if (!s.ok()) return Report("query", s);
   if (a.json) {
@@ -94,7 +103,8 @@ int RunQueryCommand(const QueryArgs& a) {
               stats.exact.considered, stats.seconds * 1e3);
   std::printf("%4s %6s  %-48s %7s  %s\n", "rank", "id", "name", "score", "frames");
   for (size_t i = 0; i < hits.size(); ++i)
-    std::printf("%4zu %6llu  %-48s %7.3f  [%u, %u)\n", i + 1, (unsigned long long)hits[i].id, hits[i].name.c_str(),
+    std::printf("%4zu %6llu  %-48s %7.3f  [%u, %u)\n", i + 1, (unsigned long long)hits[i].id,
+                Printable(hits[i].name).c_str(),
                 hits[i].score, hits[i].begin, hits[i].end);
   return kExitOk;
 }
@@ -178,19 +188,19 @@ int RunEval(const EvalArgs& a) {
     PrintJson(j);
     return kExitOk;
   }
-  std::printf("leave-one-out on '%s'%s%s, node %s\n", a.column.c_str(),
-              a.exclude_column.empty() ? "" : ", leaving out the query's own ", a.exclude_column.c_str(),
+  std::printf("leave-one-out on '%s'%s%s, node %s\n", Printable(a.column).c_str(),
+              a.exclude_column.empty() ? "" : ", leaving out the query's own ", Printable(a.exclude_column).c_str(),
               a.node.c_str());
   if (!a.baseline.empty()) {
     std::printf("baseline: brute-force k-NN, full multivariate DTW on heading-normalised joint positions at %g fps%s\n",
                 eval::kBaselineFps, a.root_motion ? " with root motion" : "");
     std::printf("features of %zu sequences in %.2f s\n", baseline.sequences, baseline.feature_seconds);
-    for (const std::string& why : baseline.skipped) std::printf("skipped %s\n", why.c_str());
+    for (const std::string& why : baseline.skipped) std::printf("skipped %s\n", Printable(why).c_str());
   }
   std::printf("\n");
   std::printf("%-28s %7s %6s %6s %9s %7s %6s\n", "class", "queries", "P@1", "P@10", "recall@10", "R-prec", "AP");
   auto row = [](const std::string& name, const eval::Measures& m) {
-    std::printf("%-28s %7zu %6.3f %6.3f %9.3f %7.3f %6.3f\n", name.c_str(), m.queries, m.p_at_1, m.p_at_10,
+    std::printf("%-28s %7zu %6.3f %6.3f %9.3f %7.3f %6.3f\n", Printable(name).c_str(), m.queries, m.p_at_1, m.p_at_10,
                 m.recall_at_10, m.r_precision, m.map);
   };
   for (const auto& [label, m] : r.classes) row(label, m);
@@ -224,10 +234,12 @@ void AddQuery(CLI::App& app, Outcome& out) {
   cmd->add_option("DB", a->db, "Database directory")->required();
   cmd->add_option("FILE", a->file, "A BVH, AMC or glTF capture to use as the example (file.glb#anim for one animation)");
   cmd->add_option("--seq", a->seq, "A stored sequence (id or name) as the example");
-  cmd->add_option("--frames", a->frames, "Frames A:B of the example");
+  cmd->add_option("--frames", a->frames, "Frames A:B of the example, A < B <= its frames (either may be left out)");
   cmd->add_option("--node", a->node, "Body node to match (body, left_arm_chain, ...)")->capture_default_str();
-  cmd->add_option("--top", a->top, "Number of hits")->capture_default_str();
-  cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own score")->capture_default_str();
+  cmd->add_option("--top", a->top, "Number of hits")->capture_default_str()->check(WholeIn(1, kMaxTop));
+  cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own score")
+      ->capture_default_str()
+      ->check(RealIn(0, 1));
   AddIndexOnlyOption(cmd, &a->index_only);
   cmd->add_option("--where", a->where,
                   "Only sequences tagged KEY=VALUE (repeatable; all must hold); applied before scoring");
@@ -235,7 +247,7 @@ void AddQuery(CLI::App& app, Outcome& out) {
                   "Candidates the index stage passes on at most (those sharing the most rare patterns with the "
                   "example); 0: every indexed sequence")
       ->capture_default_str()
-      ->check(CLI::Range(size_t{0}, size_t{100000000}));
+      ->check(WholeIn(0, kMaxCandidates));
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->add_option("--render", a->render,
                   "Also draw the example and its hits, one row each at its matching frames (OUT.svg, .png or .gif)");
@@ -251,7 +263,9 @@ void AddEval(CLI::App& app, Outcome& out) {
   cmd->add_option("--exclude-column", a->exclude_column,
                   "Leave out items sharing the query's value in this column (e.g. style)");
   cmd->add_option("--node", a->node, "Body node to match")->capture_default_str();
-  cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own score")->capture_default_str();
+  cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own score")
+      ->capture_default_str()
+      ->check(RealIn(0, 1));
   AddIndexOnlyOption(cmd, &a->index_only);
   cmd->add_option("--baseline", a->baseline,
                   "Evaluate a baseline instead: 'dtw' = brute-force DTW k-NN on joint positions at 10 fps");
@@ -259,11 +273,11 @@ void AddEval(CLI::App& app, Outcome& out) {
   cmd->add_option("--every", a->every,
                   "Query only every K-th labelled sequence (a sample of a large database; all stay candidates)")
       ->capture_default_str()
-      ->check(CLI::Range(uint32_t{1}, uint32_t{1000000}));
+      ->check(WholeIn(1, 1000000));
   cmd->add_option("--max-candidates", a->max_candidates,
                   "Rank at most N candidates per query (default: every indexed sequence, so AP sees the whole "
                   "ranking)")
-      ->check(CLI::Range(size_t{1}, size_t{100000000}));
+      ->check(WholeIn(1, kMaxCandidates));
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->add_option("--plot", a->plot, "Also draw per-class AP and the precision-recall curve (OUT.svg or .png)");
   cmd->callback([&out, a] { out.exit_code = RunEval(*a); });

@@ -81,19 +81,23 @@ struct RenderArgs {
 };
 
 int RunRender(const RenderArgs& a) {
-  uint32_t begin = 0, end = UINT32_MAX;
+  uint32_t begin = 0, end = 0;
   Status s;
   auto node = ParseNode(a.node);
   if (!node) s = Status::InvalidArgument("unknown node '" + a.node + "' (body, upper_body, ..., right_foot)");
   view::ImageFormat format;
   if (s.ok()) s = view::FormatFromPath(a.out, &format);
-  if (s.ok() && !a.frames.empty()) s = ParseFrameRange(a.frames, &begin, &end);
   if (!s.ok()) return Report("render", s), kExitUsage;
   std::unique_ptr<Database> db;
   SequenceInfo info;
   view::Take take;
   s = OpenDatabase(a.db, true, &db);
   if (s.ok()) s = db->Find(a.seq, &info);
+  // --frames follows the one rule of cli_args.h: a range past the end is a usage error.
+  if (s.ok()) {
+    const Status range = FrameRange(a.frames, info.frame_count, "sequence '" + info.name + "'", &begin, &end);
+    if (!range.ok()) return Report("render", range), kExitUsage;
+  }
   if (s.ok()) s = db->Positions(info.id, begin, end, &take.positions);
   if (s.ok() && take.positions.frame_count == 0) s = Status::InvalidArgument(info.name + " has no frames to draw");
   take.label = info.name + "  " + RangeText(take.positions.first_frame,
@@ -118,11 +122,11 @@ void AddRender(CLI::App& app, Outcome& out) {
   auto a = std::make_shared<RenderArgs>();
   cmd->add_option("DB", a->db, "Database directory")->required();
   cmd->add_option("SEQ", a->seq, "Sequence id or name")->required();
-  cmd->add_option("--frames", a->frames, "Frames A:B (default: all)");
+  cmd->add_option("--frames", a->frames, "Frames A:B, A < B <= the sequence's frames (default: all)");
   cmd->add_option("--node", a->node, "Body node to highlight (body, left_arm_chain, ...)")->capture_default_str();
   cmd->add_option("-o,--output", a->out, "The picture: OUT.svg, OUT.png or OUT.gif")->required();
-  cmd->add_option("--poses", a->poses, "Poses in the filmstrip")->capture_default_str()->check(CLI::Range(1, 64));
-  cmd->add_option("--height", a->height, "Pixels of one pose's cell")->capture_default_str()->check(CLI::Range(40, 2000));
+  cmd->add_option("--poses", a->poses, "Poses in the filmstrip")->capture_default_str()->check(WholeIn(1, 64));
+  cmd->add_option("--height", a->height, "Pixels of one pose's cell")->capture_default_str()->check(WholeIn(40, 2000));
   cmd->callback([&out, a] { out.exit_code = RunRender(*a); });
 }
 

@@ -13,9 +13,10 @@ namespace motiondb::cli {
 
 namespace {
 
+// Tags as k=v words, each Printable.
 std::string TagText(const SequenceInfo& info) {
   std::string out;
-  for (const auto& [k, v] : info.tags) out += (out.empty() ? "" : " ") + k + "=" + v;
+  for (const auto& [k, v] : info.tags) out += (out.empty() ? "" : " ") + Printable(k) + "=" + Printable(v);
   return out;
 }
 
@@ -47,8 +48,8 @@ void AddList(CLI::App& app, Outcome& out) {
     }
     std::printf("%6s  %-48s %8s %7s %8s  %s\n", "id", "name", "frames", "fps", "skeleton", "tags");
     for (const auto& i : list)
-      std::printf("%6llu  %-48s %8u %7.2f %8llu  %s\n", (unsigned long long)i.id, i.name.c_str(), i.frame_count,
-                  i.fps(), (unsigned long long)i.skeleton_id, TagText(i).c_str());
+      std::printf("%6llu  %-48s %8u %7.2f %8llu  %s\n", (unsigned long long)i.id, Printable(i.name).c_str(),
+                  i.frame_count, i.fps(), (unsigned long long)i.skeleton_id, TagText(i).c_str());
   });
 }
 
@@ -74,12 +75,12 @@ void AddShow(CLI::App& app, Outcome& out) {
     j["joint_names"] = joints;
     if (*as_json) return PrintJson(j);
     std::printf("id          %llu\nname        %s\nframes      %u (%.3f s at %.3f fps)\n",
-                (unsigned long long)info.id, info.name.c_str(), info.frame_count,
+                (unsigned long long)info.id, Printable(info.name).c_str(), info.frame_count,
                 info.frame_count * info.frame_time, info.fps());
     std::printf("skeleton    %llu: %u joints, %u channels\n", (unsigned long long)info.skeleton_id,
                 info.joint_count, info.channel_count);
     std::printf("format      %s\nsource      %s\nstored      %llu bytes\ntags        %s\n",
-                std::string(SourceFormatName(info.source)).c_str(), info.source_path.c_str(),
+                std::string(SourceFormatName(info.source)).c_str(), Printable(info.source_path).c_str(),
                 (unsigned long long)info.stored_bytes, TagText(info).c_str());
   });
 }
@@ -112,17 +113,18 @@ Status WriteOutput(const std::string& path, const std::string& bytes) {
 }
 
 int RunExport(const ExportArgs& a) {
-  uint32_t begin = 0, end = UINT32_MAX;
-  if (!a.frames.empty()) {
-    Status s = ParseFrameRange(a.frames, &begin, &end);
-    if (!s.ok()) return Report("export", s), kExitUsage;
-  }
+  uint32_t begin = 0, end = 0;
   const std::string format = ExportFormat(a);
   std::unique_ptr<Database> db;
   SequenceInfo info;
   Motion motion;
   Status s = OpenDatabase(a.db, true, &db);
   if (s.ok()) s = db->Find(a.seq, &info);
+  if (s.ok()) {
+    // Checked against the sequence's own length: a usage error.
+    Status range = FrameRange(a.frames, info.frame_count, "sequence '" + info.name + "'", &begin, &end);
+    if (!range.ok()) return Report("export", range), kExitUsage;
+  }
   if (s.ok()) s = db->ReadMotion(info.id, begin, end, &motion);
   if (!s.ok()) return Report("export", s);
   std::string bytes;
@@ -146,7 +148,7 @@ void AddExport(CLI::App& app, Outcome& out) {
   auto args = std::make_shared<ExportArgs>();
   cmd->add_option("DB", args->db, "Database directory")->required();
   cmd->add_option("SEQ", args->seq, "Sequence id or name")->required();
-  cmd->add_option("--frames", args->frames, "Frame range A:B, [A, B) (default: all)");
+  cmd->add_option("--frames", args->frames, "Frames A:B, [A, B), A < B <= the sequence's frames (default: all)");
   cmd->add_option("-o,--output", args->output, "Output file (default: stdout)");
   cmd->add_option("--format", args->format,
                   "bvh, glb (binary glTF) or gltf (JSON glTF); default: from the output's extension, else bvh")
@@ -154,7 +156,7 @@ void AddExport(CLI::App& app, Outcome& out) {
   cmd->add_option("--scale", args->scale,
                   "glTF only: multiply lengths by this (default: glTF captures 1, others the power of ten "
                   "that makes the first frame 0.3-3 m tall)")
-      ->check(CLI::PositiveNumber);
+      ->check(RealIn(0, 1000, /*open_lo=*/true));
   cmd->callback([&out, args] { out.exit_code = RunExport(*args); });
 }
 

@@ -18,13 +18,17 @@ void AddSkeleton(CLI::App& app, Outcome& out) {
   cmd->callback([&out, file, map_file, asf] {
     io::ImportOptions options;
     options.asf_override = *asf;
+    io::ImportWarnings warnings;
+    options.warnings = &warnings;
     Motion motion;
-    Status s = io::ImportFile(*file, options, &motion);
+    Status s = io::ImportFile(*file, options, &motion);  // its errors name the file
+    for (const std::string& w : warnings) Warn("skeleton", w);
     std::string mapping;
     if (s.ok() && !map_file->empty()) s = ReadTextFile(*map_file, &mapping);
     std::string description;
-    if (s.ok()) s = body::DescribeBodyMapping(motion.skeleton, mapping, *map_file, &description);
-    if (!s.ok()) return void(out.exit_code = Report("skeleton", s.WithContext(*file)));
+    // Mapped as ingest maps it: the capture's own poses decide what the names leave open.
+    if (s.ok()) s = body::DescribeBodyMapping(motion, mapping, *map_file, &description).WithContext(*file);
+    if (!s.ok()) return void(out.exit_code = Report("skeleton", s));
     std::cout << description;
   });
 }

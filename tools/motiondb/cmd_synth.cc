@@ -10,6 +10,9 @@ namespace motiondb::cli {
 
 namespace {
 
+// Ten million files is beyond any test collection; more is a typo.
+constexpr uint64_t kMaxCount = 10000000;
+
 struct SynthArgs {
   std::string dir;
   synth::SynthOptions options;
@@ -44,7 +47,7 @@ int Run(SynthArgs& a, bool tuned) {
   s = synth::WriteDataset(a.dir, o, [&](uint64_t done, uint64_t total) { bar.Update(done, total); });
   bar.Finish();
   if (!s.ok()) return Report("synth", s);
-  std::printf("wrote %u sequences and labels.tsv to %s\n", o.count, a.dir.c_str());
+  std::printf("wrote %u sequences and labels.tsv to %s\n", o.count, Printable(a.dir).c_str());
   return kExitOk;
 }
 
@@ -55,12 +58,15 @@ void AddSynth(CLI::App& app, Outcome& out) {
   auto a = std::make_shared<SynthArgs>();
   synth::SynthOptions& o = a->options;
   cmd->add_option("OUTDIR", a->dir, "Output directory (created)")->required();
-  cmd->add_option("--count", o.count, "Number of sequences")->capture_default_str();
-  cmd->add_option("--seed", o.seed, "Random seed (same seed, same files)")->capture_default_str();
-  cmd->add_option("--fps", o.fps, "Frames per second")->capture_default_str();
+  cmd->add_option("--count", o.count, "Number of sequences")->capture_default_str()->check(WholeIn(1, kMaxCount));
+  cmd->add_option("--seed", o.seed, "Random seed (same seed, same files)")
+      ->capture_default_str()
+      ->check(WholeIn(0, UINT64_MAX));
+  cmd->add_option("--fps", o.fps, "Frames per second")->capture_default_str()->check(RealIn(0, 1000, true));
   cmd->add_option("--chain-fraction", o.chain_fraction, "Share of sequences that chain several classes")
-      ->capture_default_str();
-  cmd->add_option("--noise", o.noise, "Scale of the smooth perturbations")->capture_default_str();
+      ->capture_default_str()
+      ->check(RealIn(0, 1));
+  cmd->add_option("--noise", o.noise, "Scale of the smooth perturbations")->capture_default_str()->check(RealIn(0, 10));
   cmd->add_option("--rig", a->rig,
                   "Rig convention of the files: joint names as Mixamo, Character Creator (cc), 3ds Max Biped, "
                   "Blender, Unreal, anatomical, none (anonymous); mixed: every convention in turn, with every "
@@ -73,7 +79,8 @@ void AddSynth(CLI::App& app, Outcome& out) {
                      ->capture_default_str()
                      ->check(CLI::IsMember(RestFramesChoices()));
   auto* scale = cmd->add_option("--rig-scale", o.rig.scale, "Length unit factor (0.01: centimetres to metres)")
-                    ->capture_default_str();
+                    ->capture_default_str()
+                    ->check(RealIn(0, 1000, true));
   auto* helpers = cmd->add_flag("--rig-helpers", o.rig.helpers,
                                 "Add twist joints, fingers and a joint above the pelvis where the convention has one");
   cmd->callback([&out, a, frames, scale, helpers] {
@@ -93,13 +100,28 @@ void AddVariants(CLI::App& app, Outcome& out) {
   cmd->add_option("SRC", *src, "A capture file or a folder of them (recursively)")->required();
   cmd->add_option("OUTDIR", *dir, "Output directory (created)")->required();
   cmd->add_option("--labels", *labels, "Label table of the sources (file names relative to SRC)");
-  cmd->add_option("--per-take", o->per_take, "Variants of each capture")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Random seed (same seed, same files)")->capture_default_str();
-  cmd->add_option("--tempo-min", o->tempo_min, "Slowest playback speed factor")->capture_default_str();
-  cmd->add_option("--tempo-max", o->tempo_max, "Fastest playback speed factor")->capture_default_str();
-  cmd->add_option("--body-scale", o->body_scale, "Whole-body scale range (+-)")->capture_default_str();
-  cmd->add_option("--noise", o->noise_degrees, "Smooth joint-angle noise, degrees")->capture_default_str();
-  cmd->add_option("--max-trim", o->max_trim, "Largest share of frames cut from the start")->capture_default_str();
+  // The ranges of ValidateVariantOptions (tools/synth/variants.h), checked as typed.
+  cmd->add_option("--per-take", o->per_take, "Variants of each capture")
+      ->capture_default_str()
+      ->check(WholeIn(1, 100000));
+  cmd->add_option("--seed", o->seed, "Random seed (same seed, same files)")
+      ->capture_default_str()
+      ->check(WholeIn(0, UINT64_MAX));
+  cmd->add_option("--tempo-min", o->tempo_min, "Slowest playback speed factor")
+      ->capture_default_str()
+      ->check(RealIn(0.1, 10));
+  cmd->add_option("--tempo-max", o->tempo_max, "Fastest playback speed factor")
+      ->capture_default_str()
+      ->check(RealIn(0.1, 10));
+  cmd->add_option("--body-scale", o->body_scale, "Whole-body scale range (+-)")
+      ->capture_default_str()
+      ->check(RealIn(0, 0.5));
+  cmd->add_option("--noise", o->noise_degrees, "Smooth joint-angle noise, degrees")
+      ->capture_default_str()
+      ->check(RealIn(0, 30));
+  cmd->add_option("--max-trim", o->max_trim, "Largest share of frames cut from the start")
+      ->capture_default_str()
+      ->check(RealIn(0, 0.5));
   cmd->callback([&out, src, dir, labels, o] {
     Status s = synth::ValidateVariantOptions(*o);
     if (!s.ok()) return void(out.exit_code = (Report("variants", s), kExitUsage));
@@ -107,7 +129,7 @@ void AddVariants(CLI::App& app, Outcome& out) {
     s = synth::WriteVariants(*src, *labels, *dir, *o, [&](uint64_t done, uint64_t total) { bar.Update(done, total); });
     bar.Finish();
     if (!s.ok()) return void(out.exit_code = Report("variants", s));
-    std::printf("wrote %u variants of each capture and labels.tsv to %s\n", o->per_take, dir->c_str());
+    std::printf("wrote %u variants of each capture and labels.tsv to %s\n", o->per_take, Printable(*dir).c_str());
   });
 }
 

@@ -32,6 +32,17 @@ int main(int argc, char** argv) {
   AddBackup(app, outcome);
   AddRecover(app, outcome);
   AddLoad(app, outcome);
+  // A usage error is one line, like every other error: the command, CLI11's
+  // reason (which option, which range), and where to read more.
+  app.failure_message([](const CLI::App* top, const CLI::Error& e) {
+    std::string command = "motiondb";
+    for (const CLI::App* at = top; at != nullptr;) {
+      const std::vector<CLI::App*> chosen = at->get_subcommands();
+      at = chosen.empty() ? nullptr : chosen.front();
+      if (at != nullptr) command += " " + at->get_name();
+    }
+    return command + ": " + motiondb::Printable(e.what()) + " (see " + command + " --help)\n";
+  });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -38,4 +38,11 @@ Status CheckMappingFile(std::string_view text, std::string_view source);
 Status DescribeBodyMapping(const Skeleton& skeleton, std::string_view mapping_text,
                            std::string_view mapping_source, std::string* out);
 
+// The same for a whole capture, as ingest maps it: where the names leave the
+// body open and the skeleton's zero frame is no standing pose (joint frames
+// rotated at rest, as Character Creator, Maya and many game engines export
+// them), the capture's own standing frames decide (engine/body/README.md).
+Status DescribeBodyMapping(const Motion& motion, std::string_view mapping_text, std::string_view mapping_source,
+                           std::string* out);
+
 }  // namespace motiondb::body
