@@ -253,11 +253,12 @@ std::vector<QueryHit> Query(PyDatabase& self, const py::object& seq, const std::
   std::vector<QueryHit> hits;
   if (!seq.is_none()) {
     const std::string id = IdOrName(seq);
-    uint32_t begin = 0, end = UINT32_MAX;
-    if (frames) std::tie(begin, end) = FrameRange(frames, UINT32_MAX);
+    const FramesArg range = ParseFrames(frames);
     Unlocked([&] {
       SequenceInfo info;
+      uint32_t begin = 0, end = 0;
       MOTIONDB_RETURN_IF_ERROR(db->Find(id, &info));
+      MOTIONDB_RETURN_IF_ERROR(ResolveFrames(range, info.frame_count, &begin, &end));
       return db->QueryStored(info.id, begin, end, options, &hits);
     });
     return hits;
@@ -286,14 +287,15 @@ std::shared_ptr<Motion> ReadStored(PyDatabase& self, const py::handle& seq, cons
                                    SequenceInfo* info_out = nullptr) {
   std::shared_ptr<Database> db = self.Get();
   const std::string id = IdOrName(seq);
-  uint32_t begin = 0, end = UINT32_MAX;
-  if (frames) std::tie(begin, end) = FrameRange(frames, UINT32_MAX);
+  const FramesArg range = ParseFrames(frames);
   auto motion = std::make_shared<Motion>();
   Unlocked([&] {
     std::unique_ptr<Snapshot> snapshot;
     MOTIONDB_RETURN_IF_ERROR(db->BeginSnapshot(&snapshot));
     SequenceInfo info;
+    uint32_t begin = 0, end = 0;
     MOTIONDB_RETURN_IF_ERROR(snapshot->Find(id, &info));
+    MOTIONDB_RETURN_IF_ERROR(ResolveFrames(range, info.frame_count, &begin, &end));
     MOTIONDB_RETURN_IF_ERROR(snapshot->ReadMotion(info.id, begin, end, motion.get()));
     if (info_out) *info_out = std::move(info);
     return Status::OK();

@@ -67,20 +67,41 @@ std::string Repr(const Motion& m) {
 
 }  // namespace
 
-std::pair<uint32_t, uint32_t> FrameRange(const std::optional<py::tuple>& frames, uint32_t count) {
-  if (!frames) return {0, count};
+FramesArg ParseFrames(const std::optional<py::tuple>& frames) {
+  FramesArg out;
+  if (!frames) return out;
   if (frames->size() != 2) throw StatusError(Status::InvalidArgument("frames must be a pair (begin, end)"));
-  const auto bound = [&](py::handle h, uint32_t fallback) -> uint32_t {
-    if (h.is_none()) return fallback;
+  const auto bound = [](py::handle h) -> std::optional<uint32_t> {
+    if (h.is_none()) return std::nullopt;
     const long long v = h.cast<long long>();
     if (v < 0 || v > static_cast<long long>(UINT32_MAX))
       throw StatusError(Status::InvalidArgument("frame " + std::to_string(v) + " is out of range"));
     return static_cast<uint32_t>(v);
   };
-  const uint32_t begin = bound((*frames)[0], 0), end = bound((*frames)[1], count);
-  if (begin > end) throw StatusError(Status::InvalidArgument("frames " + std::to_string(begin) + ":" +
-                                                             std::to_string(end) + " are reversed"));
-  return {begin, std::min(end, count)};
+  out.begin = bound((*frames)[0]);
+  out.end = bound((*frames)[1]);
+  if (out.begin && out.end && *out.begin >= *out.end)
+    throw StatusError(Status::InvalidArgument("frames " + std::to_string(*out.begin) + ":" + std::to_string(*out.end) +
+                                              " select no frames (begin must be less than end)"));
+  return out;
+}
+
+Status ResolveFrames(const FramesArg& frames, uint32_t count, uint32_t* begin, uint32_t* end) {
+  *begin = frames.begin.value_or(0);
+  *end = frames.end.value_or(count);
+  if (!frames.begin && !frames.end) return Status::OK();  // every frame, even of an empty capture
+  if (*begin >= *end || *end > count)
+    return Status::InvalidArgument("frames " + std::to_string(*begin) + ":" + std::to_string(*end) +
+                                   " are outside the capture, which has frames 0:" + std::to_string(count));
+  return Status::OK();
+}
+
+std::pair<uint32_t, uint32_t> FrameRange(const std::optional<py::tuple>& frames, uint32_t count) {
+  uint32_t begin = 0, end = count;
+  if (!frames) return {begin, end};
+  const Status s = ResolveFrames(ParseFrames(frames), count, &begin, &end);
+  if (!s.ok()) throw StatusError(s);
+  return {begin, end};
 }
 
 py::array_t<float> Positions(const Motion& motion, uint32_t begin, uint32_t end) {

@@ -71,6 +71,23 @@ def test_errors_carry_code_and_message(indexed):
         indexed.query(seq=1, node="tail")
 
 
+def test_frames_past_the_end_are_errors(indexed):
+    # The CLI's one rule: begin < end <= the capture's frames; never a shorter range.
+    s = indexed.sequences()[0]
+    m = indexed.motion(s.id)
+    past, beyond = (s.frames + 10, s.frames + 20), (0, s.frames + 1)
+    assert indexed.motion(s.id, frames=(None, s.frames)).frames == s.frames
+    for frames in (past, beyond):
+        with pytest.raises(motiondb.InvalidArgument, match=f"0:{s.frames}"):
+            indexed.motion(s.id, frames=frames)
+        with pytest.raises(motiondb.InvalidArgument, match=f"0:{s.frames}"):
+            indexed.query(seq=s.id, frames=frames)
+        with pytest.raises(motiondb.InvalidArgument, match=f"0:{s.frames}"):
+            indexed.query(motion=m, frames=frames)
+        with pytest.raises(motiondb.InvalidArgument, match=f"0:{s.frames}"):
+            m.positions(frames=frames)
+
+
 def test_verify_stat_remove(empty, captures):
     ids = empty.ingest(captures)
     report = empty.verify()

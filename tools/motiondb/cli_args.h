@@ -10,8 +10,9 @@
 //
 // Frame ranges. `--frames A:B` selects frames [A, B) of a capture of N frames;
 // A defaults to 0 and B to N. It must satisfy A < B <= N, whatever the command
-// (query --seq, query FILE, export): a range past the end or an empty one is a
-// usage error naming the capture's frames, never a silently shorter range.
+// (query --seq, query FILE, export, render; the Python module's frames= too):
+// a range past the end or an empty one is a usage error naming the capture's
+// frames, never a silently shorter range.
 //
 // Names. Every name the commands print goes through motiondb::Printable
 // (motiondb/printable.h), so no sequence, joint, file or tag name can act on
