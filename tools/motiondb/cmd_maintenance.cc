@@ -20,7 +20,7 @@ void AddBackup(CLI::App& app, Outcome& out) {
     Status s = OpenDatabase(*db_path, true, &db);
     if (s.ok()) s = db->Backup(*to);
     if (!s.ok()) return void(out.exit_code = Report("backup", s));
-    std::printf("backed up %s to %s\n", db_path->c_str(), to->c_str());
+    std::printf("backed up %s to %s\n", Printable(*db_path).c_str(), Printable(*to).c_str());
   });
 }
 
@@ -35,11 +35,11 @@ void AddRecover(CLI::App& app, Outcome& out) {
     RecoverReport r;
     Status s = RecoverDatabase(*db_path, *to, &r);
     if (!s.ok()) return void(out.exit_code = Report("recover", s));
-    for (const auto& d : r.damage) std::cerr << "motiondb recover: damaged: " << d << "\n";
-    for (const auto& l : r.lost) std::cerr << "motiondb recover: lost: " << l << "\n";
+    for (const auto& d : r.damage) std::cerr << "motiondb recover: damaged: " << Printable(d) << "\n";
+    for (const auto& l : r.lost) std::cerr << "motiondb recover: lost: " << Printable(l) << "\n";
     std::printf("recovered %llu captures (%llu skeletons) into %s; %zu could not be copied\n",
-                (unsigned long long)r.sequences, (unsigned long long)r.skeletons, to->c_str(), r.lost.size());
-    if (r.had_index) std::printf("the index was not copied: run `motiondb index build %s`\n", to->c_str());
+                (unsigned long long)r.sequences, (unsigned long long)r.skeletons, Printable(*to).c_str(), r.lost.size());
+    if (r.had_index) std::printf("the index was not copied: run `motiondb index build %s`\n", Printable(*to).c_str());
     out.exit_code = r.lost.empty() ? kExitOk : kExitFailed;
   });
 }
@@ -62,7 +62,7 @@ void AddLoad(CLI::App& app, Outcome& out) {
     if (s.ok() && in.bad()) s = Status::IOError(*input + ": read error");
     if (!s.ok()) return void(out.exit_code = Report("load", s.WithContext(*input == "-" ? "stdin" : *input)));
     std::printf("loaded %llu sequences (%llu lines) into %s%s\n", (unsigned long long)r.sequences,
-                (unsigned long long)r.records, to->c_str(), r.index ? "; the index was rebuilt" : "");
+                (unsigned long long)r.records, Printable(*to).c_str(), r.index ? "; the index was rebuilt" : "");
   });
 }
 
