@@ -124,6 +124,8 @@ inline constexpr int kTorsoHeightCol = 10;   // leg lengths above the floor
 
 // The width of a leaf's vector, or of an inner node's concatenation.
 int NodeDim(Node n);
+// The width of a leaf's vector (REQUIRES: `leaf` is a leaf); for inner loops.
+inline int LeafDim(Node leaf) { return kLeafDims[static_cast<size_t>(static_cast<int>(leaf) - kFirstLeaf)]; }
 // 1/sqrt(terms of the leaf): the factor every term of the leaf carries.
 float TermWeight(Node leaf);
 

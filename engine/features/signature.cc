@@ -46,9 +46,12 @@ FrameMatrix Resample(const FrameMatrix& x, int frames) {
 }  // namespace
 
 int LeafColumn(Node leaf) {
-  int col = 0;
-  for (int l = 0; l < static_cast<int>(leaf) - kFirstLeaf; ++l) col += kLeafDims[static_cast<size_t>(l)];
-  return col;
+  static constexpr auto kColumns = [] {
+    std::array<int, kLeafCount> col{};
+    for (int l = 1; l < kLeafCount; ++l) col[static_cast<size_t>(l)] = col[static_cast<size_t>(l - 1)] + kLeafDims[static_cast<size_t>(l - 1)];
+    return col;
+  }();
+  return kColumns[static_cast<size_t>(static_cast<int>(leaf) - kFirstLeaf)];
 }
 
 SequenceSignature SignatureOf(const SequenceFeatures& coarse, uint32_t begin, uint32_t end) {
@@ -120,7 +123,7 @@ void GlobalsOf(const SignatureSummary& s, Node node, NodeGlobals* out) {
   for (int p = 0; p < kPyramidParts; ++p)
     for (Node l : leaves) {
       const float* from = s.leaf_pyramid.data() + p * kSignatureDims + LeafColumn(l);
-      for (int c = 0; c < NodeDim(l); ++c) g.pyramid.push_back(from[c] * scale);
+      for (int c = 0; c < LeafDim(l); ++c) g.pyramid.push_back(from[c] * scale);
     }
   g.log_seconds = std::log(static_cast<float>(std::max<uint32_t>(s.frames, 1)) / static_cast<float>(kCoarseFps));
   g.travels = node == Node::kBody;
@@ -130,12 +133,12 @@ void GlobalsOf(const SignatureSummary& s, Node node, NodeGlobals* out) {
 std::vector<FrameMatrix> AspectsOf(const SequenceSignature& s, Node node) {
   auto aspect = [&](std::span<const Node> part) {
     int width = 0;
-    for (Node l : part) width += NodeDim(l);
+    for (Node l : part) width += LeafDim(l);
     const float scale = AspectScale(s.leaf_ms, part);
     FrameMatrix m(s.shape.rows(), width);
     int col = 0;
     for (Node l : part) {
-      const int w = NodeDim(l);
+      const int w = LeafDim(l);
       m.middleCols(col, w) = s.shape.middleCols(LeafColumn(l), w) * scale;
       col += w;
     }

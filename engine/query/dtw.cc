@@ -54,6 +54,9 @@ bool InBand(size_t i, size_t j, size_t n, size_t m, size_t radius) {
 float DtwDistance(FrameView a, FrameView b, size_t radius, float abandon_above) {
   if (a.frames == 0 || b.frames == 0 || a.dims != b.dims) return kNoAlignment;
   const size_t n = a.frames, m = b.frames, d = a.dims;
+  // Eigen sums a frame's squared differences in vector lanes.
+  using Frame = Eigen::Map<const Eigen::VectorXf>;
+  const Eigen::Index dims = static_cast<Eigen::Index>(d);
   // prev[j + 1] / cur[j + 1] hold rows i-1 / i; index 0 is the virtual column -1.
   // Invariant: a buffer holds exactly one row's band cells, +inf elsewhere;
   // `*_cells` are the buffer indices that row wrote, so reuse clears only those.
@@ -73,9 +76,7 @@ float DtwDistance(FrameView a, FrameView b, size_t radius, float abandon_above) 
     const float* x = a.data + i * d;
     float row_min = kNoAlignment;
     for (size_t j = cols.lo; j <= cols.hi; ++j) {
-      const float* y = b.data + j * d;
-      float cost = 0;
-      for (size_t k = 0; k < d; ++k) cost += (x[k] - y[k]) * (x[k] - y[k]);
+      const float cost = (Frame(x, dims) - Frame(b.data + j * d, dims)).squaredNorm();
       cur[j + 1] = cost + std::min({prev[j], prev[j + 1], cur[j]});
       row_min = std::min(row_min, cur[j + 1]);
     }
@@ -123,16 +124,14 @@ float LbKeogh(FrameView upper, FrameView lower, FrameView candidate, float aband
       lower.frames != upper.frames || lower.dims != upper.dims) {
     return kNoAlignment;
   }
-  const size_t d = candidate.dims;
+  using Row = Eigen::Map<const Eigen::ArrayXf>;
+  const Eigen::Index d = static_cast<Eigen::Index>(candidate.dims);
   float sum = 0.0f;
   for (size_t i = 0; i < candidate.frames; ++i) {
-    const float* c = candidate.data + i * d;
-    const float* u = upper.data + i * d;
-    const float* l = lower.data + i * d;
-    for (size_t k = 0; k < d; ++k) {
-      const float above = std::max(c[k] - u[k], 0.0f), below = std::max(l[k] - c[k], 0.0f);
-      sum += above * above + below * below;
-    }
+    // Eigen sums a row in vector lanes (a plain float loop must add in order).
+    const Row c(candidate.data + i * candidate.dims, d), u(upper.data + i * candidate.dims, d),
+        l(lower.data + i * candidate.dims, d);
+    sum += ((c - u).max(0.0f).square() + (l - c).max(0.0f).square()).sum();
     if (sum >= abandon_above) return sum;
   }
   return sum;

@@ -183,9 +183,28 @@ class CandidateWeights {
 // little different, often falls into the next pattern), weighted by affinity
 // and rarity (idf), so a pattern every sequence has (standing still) does not
 // crowd out the telling ones. *out gets rows of `hot`.
+//
+// When every sequence the filter admits fits under the cap, the exact stage's
+// bounds order the visit and the postings would only be read to pass them all
+// on: the stage then passes them without reading a posting (at 2,730 captures
+// reading them was most of a query's time; docs/experiments.md).
 Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeMask& mask,
                   const std::array<const PatternAffinity*, kNodeCount>& affinity, uint64_t exclude,
                   const QueryOptions& options, std::vector<size_t>* out, QueryStats* stats) {
+  out->clear();
+  if (options.exact) {
+    for (size_t r = 0; r < hot.size(); ++r) {
+      const HotIndex::Row& row = hot.row(r);
+      if (row.id != exclude && TagsMatch(row.tags, options.where)) out->push_back(r);
+    }
+    if (options.max_candidates == 0 || out->size() <= options.max_candidates) {
+      stats->index.considered = stats->index.passed = out->size();
+      if (options.trace)
+        for (size_t r : *out) stats->index_ids.push_back(hot.row(r).id);
+      return Status::OK();
+    }
+    out->clear();
+  }
   CandidateWeights weight(hot.size());
   std::vector<index::PostingEntry> entries;
   std::vector<uint64_t> ids;
@@ -212,7 +231,6 @@ Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeM
   }
   const size_t limit = all ? ranked.size() : std::min(options.max_candidates, ranked.size());
   std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(limit), ranked.end());
-  out->clear();
   for (size_t i = 0; i < limit; ++i) out->push_back(ranked[i].second);
   stats->index.passed = out->size();
   if (options.trace)
@@ -236,7 +254,22 @@ struct Candidate {
   // frames [begin, end) in the hit; otherwise the whole sequence is compared.
   std::unique_ptr<features::SequenceSignature> window;
   uint32_t begin = 0, end = 0;
+  // A long hit whose window is not read yet: `bound` is then only the tempo
+  // it pays at least (WindowFloor), and the exact stage opens the window when
+  // the visit reaches it (most never are: a window costs a read and a decode).
+  bool deferred = false;
 };
+
+// The least distance of any hit compared on a window: its tempo term alone,
+// for a hit kWholeHitRatio times the example's length, on every node of the
+// chain (the other terms are >= 0). Rounded down a little so that it stays
+// below the computed distance whatever the float rounding.
+float WindowFloor(const std::vector<ChainNode>& chain) {
+  const float log_ratio = std::log(static_cast<float>(kWholeHitRatio));
+  float weights = 0;
+  for (const ChainNode& c : chain) weights += c.weight;
+  return 0.999f * weights * kDistanceWeights.tempo * log_ratio * log_ratio;
+}
 
 float ChainBound(const std::vector<ChainNode>& chain, const features::SignatureSummary& s, features::NodeGlobals* scratch) {
   float bound = 0;
@@ -286,16 +319,31 @@ struct Scored {
 // alignment bounded by LB_Keogh first, then aligned with early abandoning)
 // until the next bound cannot beat the k-th best distance.
 Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<ChainNode>& chain,
-                  std::vector<Candidate>& candidates, size_t top_k, bool trace, std::vector<Scored>* best,
-                  QueryStats* stats) {
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-    return a.bound < b.bound || (a.bound == b.bound && a.row < b.row);
-  });
+                  NodeMatcher& matcher, uint32_t example_frames, std::vector<Candidate>& candidates, size_t top_k,
+                  bool trace, std::vector<Scored>* best, QueryStats* stats) {
+  // The visit order: a min-heap of (bound, candidate), so that a deferred
+  // window, once opened, goes back in at its real bound.
+  using Entry = std::pair<float, size_t>;
+  auto later = [&](const Entry& a, const Entry& b) {
+    return a.first > b.first || (a.first == b.first && candidates[a.second].row > candidates[b.second].row);
+  };
+  std::priority_queue<Entry, std::vector<Entry>, decltype(later)> visit(later);
+  for (size_t i = 0; i < candidates.size(); ++i) visit.push({candidates[i].bound, i});
   std::priority_queue<Scored> heap;  // the best so far, worst on top
   auto worst = [&] { return heap.size() < top_k ? kNoAlignment : heap.top().distance; };
   features::SequenceSignature whole;
-  for (const Candidate& c : candidates) {
+  features::NodeGlobals scratch;
+  while (!visit.empty()) {
+    Candidate& c = candidates[visit.top().second];
     if (!(c.bound < worst())) break;
+    visit.pop();
+    if (c.deferred) {
+      MOTIONDB_RETURN_IF_ERROR(OpenWindow(txn, hot.row(c.row).id, matcher, example_frames, &c));
+      c.bound = std::max(c.bound, ChainBound(chain, features::SummaryOf(*c.window), &scratch));
+      c.deferred = false;
+      visit.push({c.bound, static_cast<size_t>(&c - candidates.data())});
+      continue;
+    }
     ++stats->bound.passed;
     const HotIndex::Row& row = hot.row(c.row);
     if (trace) stats->bound_ids.push_back(row.id);
@@ -393,22 +441,20 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
     const uint32_t example_frames = example.signature.frames;
     std::vector<Candidate> candidates(rows.size());
     features::NodeGlobals scratch;
+    const float window_floor = WindowFloor(chain);
     for (size_t i = 0; i < rows.size(); ++i) {
       Candidate& c = candidates[i];
       c.row = rows[i];
       const HotIndex::Row& row = hot->row(c.row);
-      if (row.summary.frames > kWholeHitRatio * example_frames) {
-        MOTIONDB_RETURN_IF_ERROR(OpenWindow(txn, row.id, *query_matcher, example_frames, &c));
-        c.bound = ChainBound(chain, features::SummaryOf(*c.window), &scratch);
-      } else {
-        c.bound = ChainBound(chain, row.summary, &scratch);
-      }
+      c.deferred = row.summary.frames > kWholeHitRatio * example_frames;
+      c.bound = c.deferred ? window_floor : ChainBound(chain, row.summary, &scratch);
     }
     stats->bound.considered = candidates.size();
     stats->bound.seconds = SecondsSince(t);
     // The exact stage.
     t = Clock::now();
-    MOTIONDB_RETURN_IF_ERROR(ExactStage(txn, *hot, chain, candidates, options.top_k, options.trace, &best, stats));
+    MOTIONDB_RETURN_IF_ERROR(ExactStage(txn, *hot, chain, *query_matcher, example_frames, candidates, options.top_k,
+                                        options.trace, &best, stats));
     stats->exact.seconds = SecondsSince(t);
   } else {
     for (size_t row : rows) best.push_back({row, 0, 0, 0});

@@ -530,6 +530,22 @@ TEST(Query, WhereFiltersTheCandidates) {
   ASSERT_EQ(hits.size(), 4u);
   for (const QueryHit& h : hits) EXPECT_EQ(h.id % 2, 0u) << h.id;  // ids from 1: odd indices have even ids
   EXPECT_EQ(stats.index.passed, 6u);
+  EXPECT_EQ(stats.postings_read, 0u) << "under the cap, every admitted sequence passes without the postings";
+
+  // Over the cap the postings choose which candidates pass, and the hits are
+  // the exact best of those.
+  q.max_candidates = 3;
+  q.top_k = 2;
+  q.trace = true;
+  ASSERT_TRUE(db->QueryStored(1, 0, UINT32_MAX, q, &hits, &stats).ok());
+  EXPECT_GT(stats.postings_read, 0u);
+  ASSERT_EQ(stats.index_ids.size(), 3u);
+  for (uint64_t id : stats.index_ids) EXPECT_EQ(id % 2, 0u) << id;
+  ASSERT_EQ(hits.size(), 2u);
+  for (const QueryHit& h : hits)
+    EXPECT_NE(std::find(stats.index_ids.begin(), stats.index_ids.end(), h.id), stats.index_ids.end()) << h.id;
+
+  q = QueryOptions();
   q.where = {{"half", "odd"}, {"half", "even"}};
   ASSERT_TRUE(db->QueryStored(1, 0, UINT32_MAX, q, &hits, &stats).ok());
   EXPECT_TRUE(hits.empty());
