@@ -1,18 +1,21 @@
 // Retrieval quality on real captures: a slice of bandai dataset-2 (every take of
 // three contents that only differ in one arm's action or in the path walked),
-// indexed, then evaluated leave-one-out on the content labels with DTW
-// re-ranking, against the brute-force DTW baseline with root motion on the
-// same database. The slice holds the two confusions that dominated before the
-// re-ranker normalised its aspects (rerank.h): raising a hand vs waving it, and
-// a walk that turns vs other walking; the style of a take (elderly, tired, ...)
-// must not outweigh what the take does.
+// indexed, then evaluated leave-one-out on the content labels with the default
+// query (the exact stage's distance, engine/query/motion_distance.h), against
+// the brute-force DTW baseline with root motion on the same database. The
+// slice holds the two confusions that dominated before the aspects were
+// normalised: raising a hand vs waving it, and a walk that turns vs other
+// walking; the style of a take (elderly, tired, ...) must not outweigh what
+// the take does.
 //
 // Measured when written (Release, deterministic: the index build and both
-// rankings do not depend on threads or timing): re-ranked mAP 0.905, baseline
-// 0.782; the re-ranker before normalisation scored 0.792. The bounds below sit
-// halfway, so they catch a regression to the old behaviour, not noise.
+// rankings do not depend on threads or timing): mAP 0.958, P@10 0.970;
+// baseline 0.783 / 0.765; the re-ranker the exact stage replaced 0.905, and
+// before its normalisation 0.792. The bounds sit about halfway, so they catch
+// a regression to the old behaviour, not noise.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -61,7 +64,7 @@ int IngestAndIndex(const std::filesystem::path& dir, const std::function<bool(co
   return s.ok() ? stored : 0;
 }
 
-TEST(BandaiRetrieval, ReRankedBeatsBruteForceDtwAcrossStyles) {
+TEST(BandaiRetrieval, DefaultQueryBeatsBruteForceDtwAcrossStyles) {
   MOTIONDB_REQUIRE_DATA();
   ingest::LabelTable labels;
   ASSERT_TRUE(ingest::ReadLabels(testing::DataDir() / "bandai" / "labels.tsv", &labels).ok());
@@ -79,22 +82,25 @@ TEST(BandaiRetrieval, ReRankedBeatsBruteForceDtwAcrossStyles) {
   const Status b = EvaluateDtwBaseline(*db, labels, options, {.root_motion = true}, &baseline, &run);
   ASSERT_TRUE(b.ok()) << b.ToString();
 
+  std::printf("slice of 63: mAP %.3f, P@10 %.3f; DTW baseline with root motion mAP %.3f, P@10 %.3f\n",
+              ours.overall.map, ours.overall.p_at_10, baseline.overall.map, baseline.overall.p_at_10);
   ASSERT_EQ(ours.overall.queries, 63u);
   ASSERT_EQ(baseline.overall.queries, 63u);
-  EXPECT_GE(ours.overall.map, 0.85);
-  EXPECT_GE(ours.overall.map, baseline.overall.map + 0.06)
-      << "re-ranked " << ours.overall.map << " vs DTW baseline " << baseline.overall.map;
+  EXPECT_GE(ours.overall.map, 0.93);
+  EXPECT_GE(ours.overall.map, baseline.overall.map + 0.12)
+      << "default query " << ours.overall.map << " vs DTW baseline " << baseline.overall.map;
   EXPECT_GE(ours.overall.p_at_10, baseline.overall.p_at_10 + 0.06);
   for (const char* c : kContents) EXPECT_GE(ours.classes[c].map, 0.75) << c;
 }
 
 // The whole of dataset-2 (10 contents x 7 styles x 3 takes), indexed with the
 // defaults: the figures the README reports, and the paper's precision of
-// 87-93 % (its Table 2). Measured when written: P@1 1.000, P@10 0.956,
-// R-precision 0.838, mAP 0.906; cross-style P@10 0.970, mAP 0.924. Before
-// the travel and movement-share terms (engine/query/travel.h,
-// movement_shares.h) P@10 0.885 and mAP 0.807, cross-style mAP 0.832. The
-// bounds sit halfway, so they catch a regression to that, not noise.
+// 87-93 % (its Table 2). Measured with the one distance of the exact stage:
+// P@1 1.000, P@10 0.968, R-precision 0.884, mAP 0.941; cross-style P@10
+// 0.987, mAP 0.958. With the re-ranker it replaced (DTW of the index's best
+// 100 plus tempo, travel and movement-share terms): P@10 0.959, mAP 0.906,
+// cross-style 0.971 / 0.925. The bounds sit about halfway, so they catch a
+// regression to that, not noise.
 TEST(BandaiRetrieval, WholeDataset2AcrossStyles) {
   MOTIONDB_REQUIRE_DATA();
   ingest::LabelTable labels;
@@ -106,16 +112,18 @@ TEST(BandaiRetrieval, WholeDataset2AcrossStyles) {
   EvalOptions options;
   EvalReport all;
   ASSERT_TRUE(Evaluate(*db, labels, options, &all).ok());
+  std::printf("dataset-2: mAP %.3f, P@10 %.3f\n", all.overall.map, all.overall.p_at_10);
   ASSERT_EQ(all.overall.queries, 210u);
-  EXPECT_GE(all.overall.p_at_10, 0.92);
-  EXPECT_GE(all.overall.map, 0.855);
+  EXPECT_GE(all.overall.p_at_10, 0.955);
+  EXPECT_GE(all.overall.map, 0.92);
   for (const auto& [content, m] : all.classes) EXPECT_GE(m.map, 0.75) << content;
 
   options.exclude_column = "style";
   EvalReport cross;
   ASSERT_TRUE(Evaluate(*db, labels, options, &cross).ok());
-  EXPECT_GE(cross.overall.p_at_10, 0.93);
-  EXPECT_GE(cross.overall.map, 0.878);
+  std::printf("cross-style: mAP %.3f, P@10 %.3f\n", cross.overall.map, cross.overall.p_at_10);
+  EXPECT_GE(cross.overall.p_at_10, 0.975);
+  EXPECT_GE(cross.overall.map, 0.94);
 }
 
 }  // namespace
