@@ -463,7 +463,7 @@ void RegisterDatabase(py::module_& m) {
            "Builds (or rebuilds) the index; progress(done, total, stage) is called as it goes.")
       .def("query", &Query, py::arg("seq") = py::none(), py::arg("frames") = py::none(), py::kw_only(),
            py::arg("file") = py::none(), py::arg("motion") = py::none(), py::arg("node") = "body",
-           py::arg("top") = 10, py::arg("exact") = true, py::arg("where") = py::none(),
+           py::arg("top") = QueryOptions().top_k, py::arg("exact") = QueryOptions().exact, py::arg("where") = py::none(),
            py::arg("exclude_self") = py::none(), py::arg("alpha") = py::none(),
            py::arg("max_candidates") = py::none(),
            "Finds the stored sequences most like an example: a stored sequence (seq=, frames=), a "

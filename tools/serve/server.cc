@@ -219,7 +219,7 @@ json WebServer::Impl::Query(const httplib::Request& req) const {
   if (seq.empty()) throw Refusal{400, "query wants seq=NAME_OR_ID"};
   QueryOptions options;
   options.node = NodeParam(req);
-  options.top_k = UintParam(req, "top", 10);
+  options.top_k = UintParam(req, "top", static_cast<uint32_t>(QueryOptions().top_k));
   if (options.top_k < 1 || options.top_k > this->options.max_top)
     throw Refusal{400, "top must be in [1, " + std::to_string(this->options.max_top) + "]"};
   if (req.has_param("exact")) options.exact = StringParam(req, "exact") != "0";

@@ -15,6 +15,9 @@
 //           hierarchical fusion of the node's and its ancestors' distances.
 // Each hit then gets the index's own scores: KMP and soft alignment of its 18
 // pattern lists, fused over the tree (node_scores, index_score).
+//
+// Thread safety: plain values; a query runs through Database or Snapshot,
+// whose headers say which threads may call them.
 #pragma once
 
 #include <array>
