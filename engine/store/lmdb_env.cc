@@ -349,21 +349,31 @@ Status Env::OpenTables(bool create) {
     rc = mdb_txn_begin(env_, nullptr, read_only_ ? MDB_RDONLY : 0, &txn);
   }
   if (rc != MDB_SUCCESS) return LmdbError(rc, path_, "begin");
+  // Aborts the transaction if an allocation below throws.
+  struct Aborter {
+    MDB_txn*& txn;
+    ~Aborter() {
+      if (txn) mdb_txn_abort(txn);
+    }
+  } aborter{txn};
   std::string trip;
   for (int i = 0; i < kTableCount; ++i) {
-    std::string name(kTableNames[i]);
+    // kTableNames' views each end at a literal's terminating NUL.
+    const char* name = kTableNames[i].data();
     rc = Guarded(map_begin(), map_end() ? map_end() + kFaultSlack : 0, &trip,
-                 [&] { return mdb_dbi_open(txn, name.c_str(), create ? MDB_CREATE : 0, &dbis_[i]); });
+                 [&] { return mdb_dbi_open(txn, name, create ? MDB_CREATE : 0, &dbis_[i]); });
     if (rc != MDB_SUCCESS) {
       mdb_txn_abort(txn);
+      txn = nullptr;
       if (rc == MDB_NOTFOUND)
         return Status::NotSupported(path_ + ": not a motiondb database (no '" + name + "' table)");
       if (rc == MDB_INCOMPATIBLE) return Status::NotSupported(path_ + ": table '" + name + "' is not motiondb's");
-      return Failure(rc, "open table '" + name + "'", trip);
+      return Failure(rc, std::string("open table '") + name + "'", trip);
     }
   }
   // Committing keeps the handles open for the life of the environment.
   rc = Guarded(map_begin(), map_end() ? map_end() + kFaultSlack : 0, &trip, [&] { return mdb_txn_commit(txn); });
+  if (rc != kTripped) txn = nullptr;  // a commit frees it, also when it fails
   return rc == MDB_SUCCESS ? Status::OK() : Failure(rc, "open tables", trip);
 }
 
@@ -412,7 +422,15 @@ Status Env::BeginRead(std::unique_ptr<ReadTxn>* out) {
       continue;
     }
     if (rc != MDB_SUCCESS) return LmdbError(rc, path_, "begin read");
-    out->reset(new ReadTxn(this, txn, std::move(lock)));
+    // A ReadTxn that cannot be allocated (std::bad_alloc) must not leave the
+    // LMDB transaction behind: it would hold its reader slot, and its
+    // snapshot's pages, for the life of the process.
+    try {
+      out->reset(new ReadTxn(this, txn, std::move(lock)));
+    } catch (...) {
+      mdb_txn_abort(txn);
+      throw;
+    }
     return Status::OK();
   }
   return Status::IOError(path_ + ": the map keeps being resized by another process");
