@@ -75,7 +75,8 @@ Status ComputePositions(const Motion& motion, JointPositions* out) {
   body::BodyMap map;
   std::array<int, body::kLandmarkCount> landmarks;
   landmarks.fill(-1);
-  if (body::MapSkeleton(motion.skeleton, nullptr, &map).ok()) landmarks = map.landmarks;
+  // As ingest and query map it: from names and the capture's own standing poses.
+  if (body::MapMotion(motion, nullptr, &map).ok()) landmarks = map.landmarks;
   return Positions(motion, JointLeaves(motion.skeleton, landmarks), 0, out);
 }
 

@@ -16,5 +16,5 @@ endif()
 # Captures of the synthetic performer on other rig conventions (tools/synth/rig_variant.h).
 if(TARGET motiondb_synth)
   motiondb_test(rig_variants_test SOURCES rig_variants_test.cc
-                DEPS motiondb_synth motiondb_features motiondb_body motiondb_io body_test_rigs)
+                DEPS motiondb_synth motiondb_db motiondb_features motiondb_body motiondb_io body_test_rigs)
 endif()

@@ -6,10 +6,13 @@
 // file would be.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "body/expect.h"
 #include "engine/body/body_map.h"
 #include "engine/features/features.h"
 #include "engine/io/import.h"
+#include "motiondb/positions.h"
 #include "tools/synth/rig_variant.h"
 #include "tools/synth/synth.h"
 
@@ -156,6 +159,23 @@ TEST(RigVariants, MappingAMotionIsDeterministicAndChecksItsValues) {
   Motion short_values = m;
   short_values.values.pop_back();
   EXPECT_TRUE(MapMotion(short_values, nullptr, &a).IsInvalidArgument());
+}
+
+// ComputePositions (query FILE --render, Python's Motion.positions) labels the
+// points of a rig with rotated rest frames and no names by body part, as
+// ingest maps it: the same leaves as on the performer's rig.
+TEST(RigVariants, PositionsLabelTheBodyPartsOfARotatedRig) {
+  RigVariant v;
+  v.naming = NamingScheme::kAnonymous;
+  v.rest_frames = RestFrames::kBoneAlongX;
+  const Motion walk = Performances().front();
+  const Motion m = OnRig(walk, v);
+  JointPositions own, rotated;
+  ASSERT_TRUE(ComputePositions(walk, &own).ok());
+  ASSERT_TRUE(ComputePositions(m, &rotated).ok());
+  ASSERT_EQ(own.nodes.size(), rotated.nodes.size());
+  EXPECT_EQ(own.nodes, rotated.nodes);
+  EXPECT_NE(std::count(rotated.nodes.begin(), rotated.nodes.end(), Node::kLeftFoot), 0);
 }
 
 }  // namespace

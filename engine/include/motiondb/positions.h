@@ -45,8 +45,9 @@ struct JointPositions {
 };
 
 // Forward kinematics of every frame of `motion`, its joints labelled by the
-// body map the built-in rules give (points stay Node::kBody when the skeleton
-// does not map). InvalidArgument for an inconsistent Motion.
+// body map the built-in rules give, from its names and its own standing poses
+// as ingest maps it (points stay Node::kBody when the motion does not map).
+// InvalidArgument for an inconsistent Motion.
 Status ComputePositions(const Motion& motion, JointPositions* out);
 
 // The ISOMAP curve that cut one node of a stored sequence (docs/design.md#segmentation),
