@@ -17,4 +17,9 @@ endif()
 if(TARGET motiondb_synth)
   motiondb_test(rig_variants_test SOURCES rig_variants_test.cc
                 DEPS motiondb_synth motiondb_db motiondb_features motiondb_body motiondb_io body_test_rigs)
+  # Under the sanitizers each variant is checked on one of the three motions
+  # (52 s for all three there, 3 s in Release, loaded machine).
+  if(MOTIONDB_SANITIZE)
+    target_compile_definitions(rig_variants_test PRIVATE MOTIONDB_SANITIZED=1)
+  endif()
 endif()

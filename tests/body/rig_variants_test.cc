@@ -67,12 +67,19 @@ float MaxDifference(const features::SequenceFeatures& a, const features::Sequenc
 }
 
 TEST(RigVariants, MapToTheSameJointsAndGiveTheSameFeatures) {
-  for (const Motion& performer : Performances()) {
+  const std::vector<Motion> performances = Performances();
+  const std::vector<RigVariant> variants = AllVariants();
+  for (size_t p = 0; p < performances.size(); ++p) {
+    const Motion& performer = performances[p];
     BodyMap standard;
     ASSERT_TRUE(MapMotion(performer, nullptr, &standard).ok());
     features::SequenceFeatures expected;
     ASSERT_TRUE(features::ComputeFeatures(performer, standard, &expected).ok());
-    for (const RigVariant& v : AllVariants()) {
+    for (size_t i = 0; i < variants.size(); ++i) {
+#ifdef MOTIONDB_SANITIZED
+      if (i % performances.size() != p) continue;  // every variant once, on one of the motions
+#endif
+      const RigVariant& v = variants[i];
       SCOPED_TRACE(synth::VariantName(v));
       const Motion m = OnRig(performer, v);
       const std::vector<int> joint = synth::PerformerJoints(v);
