@@ -72,8 +72,10 @@ class HierarchyParser {
 
  private:
   // True when nothing but blanks precedes `token` on its line (tokens are
-  // views into the text).
+  // views into the text; the end of the text is an empty view that points
+  // nowhere, so it starts no line).
   bool StartsLine(std::string_view token) const {
+    if (token.empty()) return false;
     const char* p = token.data();
     while (p > text_begin_ && IsInlineSpace(p[-1])) --p;
     return p == text_begin_ || p[-1] == '\n';
