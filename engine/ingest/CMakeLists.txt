@@ -1,4 +1,4 @@
 # Ingesting files, folders and globs with labels (what `motiondb ingest` does).
 motiondb_stage(motiondb_ingest
-  SOURCES labels.cc bulk_ingest.cc
+  SOURCES labels.cc pipeline.cc bulk_ingest.cc
   DEPS motiondb_db motiondb_io)

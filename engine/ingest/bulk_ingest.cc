@@ -7,6 +7,7 @@
 #include <string>
 #include <system_error>
 
+#include "engine/ingest/pipeline.h"
 #include "engine/io/import.h"
 
 namespace motiondb::ingest {
@@ -43,28 +44,65 @@ Status PlanGlob(const std::string& pattern, std::vector<PlannedFile>* out) {
   return Status::OK();
 }
 
-// Ingests `motion`, imported from outcome->file, under outcome->name with its
-// labels (its own row, else its file's: a file's row labels all its captures)
-// and the common tags; sets outcome->status, result and frames.
-void IngestImported(Database& db, const Motion& motion, const BulkOptions& options, FileOutcome* outcome) {
-  const PlannedFile& file = *outcome->file;
+// The ingest options of a capture imported from `file` under `name`: its
+// labels (its own row, else its file's: a file's row labels all its
+// captures) and the common tags.
+IngestOptions OptionsFor(const PlannedFile& file, const std::string& name, const BulkOptions& options) {
   IngestOptions ingest;
-  ingest.name = outcome->name;
+  ingest.name = name;
   ingest.source_path = file.path.string();
   ingest.body_mapping = options.body_mapping;
   if (options.labels) {
-    const Tags* t = options.labels->find(outcome->name);
+    const Tags* t = options.labels->find(name);
     if (t == nullptr) t = options.labels->find(file.name);
     if (t) ingest.tags = *t;
   }
   ingest.tags.insert(ingest.tags.end(), options.tags.begin(), options.tags.end());
+  return ingest;
+}
+
+// The database itself failed (a full disk, an I/O error, damage): every
+// later capture would fail the same way, so the ingest stops at this one.
+bool StopsIngest(const Status& s) { return s.IsIOError() || s.IsCorruption(); }
+
+// Ingests `motion`, imported from outcome->file, under outcome->name; sets
+// outcome->status, result and frames.
+void IngestImported(Database& db, const Motion& motion, const BulkOptions& options, FileOutcome* outcome) {
+  const PlannedFile& file = *outcome->file;
   outcome->frames = motion.frame_count;
   // Database::Ingest names the sequence in its errors; name the file too.
-  outcome->status = db.Ingest(motion, ingest, &outcome->result);
-  // The database itself failed (a full disk, an I/O error, damage): every
-  // later capture would fail the same way, so the ingest stops here.
-  outcome->stops = outcome->status.IsIOError() || outcome->status.IsCorruption();
+  outcome->status = db.Ingest(motion, OptionsFor(file, outcome->name, options), &outcome->result);
+  outcome->stops = StopsIngest(outcome->status);
   if (!outcome->status.ok()) outcome->status = outcome->status.WithContext(file.path.string());
+}
+
+// Imports file `file` and prepares each of its captures (a worker's job).
+void PrepareFile(const Database& db, const PlannedFile& file, const BulkOptions& options,
+                 std::vector<PipelineItem>* items) {
+  std::error_code ec;
+  const uint64_t bytes = fs::file_size(file.path, ec);
+  std::vector<io::ImportedCapture> captures;  // one per file, one per animation of a glTF
+  io::ImportWarnings warnings;
+  io::ImportOptions import = options.import;
+  import.warnings = &warnings;
+  const Status imported = io::ImportCaptures(file.path, import, &captures);
+  if (!imported.ok()) captures.clear();
+  items->resize(std::max<size_t>(captures.size(), 1));
+  for (size_t c = 0; c < items->size(); ++c) {
+    FileOutcome& outcome = (*items)[c].outcome;
+    outcome.file = &file;
+    outcome.name = file.name + (imported.ok() ? captures[c].suffix : "");
+    outcome.bytes = c == 0 ? bytes : 0;  // a file's bytes count once
+    if (c == 0) outcome.warnings = std::move(warnings);  // and its warnings are told once
+    outcome.status = imported;
+    if (!imported.ok()) continue;
+    outcome.frames = captures[c].motion.frame_count;
+    outcome.status = db.Prepare(std::move(captures[c].motion), OptionsFor(file, outcome.name, options),
+                                &(*items)[c].prepared);
+    outcome.stops = StopsIngest(outcome.status);
+    // Prepare names the sequence in its errors; name the file too.
+    if (!outcome.status.ok()) outcome.status = outcome.status.WithContext(file.path.string());
+  }
 }
 
 // Adds one outcome to the summary; keeps the first failure.
@@ -100,34 +138,22 @@ Status IngestFiles(Database& db, const std::vector<PlannedFile>& files, const Bu
   *summary = BulkSummary();
   const auto start = std::chrono::steady_clock::now();
   Status first_failure;
-  for (size_t i = 0; i < files.size(); ++i) {
-    std::error_code ec;
-    const uint64_t bytes = fs::file_size(files[i].path, ec);
-    std::vector<io::ImportedCapture> captures;  // one per file, one per animation of a glTF
-    io::ImportWarnings warnings;
-    io::ImportOptions import = options.import;
-    import.warnings = &warnings;
-    const Status imported = io::ImportCaptures(files[i].path, import, &captures);
-    if (!imported.ok()) captures.clear();
-    for (size_t c = 0; c < std::max<size_t>(captures.size(), 1); ++c) {
-      FileOutcome outcome;
-      outcome.file = &files[i];
-      outcome.name = files[i].name + (imported.ok() ? captures[c].suffix : "");
-      outcome.bytes = c == 0 ? bytes : 0;  // a file's bytes count once
-      if (c == 0) outcome.warnings = std::move(warnings);  // and its warnings are told once
-      outcome.status = imported;
-      if (imported.ok()) IngestImported(db, captures[c].motion, options, &outcome);
-      Count(outcome, summary, &first_failure);
-      if (progress) progress(outcome, i + 1, files.size());
-      if (outcome.stops) {
-        summary->not_attempted = files.size() - i - 1;
-        summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        return first_failure;
-      }
-    }
-  }
+  size_t reported_files = 0;
+  bool stopped = false;
+  // The capture that stops the run (a failed transaction's first) is
+  // reported and counted with its error, so first_failure has it already.
+  const Status written = RunIngestPipeline(
+      db, files.size(),
+      [&](size_t f, std::vector<PipelineItem>* items) { PrepareFile(db, files[f], options, items); },
+      [&](const PipelineItem& item, size_t f) {
+        Count(item.outcome, summary, &first_failure);
+        reported_files = f + 1;
+        stopped = stopped || item.outcome.stops;
+        if (progress) progress(item.outcome, f + 1, files.size());
+      });
+  if (stopped) summary->not_attempted = files.size() - reported_files;
   summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return first_failure;
+  return first_failure.ok() ? written : first_failure;
 }
 
 Status IngestStream(Database& db, std::FILE* stream, const PlannedFile& source,

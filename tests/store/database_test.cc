@@ -101,6 +101,46 @@ TEST(Database, DetectsDuplicatesByContentAndRefusesTakenNames) {
   EXPECT_EQ(list.size(), 1u);
 }
 
+// IngestPrepared stores a group in one transaction with each capture's own
+// outcome: a name taken by other content refuses that capture alone (nothing
+// of it written), and a capture repeating one earlier in the group is its
+// duplicate.
+TEST(Database, IngestPreparedStoresAGroupWithEachCapturesOwnOutcome) {
+  TempDir dir;
+  auto db = CreateDb(dir);
+  MustIngest(*db, MakeTestMotion(50, 1), "a.bvh");
+  const std::vector<std::pair<int, std::string>> group = {{2, "b.bvh"}, {3, "a.bvh"}, {2, "c.bvh"}, {4, "d.bvh"}};
+  std::vector<PreparedCapture> prepared(group.size());
+  for (size_t i = 0; i < group.size(); ++i)
+    ASSERT_TRUE(db->Prepare(MakeTestMotion(50, group[i].first), testing::Named(group[i].second), &prepared[i]).ok());
+  EXPECT_EQ(prepared[0].name(), "b.bvh");
+  EXPECT_EQ(prepared[0].frames(), 50u);
+  EXPECT_GT(prepared[0].encoded_bytes(), 0u);
+  std::vector<IngestResult> results;
+  std::vector<Status> statuses;
+  ASSERT_TRUE(db->IngestPrepared(prepared, &results, &statuses).ok());
+  ASSERT_EQ(statuses.size(), group.size());
+  EXPECT_TRUE(statuses[0].ok() && !results[0].duplicate);
+  EXPECT_TRUE(statuses[1].IsAlreadyExists()) << statuses[1].ToString();
+  EXPECT_TRUE(statuses[2].ok());
+  EXPECT_TRUE(results[2].duplicate);
+  EXPECT_EQ(results[2].id, results[0].id);
+  EXPECT_EQ(results[2].duplicate_name, "b.bvh");
+  EXPECT_TRUE(statuses[3].ok() && !results[3].duplicate);
+  EXPECT_EQ(results[3].id, results[0].id + 1);  // ids in group order, none spent on the refused
+  std::vector<SequenceInfo> list;
+  ASSERT_TRUE(db->List(&list).ok());
+  std::vector<std::string> names;
+  for (const auto& info : list) names.push_back(info.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"a.bvh", "b.bvh", "d.bvh"}));
+  Motion back;
+  ASSERT_TRUE(db->ReadMotion(results[3].id, 0, UINT32_MAX, &back).ok());
+  EXPECT_EQ(back.values, MakeTestMotion(50, 4).values);
+  VerifyReport report;
+  ASSERT_TRUE(db->Verify(&report).ok());
+  EXPECT_TRUE(report.ok());
+}
+
 TEST(Database, SharesOneSkeletonRecordAcrossSequences) {
   TempDir dir;
   auto db = CreateDb(dir);

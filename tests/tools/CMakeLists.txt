@@ -4,7 +4,7 @@ motiondb_test(synth_test SOURCES synth_test.cc DEPS motiondb_synth motiondb_body
 add_library(motiondb_cli_runner STATIC cli_runner.cc)
 target_link_libraries(motiondb_cli_runner PUBLIC motiondb_testing)
 motiondb_test(cli_test SOURCES cli_test.cc cli_stdin_test.cc DEPS motiondb_cli_runner motiondb_io nlohmann_json::nlohmann_json)
-motiondb_test(crash_test SOURCES crash_test.cc DEPS motiondb_cli_runner motiondb_db)
+motiondb_test(crash_test SOURCES crash_test.cc DEPS motiondb_cli_runner motiondb_db motiondb_ingest)
 motiondb_test(damage_cli_test SOURCES damage_cli_test.cc DEPS motiondb_cli_runner motiondb_store)
 motiondb_test(read_only_test SOURCES read_only_test.cc DEPS motiondb_cli_runner)
 motiondb_test(maintenance_cli_test SOURCES maintenance_cli_test.cc DEPS motiondb_cli_runner)

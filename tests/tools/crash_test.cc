@@ -1,10 +1,12 @@
 // Crash safety: `motiondb ingest` (with indexing on) is killed with SIGKILL at
 // random moments; after every kill the database opens, verifies clean (verify
-// covers the index records), holds exactly the captures whose commit had been
-// acknowledged (plus, at most, the one whose commit finished just before the
-// kill and had not printed its line yet), and its index is consistent with
-// them: it indexes exactly the present sequences, each has its pattern lists,
-// and a query over them runs.
+// covers the index records) and holds what `ingest --help` promises: every
+// capture whose line had been printed, the captures of one prefix of the
+// files (ingest commits in file order), and beyond the printed ones at most
+// one transaction's worth (ingest::kMaxGroupCaptures: a commit that finished
+// just before the kill, its lines not printed yet). Its index is consistent
+// with them: it indexes exactly the present sequences, each has its pattern
+// lists, and a query over them runs.
 //
 // Indexing is on because an index is built before the kills: from a few
 // captures ingested first, so every later ingest indexes its capture in the
@@ -24,6 +26,7 @@
 #include <thread>
 
 #include "motiondb/database.h"
+#include "motiondb/ingest.h"
 #include "testing/test_env.h"
 #include "tools/cli_runner.h"
 
@@ -111,15 +114,22 @@ TEST(CrashSafety, KilledIngestLeavesExactlyTheCommittedCaptures) {
   ASSERT_EQ(testing::RunMotiondb({"synth", caps, "--count", std::to_string(kCaptures), "--seed", "11"}).exit_code, 0);
   ASSERT_EQ(testing::RunMotiondb({"synth", seed, "--count", std::to_string(kSeedCaptures), "--seed", "12"}).exit_code,
             0);
+  // The folder's captures in the order ingest stores them (by name).
+  std::vector<ingest::PlannedFile> planned;
+  ASSERT_TRUE(ingest::PlanPaths({caps}, &planned).ok());
+  std::vector<std::string> files;
+  for (const auto& p : planned) files.push_back(p.name);
+  ASSERT_EQ(files.size(), kCaptures);
   int64_t index_us = 0;
   ASSERT_NO_FATAL_FAILURE(CreateIndexedDatabase(db, seed, &index_us));
-  // An indexed ingest analyses every capture, even one already stored (the
-  // duplicate is found in the write transaction), so a run reaches its
-  // (k+1)-th new capture after ~(stored + k) analyses. Kill moments are drawn
-  // from that span, measured on this machine: the index build's time per
-  // capture, plus a fixed 0.4 s for the process start, so kills land in the
-  // commits and not only before the first.
+  // A run finds the captures stored already by their content hash before any
+  // analysis, so it reaches the captures still to go at once and commits
+  // them over ~one analysis each, on every core. Kill moments are drawn from
+  // that span, measured on this machine: the index build's time per capture
+  // over the cores, plus a fixed 0.4 s for the process start, so kills land
+  // in the commits and not only before the first.
   const int64_t per_capture_us = std::max<int64_t>(index_us / int64_t{kSeedCaptures}, 1000);
+  const int64_t cores = std::max<int64_t>(std::thread::hardware_concurrency(), 1);
   std::mt19937 rng(20261214);  // fixed: the same kill moments on every run
   std::set<std::string> stored_before;
   {
@@ -135,7 +145,8 @@ TEST(CrashSafety, KilledIngestLeavesExactlyTheCommittedCaptures) {
     int fd = -1;
     pid_t pid = StartIngest(db, caps, &fd);
     ASSERT_GT(pid, 0);
-    const int64_t span_us = 400000 + static_cast<int64_t>(stored_before.size() - kSeedCaptures + 2) * per_capture_us;
+    const size_t to_go = kCaptures - (stored_before.size() - kSeedCaptures);
+    const int64_t span_us = 400000 + static_cast<int64_t>(to_go + 2) * per_capture_us / cores;
     std::this_thread::sleep_for(std::chrono::microseconds(rng() % static_cast<uint64_t>(span_us)));
     kill(pid, SIGKILL);
     int status = 0;
@@ -158,10 +169,16 @@ TEST(CrashSafety, KilledIngestLeavesExactlyTheCommittedCaptures) {
     // Everything acknowledged now, or stored before, is there...
     for (const auto& n : acked) EXPECT_TRUE(stored.count(n)) << "round " << round << ": lost " << n;
     for (const auto& n : stored_before) EXPECT_TRUE(stored.count(n)) << "round " << round << ": lost " << n;
-    // ...and at most one capture more (committed, killed before its line was printed).
+    // ...at most one transaction more (committed, killed before its lines
+    // were printed)...
     size_t unexplained = 0;
     for (const auto& n : stored) unexplained += !acked.count(n) && !stored_before.count(n);
-    EXPECT_LE(unexplained, 1u) << "round " << round;
+    EXPECT_LE(unexplained, ingest::kMaxGroupCaptures) << "round " << round;
+    // ...and of the folder, exactly its first files.
+    size_t prefix = 0;
+    while (prefix < files.size() && stored.count(files[prefix])) ++prefix;
+    for (size_t f = prefix; f < files.size(); ++f)
+      EXPECT_FALSE(stored.count(files[f])) << "round " << round << ": " << files[f] << " stored after a gap";
     ASSERT_NO_FATAL_FAILURE(ExpectIndexConsistent(*handle, list, round));
     committed += stored.size() - stored_before.size();
     stored_before = stored;

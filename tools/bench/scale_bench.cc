@@ -29,11 +29,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <mutex>
 #include <string>
 #include <vector>
 
-#include "motiondb/database.h"
 #include "engine/eval/dtw_baseline.h"
+#include "engine/ingest/pipeline.h"
+#include "engine/segment/timings.h"
+#include "motiondb/database.h"
 #include "tools/bench/scale_corpus.h"
 
 namespace fs = std::filesystem;
@@ -50,7 +53,9 @@ struct PhaseResult {
   uint64_t exact = 0;        // build: segments clustered by exact QT
   double seconds = 0;        // of the measured calls only (generation excluded)
   double median_ms[4] = {}, p99_ms[4] = {};
-  double extra_seconds = 0;  // phase-specific (brute: feature preparation)
+  double extra_seconds = 0;  // phase-specific (brute: feature preparation; ingest: generation CPU)
+  // build: CPU seconds of each stage (IndexBuildReport), in kStageNames order.
+  double stage_cpu[10] = {};
   // Filled in by the parent from wait4:
   double wall_seconds = 0, cpu_seconds = 0;
   long peak_rss_kb = 0;
@@ -108,26 +113,53 @@ Status OpenDb(const fs::path& dir, std::unique_ptr<Database>* db) {
   return Database::Open(dir, open, db);
 }
 
-// Ingests corpus items [first, first + count); only the Ingest calls are timed.
+// Ingests corpus items [first, first + count) through the pipeline of
+// `motiondb ingest` (ingest/pipeline.h: prepared on every core, stored in
+// group commits). The pipeline's wall time is timed, generation included (it
+// stands where parsing a file would); extra_seconds gets the generation's
+// CPU seconds, summed over the workers.
 void IngestPhase(const Corpus& corpus, const fs::path& dir, size_t first, size_t count, PhaseResult* r) {
   std::unique_ptr<Database> db;
   Status s = OpenDb(dir, &db);
-  for (size_t i = first; s.ok() && i < first + count; ++i) {
-    bench::CorpusItem item;
-    s = corpus.Load(i, &item);
-    if (!s.ok()) break;
-    IngestOptions options;
-    options.name = item.name;
-    IngestResult result;
-    const auto t0 = std::chrono::steady_clock::now();
-    s = db->Ingest(item.motion, options, &result);
-    r->seconds += Since(t0);
-    r->items += 1;
-    r->frames += item.motion.frame_count;
-  }
+  if (!s.ok()) return SetError(r, s.ToString());
+  std::mutex mutex;
+  double generation_cpu = 0;
+  Status failure;
+  const auto t0 = std::chrono::steady_clock::now();
+  s = ingest::RunIngestPipeline(
+      *db, count,
+      [&](size_t i, std::vector<ingest::PipelineItem>* items) {
+        items->resize(1);
+        ingest::FileOutcome& outcome = (*items)[0].outcome;
+        bench::CorpusItem item;
+        const double c0 = segment::ThreadCpuSeconds();
+        outcome.status = corpus.Load(first + i, &item);
+        const double generated = segment::ThreadCpuSeconds() - c0;
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          generation_cpu += generated;
+        }
+        if (!outcome.status.ok()) return;
+        outcome.name = item.name;
+        outcome.frames = item.motion.frame_count;
+        IngestOptions options;
+        options.name = item.name;
+        outcome.status = db->Prepare(std::move(item.motion), options, &(*items)[0].prepared);
+      },
+      [&](const ingest::PipelineItem& item, size_t) {
+        if (!item.outcome.status.ok() && failure.ok()) failure = item.outcome.status;
+        r->items += 1;
+        r->frames += item.outcome.frames;
+      });
+  r->seconds = Since(t0);
+  r->extra_seconds = generation_cpu;
+  if (s.ok()) s = failure;
   if (!s.ok()) return SetError(r, s.ToString());
   r->ok = true;
 }
+
+const char* const kStageNames[10] = {"decode",      "features",   "neighbour graph", "geodesics", "eigen-solve",
+                                     "cut rule",    "descriptors", "clustering",     "joins",     "write"};
 
 void BuildPhase(const fs::path& dir, PhaseResult* r) {
   std::unique_ptr<Database> db;
@@ -144,6 +176,12 @@ void BuildPhase(const fs::path& dir, PhaseResult* r) {
   r->median_ms[2] = report.write_seconds;
   r->median_ms[3] = report.assign_seconds;
   r->exact = report.exact_segments;
+  const double stages[10] = {report.decode_cpu_seconds,       report.features_cpu_seconds,
+                             report.neighbour_graph_cpu_seconds, report.geodesics_cpu_seconds,
+                             report.eigen_solve_cpu_seconds,  report.cut_rule_cpu_seconds,
+                             report.descriptors_cpu_seconds,  report.clustering_cpu_seconds,
+                             report.assign_cpu_seconds,       report.write_cpu_seconds};
+  std::copy(std::begin(stages), std::end(stages), r->stage_cpu);
   r->ok = true;
 }
 
@@ -299,9 +337,10 @@ Row RunRow(const Corpus& corpus, size_t stored, const Settings& set) {
   const PhaseResult& ingest = row.ingest =
       RunInChild([&](PhaseResult* r) { IngestPhase(corpus, dir, 0, stored, r); });
   if (!Check("ingest", ingest)) return row;
-  std::printf("  ingest   %9llu frames %8.2f s  %9.0f frames/s  %7.2f ms/capture  (phase wall %.1f s, cpu %.1f s with generation, peak %.0f MiB)\n",
+  std::printf("  ingest   %9llu frames %8.2f s  %9.0f frames/s  %7.2f ms/capture  (cpu %.1f s, of it generation %.1f s; "
+              "peak %.0f MiB)\n",
               (unsigned long long)ingest.frames, ingest.seconds, ingest.frames / ingest.seconds,
-              ingest.seconds * 1e3 / ingest.items, ingest.wall_seconds, ingest.cpu_seconds,
+              ingest.seconds * 1e3 / ingest.items, ingest.cpu_seconds, ingest.extra_seconds,
               ingest.peak_rss_kb / 1024.0);
   const uint64_t raw_bytes = row.bytes = DataFileBytes(dir);
   if (stored > set.index_max) {
@@ -317,14 +356,16 @@ Row RunRow(const Corpus& corpus, size_t stored, const Settings& set) {
               build.seconds, build.cpu_seconds, build.peak_rss_kb / 1024.0, build.median_ms[0], build.median_ms[1],
               build.median_ms[3], build.median_ms[2], (unsigned long long)build.frames,
               (unsigned long long)build.exact, (unsigned long long)build.items);
+  std::printf("  stages   cpu s:");
+  for (int k = 0; k < 10; ++k) std::printf(" %s %.2f%s", kStageNames[k], build.stage_cpu[k], k < 9 ? "," : "\n");
   const uint64_t indexed_bytes = DataFileBytes(dir);
   const PhaseResult& grow = row.grow;
   if (extra > 0) {
     row.grow = RunInChild([&](PhaseResult* r) { IngestPhase(corpus, dir, stored, extra, r); });
     if (!Check("grow", grow)) return row;
-    std::printf("  grow     %9llu frames %8.2f s  %9.0f frames/s  %7.2f ms/capture  (cpu %.1f s with generation)\n",
+    std::printf("  grow     %9llu frames %8.2f s  %9.0f frames/s  %7.2f ms/capture  (cpu %.1f s, of it generation %.1f s)\n",
                 (unsigned long long)grow.frames, grow.seconds, grow.frames / grow.seconds,
-                grow.seconds * 1e3 / grow.items, grow.cpu_seconds);
+                grow.seconds * 1e3 / grow.items, grow.cpu_seconds, grow.extra_seconds);
   }
   row.bytes = DataFileBytes(dir);
   std::printf("  data.mdb %8.1f MB frames only, %8.1f MB indexed, %8.1f MB after grow\n", raw_bytes / 1e6,

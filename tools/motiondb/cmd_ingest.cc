@@ -130,6 +130,14 @@ int Run(const IngestArgs& args) {
 
 void AddIngest(CLI::App& app, Outcome& out) {
   auto* cmd = app.add_subcommand("ingest", "Ingest capture files, directories (recursively) or globs");
+  cmd->footer(
+      "Files are parsed, compressed and (with an index) analysed on every core and stored in file order, "
+      "several captures per transaction (every capture ready when the previous commit ended, at most " +
+      std::to_string(ingest::kMaxGroupCaptures) +
+      "). A crash or kill loses at most the captures of the transaction in flight, none of which -v has "
+      "printed: every capture printed as ingested is stored, the stored ones are always the first files, and "
+      "running the same ingest again stores the rest (the stored ones are reported as duplicates). A failed "
+      "write (a full disk) stops the ingest.");
   auto args = std::make_shared<IngestArgs>();
   cmd->add_option("DB", args->db, "Database directory")->required();
   cmd->add_option("PATH", args->paths, "BVH/AMC/glTF files, directories or glob patterns; - for one capture on stdin")

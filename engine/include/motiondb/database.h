@@ -128,6 +128,29 @@ struct SegmentInfo {
   friend bool operator==(const SegmentInfo&, const SegmentInfo&) = default;
 };
 
+// A capture made ready to store: checked, mapped onto the body, hashed, its
+// frames compressed and, when the database has an index, analysed — the CPU
+// work of an ingest, done by Database::Prepare outside any transaction.
+// Movable, not copyable; stored (in groups) by Database::IngestPrepared.
+class PreparedCapture {
+ public:
+  PreparedCapture();
+  ~PreparedCapture();
+  PreparedCapture(PreparedCapture&&) noexcept;
+  PreparedCapture& operator=(PreparedCapture&&) noexcept;
+
+  const std::string& name() const;  // the sequence name it will be stored under
+  uint32_t frames() const;
+  uint64_t encoded_bytes() const;   // of its compressed frames
+
+  // Opaque: defined inside the engine.
+  struct Impl;
+
+ private:
+  friend class Database;
+  std::unique_ptr<Impl> impl_;
+};
+
 class Database {
  public:
   // Opens the database in directory `path`. NotFound when there is none (and
@@ -149,6 +172,21 @@ class Database {
   // skeleton that does not map onto the body (the message names the
   // sequence); NotSupported when the database's index must be rebuilt first.
   Status Ingest(const Motion& motion, const IngestOptions& options, IngestResult* result);
+
+  // Ingest in two steps, for many captures at once. Prepare does all of
+  // Ingest's CPU work for one capture, with no transaction held: call it
+  // from several threads at once (it returns the errors Ingest returns for
+  // the capture itself). IngestPrepared then stores captures[0], [1], ... in
+  // that order in one transaction, so one commit (one fsync) serves them
+  // all: (*statuses)[i] is captures[i]'s outcome (AlreadyExists when its
+  // name is taken by other content: nothing of it is written, the others
+  // still are) and (*results)[i] its sequence, or the stored one it
+  // duplicates. A non-OK return is a failed transaction (a full disk, an
+  // I/O error): then none of the group is stored and every status is that
+  // error. The group is atomic on a crash: all of it is stored or none.
+  Status Prepare(Motion motion, const IngestOptions& options, PreparedCapture* out) const;
+  Status IngestPrepared(std::vector<PreparedCapture>& captures, std::vector<IngestResult>* results,
+                        std::vector<Status>* statuses);
 
   // Deletes a sequence (by decimal id or name) and everything derived from it
   // (frames, index records, postings) in one transaction. NotFound when no

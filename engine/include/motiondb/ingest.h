@@ -7,8 +7,18 @@
 //   motiondb::ingest::BulkSummary summary;
 //   if (s.ok()) s = motiondb::ingest::IngestFiles(*db, files, {}, nullptr, &summary);
 //
-// Each capture is its own transaction: a bad file is reported with its reason
-// and skipped, the others still ingest, and nothing of the bad one is written.
+// A bad file is reported with its reason and skipped, the others still
+// ingest, and nothing of the bad one is written. Files are read, parsed,
+// compressed and analysed on every core, and stored in file order by one
+// writer, several captures per transaction: each commit stores every capture
+// that was ready when the one before it ended, at most kMaxGroupCaptures
+// (or kMaxGroupBytes of compressed frames) — one fsync for all of them.
+// What a crash (a kill, a power cut) can lose: the captures of the commit in
+// flight, at most kMaxGroupCaptures, none of them reported yet. A capture is
+// reported through `progress` only once its transaction has committed, so
+// every capture reported as ingested survives a crash, and the captures
+// stored are always those of a prefix of the files; running the same ingest
+// again stores the rest (the stored ones come back as duplicates).
 //
 // Label tables are TSV files whose header names the columns and whose first
 // column is a sequence name (the format of the Bandai Namco dataset's
@@ -67,6 +77,14 @@ struct PlannedFile {
 // else is a glob pattern. NotFound names a path that matches nothing.
 Status PlanPaths(const std::vector<std::string>& paths, std::vector<PlannedFile>* out);
 
+// The most captures, and compressed frame bytes, IngestFiles stores in one
+// transaction: groups only form while the writer waits for a commit (its
+// fsync took up to ~100 ms on this project's shared disk), and 64 captures
+// are minutes of takes, enough to amortise one, while bounding what a crash
+// can take back (docs/experiments.md, "Ingest").
+inline constexpr size_t kMaxGroupCaptures = 64;
+inline constexpr uint64_t kMaxGroupBytes = uint64_t{64} << 20;
+
 struct BulkOptions {
   io::ImportOptions import;
   const LabelTable* labels = nullptr;  // tags by sequence name (not owned; may be null)
@@ -97,11 +115,14 @@ struct BulkSummary {
 // Called after each file with its outcome and how many of `total` are done.
 using ProgressFn = std::function<void(const FileOutcome& outcome, size_t done, size_t total)>;
 
-// Imports and ingests every file, in order. Returns OK when every file was
-// ingested or found already stored; otherwise the first failure (all outcomes
-// are reported through `progress`, which may be empty, either way). A bad
-// file is skipped; a failure of the database itself (FileOutcome::stops)
-// ends the ingest.
+// Imports and ingests every file, in order (see the top of this file for
+// the transactions). Returns OK when every file was ingested or found
+// already stored; otherwise the first failure. Every outcome is reported
+// through `progress` (which may be empty), on the calling thread, in file
+// order, after its commit. A bad file is skipped; a failure of the database
+// itself (a full disk, an I/O error, damage: FileOutcome::stops) ends the
+// ingest: the captures of the failed transaction are reported with the
+// error, later files are not attempted (BulkSummary::not_attempted).
 Status IngestFiles(Database& db, const std::vector<PlannedFile>& files, const BulkOptions& options,
                    const ProgressFn& progress, BulkSummary* summary);
 
