@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <iterator>
 #include <map>
 
 #include "engine/body/body_map.h"
@@ -26,7 +27,7 @@ double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 struct Analysed {
   uint64_t id;
-  size_t stored;  // position in the stored order
+  size_t stored;  // position in the stored order of the snapshot it was read from
   std::array<int, body::kLandmarkCount> landmarks;
   std::array<NodeSegments, kNodeCount> nodes;  // descriptors dropped once assigned
   std::array<std::vector<uint32_t>, kNodeCount> patterns;  // per segment
@@ -35,11 +36,13 @@ struct Analysed {
 // Everything the write transaction needs, computed on a snapshot.
 struct Plan {
   std::vector<uint64_t> ids;  // every stored sequence, indexed or skipped
-  std::vector<Analysed> sequences;  // in sample order while planning, stored order after
+  std::vector<Analysed> sequences;  // in sample order while planning, id order after
   std::vector<pattern::PatternLibrary> libraries = EmptyLibraries();
   // Per node, the sequences (positions in `sequences`) whose segments exact QT
   // clusters: the longest prefix of the sample order within qt_exact_limit.
+  // Closed once clustered: captures caught up later join (CatchUp).
   std::array<std::vector<size_t>, kNodeCount> exact;
+  bool exact_closed = false;
   std::array<size_t, kNodeCount> exact_segments{};
   std::array<bool, kNodeCount> exact_full{};  // the prefix has ended
 };
@@ -114,7 +117,7 @@ Status AnalyseBatch(const store::Txn& txn, const std::vector<store::SequenceRow>
     Analysed a{loaded[i].id, order[first + i], loaded[i].map.landmarks,
                std::move(analyses[i].nodes), {}};
     const size_t position = plan->sequences.size();
-    for (int n = 0; n < kNodeCount; ++n) {
+    for (int n = 0; n < kNodeCount && !plan->exact_closed; ++n) {
       // A node's exact set is a prefix of the sample order: the first capture
       // that would pass the limit ends it (the first capture always joins).
       const size_t segments = a.nodes[n].size();
@@ -186,6 +189,7 @@ Status ClusterExact(const IndexParams& params, const BuildProgress& progress, Pl
     MOTIONDB_RETURN_IF_ERROR(FlushPending(params, n, plan, &exact));
     if (progress) progress(static_cast<size_t>(n + 1), kNodeCount, "cluster");
   }
+  plan->exact_closed = true;
   return Status::OK();
 }
 
@@ -237,8 +241,7 @@ void ReportTimings(const AnalysisTimings& timings, BuildReport* report) {
 }
 
 Status PlanAll(store::Env& env, const IndexParams& params, const BuildProgress& progress, Plan* plan,
-               BuildReport* report) {
-  AnalysisTimings timings;
+               BuildReport* report, AnalysisTimings* timings) {
   std::unique_ptr<store::ReadTxn> txn;
   MOTIONDB_RETURN_IF_ERROR(env.BeginRead(&txn));
   std::vector<store::SequenceRow> rows;
@@ -255,7 +258,7 @@ Status PlanAll(store::Env& env, const IndexParams& params, const BuildProgress& 
   for (; first < rows.size() && !all_full(); first += batch) {
     MOTIONDB_RETURN_IF_ERROR(
         AnalyseBatch(*txn, rows, order, first, std::min(batch, rows.size() - first), params, plan, report,
-                     &timings));
+                     timings));
     if (progress) progress(std::min(first + batch, rows.size()), rows.size(), "analyse");
   }
   report->analysis_seconds += Since(t0);
@@ -281,7 +284,7 @@ Status PlanAll(store::Env& env, const IndexParams& params, const BuildProgress& 
     cpu0 = segment::ProcessCpuSeconds();
     const size_t from = plan->sequences.size();
     MOTIONDB_RETURN_IF_ERROR(AnalyseBatch(*txn, rows, order, first, std::min(batch, rows.size() - first), params,
-                                          plan, report, &timings));
+                                          plan, report, timings));
     report->analysis_seconds += Since(t0);
     report->analysis_cpu_seconds += segment::ProcessCpuSeconds() - cpu0;
     MOTIONDB_RETURN_IF_ERROR(assign(from));
@@ -292,9 +295,49 @@ Status PlanAll(store::Env& env, const IndexParams& params, const BuildProgress& 
   for (int n = 0; n < kNodeCount; ++n) MOTIONDB_RETURN_IF_ERROR(FlushPending(params, n, plan, &pending[n]));
   report->assign_seconds += Since(t0);
   report->assign_cpu_seconds += segment::ProcessCpuSeconds() - cpu0;
-  ReportTimings(timings, report);
   std::sort(plan->sequences.begin(), plan->sequences.end(),
-            [](const Analysed& x, const Analysed& y) { return x.stored < y.stored; });
+            [](const Analysed& x, const Analysed& y) { return x.id < y.id; });
+  return Status::OK();
+}
+
+// Brings the plan up to the sequences stored as of `txn`: drops those removed
+// since it was made (their patterns keep their counts, as after `rm`) and
+// analyses those added, whose segments join the plan's patterns or are
+// clustered by QT in rounds, as every segment outside the exact sets is
+// (AssignRest). *added / *removed: how many.
+Status CatchUp(const store::Txn& txn, const IndexParams& params, Plan* plan, BuildReport* report,
+               AnalysisTimings* timings, size_t* added, size_t* removed) {
+  std::vector<store::SequenceRow> rows;
+  MOTIONDB_RETURN_IF_ERROR(store::ListSequences(txn, &rows));
+  std::vector<uint64_t> now;
+  for (const store::SequenceRow& row : rows) now.push_back(row.info.id);
+  std::vector<uint64_t> gone;
+  std::set_difference(plan->ids.begin(), plan->ids.end(), now.begin(), now.end(), std::back_inserter(gone));
+  std::vector<size_t> arrived;  // positions in rows
+  for (size_t i = 0; i < rows.size(); ++i)
+    if (!std::binary_search(plan->ids.begin(), plan->ids.end(), now[i])) arrived.push_back(i);
+  *added = arrived.size();
+  *removed = gone.size();
+  if (arrived.empty() && gone.empty()) return Status::OK();
+  std::erase_if(plan->sequences,
+                [&](const Analysed& a) { return std::binary_search(gone.begin(), gone.end(), a.id); });
+  const auto t0 = Clock::now();
+  const double cpu0 = segment::ProcessCpuSeconds();
+  const size_t batch = 8 * static_cast<size_t>(pattern::internal::ThreadCount({}));
+  std::array<Pending, kNodeCount> pending;
+  for (size_t first = 0; first < arrived.size(); first += batch) {
+    const size_t from = plan->sequences.size();
+    MOTIONDB_RETURN_IF_ERROR(AnalyseBatch(txn, rows, arrived, first, std::min(batch, arrived.size() - first), params,
+                                          plan, report, timings));
+    MOTIONDB_RETURN_IF_ERROR(AssignRest(params, from, plan, &pending, report));
+  }
+  for (int n = 0; n < kNodeCount; ++n) MOTIONDB_RETURN_IF_ERROR(FlushPending(params, n, plan, &pending[n]));
+  report->catch_up_seconds += Since(t0);
+  report->catch_up_cpu_seconds += segment::ProcessCpuSeconds() - cpu0;
+  report->caught_up += arrived.size();
+  plan->ids = std::move(now);
+  std::sort(plan->sequences.begin(), plan->sequences.end(),
+            [](const Analysed& x, const Analysed& y) { return x.id < y.id; });
   return Status::OK();
 }
 
@@ -305,18 +348,9 @@ Status ClearIndex(store::WriteTxn& txn) {
   return s.IsNotFound() ? Status::OK() : s;
 }
 
-// The sequences stored now are exactly those the plan analysed.
-Status SameSequences(const store::Txn& txn, const Plan& plan, bool* same) {
-  std::vector<store::SequenceRow> rows;
-  MOTIONDB_RETURN_IF_ERROR(store::ListSequences(txn, &rows));
-  *same = rows.size() == plan.ids.size();
-  for (size_t i = 0; *same && i < rows.size(); ++i) *same = rows[i].info.id == plan.ids[i];
-  return Status::OK();
-}
-
-Status WriteAll(store::WriteTxn& txn, const IndexParams& params, const Plan& plan, bool* same) {
-  MOTIONDB_RETURN_IF_ERROR(SameSequences(txn, plan, same));
-  if (!*same) return Status::OK();
+// Replaces every index record by the plan's. REQUIRES: the plan describes
+// the sequences stored as of `txn` (CatchUp).
+Status WriteAll(store::WriteTxn& txn, const IndexParams& params, const Plan& plan) {
   IndexMeta old;
   bool had_index = false;
   MOTIONDB_RETURN_IF_ERROR(LoadIndexMeta(txn, &old, &had_index));
@@ -362,28 +396,46 @@ Status WriteAll(store::WriteTxn& txn, const IndexParams& params, const Plan& pla
 
 Status BuildIndex(store::Env& env, const IndexParams& params, const BuildProgress& progress,
                   BuildReport* report) {
-  constexpr int kAttempts = 3;  // ingests racing a build are rare; each retry sees them
   const double build_cpu0 = segment::ProcessCpuSeconds();
-  for (int attempt = 0; attempt < kAttempts; ++attempt) {
-    *report = BuildReport();
-    Plan plan;
-    MOTIONDB_RETURN_IF_ERROR(PlanAll(env, params, progress, &plan, report));
-    auto t0 = Clock::now();
-    const double cpu0 = segment::ProcessCpuSeconds();
-    bool same = false;
-    MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) { return WriteAll(txn, params, plan, &same); }));
-    report->write_seconds = Since(t0);
-    report->write_cpu_seconds = segment::ProcessCpuSeconds() - cpu0;
-    if (!same) continue;
-    report->sequences = plan.sequences.size();
-    for (const Analysed& a : plan.sequences)
-      for (int n = 0; n < kNodeCount; ++n) report->segments += a.nodes[n].size();
-    for (int n = 0; n < kNodeCount; ++n) report->patterns += plan.libraries[n].size();
-    report->cpu_seconds = segment::ProcessCpuSeconds() - build_cpu0;
-    if (progress) progress(1, 1, "write");
-    return Status::OK();
+  *report = BuildReport();
+  AnalysisTimings timings;
+  Plan plan;
+  MOTIONDB_RETURN_IF_ERROR(PlanAll(env, params, progress, &plan, report, &timings));
+  // Captures ingested or removed while the plan was made are caught up on a
+  // fresh snapshot, round after round: each round has only what arrived
+  // during the one before, so under a steady stream of ingests (slower than
+  // the analysis) the rounds shrink. Whatever arrives during the last one is
+  // caught up inside the write transaction, which holds the writer lock: the
+  // build always finishes, and the committed index describes exactly the
+  // sequences stored with it.
+  constexpr int kCatchUpRounds = 8;
+  for (int round = 0; round < kCatchUpRounds; ++round) {
+    std::unique_ptr<store::ReadTxn> txn;
+    MOTIONDB_RETURN_IF_ERROR(env.BeginRead(&txn));
+    size_t added = 0, removed = 0;
+    MOTIONDB_RETURN_IF_ERROR(CatchUp(*txn, params, &plan, report, &timings, &added, &removed));
+    if (added + removed == 0) break;
+    if (progress) progress(static_cast<size_t>(round + 1), kCatchUpRounds, "catch up");
   }
-  return Status::IOError("index build: captures kept changing during the build; try again");
+  auto t0 = Clock::now();
+  const double cpu0 = segment::ProcessCpuSeconds();
+  const double catch_up0 = report->catch_up_seconds, catch_up_cpu0 = report->catch_up_cpu_seconds;
+  MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) {
+    size_t added = 0, removed = 0;
+    MOTIONDB_RETURN_IF_ERROR(CatchUp(txn, params, &plan, report, &timings, &added, &removed));
+    return WriteAll(txn, params, plan);
+  }));
+  // The write's own time, without a catch-up inside it (counted above).
+  report->write_seconds = Since(t0) - (report->catch_up_seconds - catch_up0);
+  report->write_cpu_seconds = segment::ProcessCpuSeconds() - cpu0 - (report->catch_up_cpu_seconds - catch_up_cpu0);
+  ReportTimings(timings, report);
+  report->sequences = plan.sequences.size();
+  for (const Analysed& a : plan.sequences)
+    for (int n = 0; n < kNodeCount; ++n) report->segments += a.nodes[n].size();
+  for (int n = 0; n < kNodeCount; ++n) report->patterns += plan.libraries[n].size();
+  report->cpu_seconds = segment::ProcessCpuSeconds() - build_cpu0;
+  if (progress) progress(1, 1, "write");
+  return Status::OK();
 }
 
 }  // namespace motiondb::index

@@ -1,9 +1,13 @@
 // Building the whole index from the stored captures (`motiondb index build`).
 //
 // The heavy work (features, ISOMAP, QT) runs on a read snapshot; then one write
-// transaction replaces every index record. If captures were ingested or removed
-// in between, the build starts over (up to a few times), so the committed index
-// always describes exactly the sequences stored with it.
+// transaction replaces every index record. Captures ingested or removed in
+// between are caught up: on later snapshots while the writer lock is free,
+// and finally inside the write transaction, so the build finishes under a
+// steady stream of ingests and the committed index always describes exactly
+// the sequences stored with it. A capture caught up joins the patterns as
+// the segments outside the exact sets do (below), so only a quiescent
+// database gives the build's deterministic result.
 //
 // Captures are analysed in a hash order of their ids. Each node's patterns come
 // from exact QT over the segments of the longest prefix of that order within
@@ -29,7 +33,7 @@ namespace motiondb::index {
 // What a build did: the public report (motiondb/database.h), filled here.
 using BuildReport = IndexBuildReport;
 
-// (done, total, stage) where stage is "analyse", "cluster" or "write".
+// (done, total, stage) where stage is "analyse", "cluster", "catch up" or "write".
 using BuildProgress = std::function<void(size_t, size_t, const char*)>;
 
 Status BuildIndex(store::Env& env, const IndexParams& params, const BuildProgress& progress,

@@ -22,9 +22,13 @@ void PrintBuildStages(const IndexBuildReport& r) {
   for (const auto& [name, cpu] : steps) std::printf("%-18s %9s %9.2f\n", name, "", cpu);
   std::printf("%-18s %9.2f %9.2f\n", "clustering", r.clustering_seconds, r.clustering_cpu_seconds);
   std::printf("%-18s %9.2f %9.2f\n", "joins", r.assign_seconds, r.assign_cpu_seconds);
+  if (r.caught_up > 0)
+    std::printf("%-18s %9.2f %9.2f   (%llu captures ingested during the build)\n", "catch up", r.catch_up_seconds,
+                r.catch_up_cpu_seconds, (unsigned long long)r.caught_up);
   std::printf("%-18s %9.2f %9.2f\n", "write", r.write_seconds, r.write_cpu_seconds);
   std::printf("%-18s %9.2f %9.2f\n", "total",
-              r.analysis_seconds + r.clustering_seconds + r.assign_seconds + r.write_seconds, r.cpu_seconds);
+              r.analysis_seconds + r.clustering_seconds + r.assign_seconds + r.catch_up_seconds + r.write_seconds,
+              r.cpu_seconds);
 }
 
 void AddIndexBuild(CLI::App& parent, Outcome& out) {

@@ -86,6 +86,10 @@ struct IndexBuildReport {
   double clustering_seconds = 0;   // QT + merge
   double assign_seconds = 0;       // segments outside the exact sets
   double write_seconds = 0;
+  // Captures ingested while the build ran, indexed by catching up on a later
+  // snapshot (or, for the last few, inside the write transaction).
+  uint64_t caught_up = 0;
+  double catch_up_seconds = 0;
   // Where the time went (`index build --verbose`): CPU seconds per stage,
   // summed over the threads that ran it, so they add up to the build's CPU
   // time and stay meaningful on a busy machine. The analysis stages:
@@ -100,6 +104,7 @@ struct IndexBuildReport {
   double analysis_cpu_seconds = 0;
   double clustering_cpu_seconds = 0;
   double assign_cpu_seconds = 0;  // joins and QT rounds of the leftovers
+  double catch_up_cpu_seconds = 0;
   double write_cpu_seconds = 0;
   double cpu_seconds = 0;         // the whole build
   std::vector<std::string> skipped;  // "name: why" for captures that could not be analysed
