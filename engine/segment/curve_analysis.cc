@@ -179,65 +179,96 @@ std::vector<double> NoveltyScores(const Eigen::MatrixXd& curve, uint32_t window,
                                   uint32_t min_side) {
   const int64_t n = curve.rows();
   std::vector<double> novelty(n, 0.0);
-  const int64_t w = window;
+  // A window longer than the sequence is clipped to it at every t anyway.
+  const int64_t w = std::min<int64_t>(window, n);
   if (n < 2 || w < 1) return novelty;
-  // band[(o - 1) * n + j] = squared distance between frames j and j - o, for
-  // o <= j: each offset's row summed axis by axis in axis order (as a
-  // squaredNorm of the row difference sums), a contiguous loop over j.
-  const int64_t span = std::min<int64_t>(2 * w, n - 1);
-  std::vector<double> band(static_cast<size_t>(std::max<int64_t>(span, 0) * n), 0.0);
-  for (int64_t o = 1; o <= span; ++o) {
-    double* __restrict row = band.data() + (o - 1) * n;
+  // Every array below is a set of rows over frames x in [-w, n + w): `w`
+  // columns of padding on each side, so shifted reads need no bounds checks
+  // and every loop runs over contiguous memory, one lane per frame.
+  const int64_t stride = n + 2 * w;
+  const double inf = std::numeric_limits<double>::infinity();
+  auto cell = [&](std::vector<double>& rows, int64_t r, int64_t x) -> double& {
+    return rows[static_cast<size_t>(r * stride + x + w)];
+  };
+  // band(o, x) = squared distance between frames x and x - o, for the offsets
+  // 1 <= o <= 2w - 1 a window pair can have (summed axis by axis in axis
+  // order, as a squaredNorm of the row difference sums); +inf where x - o or
+  // x is outside the sequence, so no minimum below ever takes it.
+  const int64_t span = 2 * w - 1;
+  std::vector<double> band(static_cast<size_t>((span + 1) * stride), inf);
+  for (int64_t o = 1; o <= std::min(span, n - 1); ++o) {
+    double* __restrict row = &cell(band, o, 0);
+    for (int64_t x = o; x < n; ++x) row[x] = 0;
     for (Eigen::Index c = 0; c < curve.cols(); ++c) {
-      const double* x = curve.col(c).data();
-      for (int64_t j = o; j < n; ++j) row[j] += (x[j] - x[j - o]) * (x[j] - x[j - o]);
+      const double* v = curve.col(c).data();
+      for (int64_t x = o; x < n; ++x) row[x] += (v[x] - v[x - o]) * (v[x] - v[x - o]);
     }
   }
-  auto d2 = [&](int64_t j, int64_t i) { return band[(j - i - 1) * n + j]; };  // i < j
-  // The nearest-frame distances of every t at once. For a fixed frame j after
-  // t, the frames before t form a window [max(t - w, 0), t) that slides right
-  // as t grows, so its minimum over all t is one pass of a monotone deque
-  // (O(w) per frame instead of O(w^2) per t); the same holds for a frame i
-  // before t and the window [t, min(t + w, n)) after it. Minima are exact, so
-  // the scores are those of the direct double loop, bit for bit.
-  // after[j * w + (j - t)]: nearest to j in [max(t - w, 0), t), for t in (j - w, j].
-  // before[i * w + (t - i - 1)]: nearest to i in [t, min(t + w, n)), for t in (i, i + w].
-  std::vector<double> after(static_cast<size_t>(n * w)), before(static_cast<size_t>(n * w));
-  std::vector<int64_t> deque(static_cast<size_t>(2 * w + 1));
-  for (int64_t j = 1; j < n; ++j) {
-    size_t head = 0, tail = 0;
-    const int64_t first_t = std::max<int64_t>(1, j - w + 1);
-    int64_t next = std::max<int64_t>(first_t - w, 0);
-    for (int64_t t = first_t; t <= j; ++t) {
-      for (; next < t; ++next) {
-        while (tail > head && d2(j, deque[tail - 1]) >= d2(j, next)) --tail;
-        deque[tail++] = next;
-      }
-      while (deque[head] < t - w) ++head;
-      after[j * w + (j - t)] = d2(j, deque[head]);
-    }
+  // The nearest-frame distances of every t at once, as minima over windows
+  // of offsets that all contain offset w: each is the minimum of a suffix and
+  // a prefix of the offsets around w (the van Herk / Gil-Werman split), built
+  // one offset at a time across all frames. Minima are exact, so the scores
+  // are those of the direct double loop, bit for bit.
+  // after(u, j), u = j - t in [0, w): nearest to frame j among the frames
+  // [max(t - w, 0), t) before t, i.e. offsets [u + 1, u + w].
+  std::vector<double> after(static_cast<size_t>(w * stride), 0.0);
+  for (int64_t x = 0; x < n; ++x) cell(after, w - 1, x) = cell(band, w, x);
+  for (int64_t u = w - 2; u >= 0; --u) {
+    double* __restrict out = &cell(after, u, 0);
+    const double* next = &cell(after, u + 1, 0);
+    const double* b = &cell(band, u + 1, 0);
+    for (int64_t x = 0; x < n; ++x) out[x] = std::min(b[x], next[x]);
   }
-  for (int64_t i = 0; i + 1 < n; ++i) {
-    size_t head = 0, tail = 0;
-    int64_t next = i + 1;
-    for (int64_t t = i + 1; t <= std::min(i + w, n - 1); ++t) {
-      for (; next < std::min(t + w, n); ++next) {
-        while (tail > head && d2(deque[tail - 1], i) >= d2(next, i)) --tail;
-        deque[tail++] = next;
-      }
-      while (deque[head] < t) ++head;
-      before[i * w + (t - i - 1)] = d2(deque[head], i);
-    }
+  std::vector<double> prefix(static_cast<size_t>(n), inf);
+  for (int64_t u = 1; u < w; ++u) {
+    double* __restrict out = &cell(after, u, 0);
+    const double* b = &cell(band, u + w, 0);
+    for (int64_t x = 0; x < n; ++x) prefix[x] = std::min(prefix[x], b[x]), out[x] = std::min(out[x], prefix[x]);
+  }
+  // before(v, i), v = t - i in [1, w]: nearest to frame i among the frames
+  // [t, min(t + w, n)) from t on, i.e. offsets [v, v + w - 1], read along
+  // band's diagonals: diagonal(o, i) = band(o, i + o).
+  std::vector<double> before(static_cast<size_t>((w + 1) * stride), 0.0);
+  auto diagonal_min = [&](int64_t o, const double* with, double* out) {
+    const double* b = &cell(band, o, 0) + o;  // b[i] = band(o, i + o)
+    for (int64_t i = 0; i < std::max<int64_t>(n - o, 0); ++i) out[i] = std::min(b[i], with[i]);
+    for (int64_t i = std::max<int64_t>(n - o, 0); i < n; ++i) out[i] = with[i];  // i + o past the end
+  };
+  std::vector<double> all_inf(static_cast<size_t>(n), inf);
+  diagonal_min(w, all_inf.data(), &cell(before, w, 0));
+  for (int64_t v = w - 1; v >= 1; --v) diagonal_min(v, &cell(before, v + 1, 0), &cell(before, v, 0));
+  std::fill(prefix.begin(), prefix.end(), inf);
+  for (int64_t v = 2; v <= w; ++v) {
+    diagonal_min(v + w - 1, prefix.data(), prefix.data());
+    double* __restrict out = &cell(before, v, 0);
+    for (int64_t i = 0; i < n; ++i) out[i] = std::min(out[i], prefix[i]);
+  }
+  // Square roots in place (vectorised; IEEE square roots are exact to the
+  // bit); the padding stays 0, so it adds nothing to the sums below.
+  for (int64_t u = 0; u < w; ++u) {
+    Eigen::Map<Eigen::ArrayXd> row(&cell(after, u, 0), n);
+    row = row.sqrt();
+  }
+  for (int64_t v = 1; v <= w; ++v) {
+    Eigen::Map<Eigen::ArrayXd> row(&cell(before, v, 0), n);
+    row = row.sqrt();
+  }
+  // forward(t) sums sqrt(after) over j = t, t + 1, ... (u ascending) and
+  // backward(t) over i = ..., t - 2, t - 1 (v descending), in the direct
+  // loop's order; terms past the sequence's ends read the zero padding.
+  std::vector<double> forward(static_cast<size_t>(n), 0.0), backward(static_cast<size_t>(n), 0.0);
+  for (int64_t u = 0; u < w; ++u) {
+    const double* a = &cell(after, u, 0) + u;  // a[t] = after(u, t + u)
+    for (int64_t t = 0; t < n; ++t) forward[t] += a[t];
+  }
+  for (int64_t v = w; v >= 1; --v) {
+    const double* b = &cell(before, v, 0) - v;  // b[t] = before(v, t - v)
+    for (int64_t t = 0; t < n; ++t) backward[t] += b[t];
   }
   for (int64_t t = 1; t < n; ++t) {
     const int64_t begin = std::max<int64_t>(t - w, 0), end = std::min<int64_t>(t + w, n);
-    if (std::min(t - begin, end - t) < static_cast<int64_t>(std::max<uint32_t>(min_side, 1))) {
-      continue;
-    }
-    double forward = 0, backward = 0;
-    for (int64_t j = t; j < end; ++j) forward += std::sqrt(after[j * w + (j - t)]);
-    for (int64_t i = begin; i < t; ++i) backward += std::sqrt(before[i * w + (t - i - 1)]);
-    novelty[t] = 0.5 * (forward / static_cast<double>(end - t) + backward / static_cast<double>(t - begin));
+    if (std::min(t - begin, end - t) < static_cast<int64_t>(std::max<uint32_t>(min_side, 1))) continue;
+    novelty[t] = 0.5 * (forward[t] / static_cast<double>(end - t) + backward[t] / static_cast<double>(t - begin));
   }
   return novelty;
 }

@@ -55,22 +55,22 @@ std::vector<Edge> NearestNeighborEdges(const Eigen::MatrixXd& points, int k) {
   std::vector<Edge> edges;
   edges.reserve(static_cast<size_t>(n) * k);
   // The k best so far, kept sorted by (distance, index); scanning candidates in
-  // index order and inserting only strictly better ones breaks ties to the
-  // lower index. Most candidates cost one comparison with the current k-th.
-  std::vector<std::pair<double, uint32_t>> best;
-  best.reserve(k + 1);
+  // index order and inserting only strictly better ones (after any equal
+  // entry) breaks ties to the lower index. Most candidates cost one comparison
+  // with the current k-th; an insertion shifts the worse entries up by one.
+  std::vector<std::pair<double, uint32_t>> best(static_cast<size_t>(k));
   ForEachDistanceBlock(points, [&](Eigen::Index first, const auto& d2) {
     for (Eigen::Index c = 0; c < d2.cols(); ++c) {
       const uint32_t self = static_cast<uint32_t>(first + c);
       const double* column = &d2.coeffRef(0, c);
-      best.clear();
+      int count = 0;
       for (uint32_t i = 0; i < n; ++i) {
         if (i == self) continue;
-        if (static_cast<int>(best.size()) == k && !(column[i] < best.back().first)) continue;
-        auto at = std::upper_bound(best.begin(), best.end(), column[i],
-                                   [](double d, const auto& entry) { return d < entry.first; });
-        best.insert(at, {column[i], i});
-        if (static_cast<int>(best.size()) > k) best.pop_back();
+        const double d = column[i];
+        if (count == k && !(d < best[k - 1].first)) continue;
+        int at = count < k ? count++ : k - 1;
+        for (; at > 0 && best[at - 1].first > d; --at) best[at] = best[at - 1];
+        best[at] = {d, i};
       }
       for (const auto& [d, other] : best) {
         edges.push_back({std::min(self, other), std::max(self, other),
