@@ -15,6 +15,17 @@ struct Slot {
   bool ready = false;
 };
 
+// Sets the outcome of a capture the writer stored (or tried to): `failed`
+// when its transaction failed, which stops the run.
+void SetOutcome(const IngestResult& result, const Status& status, bool failed, PipelineItem* item) {
+  FileOutcome& outcome = item->outcome;
+  outcome.result = result;
+  outcome.status = status;
+  outcome.stops = failed;
+  // Name the file in the errors, as Prepare's are.
+  if (!outcome.status.ok() && outcome.file) outcome.status = outcome.status.WithContext(outcome.file->path.string());
+}
+
 }  // namespace
 
 Status RunIngestPipeline(Database& db, size_t count,
@@ -89,24 +100,26 @@ Status RunIngestPipeline(Database& db, size_t count,
         if (&item == halt) break;
         if (item.outcome.status.ok()) group.push_back(std::move(item.prepared)), stored.push_back(&item);
       }
-    Status written;
     if (!group.empty()) {
       std::vector<IngestResult> results;
       std::vector<Status> statuses;
-      written = db.IngestPrepared(group, &results, &statuses);
-      for (size_t i = 0; i < stored.size(); ++i) {
-        FileOutcome& outcome = stored[i]->outcome;
-        outcome.result = results[i];
-        outcome.status = statuses[i];
-        // A failed transaction stored none of the group: it stops the run.
-        outcome.stops = !written.ok();
-        // Name the file in the errors, as Prepare's are.
-        if (!outcome.status.ok() && outcome.file) outcome.status = outcome.status.WithContext(outcome.file->path.string());
+      const Status written = db.IngestPrepared(group, &results, &statuses);
+      for (size_t i = 0; i < stored.size(); ++i) SetOutcome(results[i], statuses[i], !written.ok(), stored[i]);
+      // A failed group stored nothing. Its captures are stored again one per
+      // transaction, up to the first that fails alone, so the run stops at
+      // the first capture that does not fit (a full disk), as it would with
+      // one transaction per capture, and not at the first group.
+      for (size_t i = 0; !written.ok() && group.size() > 1 && i < group.size(); ++i) {
+        std::vector<PreparedCapture> one(1);
+        one[0] = std::move(group[i]);
+        const Status alone = db.IngestPrepared(one, &results, &statuses);
+        SetOutcome(results[0], statuses[0], !alone.ok(), stored[i]);
+        if (!alone.ok()) break;
       }
     }
     // Report in order, up to the first capture that stops the run (the
-    // halting one, or the failed transaction's first): the rest of the group
-    // is left unreported, as later jobs are, since none of it is stored.
+    // halting one, or the first that failed alone): the rest of the group is
+    // left unreported, as later jobs are, since none of it is stored.
     for (size_t job = writing; job < end && failure.ok(); ++job) {
       for (const PipelineItem& item : slots[job].items) {
         report(item, job);

@@ -32,9 +32,10 @@ struct PipelineItem {
 // (or failed), in order. Workers run at most a few groups ahead of the
 // writer, so memory holds that many captures. The database failing stops the
 // pipeline: a capture whose preparation set outcome.stops (it found the
-// database damaged or failing), or the first capture of a failed
-// transaction (stops is set on it), is reported last; the captures after it
-// are neither stored nor reported. Returns that capture's status (OK when
+// database damaged or failing), or the first capture whose transaction
+// failed (stops is set on it; a failed group is stored again one capture per
+// transaction first), is reported last; the captures after it are neither
+// stored nor reported. Returns that capture's status (OK when
 // nothing stopped the run).
 Status RunIngestPipeline(Database& db, size_t count,
                          const std::function<void(size_t, std::vector<PipelineItem>*)>& prepare,

@@ -12,7 +12,10 @@
 // compressed and analysed on every core, and stored in file order by one
 // writer, several captures per transaction: each commit stores every capture
 // that was ready when the one before it ended, at most kMaxGroupCaptures
-// (or kMaxGroupBytes of compressed frames) — one fsync for all of them.
+// (or kMaxGroupBytes of compressed frames) — one fsync for all of them. A
+// group whose transaction fails (a full disk) is stored again one capture
+// per transaction, so the ingest stops at the first capture that does not
+// fit, not at the first group.
 // What a crash (a kill, a power cut) can lose: the captures of the commit in
 // flight, at most kMaxGroupCaptures, none of them reported yet. A capture is
 // reported through `progress` only once its transaction has committed, so
