@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   const uint32_t end = static_cast<uint32_t>(std::strtoul(argv[4], nullptr, 10));
   s = db->BeginSnapshot(&snapshot);
   if (s.ok()) s = snapshot->Find(argv[2], &info);           // NotFound for an unknown name
-  if (s.ok()) s = snapshot->ReadMotion(info.id, begin, end, &motion);  // end is clamped
+  if (s.ok()) s = snapshot->ReadMotion(info.id, begin, end, &motion);  // frames outside: InvalidArgument
   if (!s.ok()) return std::fprintf(stderr, "read_frames: %s\n", s.message().c_str()), 1;
 
   // motion.frame(f) is one frame's channel values; the root's come first,

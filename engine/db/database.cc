@@ -6,6 +6,7 @@
 
 #include "engine/store/catalog.h"
 #include "engine/db/database_impl.h"
+#include "engine/db/frame_range.h"
 #include "engine/store/frame_store.h"
 #include "format/frame_codec.h"
 #include "format/keys.h"
@@ -149,11 +150,7 @@ Status Snapshot::ReadMotion(uint64_t id, uint32_t begin, uint32_t end, Motion* o
   return internal::Access::Of(*impl_->db).Call([&] {
     store::SequenceRow row;
     MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(*impl_->txn, id, &row));
-    end = std::min(end, row.info.frame_count);
-    if (begin > end || (begin == end && begin != 0 && begin >= row.info.frame_count))
-      return Status::InvalidArgument("frames " + std::to_string(begin) + ":" + std::to_string(end) +
-                                     " are outside sequence " + std::to_string(id) + " (" +
-                                     std::to_string(row.info.frame_count) + " frames)");
+    MOTIONDB_RETURN_IF_ERROR(ResolveFrameRange(id, row.info.frame_count, begin, &end));
     return store::LoadMotion(*impl_->txn, row, begin, end, out);
   });
 }

@@ -7,6 +7,7 @@
 #include "engine/body/body_map.h"
 #include "engine/core/rotation.h"
 #include "engine/db/database_impl.h"
+#include "engine/db/frame_range.h"
 #include "engine/features/features.h"
 #include "engine/index/index_store.h"
 #include "engine/segment/segment.h"
@@ -81,22 +82,20 @@ Status ComputePositions(const Motion& motion, JointPositions* out) {
 }
 
 Status Database::Positions(uint64_t id, uint32_t begin, uint32_t end, JointPositions* out) const {
-  std::unique_ptr<store::ReadTxn> txn;
-  MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
-  store::SequenceRow row;
-  MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(*txn, id, &row));
-  end = std::min(end, row.info.frame_count);
-  if (begin > end || (begin == end && begin != 0 && begin >= row.info.frame_count))
-    return Status::InvalidArgument("frames " + std::to_string(begin) + ":" + std::to_string(end) +
-                                   " are outside sequence " + std::to_string(id) + " (" +
-                                   std::to_string(row.info.frame_count) + " frames)");
-  Motion motion;
-  MOTIONDB_RETURN_IF_ERROR(store::LoadMotion(*txn, row, begin, end, &motion));
-  body::BodyMap map;
-  std::array<int, body::kLandmarkCount> landmarks;
-  landmarks.fill(-1);
-  if (index::StoredBodyMap(row, motion.skeleton, &map).ok()) landmarks = map.landmarks;
-  return motiondb::Positions(motion, JointLeaves(motion.skeleton, landmarks), begin, out);
+  return impl_->Call([&]() -> Status {
+    std::unique_ptr<store::ReadTxn> txn;
+    MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
+    store::SequenceRow row;
+    MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(*txn, id, &row));
+    MOTIONDB_RETURN_IF_ERROR(ResolveFrameRange(id, row.info.frame_count, begin, &end));
+    Motion motion;
+    MOTIONDB_RETURN_IF_ERROR(store::LoadMotion(*txn, row, begin, end, &motion));
+    body::BodyMap map;
+    std::array<int, body::kLandmarkCount> landmarks;
+    landmarks.fill(-1);
+    if (index::StoredBodyMap(row, motion.skeleton, &map).ok()) landmarks = map.landmarks;
+    return motiondb::Positions(motion, JointLeaves(motion.skeleton, landmarks), begin, out);
+  });
 }
 
 Status Database::Curve(uint64_t id, Node node, NodeCurve* out) const {

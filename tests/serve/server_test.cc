@@ -230,6 +230,41 @@ TEST_F(ServerTest, QueryAnswersWhatQueryJsonAnswers) {
   ExpectRefused("/api/query?seq=4&frames=100000:", 400);
 }
 
+// One frame rule, as the CLI's --frames: frames=A:B (query) and from/to
+// (positions, export) select [A, B) with A < B <= the capture's frames; a
+// range past the end is refused naming it and the frames, never clamped.
+TEST_F(ServerTest, FrameRangesPastTheEndAreRefusedNotClamped) {
+  Start();
+  const json info = Get("/api/sequences/4").second;
+  const uint32_t n = info["frames"];
+  const std::string has = "which has frames 0:" + std::to_string(n);
+  const std::string a = std::to_string(n - 5), past = std::to_string(n + 5);
+  for (const std::string& path : {"/api/query?seq=4&frames=" + a + ":" + past, "/api/query?seq=4&frames=" + std::to_string(n) + ":",
+                                  "/api/sequences/4/positions?from=" + a + "&to=" + past,
+                                  "/api/sequences/4/positions?to=" + past,
+                                  "/api/sequences/4/export.bvh?from=" + a + "&to=" + past}) {
+    ExpectRefused(path, 400);
+    const std::string error = Get(path).second["error"];
+    EXPECT_NE(error.find(" are outside " + info["name"].get<std::string>() + ", " + has), std::string::npos)
+        << path << ": " << error;
+  }
+  EXPECT_NE(Get("/api/query?seq=4&frames=" + a + ":" + past).second["error"].get<std::string>().find(
+                "frames " + a + ":" + past),
+            std::string::npos);
+  ExpectRefused("/api/query?seq=4&frames=5:5", 400);
+  // The last frames, to the end, are a range like any other.
+  auto [code, q] = Get("/api/query?seq=4&frames=" + std::to_string(n - 40) + ":&top=2");
+  ASSERT_EQ(code, 200) << q.dump();
+  EXPECT_EQ(q["example"]["frames"], json::array({n - 40, n}));
+  auto [c2, p] = Get("/api/sequences/4/positions?from=" + a);
+  ASSERT_EQ(c2, 200);
+  EXPECT_EQ(p["frames"].size(), 5u);
+  auto res = client_->Get("/api/sequences/4/export.bvh?from=" + a + "&to=" + std::to_string(n));
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  EXPECT_NE(res->body.find("Frames: 5"), std::string::npos);
+}
+
 TEST_F(ServerTest, EvaluationAndItsPlot) {
   Start();
   auto [code, e] = Get("/api/eval?column=style");

@@ -73,6 +73,41 @@ TEST(Database, IngestThenReadGivesBackTheSameBits) {
   EXPECT_TRUE(db->ReadMotion(r.id, 3000, 3010, &part).IsInvalidArgument());
 }
 
+// One frame rule, as the CLI's --frames and Python's frames=: begin < end <=
+// the frames, UINT32_MAX to the end; a range past the end is an error naming
+// it and the sequence's frames, never clamped to what is there.
+TEST(Database, ReadMotionRefusesFramesPastTheEndInsteadOfClamping) {
+  TempDir dir;
+  auto db = CreateDb(dir);
+  const IngestResult r = MustIngest(*db, MakeTestMotion(300, 3), "walk.bvh");
+  const std::string has = "which has frames 0:300";
+  Motion part;
+  struct Range { uint32_t begin, end; std::string shown; };
+  for (const Range& bad : {Range{290, 310, "frames 290:310"}, Range{300, UINT32_MAX, "frames 300:"},
+                           Range{0, 301, "frames 0:301"}, Range{5, 5, "frames 5:5"}, Range{9, 4, "frames 9:4"},
+                           Range{1000, 2000, "frames 1000:2000"}}) {
+    const Status s = db->ReadMotion(r.id, bad.begin, bad.end, &part);
+    EXPECT_TRUE(s.IsInvalidArgument()) << bad.shown << ": " << s.ToString();
+    EXPECT_NE(s.message().find(bad.shown + " are outside sequence " + std::to_string(r.id) + ", " + has),
+              std::string::npos)
+        << s.message();
+  }
+  // The last frames, to the end, the whole of it, and none (the skeleton).
+  ASSERT_TRUE(db->ReadMotion(r.id, 297, UINT32_MAX, &part).ok());
+  EXPECT_EQ(part.frame_count, 3u);
+  ASSERT_TRUE(db->ReadMotion(r.id, 290, 300, &part).ok());
+  EXPECT_EQ(part.frame_count, 10u);
+  ASSERT_TRUE(db->ReadMotion(r.id, 0, UINT32_MAX, &part).ok());
+  EXPECT_EQ(part.frame_count, 300u);
+  ASSERT_TRUE(db->ReadMotion(r.id, 0, 0, &part).ok());
+  EXPECT_EQ(part.frame_count, 0u);
+  EXPECT_EQ(part.skeleton.joints.size(), MakeTestMotion(1).skeleton.joints.size());
+  // A snapshot's read is the same call.
+  std::unique_ptr<Snapshot> snap;
+  ASSERT_TRUE(db->BeginSnapshot(&snap).ok());
+  EXPECT_TRUE(snap->ReadMotion(r.id, 299, 301, &part).IsInvalidArgument());
+}
+
 TEST(Database, FindsByIdOrNameAndKeepsTags) {
   TempDir dir;
   auto db = CreateDb(dir);

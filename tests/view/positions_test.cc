@@ -73,6 +73,21 @@ TEST_F(PositionsTest, RefuseRangesOutsideTheSequence) {
   JointPositions p;
   EXPECT_TRUE(db_->Positions(ids_[0], 5000, UINT32_MAX, &p).IsInvalidArgument());
   EXPECT_TRUE(db_->Positions(ids_[0], 20, 10, &p).IsInvalidArgument());
+  // Past the end is an error naming the range and the frames, not clamped.
+  const uint32_t n = seqs_[0].motion.frame_count;
+  const Status past = db_->Positions(ids_[0], n - 5, n + 5, &p);
+  EXPECT_TRUE(past.IsInvalidArgument());
+  EXPECT_NE(past.message().find("frames " + std::to_string(n - 5) + ":" + std::to_string(n + 5) +
+                                " are outside sequence " + std::to_string(ids_[0]) + ", which has frames 0:" +
+                                std::to_string(n)),
+            std::string::npos)
+      << past.message();
+  EXPECT_TRUE(db_->Positions(ids_[0], n, UINT32_MAX, &p).IsInvalidArgument());
+  EXPECT_TRUE(db_->Positions(ids_[0], 7, 7, &p).IsInvalidArgument());
+  ASSERT_TRUE(db_->Positions(ids_[0], n - 5, UINT32_MAX, &p).ok());
+  EXPECT_EQ(p.frame_count, 5u);
+  ASSERT_TRUE(db_->Positions(ids_[0], n - 5, n, &p).ok());
+  EXPECT_EQ(p.first_frame, n - 5);
   EXPECT_TRUE(db_->Positions(999, 0, UINT32_MAX, &p).IsNotFound());
   Motion bad = seqs_[0].motion;
   bad.values.pop_back();

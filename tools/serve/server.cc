@@ -85,16 +85,38 @@ Node NodeParam(const httplib::Request& req) {
   return *n;
 }
 
-// "A:B" with either side optional.
-void FramesParam(const httplib::Request& req, uint32_t* begin, uint32_t* end) {
-  *begin = 0, *end = UINT32_MAX;
-  if (!req.has_param("frames")) return;
+// "A:B" with either side optional (B left out: UINT32_MAX, to the end);
+// *given is false without the parameter.
+void FramesParam(const httplib::Request& req, uint32_t* begin, uint32_t* end, bool* given) {
+  *begin = 0, *end = UINT32_MAX, *given = req.has_param("frames");
+  if (!*given) return;
   const std::string text = StringParam(req, "frames");
   const size_t colon = text.find(':');
   auto side = [](const std::string& s, uint32_t fallback, uint32_t* v) { return s.empty() ? (*v = fallback, true) : ParseUint(s, v); };
   if (colon == std::string::npos || !side(text.substr(0, colon), 0, begin) ||
-      !side(text.substr(colon + 1), UINT32_MAX, end) || *begin > *end)
-    throw Refusal{400, "frames wants A:B with 0 <= A <= B, got '" + text.substr(0, 40) + "'"};
+      !side(text.substr(colon + 1), UINT32_MAX, end) || *begin >= *end)
+    throw Refusal{400, "frames wants A:B with 0 <= A < B, got '" + text.substr(0, 40) + "'"};
+}
+
+// The one frame rule of the CLI's --frames and the C++ API: frames
+// [begin, end) of `info` with begin < end <= its frames (end UINT32_MAX: to
+// its end, resolved in *end). A range outside the capture is refused naming
+// the range and the capture's frames, never clamped.
+void CheckFrames(const SequenceInfo& info, uint32_t begin, uint32_t* end) {
+  const uint32_t last = *end == UINT32_MAX ? info.frame_count : *end;
+  if (begin >= last || last > info.frame_count)
+    throw Refusal{400, "frames " + std::to_string(begin) + ":" + (*end == UINT32_MAX ? "" : std::to_string(*end)) +
+                           " are outside " + info.name + ", which has frames 0:" + std::to_string(info.frame_count)};
+  *end = last;
+}
+
+// from=A&to=B of `info` (either may be left out), checked by CheckFrames
+// when either is given; without both, every frame (none of an empty capture).
+void FromToParams(const httplib::Request& req, const SequenceInfo& info, uint32_t* from, uint32_t* to) {
+  *from = UintParam(req, "from", 0);
+  *to = UintParam(req, "to", UINT32_MAX);
+  if (req.has_param("from") || req.has_param("to")) CheckFrames(info, *from, to);
+  else *to = info.frame_count;
 }
 
 void Check(const Status& s) {
@@ -185,12 +207,9 @@ json WebServer::Impl::Sequences(const httplib::Request& req) const {
 json WebServer::Impl::Positions(uint64_t id, const httplib::Request& req) const {
   SequenceInfo info;
   Check(db->Find(std::to_string(id), &info));
-  const uint32_t from = UintParam(req, "from", 0);
-  const uint32_t to = std::min(UintParam(req, "to", info.frame_count), info.frame_count);
+  uint32_t from = 0, to = 0;
+  FromToParams(req, info, &from, &to);
   const uint32_t step = std::max<uint32_t>(1, UintParam(req, "step", 1));
-  if (from >= to && info.frame_count > 0)
-    throw Refusal{400, "from " + std::to_string(from) + " to " + std::to_string(to) + " is not a range of " +
-                           info.name + " (" + std::to_string(info.frame_count) + " frames)"};
   // The frames read are bounded too, not only those sent (a step skips frames it still decodes).
   if (to - from > 16ull * options.max_frames)
     throw Refusal{413, std::to_string(to - from) + " frames asked; at most " + std::to_string(16ull * options.max_frames) +
@@ -225,10 +244,12 @@ json WebServer::Impl::Query(const httplib::Request& req) const {
   if (req.has_param("exact")) options.exact = StringParam(req, "exact") != "0";
   options.exclude_self = true;
   uint32_t begin, end;
-  FramesParam(req, &begin, &end);
+  bool given = false;
+  FramesParam(req, &begin, &end, &given);
   SequenceInfo info;
   Check(db->Find(seq, &info));
-  end = std::min(end, info.frame_count);
+  if (given) CheckFrames(info, begin, &end);
+  else end = info.frame_count;
   if (end > begin && end - begin > this->options.max_example_frames)
     throw Refusal{413, "the example is " + std::to_string(end - begin) + " frames; at most " +
                            std::to_string(this->options.max_example_frames) + " per query"};
@@ -369,8 +390,8 @@ void WebServer::Impl::Routes() {
   http.Get(R"(/api/sequences/([0-9]{1,20})/export\.bvh)", guard([this](const httplib::Request& req, httplib::Response& res) {
              SequenceInfo info;
              Check(db->Find(std::to_string(Id(req.matches[1])), &info));
-             const uint32_t from = UintParam(req, "from", 0);
-             const uint32_t to = std::min(UintParam(req, "to", info.frame_count), info.frame_count);
+             uint32_t from = 0, to = 0;
+             FromToParams(req, info, &from, &to);
              if (to > from && to - from > options.max_frames * 4)
                throw Refusal{413, "at most " + std::to_string(options.max_frames * 4) + " frames per download"};
              Motion motion;

@@ -236,9 +236,10 @@ class Database {
   // or without that sequence.
   Status Segments(uint64_t id, Node node, std::vector<SegmentInfo>* out) const;
 
-  // World positions of frames [begin, end) of sequence `id` (positions.h; end
-  // clamped, UINT32_MAX for all), its points labelled by the body map the
-  // sequence was stored with. InvalidArgument as ReadMotion.
+  // World positions of frames [begin, end) of sequence `id` (positions.h; the
+  // range as Snapshot::ReadMotion takes it, UINT32_MAX to the end), its
+  // points labelled by the body map the sequence was stored with.
+  // InvalidArgument, naming the range, for frames outside the sequence.
   Status Positions(uint64_t id, uint32_t begin, uint32_t end, JointPositions* out) const;
   // The ISOMAP curve of `node` of sequence `id`, with its stored segments and
   // patterns (positions.h). NotFound when the database has no index.

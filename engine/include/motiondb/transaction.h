@@ -63,9 +63,11 @@ class Snapshot {
   Status List(std::vector<SequenceInfo>* out) const;
   // A sequence by decimal id or by name. NotFound when neither matches.
   Status Find(std::string_view id_or_name, SequenceInfo* out) const;
-  // The motion of sequence `id`, frames [begin, end) (end clamped to the
-  // sequence's length; end = UINT32_MAX for all). InvalidArgument when
-  // begin > end or begin >= frame_count of a non-empty sequence.
+  // The motion of sequence `id`, frames [begin, end): begin < end <= its
+  // frame_count, end = UINT32_MAX to its end; (0, UINT32_MAX) is every frame
+  // and (0, 0) none (the skeleton alone), also of a sequence without frames.
+  // Any other range is InvalidArgument naming it and the sequence's frames
+  // (a range past the end is not clamped).
   Status ReadMotion(uint64_t id, uint32_t begin, uint32_t end, Motion* out) const;
 
   // Database::Query and QueryStored, against this snapshot: what it sees is
