@@ -8,6 +8,13 @@
 //
 // The exhaustive sweeps (every truncation length, every page, three
 // patterns) run in-process, through the API: tests/store/damage_test.cc.
+//
+// Under the sanitizers a run of the binary costs ~10x (kSanitized): that
+// tree runs each command on one of the damaged files of a kind instead of
+// on all of them (verify, and what a case checks beyond the commands, on
+// every one) and every fourth case of the page sweep, so every command,
+// every kind of damage and every pattern still runs there; Release runs
+// them all.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -28,6 +35,11 @@ using testing::RunMotiondb;
 using testing::ReadFile;
 using testing::TempDir;
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
 constexpr size_t kPage = 4096;
 
 void WriteFile(const fs::path& p, const std::string& bytes) {
@@ -90,8 +102,18 @@ class DamageTest : public ::testing::Test {
     return db.string();
   }
 
-  // Every command that takes a database, as the user would type it.
-  std::vector<std::vector<std::string>> AllCommands(const std::string& db) {
+  // Every command that takes a database, as the user would type it; under
+  // the sanitizers, for case `sample` of `samples` damaged files of one kind,
+  // verify and every samples-th other command (each command runs on one).
+  std::vector<std::vector<std::string>> AllCommands(const std::string& db, size_t sample = 0, size_t samples = 1) {
+    std::vector<std::vector<std::string>> all = EveryCommand(db);
+    if (!kSanitized) return all;
+    std::vector<std::vector<std::string>> some;
+    for (size_t i = 0; i < all.size(); ++i)
+      if (all[i][0] == "verify" || i % samples == sample) some.push_back(std::move(all[i]));
+    return some;
+  }
+  std::vector<std::vector<std::string>> EveryCommand(const std::string& db) {
     const std::string out = (scratch_.path() / ("out" + std::to_string(cases_))).string();
     return {{"ls", db},
             {"show", db, "1"},
@@ -148,10 +170,13 @@ int DamageTest::newest_meta_ = 0;
 
 TEST_F(DamageTest, EveryCommandOnATruncatedFileSaysDamaged) {
   const size_t size = pristine_->size();
-  for (size_t length : {size_t{0}, kPage + 1, size / 2, size - 1}) {
+  const std::vector<size_t> lengths = {0, kPage + 1, size / 2, size - 1};
+  for (size_t c = 0; c < lengths.size(); ++c) {
+    const size_t length = lengths[c];
     const std::string truncated = pristine_->substr(0, length);
     const std::string db = Case(truncated);
-    for (const auto& cmd : AllCommands(db)) ExpectDamageReported(cmd, db, std::to_string(length) + " bytes");
+    for (const auto& cmd : AllCommands(db, c, lengths.size()))
+      ExpectDamageReported(cmd, db, std::to_string(length) + " bytes");
     EXPECT_EQ(ReadFile(fs::path(db) / "data.mdb"), truncated) << length << ": a command changed the file";
   }
 }
@@ -165,7 +190,8 @@ TEST_F(DamageTest, EachMetaPageAloneIsNamedAndRecoverSalvagesFromTheOther) {
     const std::string db = Case(bytes);
     const CliResult ls = RunMotiondb({"ls", db});
     EXPECT_NE(ls.err.find("meta page " + std::to_string(meta)), std::string::npos) << ls.err;
-    for (const auto& cmd : AllCommands(db)) ExpectDamageReported(cmd, db, "meta page " + std::to_string(meta));
+    for (const auto& cmd : AllCommands(db, meta, 3))
+      ExpectDamageReported(cmd, db, "meta page " + std::to_string(meta));
     const std::string out = (scratch_.path() / ("salvaged" + std::to_string(meta))).string();
     const CliResult r = RunMotiondb({"recover", db, out});
     EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -181,16 +207,18 @@ TEST_F(DamageTest, EachMetaPageAloneIsNamedAndRecoverSalvagesFromTheOther) {
   std::string both = *pristine_;
   std::memset(both.data(), 0xA5, 2 * kPage);
   const std::string db = Case(both);
-  for (const auto& cmd : AllCommands(db)) ExpectDamageReported(cmd, db, "both meta pages");
+  for (const auto& cmd : AllCommands(db, 2, 3)) ExpectDamageReported(cmd, db, "both meta pages");
 }
 
 // Pages of tables overwritten: the common commands on every fourth page
-// (each with one of three patterns), the rest in-process.
+// (each with one of three patterns; under the sanitizers every sixteenth,
+// the patterns still taking turns), the rest in-process.
 TEST_F(DamageTest, CommandsSurviveOverwrittenPagesAndWritesRefuseWhereVerifyFindsDamage) {
   std::mt19937 rng(5);
   const size_t pages = pristine_->size() / kPage;
   size_t refused = 0;
   for (size_t p = 2; p < pages; p += 4) {
+    if (kSanitized && p / 4 % 4 != 0) continue;
     const int pattern = static_cast<int>(p / 4 % 3);
     std::string bytes = *pristine_;
     char* page = bytes.data() + p * kPage;
