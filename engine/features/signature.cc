@@ -131,22 +131,29 @@ void GlobalsOf(const SignatureSummary& s, Node node, NodeGlobals* out) {
 }
 
 std::vector<FrameMatrix> AspectsOf(const SequenceSignature& s, Node node) {
-  auto aspect = [&](std::span<const Node> part) {
+  std::vector<FrameMatrix> out;
+  AspectsOf(s.shape.data(), s.leaf_ms, node, &out);
+  return out;
+}
+
+void AspectsOf(const float* shape, const std::array<float, kLeafCount>& leaf_ms, Node node,
+               std::vector<FrameMatrix>* out) {
+  const Eigen::Map<const FrameMatrix> frames(shape, kSignatureFrames, kSignatureDims);
+  auto aspect = [&](std::span<const Node> part, FrameMatrix* m) {
     int width = 0;
     for (Node l : part) width += LeafDim(l);
-    const float scale = AspectScale(s.leaf_ms, part);
-    FrameMatrix m(s.shape.rows(), width);
+    const float scale = AspectScale(leaf_ms, part);
+    m->resize(kSignatureFrames, width);
     int col = 0;
     for (Node l : part) {
       const int w = LeafDim(l);
-      m.middleCols(col, w) = s.shape.middleCols(LeafColumn(l), w) * scale;
+      m->middleCols(col, w) = frames.middleCols(LeafColumn(l), w) * scale;
       col += w;
     }
-    return m;
   };
-  std::vector<FrameMatrix> out = {aspect(NodeLeaves(node))};
-  if (node == Node::kBody) out.push_back(aspect(kTorsoAlone));
-  return out;
+  out->resize(node == Node::kBody ? 2 : 1);
+  aspect(NodeLeaves(node), &(*out)[0]);
+  if (node == Node::kBody) aspect(kTorsoAlone, &(*out)[1]);
 }
 
 NodeView ViewOf(const SequenceSignature& s, Node node) {

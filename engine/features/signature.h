@@ -100,6 +100,10 @@ void GlobalsOf(const SignatureSummary& s, Node node, NodeGlobals* out);
 // is its leaves' shape columns side by side over sqrt(#leaves) (as
 // features.h builds a node), divided by its RMS plus a stillness floor.
 std::vector<FrameMatrix> AspectsOf(const SequenceSignature& s, Node node);
+// The same from a shape's kSignatureFrames x kSignatureDims values (row-major)
+// and its leaf_ms, into *out, reusing its matrices' memory (for loops over many).
+void AspectsOf(const float* shape, const std::array<float, kLeafCount>& leaf_ms, Node node,
+               std::vector<FrameMatrix>* out);
 
 // Both views of a signature for one node.
 struct NodeView {

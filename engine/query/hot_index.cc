@@ -3,10 +3,34 @@
 #include <lmdb.h>
 
 #include "engine/index/index_records.h"
+#include "engine/query/motion_distance.h"
 #include "engine/store/catalog.h"
 #include "format/keys.h"
 
 namespace motiondb::query {
+
+HotIndex::HotIndex(const HotIndex& other)
+    : txn_id_(other.txn_id_),
+      generation_(other.generation_),
+      rows_(other.rows_),
+      shapes_(other.shapes_),
+      row_of_(other.row_of_) {}
+
+std::span<const float> HotIndex::GlobalTable(Node node) const {
+  const int n = static_cast<int>(node);
+  std::lock_guard<std::mutex> lock(tables_mutex_);
+  if (!tables_[n]) {
+    const size_t width = static_cast<size_t>(GlobalTermsWidth(node));
+    auto table = std::make_unique<std::vector<float>>(rows_.size() * width);
+    features::NodeGlobals scratch;
+    for (size_t r = 0; r < rows_.size(); ++r) {
+      features::GlobalsOf(rows_[r].summary, node, &scratch);
+      GlobalTerms(scratch, node, table->data() + r * width);
+    }
+    tables_[n] = std::move(table);
+  }
+  return *tables_[n];
+}
 
 uint64_t HotIndex::SnapshotId(const store::Txn& txn) { return mdb_txn_id(txn.raw()); }
 
@@ -25,6 +49,7 @@ Status HotIndex::Append(const store::Txn& txn, uint64_t id) {
   MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, id, &sequence));
   row_of_[id] = rows_.size();
   rows_.push_back({id, sequence.info.frame_count, features::SummaryOf(signature), std::move(sequence.info.tags)});
+  shapes_.insert(shapes_.end(), signature.shape.data(), signature.shape.data() + kShapeValues);
   return Status::OK();
 }
 
@@ -42,6 +67,7 @@ Status HotIndex::Load(const store::Txn& txn, uint64_t generation, std::shared_pt
   }));
   if (bad_key) return Status::Corruption("segments: a key that is not a sequence id");
   hot->rows_.reserve(ids.size());
+  hot->shapes_.reserve(ids.size() * kShapeValues);
   for (uint64_t id : ids) MOTIONDB_RETURN_IF_ERROR(hot->Append(txn, id));
   *out = std::move(hot);
   return Status::OK();

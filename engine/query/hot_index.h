@@ -1,6 +1,11 @@
 // What every query reads of every indexed sequence, kept in memory: its id,
 // its signature's summary (features/signature.h: what the cheap terms of the
-// distance compare, ~1 KB), its length and its tags (for `where` filters).
+// distance compare, ~1 KB), its signature's shape (what the alignment
+// compares, 7.5 KB as floats), its length and its tags (for `where`
+// filters); and, made on the first query of each node, the table of every
+// row's global terms for that node (motion_distance.h, GlobalTerms; 0.5 KB
+// per row for the whole body), which the bound stage reads in one pass.
+// About 9 KB per sequence in all: 90 MB at 10,000 captures.
 //
 // A HotIndex is the state of one LMDB snapshot, named by its transaction id
 // (mdb_txn_id: the last write committed before the snapshot), and never
@@ -15,13 +20,16 @@
 // Errors: those of reading the index's records (Corruption, I/O), and
 // NotSupported for an index whose records lack signatures (rebuild it).
 //
-// Thread safety: HotIndex is immutable; HotIndexCache::Get may be called from
-// any number of threads.
+// Thread safety: HotIndex is immutable but for the node tables, which it
+// makes under a lock; any number of threads may share one. HotIndexCache::Get
+// may be called from any number of threads.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -42,6 +50,11 @@ class HotIndex {
     Tags tags;
   };
 
+  HotIndex() = default;
+  // A copy of the rows (the node tables are made again on use).
+  HotIndex(const HotIndex& other);
+  HotIndex& operator=(const HotIndex&) = delete;
+
   // Reads every indexed sequence of `txn`'s snapshot.
   static Status Load(const store::Txn& txn, uint64_t generation, std::shared_ptr<const HotIndex>* out);
   // This index moved forward to `txn`'s later snapshot (see above).
@@ -51,6 +64,11 @@ class HotIndex {
   uint64_t generation() const { return generation_; }
   size_t size() const { return rows_.size(); }
   const Row& row(size_t i) const { return rows_[i]; }
+  // Row i's signature shape: kSignatureFrames x kSignatureDims floats, row-major.
+  const float* shape(size_t i) const { return shapes_.data() + i * kShapeValues; }
+  // Every row's GlobalTerms for `node`, row after row (GlobalTermsWidth(node)
+  // values each), made on the first call for the node.
+  std::span<const float> GlobalTable(Node node) const;
   // The row of sequence `id`, or -1 when it is not indexed.
   int64_t RowOf(uint64_t id) const;
 
@@ -58,11 +76,15 @@ class HotIndex {
   static uint64_t SnapshotId(const store::Txn& txn);
 
  private:
+  static constexpr size_t kShapeValues = size_t{features::kSignatureFrames} * features::kSignatureDims;
   Status Append(const store::Txn& txn, uint64_t id);
   uint64_t txn_id_ = 0;
   uint64_t generation_ = 0;
   std::vector<Row> rows_;                 // in id order
+  std::vector<float> shapes_;             // rows_.size() x kShapeValues
   std::unordered_map<uint64_t, size_t> row_of_;
+  mutable std::mutex tables_mutex_;
+  mutable std::array<std::unique_ptr<const std::vector<float>>, kNodeCount> tables_;
 };
 
 class HotIndexCache {

@@ -37,6 +37,32 @@ float GlobalDistance(const NodeGlobals& q, const NodeGlobals& h, const DistanceW
   return std::isfinite(d) ? d : kNoAlignment;
 }
 
+int GlobalTermsWidth(Node node) {
+  int width = 0, leaves = 0;
+  for (Node l : NodeLeaves(node)) width += features::LeafDim(l), ++leaves;
+  return leaves + 1 + features::kPyramidParts * width + (node == Node::kBody ? 5 : 0);
+}
+
+void GlobalTerms(const NodeGlobals& g, Node node, float* out, const DistanceWeights& w) {
+  const float shares = std::sqrt(w.shares), pyramid = std::sqrt(w.pyramid);
+  for (float x : g.shares) *out++ = shares * x;
+  *out++ = std::sqrt(w.tempo) * g.log_seconds;
+  for (float x : g.pyramid) *out++ = pyramid * x;
+  if (node != Node::kBody) return;
+  const TravelSignature& t = g.travel;
+  *out++ = std::sqrt(w.moving) * t.moving;
+  *out++ = std::sqrt(w.gait) * 0.5f * t.stepping * t.gait;
+  *out++ = std::sqrt(w.direction) * t.moving * t.forward;
+  *out++ = std::sqrt(w.direction) * t.moving * t.left;
+  *out++ = std::sqrt(w.turn) * t.turn;
+}
+
+float GlobalTermsDistance(const float* q, const float* h, int width) {
+  using Row = Eigen::Map<const Eigen::ArrayXf>;
+  const float d = (Row(q, width) - Row(h, width)).square().sum();
+  return std::isfinite(d) ? d : kNoAlignment;
+}
+
 float SaturatedAlignment(float a, const DistanceWeights& w) {
   return w.alignment_tau * -std::expm1(-a / w.alignment_tau);
 }
@@ -50,6 +76,8 @@ float AlignmentBudget(float s, const DistanceWeights& w) {
 QueryView PrepareQuery(const SequenceSignature& s, Node node) {
   QueryView v;
   v.globals = features::GlobalsOf(features::SummaryOf(s), node);
+  v.terms.resize(static_cast<size_t>(GlobalTermsWidth(node)));
+  GlobalTerms(v.globals, node, v.terms.data());
   v.aspects = features::AspectsOf(s, node);
   const Eigen::Index r = static_cast<Eigen::Index>(kAlignmentRadius);
   for (const FrameMatrix& a : v.aspects) {

@@ -64,6 +64,17 @@ float TravelDistance(const TravelSignature& q, const TravelSignature& h, const D
 // The distance's terms that need no alignment, for views of one node.
 float GlobalDistance(const NodeGlobals& q, const NodeGlobals& h, const DistanceWeights& w = kDistanceWeights);
 
+// The same terms as one vector per view, the weights folded in as square
+// roots, so that GlobalDistance is the squared Euclidean distance of two such
+// vectors (up to float rounding; the query stages use this form alone, so a
+// bound and the distance it bounds are the same sum). Width: the node's
+// leaves (shares) + 1 (tempo) + its pyramid + 5 for the whole body (travel).
+int GlobalTermsWidth(Node node);
+// *out gets GlobalTermsWidth(node) values for a view of `node`.
+void GlobalTerms(const NodeGlobals& g, Node node, float* out, const DistanceWeights& w = kDistanceWeights);
+// Sum over `width` values of (q - h)^2; kNoAlignment when it is not finite.
+float GlobalTermsDistance(const float* q, const float* h, int width);
+
 // tau (1 - exp(-a / tau)), and its inverse (+inf for s >= tau).
 float SaturatedAlignment(float a, const DistanceWeights& w = kDistanceWeights);
 float AlignmentBudget(float s, const DistanceWeights& w = kDistanceWeights);
@@ -72,6 +83,7 @@ float AlignmentBudget(float s, const DistanceWeights& w = kDistanceWeights);
 // aspect's LB_Keogh envelope.
 struct QueryView {
   NodeGlobals globals;
+  std::vector<float> terms;  // GlobalTerms of globals
   std::vector<FrameMatrix> aspects;
   std::vector<FrameMatrix> upper, lower;
 };

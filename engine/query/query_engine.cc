@@ -64,8 +64,8 @@ NodeString FromList(const index::PatternList& list, uint32_t begin, uint32_t end
 
 // Everything that gives one node of a candidate the index's own score.
 struct NodeMatcher {
-  NodeMatcher(int n, const pattern::PatternLibrary& library, float diameter, const NodeString& query)
-      : node(n), exact(query.view()), soft(query.view()), affinity(library, diameter, query.symbols) {}
+  NodeMatcher(int n, const Neighbourhoods& neighbourhoods, const NodeString& query)
+      : node(n), exact(query.view()), soft(query.view()), affinity(neighbourhoods, query.symbols) {}
 
   // The node's similarity (README.md, "Node score"): the mean of the exact
   // (KMP) similarity and the soft alignment — the same evidence read at two
@@ -146,6 +146,32 @@ Status MotionExample(const store::Txn& txn, index::LibraryCache& libraries, cons
   return Status::OK();
 }
 
+// The example's NodeMatchers, each made on first use: when every candidate
+// fits under the cap, a query needs them only for its hits' index scores and
+// its long hits' windows.
+class Matchers {
+ public:
+  Matchers(const store::Txn& txn, QueryCaches& caches, const index::IndexMeta& meta, const Example& example)
+      : txn_(txn), caches_(caches), meta_(meta), example_(example) {}
+
+  Status Get(int node, NodeMatcher** out) {
+    if (!of_[node]) {
+      std::shared_ptr<const Neighbourhoods> near;
+      MOTIONDB_RETURN_IF_ERROR(caches_.neighbourhoods.Get(txn_, caches_.libraries, static_cast<Node>(node), meta_, &near));
+      of_[node] = std::make_unique<NodeMatcher>(node, *near, example_.strings[node]);
+    }
+    *out = of_[node].get();
+    return Status::OK();
+  }
+
+ private:
+  const store::Txn& txn_;
+  QueryCaches& caches_;
+  const index::IndexMeta& meta_;
+  const Example& example_;
+  std::array<std::unique_ptr<NodeMatcher>, kNodeCount> of_;
+};
+
 // Candidate weights by sequence id. Ids are assigned in order, so they are
 // nearly dense: a plain array up to a bound (a hash map was the largest cost
 // of a query at 100,000 captures, where every sequence is a candidate), and a
@@ -188,9 +214,8 @@ class CandidateWeights {
 // bounds order the visit and the postings would only be read to pass them all
 // on: the stage then passes them without reading a posting (at 2,730 captures
 // reading them was most of a query's time; docs/experiments.md).
-Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeMask& mask,
-                  const std::array<const PatternAffinity*, kNodeCount>& affinity, uint64_t exclude,
-                  const QueryOptions& options, std::vector<size_t>* out, QueryStats* stats) {
+Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeMask& mask, Matchers& matchers,
+                  uint64_t exclude, const QueryOptions& options, std::vector<size_t>* out, QueryStats* stats) {
   out->clear();
   if (options.exact) {
     for (size_t r = 0; r < hot.size(); ++r) {
@@ -210,7 +235,9 @@ Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeM
   std::vector<uint64_t> ids;
   for (int n = 0; n < kNodeCount; ++n) {
     if (!mask[n]) continue;
-    for (const auto& [p, a] : affinity[n]->Neighbourhood()) {
+    NodeMatcher* matcher = nullptr;
+    MOTIONDB_RETURN_IF_ERROR(matchers.Get(n, &matcher));
+    for (const auto& [p, a] : matcher->affinity.Neighbourhood()) {
       MOTIONDB_RETURN_IF_ERROR(index::LoadPosting(txn, static_cast<Node>(n), p, &entries));
       stats->postings_read += entries.size();
       ids.clear();
@@ -238,12 +265,14 @@ Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeM
   return Status::OK();
 }
 
-// The exact stage's view of one node of the query and its weight in the
-// fused distance (FuseDownWeights).
+// The exact stage's view of one node of the query, its weight in the fused
+// distance (FuseDownWeights) and every row's global terms for the node.
 struct ChainNode {
   Node node;
   float weight;
   QueryView query;
+  std::span<const float> table;  // HotIndex::GlobalTable(node)
+  int width = 0;                 // GlobalTermsWidth(node)
 };
 
 // A candidate on its way through the bound and exact stages.
@@ -271,11 +300,24 @@ float WindowFloor(const std::vector<ChainNode>& chain) {
   return 0.999f * weights * kDistanceWeights.tempo * log_ratio * log_ratio;
 }
 
-float ChainBound(const std::vector<ChainNode>& chain, const features::SignatureSummary& s, features::NodeGlobals* scratch) {
+// The global terms of the chain: a lower bound of the distance, and its part
+// that needs no alignment. Of hot index row `row`:
+float ChainBound(const std::vector<ChainNode>& chain, size_t row) {
   float bound = 0;
+  for (const ChainNode& c : chain)
+    bound += c.weight * GlobalTermsDistance(c.query.terms.data(), c.table.data() + row * size_t(c.width), c.width);
+  return bound;
+}
+// Of a window's summary:
+float ChainBound(const std::vector<ChainNode>& chain, const features::SignatureSummary& s) {
+  float bound = 0;
+  features::NodeGlobals globals;
+  std::vector<float> terms;
   for (const ChainNode& c : chain) {
-    features::GlobalsOf(s, c.node, scratch);
-    bound += c.weight * GlobalDistance(c.query.globals, *scratch);
+    features::GlobalsOf(s, c.node, &globals);
+    terms.resize(size_t(c.width));
+    GlobalTerms(globals, c.node, terms.data());
+    bound += c.weight * GlobalTermsDistance(c.query.terms.data(), terms.data(), c.width);
   }
   return bound;
 }
@@ -319,8 +361,8 @@ struct Scored {
 // alignment bounded by LB_Keogh first, then aligned with early abandoning)
 // until the next bound cannot beat the k-th best distance.
 Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<ChainNode>& chain,
-                  NodeMatcher& matcher, uint32_t example_frames, std::vector<Candidate>& candidates, size_t top_k,
-                  bool trace, std::vector<Scored>* best, QueryStats* stats) {
+                  Matchers& matchers, int query_node, uint32_t example_frames, std::vector<Candidate>& candidates,
+                  size_t top_k, bool trace, std::vector<Scored>* best, QueryStats* stats) {
   // The visit order: a min-heap of (bound, candidate), so that a deferred
   // window, once opened, goes back in at its real bound.
   using Entry = std::pair<float, size_t>;
@@ -331,15 +373,16 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
   for (size_t i = 0; i < candidates.size(); ++i) visit.push({candidates[i].bound, i});
   std::priority_queue<Scored> heap;  // the best so far, worst on top
   auto worst = [&] { return heap.size() < top_k ? kNoAlignment : heap.top().distance; };
-  features::SequenceSignature whole;
-  features::NodeGlobals scratch;
+  std::vector<std::vector<features::FrameMatrix>> aspects(chain.size());  // reused: no allocation per visit
   while (!visit.empty()) {
     Candidate& c = candidates[visit.top().second];
     if (!(c.bound < worst())) break;
     visit.pop();
     if (c.deferred) {
-      MOTIONDB_RETURN_IF_ERROR(OpenWindow(txn, hot.row(c.row).id, matcher, example_frames, &c));
-      c.bound = std::max(c.bound, ChainBound(chain, features::SummaryOf(*c.window), &scratch));
+      NodeMatcher* matcher = nullptr;
+      MOTIONDB_RETURN_IF_ERROR(matchers.Get(query_node, &matcher));
+      MOTIONDB_RETURN_IF_ERROR(OpenWindow(txn, hot.row(c.row).id, *matcher, example_frames, &c));
+      c.bound = std::max(c.bound, ChainBound(chain, features::SummaryOf(*c.window)));
       c.deferred = false;
       visit.push({c.bound, static_cast<size_t>(&c - candidates.data())});
       continue;
@@ -347,16 +390,12 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
     ++stats->bound.passed;
     const HotIndex::Row& row = hot.row(c.row);
     if (trace) stats->bound_ids.push_back(row.id);
-    const features::SequenceSignature* s = c.window.get();
-    if (!s) {
-      MOTIONDB_RETURN_IF_ERROR(index::LoadSignature(txn, row.id, &whole));
-      s = &whole;
-    }
-    std::vector<std::vector<features::FrameMatrix>> aspects;
+    const float* shape = c.window ? c.window->shape.data() : hot.shape(c.row);
+    const auto& leaf_ms = c.window ? c.window->leaf_ms : row.summary.leaf_ms;
     float distance = c.bound, lower = c.bound;
-    for (const ChainNode& n : chain) {
-      aspects.push_back(features::AspectsOf(*s, n.node));
-      lower += n.weight * SaturatedAlignment(AlignmentBound(n.query, aspects.back()));
+    for (size_t k = 0; k < chain.size(); ++k) {
+      features::AspectsOf(shape, leaf_ms, chain[k].node, &aspects[k]);
+      lower += chain[k].weight * SaturatedAlignment(AlignmentBound(chain[k].query, aspects[k]));
     }
     if (!(lower < worst())) continue;
     ++stats->exact.considered;
@@ -377,6 +416,18 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
 }
 
 }  // namespace
+
+Status NeighbourhoodCache::Get(const store::Txn& txn, index::LibraryCache& libraries, Node node,
+                               const index::IndexMeta& meta, std::shared_ptr<const Neighbourhoods>* out) {
+  std::shared_ptr<const pattern::PatternLibrary> library;
+  MOTIONDB_RETURN_IF_ERROR(libraries.Get(txn, node, meta, &library));
+  const int n = static_cast<int>(node);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!of_[n] || of_[n]->library() != library.get())
+    of_[n] = std::make_shared<const Neighbourhoods>(library, meta.params.max_diameter[n]);
+  *out = of_[n];
+  return Status::OK();
+}
 
 Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& ex, const QueryOptions& options,
                 std::vector<QueryHit>* hits, QueryStats* stats) {
@@ -399,27 +450,20 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
   stats->query_segments = example.strings[qn].symbols.size();
   std::shared_ptr<const HotIndex> hot;
   MOTIONDB_RETURN_IF_ERROR(caches.hot.Get(txn, meta.generation, &hot));
-  std::vector<std::unique_ptr<NodeMatcher>> matchers;
-  std::array<const PatternAffinity*, kNodeCount> affinity_of{};
-  NodeMatcher* query_matcher = nullptr;
-  for (int n = 0; n < kNodeCount; ++n) {
-    if (!mask[n]) continue;
-    std::shared_ptr<const pattern::PatternLibrary> lib;
-    MOTIONDB_RETURN_IF_ERROR(caches.libraries.Get(txn, static_cast<Node>(n), meta, &lib));
-    matchers.push_back(std::make_unique<NodeMatcher>(n, *lib, meta.params.max_diameter[n], example.strings[n]));
-    affinity_of[n] = &matchers.back()->affinity;
-    if (n == qn) query_matcher = matchers.back().get();
-  }
+  Matchers matchers(txn, caches, meta, example);
   const uint64_t exclude = !ex.motion && options.exclude_self ? ex.sequence_id : 0;
   std::vector<size_t> rows;
   Clock::time_point t = Clock::now();
-  MOTIONDB_RETURN_IF_ERROR(Candidates(txn, *hot, mask, affinity_of, exclude, options, &rows, stats));
+  MOTIONDB_RETURN_IF_ERROR(Candidates(txn, *hot, mask, matchers, exclude, options, &rows, stats));
   stats->index.seconds = SecondsSince(t);
 
   // The index's own scores of one row: raw per node, fused, and KMP's range.
   auto index_scores = [&](size_t row, QueryHit* h) -> Status {
     NodeScores raw = AbsentScores();
-    for (auto& m : matchers) {
+    for (int n = 0; n < kNodeCount; ++n) {
+      if (!mask[n]) continue;
+      NodeMatcher* m = nullptr;
+      MOTIONDB_RETURN_IF_ERROR(matchers.Get(n, &m));
       index::PatternList list;
       MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, hot->row(row).id, static_cast<Node>(m->node), &list));
       FrameRange range;
@@ -437,23 +481,22 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
     t = Clock::now();
     std::vector<ChainNode> chain;
     for (const auto& [n, w] : FuseDownWeights(node, options.alpha))
-      if (w > 0) chain.push_back({n, w, PrepareQuery(example.signature, n)});
+      if (w > 0) chain.push_back({n, w, PrepareQuery(example.signature, n), hot->GlobalTable(n), GlobalTermsWidth(n)});
     const uint32_t example_frames = example.signature.frames;
     std::vector<Candidate> candidates(rows.size());
-    features::NodeGlobals scratch;
     const float window_floor = WindowFloor(chain);
     for (size_t i = 0; i < rows.size(); ++i) {
       Candidate& c = candidates[i];
       c.row = rows[i];
       const HotIndex::Row& row = hot->row(c.row);
       c.deferred = row.summary.frames > kWholeHitRatio * example_frames;
-      c.bound = c.deferred ? window_floor : ChainBound(chain, row.summary, &scratch);
+      c.bound = c.deferred ? window_floor : ChainBound(chain, c.row);
     }
     stats->bound.considered = candidates.size();
     stats->bound.seconds = SecondsSince(t);
     // The exact stage.
     t = Clock::now();
-    MOTIONDB_RETURN_IF_ERROR(ExactStage(txn, *hot, chain, *query_matcher, example_frames, candidates, options.top_k,
+    MOTIONDB_RETURN_IF_ERROR(ExactStage(txn, *hot, chain, matchers, qn, example_frames, candidates, options.top_k,
                                         options.trace, &best, stats));
     stats->exact.seconds = SecondsSince(t);
   } else {

@@ -6,10 +6,14 @@
 // The public entry points are Database::Query / QueryStored and Snapshot's.
 #pragma once
 
+#include <array>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "engine/index/index_store.h"
 #include "engine/query/hot_index.h"
+#include "engine/query/soft_alignment.h"
 #include "engine/store/lmdb_env.h"
 #include "motiondb/motion.h"
 #include "motiondb/query.h"
@@ -25,9 +29,22 @@ struct QueryExample {
   uint32_t begin = 0, end = UINT32_MAX;
 };
 
+// Each node's Neighbourhoods of the library `libraries` holds now: made again
+// when the library is another (a new index generation).
+class NeighbourhoodCache {
+ public:
+  Status Get(const store::Txn& txn, index::LibraryCache& libraries, Node node, const index::IndexMeta& meta,
+             std::shared_ptr<const Neighbourhoods>* out);
+
+ private:
+  std::mutex mutex_;
+  std::array<std::shared_ptr<const Neighbourhoods>, kNodeCount> of_;
+};
+
 // The caches a database keeps for its queries.
 struct QueryCaches {
   index::LibraryCache libraries;
+  NeighbourhoodCache neighbourhoods;
   HotIndexCache hot;
 };
 

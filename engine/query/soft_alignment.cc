@@ -5,26 +5,67 @@
 
 namespace motiondb::query {
 
-PatternAffinity::PatternAffinity(const pattern::PatternLibrary& library, float diameter,
-                                 std::span<const Symbol> query_symbols) {
-  std::vector<Symbol> distinct(query_symbols.begin(), query_symbols.end());
+namespace {
+
+// The distinct symbols of `query`, ascending, and each position's index among them.
+std::vector<Symbol> Distinct(std::span<const Symbol> query, std::vector<uint32_t>* distinct_of) {
+  std::vector<Symbol> distinct(query.begin(), query.end());
   std::sort(distinct.begin(), distinct.end());
   distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-  distinct_of_.resize(query_symbols.size());
-  for (size_t i = 0; i < query_symbols.size(); ++i) {
-    distinct_of_[i] = static_cast<uint32_t>(
-        std::lower_bound(distinct.begin(), distinct.end(), query_symbols[i]) - distinct.begin());
-  }
+  distinct_of->resize(query.size());
+  for (size_t i = 0; i < query.size(); ++i)
+    (*distinct_of)[i] =
+        static_cast<uint32_t>(std::lower_bound(distinct.begin(), distinct.end(), query[i]) - distinct.begin());
+  return distinct;
+}
+
+std::vector<std::pair<Symbol, float>> Search(const pattern::PatternLibrary& library, float diameter, Symbol p) {
+  std::vector<std::pair<Symbol, float>> near;
+  if (p >= library.size()) return near;  // not a pattern of this library: no neighbours
   const float inverse_squared_diameter = 1.0f / (diameter * diameter);
+  for (const auto& [id, d2] : library.Within(library.pattern(p).representative, kNeighbourDiameters * diameter))
+    near.push_back({id, std::exp(-d2 * inverse_squared_diameter)});
+  return near;
+}
+
+}  // namespace
+
+Neighbourhoods::Neighbourhoods(std::shared_ptr<const pattern::PatternLibrary> library, float diameter)
+    : library_(std::move(library)), diameter_(diameter), found_(library_->size()) {}
+
+std::span<const std::pair<Symbol, float>> Neighbourhoods::Of(Symbol p) const {
+  if (p >= found_.size()) return {};
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (found_[p]) return *found_[p];
+  }
+  // Searched outside the lock; two threads may both search, the first stays.
+  auto list = std::make_unique<const List>(Search(*library_, diameter_, p));
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!found_[p]) found_[p] = std::move(list);
+  return *found_[p];
+}
+
+PatternAffinity::PatternAffinity(const Neighbourhoods& neighbourhoods, std::span<const Symbol> query_symbols) {
+  const std::vector<Symbol> distinct = Distinct(query_symbols, &distinct_of_);
   near_.resize(distinct.size());
   for (size_t d = 0; d < distinct.size(); ++d) {
-    if (distinct[d] >= library.size()) continue;  // not a pattern of this library: no neighbours
-    for (const auto& [id, d2] :
-         library.Within(library.pattern(distinct[d]).representative, kNeighbourDiameters * diameter)) {
-      near_[d].push_back({id, std::exp(-d2 * inverse_squared_diameter)});
-    }
+    const auto near = neighbourhoods.Of(distinct[d]);
+    near_[d].assign(near.begin(), near.end());
   }
-  column_of_.assign(library.size(), kNoColumn);
+  Tabulate(neighbourhoods.library_size());
+}
+
+PatternAffinity::PatternAffinity(const pattern::PatternLibrary& library, float diameter,
+                                 std::span<const Symbol> query_symbols) {
+  const std::vector<Symbol> distinct = Distinct(query_symbols, &distinct_of_);
+  near_.resize(distinct.size());
+  for (size_t d = 0; d < distinct.size(); ++d) near_[d] = Search(library, diameter, distinct[d]);
+  Tabulate(library.size());
+}
+
+void PatternAffinity::Tabulate(uint32_t library_size) {
+  column_of_.assign(library_size, kNoColumn);
   for (const auto& near : near_) {
     for (const auto& [id, a] : near) {
       if (column_of_[id] == kNoColumn) column_of_[id] = static_cast<uint32_t>(columns_++);

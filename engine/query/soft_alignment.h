@@ -26,10 +26,18 @@
 // up in a table built once per query (distinct query patterns x the library
 // patterns near any of them), through a by-pattern column index.
 //
-// Not thread-safe: one PatternAffinity and one SoftAligner per query.
+// A pattern's neighbourhood is a property of its library, not of a query:
+// Neighbourhoods finds each one once, on first use, and every later query of
+// that library reads it (the ball-tree searches were a quarter of a query's
+// time when every query repeated them for its own patterns).
+//
+// Thread safety: Neighbourhoods may be shared by any number of threads; one
+// PatternAffinity and one SoftAligner per query.
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <span>
 #include <utility>
 #include <vector>
@@ -42,10 +50,34 @@ namespace motiondb::query {
 // Representatives farther apart than this many diameters have affinity 0.
 inline constexpr float kNeighbourDiameters = 2.0f;
 
+// Every pattern of one library with its neighbours: the library patterns
+// within kNeighbourDiameters diameters, as (id, affinity), ascending id.
+class Neighbourhoods {
+ public:
+  // `diameter` > 0 is the node's QT diameter; the library must not change
+  // while this object is used.
+  Neighbourhoods(std::shared_ptr<const pattern::PatternLibrary> library, float diameter);
+
+  uint32_t library_size() const { return library_->size(); }
+  const pattern::PatternLibrary* library() const { return library_.get(); }
+  // The neighbours of pattern `p`; empty for an id outside the library. The
+  // span stays valid as long as this object.
+  std::span<const std::pair<Symbol, float>> Of(Symbol p) const;
+
+ private:
+  using List = std::vector<std::pair<Symbol, float>>;
+  std::shared_ptr<const pattern::PatternLibrary> library_;
+  float diameter_;
+  mutable std::mutex mutex_;
+  mutable std::vector<std::unique_ptr<const List>> found_;  // per pattern, once found
+};
+
 class PatternAffinity {
  public:
-  // The neighbourhoods of the query's patterns in `library` (which need not
-  // outlive this object); `diameter` > 0 is the node's QT diameter.
+  // The neighbourhoods of the query's patterns.
+  PatternAffinity(const Neighbourhoods& neighbourhoods, std::span<const Symbol> query_symbols);
+  // The same, searching `library` (which need not outlive this object) for
+  // them; `diameter` > 0 is the node's QT diameter.
   PatternAffinity(const pattern::PatternLibrary& library, float diameter,
                   std::span<const Symbol> query_symbols);
 
@@ -59,6 +91,7 @@ class PatternAffinity {
 
  private:
   static constexpr uint32_t kNoColumn = UINT32_MAX;
+  void Tabulate(uint32_t library_size);
   // Per distinct query pattern: (library pattern, affinity), ascending id.
   std::vector<std::vector<std::pair<Symbol, float>>> near_;
   std::vector<uint32_t> distinct_of_;  // query position -> index into near_

@@ -82,3 +82,23 @@ TEST(SoftAligner, EmptyStringsScoreZero) {
 
 }  // namespace
 }  // namespace motiondb::query
+
+namespace motiondb::query {
+namespace {
+
+TEST(Neighbourhoods, FoundOnceGiveTheAffinitiesOfASearch) {
+  auto lib = std::make_shared<const pattern::PatternLibrary>(Library());
+  const Neighbourhoods near(lib, 1.0f);
+  const std::vector<Symbol> q = {0, 2, 9, 0};
+  const PatternAffinity searched(*lib, 1.0f, q), cached(near, q);
+  for (size_t i = 0; i < q.size(); ++i)
+    for (Symbol s = 0; s < 4; ++s) EXPECT_EQ(cached.Of(i, s), searched.Of(i, s)) << i << " " << s;
+  EXPECT_EQ(cached.Neighbourhood(), searched.Neighbourhood());
+  // The same span on every call: found once, kept.
+  EXPECT_EQ(near.Of(0).data(), near.Of(0).data());
+  EXPECT_EQ(near.Of(0).size(), 2u);
+  EXPECT_TRUE(near.Of(9).empty());  // not a pattern of the library
+}
+
+}  // namespace
+}  // namespace motiondb::query
