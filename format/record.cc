@@ -33,6 +33,7 @@ std::string_view RecordTypeName(RecordType type) {
     case RecordType::kPatternList: return "pattern list";
     case RecordType::kPosting: return "posting";
     case RecordType::kIndexMeta: return "index meta";
+    case RecordType::kSignature: return "signature";
   }
   return "unknown";
 }
@@ -50,21 +51,22 @@ std::string SealRecord(RecordType type, std::string_view key, std::string_view p
 
 Status OpenRecord(RecordType expected, std::string_view key, std::string_view value,
                   std::string_view* payload) {
-  const std::string where = std::string(RecordTypeName(expected)) + " record " + HexBytes(key, 16);
+  // Named only when something is wrong: every read of a record passes here.
+  auto where = [&] { return std::string(RecordTypeName(expected)) + " record " + HexBytes(key, 16); };
   if (value.size() < kEnvelopeOverhead)
-    return Status::Corruption(where + ": " + std::to_string(value.size()) + " bytes is too short");
+    return Status::Corruption(where() + ": " + std::to_string(value.size()) + " bytes is too short");
   const std::string_view body = value.substr(0, value.size() - 8);
   uint64_t stored = 0;
   for (int i = 0; i < 8; ++i)
     stored |= static_cast<uint64_t>(static_cast<uint8_t>(value[body.size() + i])) << (8 * i);
   if (stored != EnvelopeChecksum(expected, key, body)) {
     if (static_cast<uint8_t>(body[0]) != static_cast<uint8_t>(expected))
-      return Status::Corruption(where + ": holds a record of type " +
+      return Status::Corruption(where() + ": holds a record of type " +
                                 std::to_string(static_cast<uint8_t>(body[0])));
-    return Status::Corruption(where + ": checksum mismatch");
+    return Status::Corruption(where() + ": checksum mismatch");
   }
   if (static_cast<uint8_t>(body[1]) != kRecordVersion)
-    return Status::NotSupported(where + ": record version " +
+    return Status::NotSupported(where() + ": record version " +
                                 std::to_string(static_cast<uint8_t>(body[1])) +
                                 " is newer than this motiondb reads");
   *payload = body.substr(2);

@@ -31,6 +31,7 @@ enum class RecordType : uint8_t {
   kPatternList = 10,
   kPosting = 11,
   kIndexMeta = 12,
+  kSignature = 13,
 };
 
 // Current version of each record's payload layout (all 1 in format version 1).

@@ -340,6 +340,11 @@ void IndexRecordSeeds(const fs::path& dir) {
   value = index::EncodeSequenceIndex(si, key);
   Require(index::DecodeSequenceIndex(key, value, &si), "sequence index seed");
   WriteRecord(dir, "sequence_index", RecordCase::kSequenceIndex, value);
+  key = KeyOf(RecordCase::kSignature);
+  value = index::EncodeSignature(fuzz::kSequenceId, features::SignatureOf(si.coarse, 0, si.coarse.frames), key);
+  features::SequenceSignature signature;
+  Require(index::DecodeSignature(key, value, &signature), "signature seed");
+  WriteRecord(dir, "signature", RecordCase::kSignature, value);
 
   index::PatternRow pattern{fuzz::kNode, fuzz::kPatternId, 7, 0.25f, Eigen::VectorXf::LinSpaced(13, -1.0f, 1.0f)};
   key = KeyOf(RecordCase::kPattern);

@@ -37,8 +37,9 @@ enum class RecordCase : uint8_t {
   kPattern = 9,
   kPatternList = 10,
   kPosting = 11,
+  kSignature = 12,
 };
-inline constexpr int kRecordCaseCount = 12;
+inline constexpr int kRecordCaseCount = 13;
 inline constexpr uint8_t kSealFlag = 0x10;
 
 inline RecordCase CaseOf(uint8_t selector) {
@@ -76,6 +77,7 @@ inline format::RecordType TypeOf(RecordCase c) {
     case RecordCase::kPattern: return format::RecordType::kPattern;
     case RecordCase::kPatternList: return format::RecordType::kPatternList;
     case RecordCase::kPosting: return format::RecordType::kPosting;
+    case RecordCase::kSignature: return format::RecordType::kSignature;
   }
   return format::RecordType::kMeta;
 }
@@ -94,6 +96,7 @@ inline std::string KeyOf(RecordCase c) {
     case RecordCase::kPattern: return format::PatternKey(kNode, kPatternId);
     case RecordCase::kPatternList: return format::PatternListKey(kSequenceId, kNode);
     case RecordCase::kPosting: return format::PostingChunkKey(kNode, kPatternId, kSequenceId);
+    case RecordCase::kSignature: return format::IdKey(kSequenceId);
   }
   return std::string();
 }

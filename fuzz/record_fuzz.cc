@@ -163,6 +163,15 @@ void FuzzSequenceIndex(std::string_view key, std::string_view value) {
   }
 }
 
+void FuzzSignature(std::string_view key, std::string_view value) {
+  features::SequenceSignature s;
+  if (!index::DecodeSignature(key, value, &s).ok()) return;
+  features::SequenceSignature back;
+  Check(index::DecodeSignature(key, index::EncodeSignature(fuzz::kSequenceId, s, key), &back).ok());
+  Check(back.frames == s.frames && back.shape == s.shape && back.leaf_ms == s.leaf_ms);
+  Check(std::memcmp(&back.travel, &s.travel, sizeof s.travel) == 0);
+}
+
 void FuzzPattern(std::string_view key, std::string_view value) {
   index::PatternRow p;
   if (!index::DecodePattern(key, value, &p).ok()) return;
@@ -217,6 +226,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     case RecordCase::kPattern: FuzzPattern(key, rest); break;
     case RecordCase::kPatternList: FuzzPatternList(key, rest); break;
     case RecordCase::kPosting: FuzzPosting(key, rest); break;
+    case RecordCase::kSignature: FuzzSignature(key, rest); break;
   }
   return 0;
 }

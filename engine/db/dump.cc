@@ -155,6 +155,11 @@ class Dumper {
       Status st = index::DecodeSequenceIndex(k, v, &si);
       return st.ok() ? (Emit(dump::SequenceIndexJson(si)), st) : st;
     }));
+    MOTIONDB_RETURN_IF_ERROR(Each(Table::kSignatures, [&](std::string_view k, std::string_view v) {
+      features::SequenceSignature signature;
+      Status st = index::DecodeSignature(k, v, &signature);
+      return st.ok() ? (Emit(dump::SignatureJson(*format::ParseIdKey(k), signature)), st) : st;
+    }));
     MOTIONDB_RETURN_IF_ERROR(Each(Table::kPatterns, [&](std::string_view k, std::string_view v) {
       index::PatternRow p;
       Status st = index::DecodePattern(k, v, &p);

@@ -53,6 +53,16 @@ json SequenceIndexJson(const index::SequenceIndex& s) {
   return j;
 }
 
+json SignatureJson(uint64_t sequence_id, const features::SequenceSignature& s) {
+  json shape = json::array();
+  for (Eigen::Index r = 0; r < s.shape.rows(); ++r) shape.push_back(ShortestFloats(s.shape.row(r)));
+  const features::TravelSignature& t = s.travel;
+  return {{"table", "signatures"}, {"sequence", sequence_id}, {"frames", s.frames},
+          {"leaf_ms", ShortestFloats(s.leaf_ms)},
+          {"travel", ShortestFloats(std::array<float, 6>{t.gait, t.stepping, t.moving, t.forward, t.left, t.turn})},
+          {"shape", shape}};
+}
+
 json PatternJson(const index::PatternRow& p) {
   return {{"table", "patterns"}, {"node", NodeNameOf(p.node)}, {"id", p.id}, {"count", p.count},
           {"radius", ShortestAsDouble(p.radius)}, {"representative", ShortestFloats(p.representative)}};

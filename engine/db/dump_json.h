@@ -38,6 +38,8 @@ std::string JsonText(const nlohmann::json& j, int indent = -1);
 // Index records (FORMAT.md "Index"), decoded and verified by index_records.h.
 nlohmann::json IndexMetaJson(const index::IndexMeta& meta);
 nlohmann::json SequenceIndexJson(const index::SequenceIndex& s);
+// shape: frame by frame, kSignatureDims values each (FORMAT.md SignatureRecord).
+nlohmann::json SignatureJson(uint64_t sequence_id, const features::SequenceSignature& s);
 nlohmann::json PatternJson(const index::PatternRow& p);
 nlohmann::json PatternListJson(const index::PatternList& l);
 // One posting chunk, with the node and pattern of its key.

@@ -207,7 +207,8 @@ std::optional<RecordType> TableRecordType(std::string_view table, std::string_vi
       {"sequences", RecordType::kSequence},   {"names", RecordType::kNameRef},
       {"hashes", RecordType::kHashRef},       {"frames", RecordType::kFrameChunk},
       {"segments", RecordType::kSegments},    {"patterns", RecordType::kPattern},
-      {"pattern_lists", RecordType::kPatternList}, {"postings", RecordType::kPosting}};
+      {"pattern_lists", RecordType::kPatternList}, {"postings", RecordType::kPosting},
+      {"signatures", RecordType::kSignature}};
   if (table == "meta") return key == format::kIndexMetaKey ? RecordType::kIndexMeta : RecordType::kMeta;
   for (const auto& [name, type] : kTypes)
     if (name == table) return type;

@@ -42,7 +42,7 @@ Status VerifyIndex(const store::Txn& txn, const std::map<uint64_t, uint32_t>& se
   }
   std::set<Symbol> from_lists, from_postings;
   std::set<uint64_t> indexed;
-  size_t without_coarse = 0;
+  size_t without_coarse = 0, without_signature = 0;
   MOTIONDB_RETURN_IF_ERROR(txn.Scan(Table::kSegments, "", [&](std::string_view k, std::string_view v) {
     ++*records;
     index::SequenceIndex si;
@@ -50,21 +50,36 @@ Status VerifyIndex(const store::Txn& txn, const std::map<uint64_t, uint32_t>& se
     if (!st.ok()) return problem(st.message()), true;
     const auto seq = sequences.find(si.sequence_id);
     const std::string what = "index record of sequence " + std::to_string(si.sequence_id);
-    if (seq == sequences.end()) problem(what + ", which is missing");
-    else if (si.has_coarse && si.coarse.source_frames != seq->second)
-      problem(what + ": coarse features of " + std::to_string(si.coarse.source_frames) + " frames for " +
-              std::to_string(seq->second));
-    else if (si.has_coarse && si.has_signature &&
-             !(features::SignatureOf(si.coarse, 0, si.coarse.frames).shape == si.signature.shape))
-      problem(what + ": its signature is not that of its coarse features");
-    without_coarse += !si.has_coarse || !si.has_signature;
     indexed.insert(si.sequence_id);
+    if (seq == sequences.end()) return problem(what + ", which is missing"), true;
+    if (!si.has_coarse) return ++without_coarse, true;
+    if (si.coarse.source_frames != seq->second)
+      return problem(what + ": coarse features of " + std::to_string(si.coarse.source_frames) + " frames for " +
+                     std::to_string(seq->second)), true;
+    std::string_view stored;
+    st = txn.Get(Table::kSignatures, k, &stored);
+    if (st.IsNotFound()) return ++without_signature, true;
+    features::SequenceSignature signature;
+    if (st.ok()) st = index::DecodeSignature(k, stored, &signature);
+    if (!st.ok()) return problem(st.message()), true;
+    if (!(features::SignatureOf(si.coarse, 0, si.coarse.frames).shape == signature.shape))
+      problem(what + ": its signature is not that of its coarse features");
     return true;
   }));
-  // An index older than stored coarse features is one problem (rebuild it).
+  // An index older than stored coarse features, or one whose signatures are
+  // gone, is one problem (rebuild it).
   if (without_coarse)
-    problem(std::to_string(without_coarse) + " index records predate stored signatures; " +
+    problem(std::to_string(without_coarse) + " index records predate stored coarse features; " +
             std::string(index::kRebuildIndex));
+  if (without_signature)
+    problem(std::to_string(without_signature) + " indexed sequences have no signature record; " +
+            std::string(index::kRebuildIndex));
+  MDB_stat signatures;
+  MOTIONDB_RETURN_IF_ERROR(txn.TableStat(Table::kSignatures, &signatures));
+  *records += signatures.ms_entries;
+  if (signatures.ms_entries + without_signature > indexed.size())
+    problem(std::to_string(signatures.ms_entries + without_signature - indexed.size()) +
+            " signature records of sequences that are not indexed");
   for (const auto& [id, frames] : sequences)
     if (!indexed.count(id)) problem("sequence " + std::to_string(id) + " is not indexed");
   size_t lists = 0;

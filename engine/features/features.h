@@ -94,9 +94,12 @@ inline constexpr double kAnalysisFps = 30.0;
 //      capture that starts or ends mid-stride no longer reads as turning.
 //   3: every indexed sequence has a signature (signature.h), which queries
 //      compare; an index without them must be rebuilt.
+//   4: the signatures have a table of their own (`signatures`, FORMAT.md),
+//      so what every query reads of every sequence is 4 KB, not its whole
+//      segments record.
 // The version covers everything derived from the features that an index
-// stores: the coarse features and the signatures.
-inline constexpr uint32_t kFeaturesVersion = 3;
+// stores, and where it stores it: the coarse features and the signatures.
+inline constexpr uint32_t kFeaturesVersion = 4;
 
 // The time unit of the root-travel terms: one step of a natural walk (cadence
 // ~110-120 steps/min), so a walk's speed reads as its step length in leg

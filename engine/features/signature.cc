@@ -138,17 +138,29 @@ std::vector<FrameMatrix> AspectsOf(const SequenceSignature& s, Node node) {
 
 void AspectsOf(const float* shape, const std::array<float, kLeafCount>& leaf_ms, Node node,
                std::vector<FrameMatrix>* out) {
-  const Eigen::Map<const FrameMatrix> frames(shape, kSignatureFrames, kSignatureDims);
+  // The leaves' columns side by side, copied a frame at a time in runs of
+  // adjacent columns (a node's leaves are mostly adjacent in the shape: the
+  // whole body is one run), scaled as they are copied.
   auto aspect = [&](std::span<const Node> part, FrameMatrix* m) {
+    struct Run {
+      int from, to, width;
+    };
+    std::array<Run, kLeafCount> runs;
+    size_t count = 0;
     int width = 0;
-    for (Node l : part) width += LeafDim(l);
+    for (Node l : part) {
+      const int from = LeafColumn(l), w = LeafDim(l);
+      if (count > 0 && runs[count - 1].from + runs[count - 1].width == from) runs[count - 1].width += w;
+      else runs[count++] = {from, width, w};
+      width += w;
+    }
     const float scale = AspectScale(leaf_ms, part);
     m->resize(kSignatureFrames, width);
-    int col = 0;
-    for (Node l : part) {
-      const int w = LeafDim(l);
-      m->middleCols(col, w) = frames.middleCols(LeafColumn(l), w) * scale;
-      col += w;
+    for (int f = 0; f < kSignatureFrames; ++f) {
+      const float* in = shape + f * kSignatureDims;
+      float* row = m->data() + f * width;
+      for (size_t r = 0; r < count; ++r)
+        for (int c = 0; c < runs[r].width; ++c) row[runs[r].to + c] = in[runs[r].from + c] * scale;
     }
   };
   out->resize(node == Node::kBody ? 2 : 1);

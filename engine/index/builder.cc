@@ -342,7 +342,7 @@ Status CatchUp(const store::Txn& txn, const IndexParams& params, Plan* plan, Bui
 }
 
 Status ClearIndex(store::WriteTxn& txn) {
-  for (Table t : {Table::kSegments, Table::kPatterns, Table::kPatternLists, Table::kPostings})
+  for (Table t : {Table::kSegments, Table::kPatterns, Table::kPatternLists, Table::kPostings, Table::kSignatures})
     MOTIONDB_RETURN_IF_ERROR(txn.Clear(t));
   Status s = txn.Delete(Table::kMeta, format::kIndexMetaKey);
   return s.IsNotFound() ? Status::OK() : s;

@@ -117,7 +117,7 @@ flatbuffers::Offset<fb::SignatureRecord> BuildSignature(flatbuffers::FlatBufferB
 }
 
 Status ReadSignature(const fb::SignatureRecord& r, features::SequenceSignature* out) {
-  auto bad = [](const std::string& what) { return store::BadRecord(RecordType::kSegments, "signature: " + what); };
+  auto bad = [](const std::string& what) { return store::BadRecord(RecordType::kSignature, what); };
   constexpr size_t kShape = size_t{features::kSignatureFrames} * features::kSignatureDims;
   if (r.frames() == 0) return bad("no frames");
   if (!r.shape() || r.shape()->size() != kShape) return bad("shape value count");
@@ -151,9 +151,8 @@ Status ReadSignature(const fb::SignatureRecord& r, features::SequenceSignature* 
 std::string EncodeSequenceIndex(const SequenceIndex& s, std::string_view key) {
   flatbuffers::FlatBufferBuilder b;
   auto coarse = s.has_coarse ? BuildCoarse(b, s.coarse) : flatbuffers::Offset<fb::CoarseFeaturesRecord>();
-  auto signature = s.has_signature ? BuildSignature(b, s.signature) : flatbuffers::Offset<fb::SignatureRecord>();
   auto lm = b.CreateVector(s.landmarks.data(), s.landmarks.size());
-  b.Finish(fb::CreateSequenceIndexRecord(b, s.sequence_id, lm, s.analysis_frames, coarse, signature));
+  b.Finish(fb::CreateSequenceIndexRecord(b, s.sequence_id, lm, s.analysis_frames, coarse));
   return store::SealBuilder(b, RecordType::kSegments, key);
 }
 
@@ -172,22 +171,23 @@ Status DecodeSequenceIndex(std::string_view key, std::string_view value, Sequenc
     MOTIONDB_RETURN_IF_ERROR(ReadCoarse(*r->coarse(), s.analysis_frames, &s.coarse));
     s.has_coarse = true;
   }
-  if (r->signature()) {
-    MOTIONDB_RETURN_IF_ERROR(ReadSignature(*r->signature(), &s.signature));
-    s.has_signature = true;
-  }
   *out = std::move(s);
   return Status::OK();
 }
 
-Status DecodeSequenceSignature(std::string_view key, std::string_view value, features::SequenceSignature* out) {
+std::string EncodeSignature(uint64_t sequence_id, const features::SequenceSignature& s, std::string_view key) {
+  flatbuffers::FlatBufferBuilder b;
+  auto signature = BuildSignature(b, s);
+  b.Finish(fb::CreateSequenceSignatureRecord(b, sequence_id, signature));
+  return store::SealBuilder(b, RecordType::kSignature, key);
+}
+
+Status DecodeSignature(std::string_view key, std::string_view value, features::SequenceSignature* out) {
   std::string scratch;
-  const fb::SequenceIndexRecord* r = nullptr;
-  MOTIONDB_RETURN_IF_ERROR(store::OpenTable(RecordType::kSegments, key, value, &scratch, &r));
-  if (format::ParseIdKey(key) != r->sequence_id()) return store::BadRecord(RecordType::kSegments, "stored under another key");
-  if (!r->signature())
-    return Status::NotSupported("sequence " + std::to_string(r->sequence_id()) + ": the index predates signatures; " +
-                                std::string(kRebuildIndex));
+  const fb::SequenceSignatureRecord* r = nullptr;
+  MOTIONDB_RETURN_IF_ERROR(store::OpenTable(RecordType::kSignature, key, value, &scratch, &r));
+  if (format::ParseIdKey(key) != r->sequence_id()) return store::BadRecord(RecordType::kSignature, "stored under another key");
+  if (!r->signature()) return store::BadRecord(RecordType::kSignature, "no signature");
   return ReadSignature(*r->signature(), out);
 }
 

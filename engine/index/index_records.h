@@ -31,12 +31,10 @@ struct SequenceIndex {
   uint32_t analysis_frames = 0;
   // The sequence's features at the re-ranking rate (features::Coarsen).
   // Indexes written before these were stored lack them: has_coarse = false.
+  // The signature of the whole sequence is a record of its own
+  // (EncodeSignature).
   bool has_coarse = false;
   features::SequenceFeatures coarse;
-  // The signature of the whole sequence (features::SignatureOf its coarse
-  // features). Indexes of features version 2 and before lack it.
-  bool has_signature = false;
-  features::SequenceSignature signature;
 };
 
 struct PatternRow {
@@ -69,10 +67,11 @@ Status DecodeIndexMeta(std::string_view value, IndexMeta* out);
 
 std::string EncodeSequenceIndex(const SequenceIndex& s, std::string_view key);
 Status DecodeSequenceIndex(std::string_view key, std::string_view value, SequenceIndex* out);
-// Only the record's signature (what a query's exact stage reads of each
-// candidate): NotSupported when the record has none (an index of features
-// version 2 or before).
-Status DecodeSequenceSignature(std::string_view key, std::string_view value, features::SequenceSignature* out);
+// A sequence's signature (features::SignatureOf its coarse features), stored
+// under `key` = IdKey(sequence_id) in `signatures`: what every query reads of
+// every sequence.
+std::string EncodeSignature(uint64_t sequence_id, const features::SequenceSignature& s, std::string_view key);
+Status DecodeSignature(std::string_view key, std::string_view value, features::SequenceSignature* out);
 
 std::string EncodePattern(const PatternRow& p, std::string_view key);
 Status DecodePattern(std::string_view key, std::string_view value, PatternRow* out);

@@ -33,10 +33,12 @@ Status LoadSequenceIndex(const store::Txn& txn, uint64_t sequence_id, SequenceIn
 Status LoadSignature(const store::Txn& txn, uint64_t sequence_id, features::SequenceSignature* out) {
   const std::string key = format::IdKey(sequence_id);
   std::string_view value;
-  Status s = txn.Get(Table::kSegments, key, &value);
-  if (s.IsNotFound()) return Status::Corruption("sequence " + std::to_string(sequence_id) + " is not indexed");
+  Status s = txn.Get(Table::kSignatures, key, &value);
+  if (s.IsNotFound())
+    return Status::Corruption("sequence " + std::to_string(sequence_id) + " has no signature record; " +
+                              std::string(kRebuildIndex));
   MOTIONDB_RETURN_IF_ERROR(s);
-  return DecodeSequenceSignature(key, value, out);
+  return DecodeSignature(key, value, out);
 }
 
 Status LoadPatternList(const store::Txn& txn, uint64_t sequence_id, Node node, PatternList* out) {
@@ -105,15 +107,15 @@ Status LoadLibrary(const store::Txn& txn, Node node, const IndexMeta& meta, patt
   // has no rows, and its first ingest must still find the right width.
   const int dim = NodeDescriptorDim(node);
   pattern::PatternLibrary lib(dim);
+  std::vector<pattern::Pattern> patterns(rows.size());
   for (uint32_t i = 0; i < rows.size(); ++i) {
     if (rows[i].id != i || rows[i].representative.size() != dim)
       return Status::Corruption(std::string(NodeName(node)) + ": pattern " + std::to_string(i) + " is missing or malformed");
-    pattern::Pattern p;
-    p.representative = std::move(rows[i].representative);
-    p.count = rows[i].count;
-    p.radius = rows[i].radius;
-    MOTIONDB_RETURN_IF_ERROR(lib.Add(std::move(p)));
+    patterns[i].representative = std::move(rows[i].representative);
+    patterns[i].count = rows[i].count;
+    patterns[i].radius = rows[i].radius;
   }
+  MOTIONDB_RETURN_IF_ERROR(lib.AddAll(std::move(patterns)));
   *out = std::move(lib);
   return Status::OK();
 }
@@ -259,12 +261,11 @@ Status WriteSequenceIndex(store::WriteTxn& txn, uint64_t sequence_id,
   si.analysis_frames = features.frames;
   si.has_coarse = true;
   si.coarse = features::Coarsen(features);
-  if (si.coarse.frames > 0) {
-    si.has_signature = true;
-    si.signature = features::SignatureOf(si.coarse, 0, si.coarse.frames);
-  }
   const std::string key = format::IdKey(sequence_id);
-  return txn.Put(Table::kSegments, key, EncodeSequenceIndex(si, key));
+  MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kSegments, key, EncodeSequenceIndex(si, key)));
+  if (si.coarse.frames == 0)
+    return Status::InvalidArgument("sequence " + std::to_string(sequence_id) + " has no frames to index");
+  return txn.Put(Table::kSignatures, key, EncodeSignature(sequence_id, features::SignatureOf(si.coarse, 0, si.coarse.frames), key));
 }
 
 Status ComputeStoredFeatures(const store::Txn& txn, uint64_t id, const body::BodyMap& map,
@@ -327,8 +328,11 @@ Status UnindexSequence(store::WriteTxn& txn, uint64_t sequence_id) {
     for (uint32_t p : patterns) MOTIONDB_RETURN_IF_ERROR(RemoveFromPosting(txn, node, p, sequence_id));
     MOTIONDB_RETURN_IF_ERROR(txn.Delete(Table::kPatternLists, list_key));
   }
-  Status s = txn.Delete(Table::kSegments, format::IdKey(sequence_id));
-  return s.IsNotFound() ? Status::OK() : s;
+  for (Table t : {Table::kSegments, Table::kSignatures}) {
+    Status s = txn.Delete(t, format::IdKey(sequence_id));
+    if (!s.ok() && !s.IsNotFound()) return s;
+  }
+  return Status::OK();
 }
 
 }  // namespace motiondb::index

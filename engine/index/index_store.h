@@ -18,7 +18,7 @@ namespace motiondb::index {
 // *exists = false (and OK) when the database has no index yet.
 Status LoadIndexMeta(const store::Txn& txn, IndexMeta* meta, bool* exists);
 Status LoadSequenceIndex(const store::Txn& txn, uint64_t sequence_id, SequenceIndex* out);
-// Only the record's signature (DecodeSequenceSignature).
+// The sequence's signature record (DecodeSignature).
 Status LoadSignature(const store::Txn& txn, uint64_t sequence_id, features::SequenceSignature* out);
 Status LoadPatternList(const store::Txn& txn, uint64_t sequence_id, Node node, PatternList* out);
 // A pattern's whole posting: its chunks, in order, concatenated. An absent

@@ -44,13 +44,25 @@ Status PatternLibrary::AddClusters(const Eigen::MatrixXf& descriptors, const std
                                      std::to_string(c.representative) + " out of range");
     }
   }
+  std::vector<Pattern> patterns;
   for (const Cluster& c : clusters) {
     Pattern p;
     p.representative = descriptors.row(c.representative).transpose();
     p.count = static_cast<uint32_t>(c.members.size());
     p.radius = c.radius;
-    MOTIONDB_RETURN_IF_ERROR(Add(std::move(p)));
+    patterns.push_back(std::move(p));
   }
+  return AddAll(std::move(patterns));
+}
+
+Status PatternLibrary::AddAll(std::vector<Pattern> patterns) {
+  for (const Pattern& p : patterns) MOTIONDB_RETURN_IF_ERROR(Check(p.representative));
+  patterns_.reserve(patterns_.size() + patterns.size());
+  for (Pattern& p : patterns) {
+    points_->Append(p.representative.data());
+    patterns_.push_back(std::move(p));
+  }
+  ReindexIfTailLong();
   return Status::OK();
 }
 

@@ -67,6 +67,10 @@ class PatternLibrary {
 
   // Adds a pattern; *id (optional) receives its id.
   Status Add(Pattern pattern, uint32_t* id = nullptr);
+  // Adds patterns (ids size() onwards, in order), the ball tree rebuilt at
+  // most once (adding one at a time rebuilds it every sqrt(n log n)); nothing
+  // is added when any of them is malformed.
+  Status AddAll(std::vector<Pattern> patterns);
 
   // The pattern whose representative is nearest to `descriptor` (lowest id among
   // equals); index -1 when the library is empty or the descriptor has the wrong

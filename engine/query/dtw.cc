@@ -28,6 +28,11 @@ ColumnRange BandColumns(size_t i, size_t n, size_t m, size_t radius) {
   return {static_cast<size_t>(lo), static_cast<size_t>(hi)};
 }
 
+// A tail bound and the cells it bounds sum the same squares in different
+// orders; taking a little less of it keeps float rounding from ever
+// abandoning an alignment that would have come in under the limit.
+constexpr float kTailShare = 0.9999f;
+
 bool Alignable(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b) {
   return a.rows() > 0 && b.rows() > 0 && a.cols() == b.cols();
 }
@@ -51,7 +56,7 @@ bool InBand(size_t i, size_t j, size_t n, size_t m, size_t radius) {
   return j >= r.lo && j <= r.hi;
 }
 
-float DtwDistance(FrameView a, FrameView b, size_t radius, float abandon_above) {
+float DtwDistance(FrameView a, FrameView b, size_t radius, float abandon_above, const float* tail) {
   if (a.frames == 0 || b.frames == 0 || a.dims != b.dims) return kNoAlignment;
   const size_t n = a.frames, m = b.frames, d = a.dims;
   // Eigen sums a frame's squared differences in vector lanes.
@@ -81,7 +86,7 @@ float DtwDistance(FrameView a, FrameView b, size_t radius, float abandon_above) 
       row_min = std::min(row_min, cur[j + 1]);
     }
     // Costs only grow along a path, and every path crosses every row.
-    if (row_min >= abandon_above) return kNoAlignment;
+    if (row_min + (tail ? kTailShare * tail[i + 1] : 0.0f) >= abandon_above) return kNoAlignment;
     std::swap(prev, cur);
     cur_cells = prev_cells;
     prev_cells = {cols.lo + 1, cols.hi + 1};
@@ -119,7 +124,7 @@ KeoghEnvelope MakeKeoghEnvelope(const Eigen::MatrixXf& query, size_t radius) {
   return env;
 }
 
-float LbKeogh(FrameView upper, FrameView lower, FrameView candidate, float abandon_above) {
+float LbKeogh(FrameView upper, FrameView lower, FrameView candidate, float abandon_above, float* tail) {
   if (candidate.frames == 0 || candidate.frames != upper.frames || candidate.dims != upper.dims ||
       lower.frames != upper.frames || lower.dims != upper.dims) {
     return kNoAlignment;
@@ -131,8 +136,14 @@ float LbKeogh(FrameView upper, FrameView lower, FrameView candidate, float aband
     // Eigen sums a row in vector lanes (a plain float loop must add in order).
     const Row c(candidate.data + i * candidate.dims, d), u(upper.data + i * candidate.dims, d),
         l(lower.data + i * candidate.dims, d);
-    sum += ((c - u).max(0.0f).square() + (l - c).max(0.0f).square()).sum();
+    const float term = ((c - u).max(0.0f).square() + (l - c).max(0.0f).square()).sum();
+    if (tail) tail[i] = term;
+    sum += term;
     if (sum >= abandon_above) return sum;
+  }
+  if (tail) {
+    tail[candidate.frames] = 0.0f;
+    for (size_t i = candidate.frames; i-- > 0;) tail[i] += tail[i + 1];
   }
   return sum;
 }

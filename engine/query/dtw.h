@@ -62,8 +62,13 @@ bool InBand(size_t i, size_t j, size_t n, size_t m, size_t radius);
 float DtwDistance(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b,
                   const DtwOptions& options = {}, float abandon_above = kNoAlignment);
 // The same on frame-major views, with the band radius in frames given
-// (BandRadius): no allocation for sequences of up to 256 frames.
-float DtwDistance(FrameView a, FrameView b, size_t radius, float abandon_above = kNoAlignment);
+// (BandRadius): no allocation for sequences of up to 256 frames. With `tail`
+// (a.frames + 1 values, tail[a.frames] = 0), tail[i] bounds from below what
+// rows i.. of any path cost, and a row abandons as soon as its cheapest cell
+// plus the rows after it reach `abandon_above` (the UCR suite's cascade:
+// LbKeogh's per-frame terms, with `a` the candidate, are such a bound).
+float DtwDistance(FrameView a, FrameView b, size_t radius, float abandon_above = kNoAlignment,
+                  const float* tail = nullptr);
 
 // Upper and lower envelopes of a query: upper(i, d) = max of query(j, d) over
 // |i − j| <= radius (lower likewise with min).
@@ -82,7 +87,10 @@ KeoghEnvelope MakeKeoghEnvelope(const Eigen::MatrixXf& query, size_t radius);
 float LbKeogh(const KeoghEnvelope& envelope, const Eigen::MatrixXf& candidate,
               float abandon_above = kNoAlignment);
 // The same with the envelope's bounds and the candidate as frame-major views
-// (all of one shape).
-float LbKeogh(FrameView upper, FrameView lower, FrameView candidate, float abandon_above = kNoAlignment);
+// (all of one shape). With `tail` (candidate.frames + 1 values), and when it
+// does not stop early, tail[i] gets the bound's terms of frames i.. summed:
+// the `tail` of DtwDistance(candidate, query).
+float LbKeogh(FrameView upper, FrameView lower, FrameView candidate, float abandon_above = kNoAlignment,
+              float* tail = nullptr);
 
 }  // namespace motiondb::query

@@ -3,6 +3,7 @@
 #include <lmdb.h>
 
 #include "engine/index/index_records.h"
+#include "engine/index/index_store.h"
 #include "engine/query/motion_distance.h"
 #include "engine/store/catalog.h"
 #include "format/keys.h"
@@ -32,6 +33,20 @@ std::span<const float> HotIndex::GlobalTable(Node node) const {
   return *tables_[n];
 }
 
+namespace {
+
+// Every indexed sequence (a segments record) has a signature record: a query
+// that read only the signatures would otherwise miss sequences silently.
+Status CheckEverySequenceHasASignature(const store::Txn& txn, size_t signatures) {
+  MDB_stat st;
+  MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSegments, &st));
+  if (st.ms_entries == signatures) return Status::OK();
+  return Status::Corruption(std::to_string(st.ms_entries) + " indexed sequences but " + std::to_string(signatures) +
+                            " signature records; " + std::string(index::kRebuildIndex));
+}
+
+}  // namespace
+
 uint64_t HotIndex::SnapshotId(const store::Txn& txn) { return mdb_txn_id(txn.raw()); }
 
 int64_t HotIndex::RowOf(uint64_t id) const {
@@ -40,11 +55,8 @@ int64_t HotIndex::RowOf(uint64_t id) const {
 }
 
 Status HotIndex::Append(const store::Txn& txn, uint64_t id) {
-  const std::string key = format::IdKey(id);
-  std::string_view value;
-  MOTIONDB_RETURN_IF_ERROR(txn.Get(store::Table::kSegments, key, &value));
   features::SequenceSignature signature;
-  MOTIONDB_RETURN_IF_ERROR(index::DecodeSequenceSignature(key, value, &signature));
+  MOTIONDB_RETURN_IF_ERROR(index::LoadSignature(txn, id, &signature));
   store::SequenceRow sequence;
   MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, id, &sequence));
   row_of_[id] = rows_.size();
@@ -59,13 +71,14 @@ Status HotIndex::Load(const store::Txn& txn, uint64_t generation, std::shared_pt
   hot->generation_ = generation;
   std::vector<uint64_t> ids;
   bool bad_key = false;
-  MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kSegments, "", [&](std::string_view key, std::string_view) {
+  MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kSignatures, "", [&](std::string_view key, std::string_view) {
     const auto id = format::ParseIdKey(key);
     if (id) ids.push_back(*id);
     bad_key = !id;
     return !bad_key;
   }));
-  if (bad_key) return Status::Corruption("segments: a key that is not a sequence id");
+  if (bad_key) return Status::Corruption("signatures: a key that is not a sequence id");
+  MOTIONDB_RETURN_IF_ERROR(CheckEverySequenceHasASignature(txn, ids.size()));
   hot->rows_.reserve(ids.size());
   hot->shapes_.reserve(ids.size() * kShapeValues);
   for (uint64_t id : ids) MOTIONDB_RETURN_IF_ERROR(hot->Append(txn, id));
@@ -83,15 +96,16 @@ Status HotIndex::Advance(const store::Txn& txn, uint64_t generation, std::shared
   const uint64_t last = rows_.empty() ? 0 : rows_.back().id;
   for (uint64_t id = last + 1; id < meta.next_sequence_id; ++id) {
     std::string_view value;
-    const Status s = txn.Get(store::Table::kSegments, format::IdKey(id), &value);
+    const Status s = txn.Get(store::Table::kSignatures, format::IdKey(id), &value);
     if (s.IsNotFound()) continue;
     MOTIONDB_RETURN_IF_ERROR(s);
     MOTIONDB_RETURN_IF_ERROR(hot->Append(txn, id));
   }
   // Anything else (a removal) shows in the count: read it all again.
   MDB_stat st;
-  MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSegments, &st));
+  MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSignatures, &st));
   if (st.ms_entries != hot->rows_.size()) return Load(txn, generation, out);
+  MOTIONDB_RETURN_IF_ERROR(CheckEverySequenceHasASignature(txn, hot->rows_.size()));
   *out = std::move(hot);
   return Status::OK();
 }

@@ -17,8 +17,10 @@
 // HotIndex of its own, read from that snapshot, so every query sees exactly
 // its snapshot.
 //
-// Errors: those of reading the index's records (Corruption, I/O), and
-// NotSupported for an index whose records lack signatures (rebuild it).
+// The rows are the sequences with a signature record (`signatures`): every
+// indexed sequence of at least one coarse frame.
+//
+// Errors: those of reading the index's records (Corruption, I/O).
 //
 // Thread safety: HotIndex is immutable but for the node tables, which it
 // makes under a lock; any number of threads may share one. HotIndexCache::Get

@@ -93,26 +93,40 @@ QueryView PrepareQuery(const SequenceSignature& s, Node node) {
   return v;
 }
 
-float AlignmentCost(const QueryView& q, const std::vector<FrameMatrix>& h, float abandon_above) {
+float AlignmentCost(const QueryView& q, const std::vector<FrameMatrix>& h, float abandon_above,
+                    const AlignmentTails* tails) {
   if (h.size() != q.aspects.size()) return kNoAlignment;
   const float pairs = 2.0f * features::kSignatureFrames;
+  // The bounds of the aspects not aligned yet (a little less of them, as
+  // DtwDistance takes of a tail, so rounding never abandons too soon).
+  float later = 0;
+  if (tails)
+    for (float b : tails->bound) later += 0.9999f * b;
   float total = 0;
   for (size_t k = 0; k < h.size(); ++k) {
-    const float left = abandon_above - total;
-    const float cost = DtwDistance(View(q.aspects[k]), View(h[k]), kAlignmentRadius,
-                                   std::isfinite(left) ? left * pairs : kNoAlignment);
+    if (tails) later = std::max(0.0f, later - 0.9999f * tails->bound[k]);
+    const float left = abandon_above - total - later;
+    const float limit = std::isfinite(left) ? left * pairs : kNoAlignment;
+    // The candidate's frames are the rows, so LB_Keogh's terms bound them.
+    const float cost = tails ? DtwDistance(View(h[k]), View(q.aspects[k]), kAlignmentRadius, limit, tails->tail[k].data())
+                             : DtwDistance(View(q.aspects[k]), View(h[k]), kAlignmentRadius, limit);
     total += cost / pairs;
     if (!(total < abandon_above)) return kNoAlignment;
   }
   return total;
 }
 
-float AlignmentBound(const QueryView& q, const std::vector<FrameMatrix>& h, float abandon_above) {
+float AlignmentBound(const QueryView& q, const std::vector<FrameMatrix>& h, float abandon_above,
+                     AlignmentTails* tails) {
   if (h.size() != q.aspects.size()) return kNoAlignment;
   const float pairs = 2.0f * features::kSignatureFrames;
+  if (tails) tails->bound.resize(h.size()), tails->tail.resize(h.size());
   float total = 0;
   for (size_t k = 0; k < h.size(); ++k) {
-    total += LbKeogh(View(q.upper[k]), View(q.lower[k]), View(h[k]), (abandon_above - total) * pairs) / pairs;
+    const float bound = LbKeogh(View(q.upper[k]), View(q.lower[k]), View(h[k]), (abandon_above - total) * pairs,
+                                tails ? tails->tail[k].data() : nullptr) / pairs;
+    if (tails) tails->bound[k] = bound;
+    total += bound;
     if (!(total < abandon_above)) return total;
   }
   return total;

@@ -89,10 +89,24 @@ struct QueryView {
 };
 QueryView PrepareQuery(const SequenceSignature& s, Node node);
 
+// What AlignmentBound learns of a candidate that AlignmentCost uses to give
+// up sooner: each aspect's LB_Keogh (in units of A) and its per-frame terms
+// summed from each frame to the end (LbKeogh's `tail`).
+struct AlignmentTails {
+  std::vector<float> bound;
+  std::vector<std::array<float, features::kSignatureFrames + 1>> tail;
+};
+
 // A: the aspects' DTW per aligned frame pair, summed; +inf once it reaches
 // `abandon_above` (exact below it). Aspects must be AspectsOf the same node.
-float AlignmentCost(const QueryView& q, const std::vector<FrameMatrix>& h, float abandon_above = kNoAlignment);
-// LB_Keogh of A: <= AlignmentCost(q, h).
-float AlignmentBound(const QueryView& q, const std::vector<FrameMatrix>& h, float abandon_above = kNoAlignment);
+// With `tails` from AlignmentBound(q, h) the DTW of each aspect abandons as
+// soon as its rows so far, the bound of its remaining rows and the bounds of
+// the aspects after it reach the limit.
+float AlignmentCost(const QueryView& q, const std::vector<FrameMatrix>& h, float abandon_above = kNoAlignment,
+                    const AlignmentTails* tails = nullptr);
+// LB_Keogh of A: <= AlignmentCost(q, h). *tails (optional) is filled when
+// the bound is below `abandon_above`.
+float AlignmentBound(const QueryView& q, const std::vector<FrameMatrix>& h, float abandon_above = kNoAlignment,
+                     AlignmentTails* tails = nullptr);
 
 }  // namespace motiondb::query

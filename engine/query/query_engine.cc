@@ -105,18 +105,16 @@ Status StoredExample(const store::Txn& txn, const QueryExample& ex, const index:
     MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, ex.sequence_id, static_cast<Node>(n), &list));
     out->strings[n] = FromList(list, ex.begin, end);
   }
+  // The whole sequence has its signature stored; a part is made from the
+  // coarse features, as a stored one was.
+  if (ex.begin == 0 && end == frames) return index::LoadSignature(txn, ex.sequence_id, &out->signature);
   index::SequenceIndex si;
   MOTIONDB_RETURN_IF_ERROR(index::LoadSequenceIndex(txn, ex.sequence_id, &si));
-  if (!si.has_signature || !si.has_coarse)
-    return Status::NotSupported("the index predates signatures; " + std::string(index::kRebuildIndex));
-  if (ex.begin == 0 && end == frames) {
-    out->signature = std::move(si.signature);
-  } else {
-    const features::SequenceFeatures& c = si.coarse;
-    const uint32_t cb = std::min(c.AnalysisFrame(ex.begin), c.frames - 1);
-    const uint32_t ce = std::max(cb + 1, end == frames ? c.frames : c.AnalysisFrame(end));
-    out->signature = features::SignatureOf(c, cb, ce);
-  }
+  if (!si.has_coarse) return Status::NotSupported("the index predates coarse features; " + std::string(index::kRebuildIndex));
+  const features::SequenceFeatures& c = si.coarse;
+  const uint32_t cb = std::min(c.AnalysisFrame(ex.begin), c.frames - 1);
+  const uint32_t ce = std::max(cb + 1, end == frames ? c.frames : c.AnalysisFrame(end));
+  out->signature = features::SignatureOf(c, cb, ce);
   return Status::OK();
 }
 
@@ -373,7 +371,10 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
   for (size_t i = 0; i < candidates.size(); ++i) visit.push({candidates[i].bound, i});
   std::priority_queue<Scored> heap;  // the best so far, worst on top
   auto worst = [&] { return heap.size() < top_k ? kNoAlignment : heap.top().distance; };
-  std::vector<std::vector<features::FrameMatrix>> aspects(chain.size());  // reused: no allocation per visit
+  // Reused across visits: no allocation per candidate.
+  std::vector<std::vector<features::FrameMatrix>> aspects(chain.size());
+  std::vector<AlignmentTails> tails(chain.size());
+  std::vector<float> bounds(chain.size());  // each chain node's weighted, saturated alignment bound
   while (!visit.empty()) {
     Candidate& c = candidates[visit.top().second];
     if (!(c.bound < worst())) break;
@@ -395,13 +396,19 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
     float distance = c.bound, lower = c.bound;
     for (size_t k = 0; k < chain.size(); ++k) {
       features::AspectsOf(shape, leaf_ms, chain[k].node, &aspects[k]);
-      lower += chain[k].weight * SaturatedAlignment(AlignmentBound(chain[k].query, aspects[k]));
+      bounds[k] = chain[k].weight * SaturatedAlignment(AlignmentBound(chain[k].query, aspects[k], kNoAlignment, &tails[k]));
+      lower += bounds[k];
     }
     if (!(lower < worst())) continue;
     ++stats->exact.considered;
+    // Each node's alignment may spend what the k-th best leaves after the
+    // bounds of the nodes after it (a little less of them, for rounding).
+    float later = 0;
+    for (float b : bounds) later += 0.9999f * b;
     for (size_t k = 0; k < chain.size() && distance < worst(); ++k) {
-      const float budget = AlignmentBudget((worst() - distance) / chain[k].weight);
-      distance += chain[k].weight * SaturatedAlignment(AlignmentCost(chain[k].query, aspects[k], budget));
+      later = std::max(0.0f, later - 0.9999f * bounds[k]);
+      const float budget = AlignmentBudget((worst() - distance - later) / chain[k].weight);
+      distance += chain[k].weight * SaturatedAlignment(AlignmentCost(chain[k].query, aspects[k], budget, &tails[k]));
     }
     if (!(distance < worst()) && heap.size() >= top_k) continue;
     const bool windowed = c.window != nullptr;

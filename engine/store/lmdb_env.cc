@@ -23,8 +23,12 @@ namespace {
 
 constexpr std::string_view kTableNames[kTableCount] = {
     "meta",    "skeletons", "skeleton_hashes", "sequences",     "names",   "hashes",
-    "frames",  "segments",  "patterns",        "pattern_lists", "postings",
+    "frames",  "segments",  "patterns",        "pattern_lists", "postings",      "signatures",
 };
+
+// Tables added after the first databases were made: a writable open creates
+// one that is missing, a read-only open reads it as empty (FORMAT.md, "Tables").
+bool AddedLater(int table) { return static_cast<Table>(table) == Table::kSignatures; }
 
 // How long a writer that needs a bigger map waits for this process's readers to
 // finish. Long enough for any query; short enough to report a stuck reader.
@@ -143,6 +147,7 @@ Status Txn::CheckInFile(Table t, const MDB_val& key, const MDB_val& value) const
 }
 
 Status Txn::Get(Table t, std::string_view key, std::string_view* value) const {
+  if (!env_->has(t)) return Status::NotFound(std::string(TableName(t)) + ": no such key");
   MDB_val k = Val(key), v{0, nullptr};
   Status s = Run(TableName(t), [&] { return mdb_get(txn_, env_->dbi(t), &k, &v); });
   if (!s.ok()) return s;
@@ -153,6 +158,7 @@ Status Txn::Get(Table t, std::string_view key, std::string_view* value) const {
 
 Status Txn::Scan(Table t, std::string_view prefix,
                  const std::function<bool(std::string_view, std::string_view)>& fn) const {
+  if (!env_->has(t)) return Status::OK();
   MDB_cursor* cursor = nullptr;
   CursorCloser closer{cursor};
   Status s = Run(TableName(t), [&] { return mdb_cursor_open(txn_, env_->dbi(t), &cursor); });
@@ -173,6 +179,7 @@ Status Txn::Scan(Table t, std::string_view prefix,
 
 Status Txn::Floor(Table t, std::string_view prefix, std::string_view key, std::string_view* found_key,
                   std::string_view* value) const {
+  if (!env_->has(t)) return Status::NotFound(std::string(TableName(t)) + ": no key at or below");
   MDB_cursor* cursor = nullptr;
   CursorCloser closer{cursor};
   Status s = Run(TableName(t), [&] { return mdb_cursor_open(txn_, env_->dbi(t), &cursor); });
@@ -193,6 +200,7 @@ Status Txn::Floor(Table t, std::string_view prefix, std::string_view key, std::s
 }
 
 Status Txn::TableStat(Table t, MDB_stat* out) const {
+  if (!env_->has(t)) return *out = MDB_stat{}, Status::OK();
   return Run(TableName(t), [&] { return mdb_stat(txn_, env_->dbi(t), out); });
 }
 
@@ -360,8 +368,13 @@ Status Env::OpenTables(bool create) {
   for (int i = 0; i < kTableCount; ++i) {
     // kTableNames' views each end at a literal's terminating NUL.
     const char* name = kTableNames[i].data();
+    const bool create_table = create || (AddedLater(i) && !read_only_);
     rc = Guarded(map_begin(), map_end() ? map_end() + kFaultSlack : 0, &trip,
-                 [&] { return mdb_dbi_open(txn, name, create ? MDB_CREATE : 0, &dbis_[i]); });
+                 [&] { return mdb_dbi_open(txn, name, create_table ? MDB_CREATE : 0, &dbis_[i]); });
+    if (rc == MDB_NOTFOUND && AddedLater(i) && read_only_) {
+      dbis_[i] = kAbsentTable;
+      continue;
+    }
     if (rc != MDB_SUCCESS) {
       mdb_txn_abort(txn);
       txn = nullptr;

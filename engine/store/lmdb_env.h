@@ -63,8 +63,9 @@ enum class Table : int {
   kPatterns,
   kPatternLists,
   kPostings,
+  kSignatures,
 };
-inline constexpr int kTableCount = 11;
+inline constexpr int kTableCount = 12;
 std::string_view TableName(Table t);
 
 class Env;
@@ -184,6 +185,10 @@ class Env {
   Status Failure(int rc, std::string_view what, const std::string& trip = {});
 
   MDB_dbi dbi(Table t) const { return dbis_[static_cast<int>(t)]; }
+  // False for a table a later motiondb added that this database, opened
+  // read-only, does not have yet: reads see it empty.
+  bool has(Table t) const { return dbis_[static_cast<int>(t)] != kAbsentTable; }
+  static constexpr MDB_dbi kAbsentTable = ~MDB_dbi{0};
   const std::string& path() const { return path_; }
   const std::string& data_path() const { return data_path_; }
   uint64_t map_bytes() const { return map_bytes_; }

@@ -288,28 +288,24 @@ TEST(Index, RecordsKeepTheCoarseFeaturesOfTheirFrames) {
     EXPECT_EQ(si.coarse.frames, expected.frames) << id;
     EXPECT_EQ(si.coarse.source_frames, f.source_frames) << id;
     for (size_t l = 0; l < expected.leaf.size(); ++l) EXPECT_EQ(si.coarse.leaf[l], expected.leaf[l]) << id;
-    // The signature is the coarse features' (what a query compares), and
-    // reads back as written.
-    ASSERT_TRUE(si.has_signature) << id;
+    // The signature record is the coarse features' signature (what a query
+    // compares), read back as written.
+    features::SequenceSignature stored;
+    ASSERT_TRUE(index::LoadSignature(*txn, id, &stored).ok());
     const features::SequenceSignature want = features::SignatureOf(expected, 0, expected.frames);
-    EXPECT_EQ(si.signature.shape, want.shape) << id;
-    EXPECT_EQ(si.signature.leaf_ms, want.leaf_ms) << id;
-    EXPECT_EQ(si.signature.frames, want.frames) << id;
-    features::SequenceSignature alone;
-    ASSERT_TRUE(index::LoadSignature(*txn, id, &alone).ok());
-    EXPECT_EQ(alone.shape, si.signature.shape) << id;
+    EXPECT_EQ(stored.shape, want.shape) << id;
+    EXPECT_EQ(stored.leaf_ms, want.leaf_ms) << id;
+    EXPECT_EQ(stored.frames, want.frames) << id;
   }
 }
 
-// Records without signatures (an index written before them): verify says so
-// once, queries refuse it, and a rebuild mends it.
+// Signature records gone from an index that should have them: verify says
+// so once, queries refuse it naming the rebuild, and a rebuild mends it.
 TEST(Index, AnIndexWithoutSignaturesAsksForARebuild) {
   TempDir dir;
   const auto path = dir.path() / "db";
   MakeIndexedDatabase(path, 4);
-  Tamper(path, [](store::WriteTxn& txn) {
-    return EditSequenceIndexes(txn, [](index::SequenceIndex* si) { si->has_signature = false; });
-  });
+  Tamper(path, [](store::WriteTxn& txn) { return txn.Clear(store::Table::kSignatures); });
   const std::vector<std::string> problems = VerifyProblems(path);
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_NE(problems[0].find("rebuild the index"), std::string::npos) << problems[0];
@@ -318,7 +314,7 @@ TEST(Index, AnIndexWithoutSignaturesAsksForARebuild) {
   QueryOptions q;
   std::vector<QueryHit> hits;
   const Status s = db->QueryStored(1, 0, UINT32_MAX, q, &hits);
-  EXPECT_TRUE(s.IsNotSupported()) << s.ToString();
+  EXPECT_TRUE(s.IsCorruption()) << s.ToString();
   EXPECT_NE(s.message().find("motiondb index build"), std::string::npos) << s.message();
   IndexBuildReport report;
   ASSERT_TRUE(db->BuildIndex({}, &report).ok());
