@@ -14,11 +14,14 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace motiondb;
   // Small limits keep each run fast; the bounds logic is what is under test.
+  // Posing costs frames x joints twice, and frames x channels may reach
+  // max_values: at 2^18 an animation of ~30 joints took 1 s under the
+  // sanitizers (a timeout); 2^16 keeps the worst input near a quarter of it.
   io::GltfReadOptions options;
   options.limits.max_file_bytes = 1 << 20;
   options.limits.max_joints = 256;
   options.limits.max_depth = 64;
-  options.limits.max_values = 1 << 18;
+  options.limits.max_values = 1 << 16;
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   std::vector<io::ImportedCapture> captures;
   if (!io::ReadGltf(bytes, "fuzz.glb", "/nonexistent/motiondb-fuzz", options, &captures).ok()) return 0;
