@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <filesystem>
+
 #include "format/keys.h"
 #include "testing/test_env.h"
 
@@ -85,6 +87,68 @@ TEST(Env, AdoptsAMapGrownByAnotherProcess) {
   txn.reset();
   Status s = WriteBlobs(*env, 2000, 10, 1000);
   EXPECT_TRUE(s.ok()) << s.ToString();
+}
+
+}  // namespace
+}  // namespace motiondb::store
+
+namespace motiondb::store {
+namespace {
+
+// Deletes table `name` with LMDB itself, as a database made before that
+// table existed would lack it.
+void DropTable(const std::filesystem::path& dir, const char* name) {
+  MDB_env* raw = nullptr;
+  ASSERT_EQ(mdb_env_create(&raw), 0);
+  mdb_env_set_maxdbs(raw, kTableCount);
+  ASSERT_EQ(mdb_env_open(raw, dir.c_str(), 0, 0644), 0);
+  MDB_txn* txn = nullptr;
+  ASSERT_EQ(mdb_txn_begin(raw, nullptr, 0, &txn), 0);
+  MDB_dbi dbi;
+  ASSERT_EQ(mdb_dbi_open(txn, name, 0, &dbi), 0);
+  ASSERT_EQ(mdb_drop(txn, dbi, 1), 0);
+  ASSERT_EQ(mdb_txn_commit(txn), 0);
+  mdb_env_close(raw);
+}
+
+// A table a later motiondb added (FORMAT.md, "Tables"): a database without
+// it opens read-only with the table empty, and a writable open adds it.
+TEST(Env, ATableAddedLaterReadsEmptyUntilAWritableOpenAddsIt) {
+  TempDir dir;
+  {
+    std::unique_ptr<Env> env;
+    ASSERT_TRUE(Env::Open(dir.path().string(), Tiny(true), &env).ok());
+    ASSERT_TRUE(env->Write([](WriteTxn& txn) { return txn.Put(Table::kSignatures, format::IdKey(1), "x"); }).ok());
+  }
+  DropTable(dir.path(), "signatures");
+  EnvOptions read_only = Tiny(false);
+  read_only.read_only = true;
+  {
+    std::unique_ptr<Env> env;
+    const Status s = Env::Open(dir.path().string(), read_only, &env);
+    ASSERT_TRUE(s.ok()) << s.ToString();
+    std::unique_ptr<ReadTxn> txn;
+    ASSERT_TRUE(env->BeginRead(&txn).ok());
+    std::string_view v;
+    EXPECT_TRUE(txn->Get(Table::kSignatures, format::IdKey(1), &v).IsNotFound());
+    int rows = 0;
+    EXPECT_TRUE(txn->Scan(Table::kSignatures, "", [&](std::string_view, std::string_view) { return ++rows, true; }).ok());
+    EXPECT_EQ(rows, 0);
+    MDB_stat st;
+    ASSERT_TRUE(txn->TableStat(Table::kSignatures, &st).ok());
+    EXPECT_EQ(st.ms_entries, 0u);
+  }
+  {
+    std::unique_ptr<Env> env;
+    ASSERT_TRUE(Env::Open(dir.path().string(), Tiny(false), &env).ok());
+    ASSERT_TRUE(env->Write([](WriteTxn& txn) { return txn.Put(Table::kSignatures, format::IdKey(2), "y"); }).ok());
+  }
+  std::unique_ptr<Env> env;
+  ASSERT_TRUE(Env::Open(dir.path().string(), read_only, &env).ok());
+  std::unique_ptr<ReadTxn> txn;
+  ASSERT_TRUE(env->BeginRead(&txn).ok());
+  std::string_view v;
+  EXPECT_TRUE(txn->Get(Table::kSignatures, format::IdKey(2), &v).ok());
 }
 
 }  // namespace
