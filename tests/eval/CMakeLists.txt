@@ -12,5 +12,5 @@ motiondb_test(eval_test
 if(NOT MOTIONDB_SANITIZE)
   motiondb_test(eval_data_test
     SOURCES bandai_retrieval_test.cc
-    DEPS motiondb_eval motiondb_io)
+    DEPS motiondb_eval motiondb_io motiondb_variants)
 endif()

@@ -26,6 +26,7 @@
 #include "engine/io/import.h"
 #include "motiondb/database.h"
 #include "testing/test_env.h"
+#include "tools/synth/variants.h"
 
 namespace motiondb::eval {
 namespace {
@@ -124,6 +125,64 @@ TEST(BandaiRetrieval, WholeDataset2AcrossStyles) {
   std::printf("cross-style: mAP %.3f, P@10 %.3f\n", cross.overall.map, cross.overall.p_at_10);
   EXPECT_GE(cross.overall.p_at_10, 0.975);
   EXPECT_GE(cross.overall.map, 0.94);
+}
+
+// Every dataset-2 take as kPerTake variants (tools/synth/variants.h: tempo
+// 0.8-1.25x, bone lengths, heading, position, noise, trims), the takes
+// themselves left out, queried with a variant's own take hidden
+// (`--exclude-column take`): each query has ~100 relevant captures, where a
+// ranking that is good only near the top loses its mAP (the index's ranking
+// the re-ranker could not reach past its best 100 gave 0.52 on the 2,730
+// variants of 13 per take, and the default query gives 0.907 there).
+// Measured when written (1,050 captures, every 5th queried, Release, 48 s of
+// CPU): mAP 0.905, P@10 0.997; the mAP bound sits about halfway between the
+// old behaviour and it, so it catches a regression to that, not noise.
+TEST(BandaiRetrieval, VariantsOfDataset2WithTheirOwnTakeHidden) {
+  MOTIONDB_REQUIRE_DATA();
+  constexpr uint32_t kPerTake = 5;
+  ingest::LabelTable source_labels;
+  ASSERT_TRUE(ingest::ReadLabels(testing::DataDir() / "bandai" / "labels.tsv", &source_labels).ok());
+  testing::TempDir dir;
+  std::unique_ptr<Database> db;
+  ASSERT_TRUE(Database::Open(dir.path() / "db", {.create_if_missing = true}, &db).ok());
+  ingest::LabelTable labels;
+  labels.columns = {"file", "content", "style", "take"};
+  synth::VariantOptions variants;
+  variants.per_take = kPerTake;
+  for (const auto& path : testing::FilesUnder(testing::DataDir() / "bandai" / "dataset-2", {".bvh"})) {
+    const std::string take = "dataset-2/" + path.filename().string();
+    const Tags* tags = source_labels.find(take);
+    ASSERT_NE(tags, nullptr) << take;
+    Motion source;
+    ASSERT_TRUE(io::ImportFile(path, {}, &source).ok()) << path;
+    for (uint32_t v = 0; v < kPerTake; ++v) {
+      Motion variant;
+      const Status made = synth::MakeVariant(source, v, variants, &variant);
+      ASSERT_TRUE(made.ok()) << take << ": " << made.ToString();
+      IngestOptions o;
+      o.name = take + "_v" + std::to_string(v);
+      IngestResult r;
+      const Status s = db->Ingest(variant, o, &r);
+      ASSERT_TRUE(s.ok()) << o.name << ": " << s.ToString();
+      Tags row = *tags;
+      row.emplace_back("take", take);
+      labels.rows[o.name] = std::move(row);
+    }
+  }
+  IndexBuildReport built;
+  ASSERT_TRUE(db->BuildIndex({}, &built).ok());
+
+  EvalOptions options;
+  options.exclude_column = "take";
+  options.every = 5;
+  EvalReport report;
+  ASSERT_TRUE(Evaluate(*db, labels, options, &report).ok());
+  std::printf("%u variants per take of dataset-2, own take hidden: mAP %.3f, P@10 %.3f over %zu queries\n",
+              kPerTake, report.overall.map, report.overall.p_at_10, report.overall.queries);
+  ASSERT_EQ(report.overall.queries, 210u * kPerTake / 5);
+  EXPECT_GE(report.overall.p_at_10, 0.98);
+  EXPECT_GE(report.overall.map, 0.75);
+  for (const auto& [content, m] : report.classes) EXPECT_GE(m.map, 0.6) << content;
 }
 
 }  // namespace
