@@ -28,11 +28,6 @@ ColumnRange BandColumns(size_t i, size_t n, size_t m, size_t radius) {
   return {static_cast<size_t>(lo), static_cast<size_t>(hi)};
 }
 
-// A tail bound and the cells it bounds sum the same squares in different
-// orders; taking a little less of it keeps float rounding from ever
-// abandoning an alignment that would have come in under the limit.
-constexpr float kTailShare = 0.9999f;
-
 bool Alignable(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b) {
   return a.rows() > 0 && b.rows() > 0 && a.cols() == b.cols();
 }
@@ -86,7 +81,7 @@ float DtwDistance(FrameView a, FrameView b, size_t radius, float abandon_above, 
       row_min = std::min(row_min, cur[j + 1]);
     }
     // Costs only grow along a path, and every path crosses every row.
-    if (row_min + (tail ? kTailShare * tail[i + 1] : 0.0f) >= abandon_above) return kNoAlignment;
+    if (row_min + (tail ? kBoundShare * tail[i + 1] : 0.0f) >= abandon_above) return kNoAlignment;
     std::swap(prev, cur);
     cur_cells = prev_cells;
     prev_cells = {cols.lo + 1, cols.hi + 1};

@@ -37,6 +37,20 @@ inline constexpr float kNoAlignment = std::numeric_limits<float>::infinity();
 // tempo by a fraction of its length, not by a multiple of it.
 inline constexpr float kDefaultDtwBand = 0.1f;
 
+// Wherever a lower bound decides to give up on a candidate it is taken at
+// this share of itself: the bound and what it bounds sum the same squares in
+// different orders, and taking a little less keeps float rounding from ever
+// abandoning what would have come in under the limit.
+inline constexpr float kBoundShare = 0.9999f;
+
+// kBoundShare times the sum of bounds[k + 1], bounds[k + 2], ...: what the
+// parts after part k cost at least.
+inline float BoundAfter(const float* bounds, size_t count, size_t k) {
+  float sum = 0;
+  for (size_t i = k + 1; i < count; ++i) sum += bounds[i];
+  return kBoundShare * sum;
+}
+
 // Frames side by side in memory: frame i is data[i * dims, (i + 1) * dims).
 struct FrameView {
   const float* data = nullptr;

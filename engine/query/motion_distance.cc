@@ -97,14 +97,10 @@ float AlignmentCost(const QueryView& q, const std::vector<FrameMatrix>& h, float
                     const AlignmentTails* tails) {
   if (h.size() != q.aspects.size()) return kNoAlignment;
   const float pairs = 2.0f * features::kSignatureFrames;
-  // The bounds of the aspects not aligned yet (a little less of them, as
-  // DtwDistance takes of a tail, so rounding never abandons too soon).
-  float later = 0;
-  if (tails)
-    for (float b : tails->bound) later += 0.9999f * b;
   float total = 0;
   for (size_t k = 0; k < h.size(); ++k) {
-    if (tails) later = std::max(0.0f, later - 0.9999f * tails->bound[k]);
+    // What the aspects not aligned yet cost at least.
+    const float later = tails ? BoundAfter(tails->bound.data(), tails->bound.size(), k) : 0.0f;
     const float left = abandon_above - total - later;
     const float limit = std::isfinite(left) ? left * pairs : kNoAlignment;
     // The candidate's frames are the rows, so LB_Keogh's terms bound them.

@@ -402,11 +402,9 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
     if (!(lower < worst())) continue;
     ++stats->exact.considered;
     // Each node's alignment may spend what the k-th best leaves after the
-    // bounds of the nodes after it (a little less of them, for rounding).
-    float later = 0;
-    for (float b : bounds) later += 0.9999f * b;
+    // bounds of the nodes after it.
     for (size_t k = 0; k < chain.size() && distance < worst(); ++k) {
-      later = std::max(0.0f, later - 0.9999f * bounds[k]);
+      const float later = BoundAfter(bounds.data(), bounds.size(), k);
       const float budget = AlignmentBudget((worst() - distance - later) / chain[k].weight);
       distance += chain[k].weight * SaturatedAlignment(AlignmentCost(chain[k].query, aspects[k], budget, &tails[k]));
     }

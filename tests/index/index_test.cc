@@ -299,6 +299,18 @@ TEST(Index, RecordsKeepTheCoarseFeaturesOfTheirFrames) {
   }
 }
 
+// `index build` on a database whose index was refused: it verifies, and a
+// query finds capture 1 first for itself.
+void ExpectARebuildMendsIt(Database& db) {
+  IndexBuildReport report;
+  ASSERT_TRUE(db.BuildIndex({}, &report).ok());
+  ExpectVerifies(db);
+  std::vector<QueryHit> hits;
+  ASSERT_TRUE(db.QueryStored(1, 0, UINT32_MAX, QueryOptions(), &hits).ok());
+  ASSERT_FALSE(hits.empty());
+  EXPECT_EQ(hits[0].id, 1u);
+}
+
 // Signature records gone from an index that should have them: verify says
 // so once, queries refuse it naming the rebuild, and a rebuild mends it.
 TEST(Index, AnIndexWithoutSignaturesAsksForARebuild) {
@@ -316,12 +328,7 @@ TEST(Index, AnIndexWithoutSignaturesAsksForARebuild) {
   const Status s = db->QueryStored(1, 0, UINT32_MAX, q, &hits);
   EXPECT_TRUE(s.IsCorruption()) << s.ToString();
   EXPECT_NE(s.message().find("motiondb index build"), std::string::npos) << s.message();
-  IndexBuildReport report;
-  ASSERT_TRUE(db->BuildIndex({}, &report).ok());
-  ExpectVerifies(*db);
-  ASSERT_TRUE(db->QueryStored(1, 0, UINT32_MAX, q, &hits).ok());
-  ASSERT_FALSE(hits.empty());
-  EXPECT_EQ(hits[0].id, 1u);
+  ExpectARebuildMendsIt(*db);
 }
 
 // An index of an older layout (one version number, params.h's
@@ -350,12 +357,7 @@ TEST(Index, AnIndexOfAnOlderLayoutAsksForARebuild) {
   EXPECT_TRUE(s.IsNotSupported()) << s.ToString();
   EXPECT_NE(s.message().find("motiondb index build"), std::string::npos) << s.message();
   EXPECT_TRUE(db->Remove("4").ok());
-  IndexBuildReport report;
-  ASSERT_TRUE(db->BuildIndex({}, &report).ok());
-  ExpectVerifies(*db);
-  ASSERT_TRUE(db->QueryStored(1, 0, UINT32_MAX, q, &hits).ok());
-  ASSERT_FALSE(hits.empty());
-  EXPECT_EQ(hits[0].id, 1u);
+  ExpectARebuildMendsIt(*db);
 }
 
 TEST(Index, AnIndexFromAnotherFeatureDefinitionAsksForARebuild) {
