@@ -3,7 +3,6 @@
 #include <lmdb.h>
 
 #include "engine/index/index_records.h"
-#include "engine/index/index_store.h"
 #include "engine/query/motion_distance.h"
 #include "engine/store/catalog.h"
 #include "format/keys.h"
@@ -54,9 +53,9 @@ int64_t HotIndex::RowOf(uint64_t id) const {
   return it == row_of_.end() ? -1 : static_cast<int64_t>(it->second);
 }
 
-Status HotIndex::Append(const store::Txn& txn, uint64_t id) {
+Status HotIndex::Append(const store::Txn& txn, uint64_t id, std::string_view key, std::string_view value) {
   features::SequenceSignature signature;
-  MOTIONDB_RETURN_IF_ERROR(index::LoadSignature(txn, id, &signature));
+  MOTIONDB_RETURN_IF_ERROR(index::DecodeSignature(key, value, &signature));
   store::SequenceRow sequence;
   MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, id, &sequence));
   row_of_[id] = rows_.size();
@@ -69,19 +68,19 @@ Status HotIndex::Load(const store::Txn& txn, uint64_t generation, std::shared_pt
   auto hot = std::make_shared<HotIndex>();
   hot->txn_id_ = SnapshotId(txn);
   hot->generation_ = generation;
-  std::vector<uint64_t> ids;
-  bool bad_key = false;
-  MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kSignatures, "", [&](std::string_view key, std::string_view) {
+  MDB_stat st;
+  MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSignatures, &st));
+  MOTIONDB_RETURN_IF_ERROR(CheckEverySequenceHasASignature(txn, st.ms_entries));
+  hot->rows_.reserve(st.ms_entries);
+  hot->shapes_.reserve(st.ms_entries * kShapeValues);
+  // Each record decoded where the scan finds it: one read per sequence.
+  Status appended;
+  MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kSignatures, "", [&](std::string_view key, std::string_view value) {
     const auto id = format::ParseIdKey(key);
-    if (id) ids.push_back(*id);
-    bad_key = !id;
-    return !bad_key;
+    appended = id ? hot->Append(txn, *id, key, value) : Status::Corruption("signatures: a key that is not a sequence id");
+    return appended.ok();
   }));
-  if (bad_key) return Status::Corruption("signatures: a key that is not a sequence id");
-  MOTIONDB_RETURN_IF_ERROR(CheckEverySequenceHasASignature(txn, ids.size()));
-  hot->rows_.reserve(ids.size());
-  hot->shapes_.reserve(ids.size() * kShapeValues);
-  for (uint64_t id : ids) MOTIONDB_RETURN_IF_ERROR(hot->Append(txn, id));
+  MOTIONDB_RETURN_IF_ERROR(appended);
   *out = std::move(hot);
   return Status::OK();
 }
@@ -95,11 +94,12 @@ Status HotIndex::Advance(const store::Txn& txn, uint64_t generation, std::shared
   MOTIONDB_RETURN_IF_ERROR(store::LoadMeta(txn, &meta));
   const uint64_t last = rows_.empty() ? 0 : rows_.back().id;
   for (uint64_t id = last + 1; id < meta.next_sequence_id; ++id) {
+    const std::string key = format::IdKey(id);
     std::string_view value;
-    const Status s = txn.Get(store::Table::kSignatures, format::IdKey(id), &value);
+    const Status s = txn.Get(store::Table::kSignatures, key, &value);
     if (s.IsNotFound()) continue;
     MOTIONDB_RETURN_IF_ERROR(s);
-    MOTIONDB_RETURN_IF_ERROR(hot->Append(txn, id));
+    MOTIONDB_RETURN_IF_ERROR(hot->Append(txn, id, key, value));
   }
   // Anything else (a removal) shows in the count: read it all again.
   MDB_stat st;

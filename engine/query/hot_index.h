@@ -33,6 +33,7 @@
 #include <mutex>
 #include <span>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -79,7 +80,8 @@ class HotIndex {
 
  private:
   static constexpr size_t kShapeValues = size_t{features::kSignatureFrames} * features::kSignatureDims;
-  Status Append(const store::Txn& txn, uint64_t id);
+  // Adds sequence `id`, whose signature record `value` is stored under `key`.
+  Status Append(const store::Txn& txn, uint64_t id, std::string_view key, std::string_view value);
   uint64_t txn_id_ = 0;
   uint64_t generation_ = 0;
   std::vector<Row> rows_;                 // in id order
