@@ -91,14 +91,16 @@ void EncodeChannel(std::span<const float> column, ChannelStreams* streams,
 }
 
 Status SplitDescriptors(std::string_view payload, uint32_t channel_count,
-                        std::string_view* descriptors, std::string_view* rest) {
+                        std::string_view* descriptors, std::string_view* rest,
+                        DescriptorCounts* counts) {
+  *counts = DescriptorCounts{};
   size_t pos = 0;
   for (uint32_t c = 0; c < channel_count; ++c) {
     if (pos >= payload.size()) return Status::Corruption("frame chunk: descriptors truncated");
     switch (static_cast<ChannelMode>(payload[pos])) {
       case ChannelMode::kConstant: pos += 1 + 4; break;
-      case ChannelMode::kDecimal: pos += 1 + 1; break;
-      case ChannelMode::kRaw: pos += 1; break;
+      case ChannelMode::kDecimal: pos += 1 + 1, ++counts->decimal; break;
+      case ChannelMode::kRaw: pos += 1, ++counts->raw; break;
       default:
         return Status::Corruption("frame chunk: channel " + std::to_string(c) +
                                   " has unknown mode " +
@@ -111,41 +113,25 @@ Status SplitDescriptors(std::string_view payload, uint32_t channel_count,
   return Status::OK();
 }
 
-Status ChannelStreamReader::Open(std::string_view descriptors, std::string_view payload,
-                                 uint32_t frame_count, uint32_t channel_count,
-                                 ChannelStreamReader* reader) {
-  // Count the channels that own exponent/length bytes and raw planes (the
-  // descriptors were validated by SplitDescriptors).
-  uint64_t decimal = 0, raw = 0;
-  for (size_t pos = 0, c = 0; c < channel_count; ++c) {
-    const auto mode = static_cast<ChannelMode>(descriptors[pos]);
-    decimal += mode == ChannelMode::kDecimal;
-    raw += mode == ChannelMode::kRaw;
-    pos += mode == ChannelMode::kConstant ? 5 : mode == ChannelMode::kDecimal ? 2 : 1;
-  }
-  uint64_t bit_bytes = 0;
-  if (!GetVarint64(&payload, &bit_bytes)) {
-    return Status::Corruption("frame chunk: bad residual stream size");
-  }
-  const uint64_t per_value_bytes = decimal * frame_count;  // exponents, and lengths
-  const uint64_t raw_bytes = raw * frame_count * 4;
-  uint64_t left = payload.size();
-  for (uint64_t need : {per_value_bytes, per_value_bytes, bit_bytes, raw_bytes}) {
-    if (need > left) return Status::Corruption("frame chunk: streams exceed the payload");
-    left -= need;
+Status ChannelStreamReader::Open(const ChannelStreamViews& streams, uint32_t frame_count,
+                                 uint32_t channel_count, ChannelStreamReader* reader) {
+  std::string_view descriptors, rest;
+  DescriptorCounts counts;
+  MOTIONDB_RETURN_IF_ERROR(
+      SplitDescriptors(streams.descriptors, channel_count, &descriptors, &rest, &counts));
+  if (!rest.empty()) return Status::Corruption("frame chunk: trailing bytes after the descriptors");
+  const uint64_t per_value_bytes = counts.decimal * frame_count;  // exponents, and lengths
+  if (streams.exponents.size() != per_value_bytes || streams.lengths.size() != per_value_bytes ||
+      streams.raw.size() != counts.raw * frame_count * 4) {
+    return Status::Corruption("frame chunk: stream sizes do not match the descriptors");
   }
   reader->frame_count_ = frame_count;
   reader->descriptors_ = descriptors;
-  auto take = [&payload](uint64_t n) {
-    std::string_view part = payload.substr(0, n);
-    payload.remove_prefix(n);
-    return part;
-  };
-  reader->exponents_ = take(per_value_bytes);
-  reader->lengths_ = take(per_value_bytes);
-  reader->bits_ = take(bit_bytes);
-  reader->raw_ = take(raw_bytes);
-  reader->escapes_ = payload;
+  reader->exponents_ = streams.exponents;
+  reader->lengths_ = streams.lengths;
+  reader->bits_ = streams.bits;
+  reader->raw_ = streams.raw;
+  reader->escapes_ = streams.escapes;
   return Status::OK();
 }
 

@@ -50,6 +50,24 @@ struct ChannelStreams {
   std::string escapes;
 };
 
+// The same streams as read back from a chunk (views into its payload).
+struct ChannelStreamViews {
+  std::string_view descriptors;
+  std::string_view exponents;
+  std::string_view lengths;
+  std::string_view bits;
+  std::string_view raw;
+  std::string_view escapes;
+};
+
+// How many channels the descriptors declare of the two modes that own
+// per-frame data: the exponents and lengths streams hold decimal * frames
+// bytes each, the raw stream raw * frames * 4.
+struct DescriptorCounts {
+  uint64_t decimal = 0;
+  uint64_t raw = 0;
+};
+
 // Chooses the cheapest mode for one channel's values (column[f] = frame f) and
 // appends its data to *streams. Counts what it chose into *stats.
 void EncodeChannel(std::span<const float> column, ChannelStreams* streams,
@@ -59,10 +77,11 @@ void EncodeChannel(std::span<const float> column, ChannelStreams* streams,
 // Corruption when a stream ends early or holds an impossible value.
 class ChannelStreamReader {
  public:
-  // Splits `payload` (everything after the descriptors) into its streams.
-  // `descriptors` is the descriptors stream alone.
-  static Status Open(std::string_view descriptors, std::string_view payload,
-                     uint32_t frame_count, uint32_t channel_count, ChannelStreamReader* reader);
+  // Checks that the streams have the sizes their descriptors imply (exactly
+  // `channel_count` descriptors; exponents, lengths and raw of their exact
+  // sizes; bits and escapes are checked as they are read and by Finish).
+  static Status Open(const ChannelStreamViews& streams, uint32_t frame_count,
+                     uint32_t channel_count, ChannelStreamReader* reader);
 
   // Decodes the next channel into frames[channel + f * stride] for every frame
   // f. Indexes rather than offsets a pointer: with no frames `frames` may be
@@ -86,8 +105,9 @@ class ChannelStreamReader {
 };
 
 // Splits the descriptors stream off the front of a payload: the exact bytes
-// `channel_count` descriptors occupy, or Corruption.
+// `channel_count` descriptors occupy, or Corruption. Counts their modes.
 Status SplitDescriptors(std::string_view payload, uint32_t channel_count,
-                        std::string_view* descriptors, std::string_view* rest);
+                        std::string_view* descriptors, std::string_view* rest,
+                        DescriptorCounts* counts);
 
 }  // namespace motiondb::format

@@ -103,6 +103,15 @@ int64_t DecimalPredictor::Predict(int d) const {
   return Saturate(a + (velocity - (velocity >> 2)));
 }
 
+std::array<int64_t, DecimalPredictor::kMaxOrder + 1> DecimalPredictor::PredictEveryOrder(int d) const {
+  if (count_ == 0) return {0, 0, 0, 0};
+  const int64_t a = RescaleDecimal(last_, d_, d);
+  if (count_ == 1) return {0, a, a, a};
+  const int64_t b = RescaleDecimal(before_last_, d_, d);
+  const int64_t velocity = a - b;
+  return {0, a, Saturate(2 * a - b), Saturate(a + (velocity - (velocity >> 2)))};
+}
+
 void DecimalPredictor::Push(int64_t k, int d) {
   before_last_ = RescaleDecimal(last_, d_, d);
   last_ = Saturate(k);

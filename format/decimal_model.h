@@ -15,6 +15,7 @@
 // overflow is impossible by construction (saturation), whatever the input bytes.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 
@@ -62,6 +63,10 @@ class DecimalPredictor {
   explicit DecimalPredictor(int order) : order_(order) {}
 
   int64_t Predict(int d) const;
+  // What Predict(d) returns at every order, from this one history: the
+  // history does not depend on the order, so the encoder prices all orders
+  // in one walk.
+  std::array<int64_t, kMaxOrder + 1> PredictEveryOrder(int d) const;
   void Push(int64_t k, int d);
 
  private:

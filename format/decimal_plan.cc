@@ -1,9 +1,9 @@
 #include "format/decimal_plan.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
-#include <functional>
 
 #include "format/decimal_model.h"
 #include "format/varint.h"  // ZigZagEncode
@@ -95,36 +95,49 @@ std::vector<DecimalValue> ApplyRule(const std::vector<Analyzed>& column, Rule ru
   return out;
 }
 
-// Estimated bits of `values` with predictor `order` (same walk as the writer).
-uint64_t Cost(const std::vector<DecimalValue>& values, int order) {
-  DecimalPredictor predictor(order);
-  uint64_t cost = 0;
+// Estimated bits of `values` with each predictor order (the writer's walk,
+// all orders at once: they share one history).
+std::array<uint64_t, DecimalPredictor::kMaxOrder + 1> CostPerOrder(
+    const std::vector<DecimalValue>& values) {
+  DecimalPredictor history(0);
+  std::array<uint64_t, DecimalPredictor::kMaxOrder + 1> cost{};
   int previous_d = 0;
   for (const DecimalValue& v : values) {
     if (v.escaped) {
-      cost += kEscapeBits;
+      for (uint64_t& c : cost) c += kEscapeBits;
       continue;
     }
-    const uint64_t residual =
-        static_cast<uint64_t>(v.k) - static_cast<uint64_t>(predictor.Predict(v.d));
-    cost += std::bit_width(ZigZagEncode(static_cast<int64_t>(residual))) + kLengthSymbolBits;
-    if (v.d != previous_d) cost += kExponentChangeBits;
+    const auto predictions = history.PredictEveryOrder(v.d);
+    const uint64_t exponent_bits = v.d != previous_d ? kExponentChangeBits : 0;
+    for (size_t order = 0; order < cost.size(); ++order) {
+      const uint64_t residual =
+          static_cast<uint64_t>(v.k) - static_cast<uint64_t>(predictions[order]);
+      cost[order] += std::bit_width(ZigZagEncode(static_cast<int64_t>(residual))) +
+                     kLengthSymbolBits + exponent_bits;
+    }
     previous_d = v.d;
-    predictor.Push(v.k, v.d);
+    history.Push(v.k, v.d);
   }
   return cost;
 }
 
 // The kCandidatesPerRule largest distinct values of field(dec) in the column.
+// Fields are digit counts of a float32's shortest decimal, within +-kFieldRange
+// (decimals: -38..53; significant digits: 1..9), so presence flags replace a
+// sort of the whole column.
+constexpr int kFieldRange = 64;
 template <typename Field>
 std::vector<int> TopDigitCounts(const std::vector<Analyzed>& column, Field field) {
-  std::vector<int> counts;
+  std::array<bool, 2 * kFieldRange + 1> seen{};
   for (const Analyzed& a : column) {
-    if (a.dec && a.dec->significant > 0) counts.push_back(field(*a.dec));
+    if (a.dec && a.dec->significant > 0) {
+      seen[std::clamp(field(*a.dec), -kFieldRange, kFieldRange) + kFieldRange] = true;
+    }
   }
-  std::sort(counts.begin(), counts.end(), std::greater<>());
-  counts.erase(std::unique(counts.begin(), counts.end()), counts.end());
-  if (counts.size() > kCandidatesPerRule) counts.resize(kCandidatesPerRule);
+  std::vector<int> counts;
+  for (int i = 2 * kFieldRange; i >= 0 && counts.size() < kCandidatesPerRule; --i) {
+    if (seen[i]) counts.push_back(i - kFieldRange);
+  }
   return counts;
 }
 
@@ -156,12 +169,12 @@ std::optional<DecimalPlan> PlanDecimalChannel(std::span<const float> column) {
     const auto escapes = static_cast<uint64_t>(
         std::count_if(values.begin(), values.end(), [](const DecimalValue& v) { return v.escaped; }));
     if (escapes == values.size()) continue;
+    const auto costs = CostPerOrder(values);
     for (int order = 0; order <= DecimalPredictor::kMaxOrder; ++order) {
-      const uint64_t cost = Cost(values, order);
-      if (best && cost >= best->cost_bits) continue;
+      if (best && costs[order] >= best->cost_bits) continue;
       if (!best) best.emplace();
       best->order = order;
-      best->cost_bits = cost;
+      best->cost_bits = costs[order];
       best->escapes = escapes;
       best->values = values;
     }

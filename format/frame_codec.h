@@ -11,7 +11,7 @@
 // match; zstd then compresses the residual streams.
 //
 // Decoding treats the bytes as untrusted: any inconsistency is
-// Status::Corruption (a newer chunk version is NotSupported); it never crashes,
+// Status::Corruption (a version it does not know is NotSupported); it never crashes,
 // and allocates only what the caller's expected sizes allow (checked before any
 // allocation). Functions are thread-safe (no shared state).
 #pragma once
@@ -26,9 +26,13 @@
 
 namespace motiondb::format {
 
-// The chunk format version written by this code (the first byte of a chunk).
+// The chunk format version written by default (the first byte of a chunk).
 // Persisted: bump it for any layout change, and keep decoding old versions.
-inline constexpr uint8_t kFrameChunkVersion = 1;
+//   1: all streams in one zstd frame (written at level 19 until 2026-12).
+//   2: each stream on its own, stored or in its own zstd frame.
+inline constexpr uint8_t kFrameChunkVersion = 2;
+// The oldest version this code still reads (and can write, for tests).
+inline constexpr uint8_t kOldestFrameChunkVersion = 1;
 
 // Frames per chunk the store cuts a sequence into. 1024 frames is ~34 s at
 // 30 fps or ~8.5 s at 120 fps: long enough that the per-channel descriptors
@@ -38,10 +42,15 @@ inline constexpr uint8_t kFrameChunkVersion = 1;
 // (150 channels), well under a millisecond.
 inline constexpr uint32_t kDefaultChunkFrames = 1024;
 
-// zstd level the store uses. Decompression speed is the same at every level;
-// on the bandai captures 19 gives 8% smaller chunks than 3 for 4x the encode
-// CPU (~8 MB/s of float32 per core; tools/bench/codec_bench measures it).
-inline constexpr int kDefaultZstdLevel = 19;
+// How a chunk is written. Any level decodes the same; only the size and the
+// encoder's CPU time change.
+struct FrameChunkOptions {
+  uint8_t version = kFrameChunkVersion;  // kOldestFrameChunkVersion .. kFrameChunkVersion
+  // zstd level 1..22 (ZSTD_maxCLevel) of every zstd frame, or 0 for the
+  // version's default: version 2 compresses each stream at the level that
+  // suits it (frame_codec.cc, kStreamLevels), version 1 its one frame at 19.
+  int zstd_level = 0;
+};
 
 // What the encoder chose, for benchmarks, tests and `motiondb stat`.
 struct FrameChunkStats {
@@ -49,17 +58,17 @@ struct FrameChunkStats {
   uint32_t decimal_channels = 0;
   uint32_t raw_channels = 0;
   uint64_t escaped_values = 0;   // decimal-channel values stored as raw bits
-  uint64_t payload_bytes = 0;    // residual streams before zstd
+  uint64_t payload_bytes = 0;    // residual streams before zstd (all of them)
   uint64_t chunk_bytes = 0;      // the whole encoded chunk
 };
 
 // Encodes `values` (frame_count * channel_count float32, frame-major) into
-// *out (replacing its contents). zstd_level: 1..22 (ZSTD_maxCLevel).
-// Returns InvalidArgument when values.size() != frame_count * channel_count or
-// the level is out of range, and IOError if zstd fails (out of memory).
+// *out (replacing its contents). Returns InvalidArgument when values.size()
+// != frame_count * channel_count or an option is out of range, and IOError if
+// zstd fails (out of memory).
 Status EncodeFrameChunk(std::span<const float> values, uint32_t frame_count,
-                        uint32_t channel_count, int zstd_level, std::string* out,
-                        FrameChunkStats* stats = nullptr);
+                        uint32_t channel_count, const FrameChunkOptions& options,
+                        std::string* out, FrameChunkStats* stats = nullptr);
 
 // Decodes a chunk into *out (resized to expected_frames * expected_channels,
 // frame-major). The chunk must declare exactly the expected sizes (the store
@@ -74,7 +83,7 @@ struct FrameChunkHeader {
   uint8_t version = 0;
   uint32_t frame_count = 0;
   uint32_t channel_count = 0;
-  uint64_t payload_bytes = 0;  // decompressed size of the residual streams
+  uint64_t payload_bytes = 0;  // decompressed size of all the residual streams
 };
 Status ReadFrameChunkHeader(std::string_view bytes, FrameChunkHeader* header);
 

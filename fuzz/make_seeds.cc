@@ -248,19 +248,22 @@ void MappingSeeds(const fs::path& dir) {
 
 // ---- frame codec (frame_codec_fuzz input: frames:u16le channels:u16le mode:u8 body) ----
 
-std::string CodecPrefix(uint32_t frames, uint32_t channels, bool payload_mode) {
+// The target's modes (fuzz/frame_codec_fuzz.cc).
+enum class CodecMode : char { kChunk = 0, kVersion1Payload = 1, kVersion2Streams = 3 };
+
+std::string CodecPrefix(uint32_t frames, uint32_t channels, CodecMode mode) {
   std::string p;
   for (uint32_t v : {frames, channels}) {
     p.push_back(static_cast<char>(v & 0xff));
     p.push_back(static_cast<char>((v >> 8) & 0xff));
   }
-  p.push_back(payload_mode ? 1 : 0);
+  p.push_back(static_cast<char>(mode));
   return p;
 }
 
-// The residual streams inside an encoded chunk (header varints, zstd frame,
+// The residual streams inside a version 1 chunk (header varints, zstd frame,
 // 4-byte checksum), for the mode that has the target compress them itself.
-std::string DecompressedPayload(const std::string& chunk) {
+std::string Version1Payload(const std::string& chunk) {
   std::string_view in(chunk);
   in.remove_prefix(1);  // version
   uint64_t frames = 0, channels = 0, payload = 0;
@@ -275,22 +278,62 @@ std::string DecompressedPayload(const std::string& chunk) {
   return out;
 }
 
+// The six streams inside a version 2 chunk, each as a varint size and its
+// bytes (the target's version 2 stream mode).
+std::string Version2Streams(const std::string& chunk) {
+  std::string_view in(chunk);
+  in.remove_prefix(1);  // version
+  uint64_t frames = 0, channels = 0;
+  if (!format::GetVarint64(&in, &frames) || !format::GetVarint64(&in, &channels) || in.size() < 4)
+    return std::string();
+  in.remove_suffix(4);
+  std::string out;
+  for (int i = 0; i < 6; ++i) {
+    uint64_t size = 0, body = 0;
+    if (!format::GetVarint64(&in, &size) || in.empty()) return std::string();
+    const char coding = in[0];
+    in.remove_prefix(1);
+    body = size;
+    if (coding == 1 && !format::GetVarint64(&in, &body)) return std::string();
+    if (body > in.size()) return std::string();
+    std::string stream(in.substr(0, body));
+    in.remove_prefix(body);
+    if (coding == 1) {
+      std::string raw(size, '\0');
+      if (ZSTD_decompress(raw.data(), raw.size(), stream.data(), stream.size()) != size)
+        return std::string();
+      stream = raw;
+    }
+    if (i < 5) format::PutVarint64(&out, stream.size());
+    out += stream;
+  }
+  return out;
+}
+
 void CodecSeeds(const fs::path& dir) {
   for (uint64_t index : {0, 3}) {
     Motion m = SyntheticMotion(index);
     const uint32_t channels = static_cast<uint32_t>(m.channel_count());
-    std::string chunk;
-    Require(format::EncodeFrameChunk(m.values, m.frame_count, channels, 3, &chunk), "frame codec");
+    std::string v1, v2;
+    Require(format::EncodeFrameChunk(m.values, m.frame_count, channels, {1, 3}, &v1), "frame codec");
+    Require(format::EncodeFrameChunk(m.values, m.frame_count, channels, {2, 0}, &v2), "frame codec");
     const std::string name = "synth_" + std::to_string(index);
-    Write(dir, name + "_chunk", CodecPrefix(m.frame_count, channels, false) + chunk.substr(0, chunk.size() - 4));
-    Write(dir, name + "_payload", CodecPrefix(m.frame_count, channels, true) + DecompressedPayload(chunk));
+    Write(dir, name + "_chunk", CodecPrefix(m.frame_count, channels, CodecMode::kChunk) + v1.substr(0, v1.size() - 4));
+    Write(dir, name + "_payload",
+          CodecPrefix(m.frame_count, channels, CodecMode::kVersion1Payload) + Version1Payload(v1));
+    Write(dir, name + "_chunk_v2", CodecPrefix(m.frame_count, channels, CodecMode::kChunk) + v2.substr(0, v2.size() - 4));
+    Write(dir, name + "_streams_v2",
+          CodecPrefix(m.frame_count, channels, CodecMode::kVersion2Streams) + Version2Streams(v2));
   }
   // Values no model predicts: NaN payloads, infinities, -0, denormals.
   const std::vector<float> odd = {std::numeric_limits<float>::quiet_NaN(), -0.0f,
                                   std::numeric_limits<float>::infinity(), 1e-45f, 3.0f, 3.0f};
-  std::string chunk;
-  Require(format::EncodeFrameChunk(odd, 3, 2, 3, &chunk), "frame codec");
-  Write(dir, "special_values_chunk", CodecPrefix(3, 2, false) + chunk.substr(0, chunk.size() - 4));
+  for (uint8_t version : {1, 2}) {
+    std::string chunk;
+    Require(format::EncodeFrameChunk(odd, 3, 2, {version, 3}, &chunk), "frame codec");
+    Write(dir, version == 1 ? "special_values_chunk" : "special_values_chunk_v2",
+          CodecPrefix(3, 2, CodecMode::kChunk) + chunk.substr(0, chunk.size() - 4));
+  }
 }
 
 // ---- store records (record_fuzz input: fuzz/record_cases.h) ----

@@ -12,7 +12,7 @@ Status EncodeChunks(std::span<const float> values, uint32_t frame_count, uint32_
     std::string bytes;
     MOTIONDB_RETURN_IF_ERROR(format::EncodeFrameChunk(
         values.subspan(static_cast<size_t>(first) * channel_count, static_cast<size_t>(n) * channel_count), n,
-        channel_count, format::kDefaultZstdLevel, &bytes));
+        channel_count, format::FrameChunkOptions{}, &bytes));
     chunks->push_back(std::move(bytes));
   }
   return Status::OK();

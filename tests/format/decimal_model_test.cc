@@ -4,6 +4,7 @@
 
 #include <bit>
 #include <limits>
+#include <random>
 
 namespace motiondb::format {
 namespace {
@@ -66,6 +67,32 @@ TEST(DecimalPredictor, ExtrapolatesAcrossExponentChanges) {
   step.Push(9, 0);
   EXPECT_EQ(step.Predict(0), 9);
   EXPECT_EQ(DecimalPredictor(0).Predict(0), 0);
+}
+
+// The encoder prices every order with PredictEveryOrder and the decoder
+// predicts with Predict: they must agree on every history, saturation and
+// exponent changes included.
+TEST(DecimalPredictor, EveryOrderAtOnceAgreesWithEachOrder) {
+  std::mt19937_64 rng(22);
+  std::uniform_int_distribution<int> exponent(-kMaxDecimalExponent, kMaxDecimalExponent);
+  for (int run = 0; run < 200; ++run) {
+    std::vector<DecimalPredictor> each;
+    for (int order = 0; order <= DecimalPredictor::kMaxOrder; ++order) each.emplace_back(order);
+    DecimalPredictor all(0);
+    int d = exponent(rng);
+    for (int step = 0; step < 20; ++step) {
+      if (rng() % 4 == 0) d = exponent(rng);
+      const auto predictions = all.PredictEveryOrder(d);
+      for (int order = 0; order <= DecimalPredictor::kMaxOrder; ++order) {
+        ASSERT_EQ(predictions[order], each[order].Predict(d)) << "order " << order;
+      }
+      // Small steps, huge values and extremes (saturated by Push).
+      const uint64_t r = rng();
+      const int64_t k = r % 3 == 0 ? static_cast<int64_t>(r) : static_cast<int64_t>(r % 20001) - 10000;
+      all.Push(k, d);
+      for (DecimalPredictor& p : each) p.Push(k, d);
+    }
+  }
 }
 
 }  // namespace

@@ -13,10 +13,6 @@
 namespace motiondb::format {
 namespace {
 
-// The fastest level: the chunk layout does not depend on it, and the test
-// must stay quick (the benchmark measures the store's level).
-constexpr int kTestLevel = 1;
-
 std::string ReadWhole(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
@@ -33,7 +29,7 @@ uint64_t RoundTripInChunks(const Motion& motion, const std::string& name) {
     std::span<const float> values(motion.values.data() + size_t{begin} * channels,
                                   size_t{frames} * channels);
     std::string chunk;
-    Status s = EncodeFrameChunk(values, frames, channels, kTestLevel, &chunk);
+    Status s = EncodeFrameChunk(values, frames, channels, {}, &chunk);
     EXPECT_TRUE(s.ok()) << name << ": " << s.ToString();
     std::vector<float> back;
     s = DecodeFrameChunk(chunk, frames, channels, &back);

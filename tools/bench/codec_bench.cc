@@ -1,11 +1,12 @@
 // codec_bench: the frame codec against the BVH text it replaces.
 //
-//   codec_bench [DATA_DIR] [--level N]... [--text-zstd] [--repeat R]
+//   codec_bench [DATA_DIR] [--level N]... [--version V]... [--text-zstd] [--repeat R]
 //
 // Reads every .bvh under DATA_DIR (default: ../shared/data/bandai beside the
 // source tree), parses it with io::ReadBvh, cuts it into kDefaultChunkFrames
-// chunks as the store does, encodes them at each --level and decodes them back
-// (checked bit for bit). Prints sizes (text, zstd of the text with
+// chunks as the store does, encodes them in each chunk --version at each
+// --level (0: the version's default, what the store writes for the current
+// version) and decodes them back (checked bit for bit). Prints sizes (text, zstd of the text with
 // --text-zstd, chunks) and speeds (parse vs decode, in MB/s of float32 output
 // and frames/s). Timings are the best of R runs, in CPU time of the one
 // thread doing the work, so other processes on a shared machine do not count.
@@ -100,12 +101,13 @@ std::span<const float> ChunkValues(const Chunk& k) {
           size_t{k.frames} * k.channels};
 }
 
-Status EncodeAll(std::vector<Chunk>* chunks, int level, fmt::FrameChunkStats* total) {
+Status EncodeAll(std::vector<Chunk>* chunks, const fmt::FrameChunkOptions& options,
+                 fmt::FrameChunkStats* total) {
   *total = {};
   for (Chunk& k : *chunks) {
     fmt::FrameChunkStats s;
     MOTIONDB_RETURN_IF_ERROR(
-        fmt::EncodeFrameChunk(ChunkValues(k), k.frames, k.channels, level, &k.bytes, &s));
+        fmt::EncodeFrameChunk(ChunkValues(k), k.frames, k.channels, options, &k.bytes, &s));
     total->constant_channels += s.constant_channels;
     total->decimal_channels += s.decimal_channels;
     total->raw_channels += s.raw_channels;
@@ -143,7 +145,8 @@ uint64_t ZstdOfTexts(const std::vector<Capture>& captures, int level) {
 
 double MB(double bytes) { return bytes / 1e6; }
 
-int Run(const fs::path& dir, const std::vector<int>& levels, bool text_zstd, int repeat) {
+int Run(const fs::path& dir, const std::vector<int>& versions, const std::vector<int>& levels,
+        bool text_zstd, int repeat) {
   std::vector<Capture> captures = LoadTexts(dir);
   if (captures.empty()) {
     std::fprintf(stderr, "codec_bench: no .bvh files under %s\n", dir.c_str());
@@ -174,26 +177,30 @@ int Run(const fs::path& dir, const std::vector<int>& levels, bool text_zstd, int
   }
   std::vector<Chunk> chunks = CutChunks(captures);
   std::vector<std::string> speed_rows;
-  for (int level : levels) {
-    fmt::FrameChunkStats stats;
-    const double encode_s = BestOf(1, [&] { status = EncodeAll(&chunks, level, &stats); });
-    if (status.ok()) status = DecodeAll(chunks, /*verify=*/true);
-    if (!status.ok()) {
-      std::fprintf(stderr, "codec_bench: %s\n", status.ToString().c_str());
-      return 1;
+  for (int version : versions) {
+    for (int level : levels) {
+      fmt::FrameChunkStats stats;
+      const fmt::FrameChunkOptions options{static_cast<uint8_t>(version), level};
+      const double encode_s = BestOf(1, [&] { status = EncodeAll(&chunks, options, &stats); });
+      if (status.ok()) status = DecodeAll(chunks, /*verify=*/true);
+      if (!status.ok()) {
+        std::fprintf(stderr, "codec_bench: %s\n", status.ToString().c_str());
+        return 1;
+      }
+      const double decode_s = BestOf(repeat, [&] { status = DecodeAll(chunks, false); });
+      char label[64];
+      if (level == 0) std::snprintf(label, sizeof label, "chunks v%d, default zstd", version);
+      else std::snprintf(label, sizeof label, "chunks v%d, zstd %d", version, level);
+      std::printf("%-28s %12llu %8.1f%%   (%zu chunks; channels: %u constant, %u decimal, "
+                  "%u raw; %llu escapes; %.1f MB before zstd)\n",
+                  label, (unsigned long long)stats.chunk_bytes, 100.0 * stats.chunk_bytes / text_bytes,
+                  chunks.size(), stats.constant_channels, stats.decimal_channels, stats.raw_channels,
+                  (unsigned long long)stats.escaped_values, MB(stats.payload_bytes));
+      char row[256];
+      std::snprintf(row, sizeof row, "%-28s %9.3f s %9.1f MB/s %12.0f frames/s   (encode %.2f s)",
+                    label, decode_s, MB(float_bytes) / decode_s, frames / decode_s, encode_s);
+      speed_rows.push_back(row);
     }
-    const double decode_s = BestOf(repeat, [&] { status = DecodeAll(chunks, false); });
-    char label[64];
-    std::snprintf(label, sizeof label, "frame chunks, zstd %d", level);
-    std::printf("%-28s %12llu %8.1f%%   (%zu chunks; channels: %u constant, %u decimal, "
-                "%u raw; %llu escapes; %.1f MB before zstd)\n",
-                label, (unsigned long long)stats.chunk_bytes, 100.0 * stats.chunk_bytes / text_bytes,
-                chunks.size(), stats.constant_channels, stats.decimal_channels, stats.raw_channels,
-                (unsigned long long)stats.escaped_values, MB(stats.payload_bytes));
-    char row[256];
-    std::snprintf(row, sizeof row, "%-28s %9.3f s %9.1f MB/s %12.0f frames/s   (encode %.2f s)",
-                  label, decode_s, MB(float_bytes) / decode_s, frames / decode_s, encode_s);
-    speed_rows.push_back(row);
   }
   std::printf("\n%-28s %11s %14s %19s\n", "reading frames", "time", "float32 out", "");
   std::printf("%-28s %9.3f s %9.1f MB/s %12.0f frames/s   (%.1f MB/s of text)\n",
@@ -208,15 +215,19 @@ int Run(const fs::path& dir, const std::vector<int>& levels, bool text_zstd, int
 int main(int argc, char** argv) {
   CLI::App app{"codec_bench: frame codec sizes and speeds against BVH text"};
   std::string dir = std::string(MOTIONDB_SOURCE_DIR) + "/../shared/data/bandai";
-  std::vector<int> levels;
+  std::vector<int> levels, versions;
   bool text_zstd = false;
   int repeat = 3;
   app.add_option("data_dir", dir, "folder searched recursively for .bvh files");
-  app.add_option("--level", levels, "zstd level(s) of the chunks (default: the store's)");
+  app.add_option("--level", levels, "zstd level(s) of the chunks; 0 (default): the version's own")
+      ->check(CLI::Range(0, 22));
+  app.add_option("--version", versions, "chunk version(s) to write (default: the store's)")
+      ->check(CLI::Range(int{fmt::kOldestFrameChunkVersion}, int{fmt::kFrameChunkVersion}));
   app.add_flag("--text-zstd", text_zstd, "also compress each BVH file with zstd -19 (slow)");
   app.add_option("--repeat", repeat, "timed runs of parse and decode; the best is shown")
       ->check(CLI::Range(1, 100));
   CLI11_PARSE(app, argc, argv);
-  if (levels.empty()) levels.push_back(fmt::kDefaultZstdLevel);
-  return Run(dir, levels, text_zstd, repeat);
+  if (levels.empty()) levels.push_back(0);
+  if (versions.empty()) versions.push_back(fmt::kFrameChunkVersion);
+  return Run(dir, versions, levels, text_zstd, repeat);
 }
