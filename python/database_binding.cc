@@ -116,6 +116,9 @@ py::dict ToDict(const IndexBuildReport& r) {
   d["assign_seconds"] = r.assign_seconds;
   d["write_seconds"] = r.write_seconds;
   d["skipped"] = r.skipped;
+  d["estimated_peak_bytes"] = r.estimate.peak_bytes();
+  d["estimated_allocated_bytes"] = r.estimate.heap_bytes;
+  d["memory_limit_bytes"] = r.estimate.limit_bytes;
   return d;
 }
 
@@ -209,11 +212,13 @@ py::list Ingest(PyDatabase& self, const py::object& paths, const std::optional<p
 }
 
 py::dict BuildIndex(PyDatabase& self, const std::optional<py::function>& progress,
-                    std::optional<double> pattern_angle, std::optional<uint32_t> exact_limit) {
+                    std::optional<double> pattern_angle, std::optional<uint32_t> exact_limit,
+                    std::optional<uint64_t> memory_limit) {
   std::shared_ptr<Database> db = self.Get();
   IndexBuildOptions options;
   if (pattern_angle) options.pattern_angle_degrees = *pattern_angle;
   if (exact_limit) options.qt_exact_limit = *exact_limit;
+  if (memory_limit) options.memory_limit_bytes = *memory_limit;
   // The callback runs with the GIL; an exception it raises stops the calls
   // and is raised once the build returns (the build itself runs to its end).
   std::optional<py::error_already_set> raised;
@@ -460,7 +465,10 @@ void RegisterDatabase(py::module_& m) {
           py::arg("seq"))
       .def("build_index", &BuildIndex, py::arg("progress") = py::none(), py::kw_only(),
            py::arg("pattern_angle") = py::none(), py::arg("exact_limit") = py::none(),
-           "Builds (or rebuilds) the index; progress(done, total, stage) is called as it goes.")
+           py::arg("memory_limit") = py::none(),
+           "Builds (or rebuilds) the index; progress(done, total, stage) is called as it goes. "
+           "memory_limit (bytes; default half of this machine's memory): the build is refused, "
+           "writing nothing, when its estimated peak is above it.")
       .def("query", &Query, py::arg("seq") = py::none(), py::arg("frames") = py::none(), py::kw_only(),
            py::arg("file") = py::none(), py::arg("motion") = py::none(), py::arg("node") = "body",
            py::arg("top") = QueryOptions().top_k, py::arg("exact") = QueryOptions().exact, py::arg("where") = py::none(),

@@ -2,7 +2,9 @@
 #include "engine/db/database_impl.h"
 #include "engine/features/features.h"
 #include "engine/index/builder.h"
+#include "engine/index/builder_memory.h"
 #include "engine/index/index_store.h"
+#include "engine/pattern/qt_internal.h"
 #include "engine/store/catalog.h"
 #include "format/keys.h"
 #include "motiondb/database.h"
@@ -11,17 +13,18 @@ namespace motiondb {
 
 using store::Table;
 
-Status Database::BuildIndex(const std::function<void(size_t, size_t, const char*)>& progress,
-                            IndexBuildReport* report, const IndexBuildOptions& options) try {
-  // A rebuild keeps the parameters the index was built with; a first build
-  // takes the defaults.
+namespace {
+
+// The parameters a build with `options` uses: a rebuild keeps those the index
+// was built with; a first build takes the defaults.
+Status BuildParams(const Database::Impl& impl, const IndexBuildOptions& options, index::IndexParams* out) {
   index::IndexParams params = index::DefaultIndexParams();
   {
     std::unique_ptr<store::ReadTxn> txn;
-    MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
+    MOTIONDB_RETURN_IF_ERROR(impl.env->BeginRead(&txn));
     index::IndexMeta meta;
     bool exists = false;
-    MOTIONDB_RETURN_IF_ERROR(store::AsDamage(index::LoadIndexMeta(*txn, &meta, &exists), impl_->data_file));
+    MOTIONDB_RETURN_IF_ERROR(store::AsDamage(index::LoadIndexMeta(*txn, &meta, &exists), impl.data_file));
     if (exists) params = meta.params;
   }
   if (options.pattern_angle_degrees != 0) {
@@ -32,7 +35,45 @@ Status Database::BuildIndex(const std::function<void(size_t, size_t, const char*
   if (options.qt_exact_limit != 0) params.qt_exact_limit = options.qt_exact_limit;
   params.features_version = features::kFeaturesVersion;  // a build computes every feature anew
   params.layout_version = index::kIndexLayoutVersion;     // and writes every record anew
+  *out = params;
+  return Status::OK();
+}
+
+// The memory estimate of building the sequences stored now with `params`.
+Status Estimate(const Database::Impl& impl, const index::IndexParams& params, const IndexBuildOptions& options,
+                IndexBuildEstimate* out) {
+  std::unique_ptr<store::ReadTxn> txn;
+  MOTIONDB_RETURN_IF_ERROR(impl.env->BeginRead(&txn));
+  out->limit_bytes = options.memory_limit_bytes != 0 ? options.memory_limit_bytes : index::DefaultMemoryLimitBytes();
+  return store::AsDamage(index::EstimateBuildMemory(*txn, params, pattern::internal::ThreadCount({}), out),
+                         impl.data_file);
+}
+
+}  // namespace
+
+Status Database::EstimateIndexBuild(const IndexBuildOptions& options, IndexBuildEstimate* out) const try {
+  index::IndexParams params;
+  MOTIONDB_RETURN_IF_ERROR(BuildParams(*impl_, options, &params));
+  return Estimate(*impl_, params, options, out);
+} catch (...) {
+  return CurrentExceptionStatus(impl_->data_file);
+}
+
+Status Database::BuildIndex(const std::function<void(size_t, size_t, const char*)>& progress,
+                            IndexBuildReport* report, const IndexBuildOptions& options) try {
+  index::IndexParams params;
+  MOTIONDB_RETURN_IF_ERROR(BuildParams(*impl_, options, &params));
+  // Refused before anything is read in bulk or written: the database stays
+  // exactly as it was, and no allocation the limit forbids is attempted.
+  IndexBuildEstimate estimate;
+  MOTIONDB_RETURN_IF_ERROR(Estimate(*impl_, params, options, &estimate));
+  if (Status refused = index::CheckMemoryLimit(estimate, params.qt_exact_limit); !refused.ok()) {
+    *report = IndexBuildReport();
+    report->estimate = estimate;
+    return refused;
+  }
   Status s = index::BuildIndex(*impl_->env, params, progress, report);
+  report->estimate = estimate;
   {
     std::lock_guard<std::mutex> lock(impl_->writer_mutex);
     impl_->writer_generation = 0;

@@ -16,6 +16,16 @@ def test_build_index_reports_progress(empty, captures):
     assert empty.index_stat()["exists"]
 
 
+def test_build_index_over_its_memory_limit_is_refused(empty, captures):
+    empty.ingest(captures)
+    with pytest.raises(motiondb.ResourceLimit, match="estimated peak memory"):
+        empty.build_index(memory_limit=1 << 20)
+    assert not empty.index_stat()["exists"]
+    report = empty.build_index()
+    assert 0 < report["estimated_allocated_bytes"] <= report["memory_limit_bytes"]
+    assert report["estimated_peak_bytes"] > report["estimated_allocated_bytes"]
+
+
 def test_a_progress_callback_that_raises_stops_the_build_from_python(empty, captures):
     empty.ingest(captures)
 

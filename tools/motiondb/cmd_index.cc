@@ -1,4 +1,7 @@
 // motiondb index build | index stat, and motiondb segments: the motion index.
+#include <sys/resource.h>
+
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -31,6 +34,60 @@ void PrintBuildStages(const IndexBuildReport& r) {
               r.cpu_seconds);
 }
 
+// "--memory-limit": bytes, or a number with K, M, G or T (powers of 1024, an
+// optional B after them: 512M, 1.5GiB, 2G).
+CLI::Validator ByteSize() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::string bad = text + " is not a size (bytes, or a number with K, M, G or T: 512M, 2G)";
+        size_t used = 0;
+        double v = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (...) {
+          return bad;
+        }
+        std::string unit = text.substr(used);
+        if (!unit.empty() && (unit.back() == 'B' || unit.back() == 'b')) unit.pop_back();
+        if (unit.size() == 2 && (unit[1] == 'i' || unit[1] == 'I')) unit.pop_back();
+        const std::string units = "KMGT";
+        double scale = 1;
+        if (unit.size() == 1 && units.find(char(std::toupper(unit[0]))) != std::string::npos)
+          scale = std::pow(1024.0, double(units.find(char(std::toupper(unit[0]))) + 1));
+        else if (!unit.empty())
+          return bad;
+        if (!std::isfinite(v) || v * scale < 1 || v * scale > 1.8e19) return bad;
+        text = std::to_string(static_cast<uint64_t>(v * scale));
+        return {};
+      },
+      "SIZE");
+}
+
+// The estimate, in a line a user sees before the build starts.
+void PrintEstimate(const IndexBuildEstimate& e) {
+  std::fprintf(stderr,
+               "motiondb index build: estimated peak memory %.0f MB (%.0f MB allocated, %.0f MB of database file "
+               "mapped), limit %.0f MB allocated\n",
+               double(e.peak_bytes()) / 1e6, double(e.heap_bytes) / 1e6, double(e.mapped_bytes) / 1e6,
+               double(e.limit_bytes) / 1e6);
+}
+
+// The estimate's parts (upper bounds) against the peak measured.
+void PrintMemory(const IndexBuildEstimate& e) {
+  const std::pair<const char*, uint64_t> parts[] = {
+      {"  analysis", e.analysis_bytes},    {"  clustering", e.clustering_bytes},
+      {"  (QT graph)", e.qt_graph_bytes},  {"  segments", e.plan_bytes},
+      {"  write", e.write_bytes},          {"allocated", e.heap_bytes},
+      {"database file", e.mapped_bytes},   {"before build", e.resident_bytes},
+      {"peak estimate", e.peak_bytes()}};
+  std::printf("\n%-18s %12s   (%llu segments at most, %llu in the largest exact-QT run)\n", "memory", "MB",
+              (unsigned long long)e.segments, (unsigned long long)e.qt_sample_segments);
+  for (const auto& [name, bytes] : parts) std::printf("%-18s %12.1f\n", name, double(bytes) / 1e6);
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) == 0)
+    std::printf("%-18s %12.1f\n", "peak measured", double(usage.ru_maxrss) * 1024 / 1e6);
+}
+
 void AddIndexBuild(CLI::App& parent, Outcome& out) {
   auto* cmd = parent.add_subcommand("build", "Build or rebuild the whole index in one transaction");
   auto db_path = std::make_shared<std::string>();
@@ -45,11 +102,21 @@ void AddIndexBuild(CLI::App& parent, Outcome& out) {
                   "Segments per node clustered by exact QT; above it a sample is, and the rest join "
                   "as at ingest (default " + std::to_string(kDefaultQtExactLimit) + "; kept by later rebuilds)")
       ->check(WholeIn(1, 4294967295u));
-  cmd->add_flag("-v,--verbose", *verbose, "Print the time of every stage (wall and CPU seconds)");
+  cmd->add_option("--memory-limit", options->memory_limit_bytes,
+                  "Refuse to start, writing nothing, when the estimated memory is above SIZE (512M, 2G; "
+                  "default " + std::to_string(static_cast<int>(kDefaultMemoryLimitFraction * 100)) +
+                      " % of physical memory or of the cgroup's limit)")
+      ->transform(ByteSize());
+  cmd->add_flag("-v,--verbose", *verbose,
+                "Print the time of every stage (wall and CPU seconds) and the memory estimate's parts");
   cmd->callback([&out, db_path, options, verbose] {
     std::unique_ptr<Database> db;
     Status s = OpenDatabase(*db_path, false, &db);
     if (!s.ok()) return void(out.exit_code = Report("index build", s));
+    IndexBuildEstimate estimate;
+    s = db->EstimateIndexBuild(*options, &estimate);
+    if (!s.ok()) return void(out.exit_code = Report("index build", s));
+    PrintEstimate(estimate);
     ProgressBar bar("index");
     IndexBuildReport r;
     s = db->BuildIndex([&](size_t done, size_t total, const char* stage) { bar.Update(done, total, stage); }, &r,
@@ -63,7 +130,7 @@ void AddIndexBuild(CLI::App& parent, Outcome& out) {
                 (unsigned long long)r.sequences, (unsigned long long)r.segments,
                 (unsigned long long)r.exact_segments, (unsigned long long)r.patterns, r.analysis_seconds,
                 r.clustering_seconds, r.assign_seconds, r.write_seconds);
-    if (*verbose) PrintBuildStages(r);
+    if (*verbose) PrintBuildStages(r), PrintMemory(r.estimate);
   });
 }
 

@@ -75,6 +75,26 @@ struct VerifyReport {
   bool ok() const { return problems.empty(); }
 };
 
+// What an index build expects its peak memory to be, estimated before it
+// starts from the stored frame counts, the descriptor widths, the exact-QT
+// sample and the database file (engine/index/builder_memory.h says how; each
+// part is an upper bound, docs/experiments.md compares it with measured RSS).
+struct IndexBuildEstimate {
+  uint64_t segments = 0;            // at most, over all nodes (clips of min_clip_seconds)
+  uint64_t qt_sample_segments = 0;  // the largest exact-QT run (one node's sample)
+  uint64_t qt_graph_bytes = 0;      // its threshold graph, every pair within the diameter
+  uint64_t analysis_bytes = 0;      // a batch of captures decoded and analysed, their descriptors
+  uint64_t clustering_bytes = 0;    // the exact samples' descriptors and the largest QT run
+  uint64_t plan_bytes = 0;          // cuts, ranges and patterns of every segment, held to the write
+  uint64_t write_bytes = 0;         // postings and the write transaction's dirty pages
+  uint64_t heap_bytes = 0;          // allocated at the peak: held to the limit
+  uint64_t mapped_bytes = 0;        // database file pages read (page cache the kernel may reclaim)
+  uint64_t resident_bytes = 0;      // the process's resident set before the build
+  uint64_t limit_bytes = 0;         // the memory limit in force
+  // The peak resident set size, as /usr/bin/time -v reports it.
+  uint64_t peak_bytes() const { return resident_bytes + heap_bytes + mapped_bytes; }
+};
+
 // The hierarchical motion index (docs/design.md#index-build).
 struct IndexBuildReport {
   uint64_t sequences = 0;
@@ -108,6 +128,7 @@ struct IndexBuildReport {
   double write_cpu_seconds = 0;
   double cpu_seconds = 0;         // the whole build
   std::vector<std::string> skipped;  // "name: why" for captures that could not be analysed
+  IndexBuildEstimate estimate;       // made before the build started
 };
 
 struct NodeIndexStats {
@@ -226,10 +247,16 @@ class Database {
   // exists, Ingest indexes every new capture in its own transaction.
   // `progress` (may be empty) gets (done, total, stage). Captures that cannot
   // be analysed are listed in report->skipped, not an error; InvalidArgument
-  // for an option out of range (a pattern angle outside (0, 180]). On failure
-  // the previous index, if any, is unchanged.
+  // for an option out of range (a pattern angle outside (0, 180]);
+  // ResourceLimit, before anything is written, when its estimated memory is
+  // above options.memory_limit_bytes (EstimateIndexBuild). On failure the
+  // previous index, if any, is unchanged.
   Status BuildIndex(const std::function<void(size_t, size_t, const char*)>& progress,
                     IndexBuildReport* report, const IndexBuildOptions& options = {});
+  // The peak memory BuildIndex(options) would take on the stored sequences
+  // and the limit it would be held to (BuildIndex refuses with ResourceLimit,
+  // before writing anything, when out->heap_bytes > out->limit_bytes).
+  Status EstimateIndexBuild(const IndexBuildOptions& options, IndexBuildEstimate* out) const;
   // Counts of the index; out->exists is false (and the rest empty) without one.
   Status IndexStat(IndexStats* out) const;
   // The pattern list of sequence `id` for `node`. NotFound without an index

@@ -53,6 +53,11 @@ inline constexpr double kDefaultPatternAngleDegrees = 30.0;
 // by build time and memory against retrieval (engine/index/params.h,
 // docs/experiments.md).
 inline constexpr uint32_t kDefaultQtExactLimit = 2048;
+// The memory limit of an index build without one, as a fraction of the memory
+// this process may use (physical memory, or its cgroup's limit when lower):
+// half leaves the other half to the page cache that holds the mapped database
+// and to the other processes of the machine.
+inline constexpr double kDefaultMemoryLimitFraction = 0.5;
 
 struct IndexBuildOptions {
   // The QT cluster diameter as a per-bone angle in degrees (0: the index's own,
@@ -65,6 +70,11 @@ struct IndexBuildOptions {
   // ingest, and those that join none are clustered by QT in rounds of at most
   // this many. 0: the index's own limit, or kDefaultQtExactLimit.
   uint32_t qt_exact_limit = 0;
+  // The build estimates its peak memory before it starts
+  // (Database::EstimateIndexBuild) and refuses, with ResourceLimit and before
+  // it writes anything, when the memory it would allocate is above this many
+  // bytes. 0: kDefaultMemoryLimitFraction of the memory this process may use.
+  uint64_t memory_limit_bytes = 0;
 };
 
 }  // namespace motiondb
