@@ -84,15 +84,35 @@ DecimalValue Express(const Analyzed& a, Rule rule, int previous_d) {
   return out;
 }
 
-std::vector<DecimalValue> ApplyRule(const std::vector<Analyzed>& column, Rule rule) {
-  std::vector<DecimalValue> out;
-  out.reserve(column.size());
+// The column under `rule` into *out, with its escapes counted into *escapes;
+// false (and *out unfinished) as soon as the escapes reach `escape_limit`.
+bool ApplyRule(const std::vector<Analyzed>& column, Rule rule, uint64_t escape_limit,
+               std::vector<DecimalValue>* out, uint64_t* escapes) {
+  out->clear();
+  out->reserve(column.size());
+  *escapes = 0;
+  if (escape_limit == 0) return false;
   int previous_d = rule.kind == RuleKind::kFixedDecimals ? rule.digits : 0;
   for (const Analyzed& a : column) {
-    out.push_back(Express(a, rule, previous_d));
-    if (!out.back().escaped) previous_d = out.back().d;
+    out->push_back(Express(a, rule, previous_d));
+    if (!out->back().escaped) {
+      previous_d = out->back().d;
+    } else if (++*escapes >= escape_limit) {
+      return false;
+    }
   }
-  return out;
+  return true;
+}
+
+// The fewest escapes with which a plan of n values cannot cost less than
+// `bound`: every escape costs kEscapeBits and every other value at least its
+// length symbol, so such a rule cannot win and is abandoned there (the
+// plans chosen are the same as without the limit, only found sooner).
+uint64_t EscapeLimit(uint64_t n, uint64_t bound) {
+  const uint64_t floor = n * kLengthSymbolBits;  // the cost with no escapes
+  if (bound <= floor) return 0;
+  const uint64_t per_escape = kEscapeBits - kLengthSymbolBits;
+  return std::min(n, (bound - floor + per_escape - 1) / per_escape);
 }
 
 // Estimated bits of `values` with each predictor order (the writer's walk,
@@ -164,20 +184,23 @@ std::optional<DecimalPlan> PlanDecimalChannel(std::span<const float> column) {
   for (float v : column) analyzed.push_back({v, ToShortestDecimal(v)});
 
   std::optional<DecimalPlan> best;
+  std::vector<DecimalValue> values;
   for (const Rule& rule : CandidateRules(analyzed)) {
-    std::vector<DecimalValue> values = ApplyRule(analyzed, rule);
-    const auto escapes = static_cast<uint64_t>(
-        std::count_if(values.begin(), values.end(), [](const DecimalValue& v) { return v.escaped; }));
-    if (escapes == values.size()) continue;
+    // Without a plan yet, a rule that escapes every value has none to offer.
+    const uint64_t limit = best ? EscapeLimit(column.size(), best->cost_bits) : column.size();
+    uint64_t escapes = 0;
+    if (!ApplyRule(analyzed, rule, limit, &values, &escapes)) continue;
     const auto costs = CostPerOrder(values);
+    bool improved = false;
     for (int order = 0; order <= DecimalPredictor::kMaxOrder; ++order) {
       if (best && costs[order] >= best->cost_bits) continue;
       if (!best) best.emplace();
       best->order = order;
       best->cost_bits = costs[order];
       best->escapes = escapes;
-      best->values = values;
+      improved = true;
     }
+    if (improved) std::swap(best->values, values);
   }
   return best;
 }
