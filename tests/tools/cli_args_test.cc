@@ -74,6 +74,8 @@ TEST_F(CliArgs, NumbersOutOfRangeAreUsageErrorsNamingTheRange) {
       {{"index", "build", db_, "--pattern-angle", "nan"}, "--pattern-angle: nan is not a number in (0, 180]"},
       {{"index", "build", db_, "--pattern-angle", "0"}, "(0, 180]"},
       {{"index", "build", db_, "--exact-limit", "-1"}, "--exact-limit"},
+      {{"index", "build", db_, "--memory-limit", "5x"}, "--memory-limit: 5x is not a size"},
+      {{"index", "build", db_, "--memory-limit", "0"}, "--memory-limit"},
       {{"render", db_, "1", "-o", out + ".svg", "--poses", "0"}, "--poses: 0 is not a whole number in [1, 64]"},
       {{"render", db_, "1", "-o", out + ".svg", "--height", "010"}, "[40, 2000]"},
       {{"serve", db_, "--port", "-1"}, "--port: -1 is not a whole number in [0, 65535]"},
@@ -121,6 +123,17 @@ TEST_F(CliArgs, ParseErrorsAreOneLineNamingTheCommand) {
   ExpectUsageError({"ls", db_, "--bogus"}, "motiondb ls: ");
   ExpectUsageError({"index", "build"}, "motiondb index build: ");
   ExpectUsageError({"frobnicate"}, "motiondb: ");
+}
+
+// Over --memory-limit index build says its estimate and refuses in one line,
+// before it writes anything (issue 22 item 4).
+TEST_F(CliArgs, IndexBuildOverItsMemoryLimitRefusesInOneLine) {
+  CliResult r = RunMotiondb({"index", "build", db_, "--memory-limit", "1M"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(Lines(r.err), 2u) << r.err;  // the estimate, then the refusal
+  EXPECT_NE(r.err.find("estimated peak memory"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("above the limit of 1.0 MB; nothing was written"), std::string::npos) << r.err;
+  EXPECT_NE(RunMotiondb({"index", "stat", db_}).out.find("no index"), std::string::npos);
 }
 
 // Names are the user's bytes: in text output every control character is
