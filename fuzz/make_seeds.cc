@@ -478,6 +478,7 @@ void QuerySeeds(const fs::path& dir) {
     Write(dir, "stored_node_" + std::to_string(n), EncodeQueryInput(stored(n % 8, n, 0, 0xffffffff)));
   Write(dir, "stored_range", EncodeQueryInput(stored(1, 0, 10, 40, fuzz::kExcludeSelfFlag)));
   Write(dir, "stored_index_only", EncodeQueryInput(stored(2, 4, 0, 30, fuzz::kIndexOnlyFlag | fuzz::kExcludeSelfFlag)));
+  Write(dir, "stored_index_scores", EncodeQueryInput(stored(3, 0, 0, 0xffffffff, fuzz::kIndexScoresFlag)));
   for (uint32_t filter : {1u, 2u, 5u}) {
     QueryInput filtered = stored(1, 0, 0, 0xffffffff);
     filtered.filter = filter;

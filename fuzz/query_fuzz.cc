@@ -116,7 +116,8 @@ void CheckHits(const QueryOptions& q, const std::vector<QueryHit>& hits, uint64_
     for (float s : h.node_scores)
       if (!std::isnan(s) && !InUnit(s)) std::abort();
     if (h.begin > h.end || h.end > it->second.frame_count) std::abort();
-    if (!InUnit(h.index_score)) std::abort();
+    // Index scores are there exactly when asked for (always without the exact stage).
+    if ((!q.exact || q.index_scores) ? !InUnit(h.index_score) : !std::isnan(h.index_score)) std::abort();
     if (q.exact != (h.distance >= 0 && std::isfinite(h.distance))) std::abort();
     if (q.exact && std::abs(h.score - 1.0f / (1.0f + h.distance)) > 1e-6f) std::abort();
     if (!q.exact && i > 0 && hits[i - 1].score < h.score) std::abort();

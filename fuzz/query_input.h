@@ -4,7 +4,8 @@
 // reads as zeros past its end (so every input is a complete header).
 //
 //   flags:u8        bit 0: stored query (QueryStored), else a BVH query
-//                   bit 1: index only (QueryOptions::exact = false), bit 2: exclude_self
+//                   bit 1: index only (QueryOptions::exact = false), bit 2: exclude_self,
+//                   bit 3: index scores of the hits (QueryOptions::index_scores)
 //   node:u8         raw: values >= kNodeCount are out of range on purpose
 //   top_k:u32  filter:u32  max_candidates:u32   0xffffffff means SIZE_MAX
 //                   filter: 0 none, 1 a tag nothing has, 2 two contents at
@@ -39,7 +40,7 @@ namespace motiondb::fuzz {
 // holds a primitive or two (0.25-2 s each).
 inline constexpr double kMaxQuerySeconds = 0.5;
 
-inline constexpr uint8_t kStoredFlag = 1, kIndexOnlyFlag = 2, kExcludeSelfFlag = 4;
+inline constexpr uint8_t kStoredFlag = 1, kIndexOnlyFlag = 2, kExcludeSelfFlag = 4, kIndexScoresFlag = 8;
 inline constexpr uint32_t kSizeMax = 0xffffffff;  // encodes SIZE_MAX
 
 struct QueryInput {
@@ -63,6 +64,7 @@ struct QueryInput {
     q.alpha = alpha;
     q.exact = !(flags & kIndexOnlyFlag);
     q.exclude_self = flags & kExcludeSelfFlag;
+    q.index_scores = flags & kIndexScoresFlag;
     return q;
   }
 };

@@ -241,8 +241,9 @@ py::dict BuildIndex(PyDatabase& self, const std::optional<py::function>& progres
 
 std::vector<QueryHit> Query(PyDatabase& self, const py::object& seq, const std::optional<py::tuple>& frames,
                             const py::object& file, const py::object& motion, const std::string& node, size_t top,
-                            bool exact, const std::optional<py::dict>& where, std::optional<bool> exclude_self,
-                            std::optional<float> alpha, std::optional<size_t> max_candidates) {
+                            bool exact, bool index_scores, const std::optional<py::dict>& where,
+                            std::optional<bool> exclude_self, std::optional<float> alpha,
+                            std::optional<size_t> max_candidates) {
   std::shared_ptr<Database> db = self.Get();
   const int given = !seq.is_none() + !file.is_none() + !motion.is_none();
   if (given != 1) throw StatusError(Status::InvalidArgument("query takes one of seq=, file= or motion="));
@@ -250,6 +251,7 @@ std::vector<QueryHit> Query(PyDatabase& self, const py::object& seq, const std::
   options.node = ParseNodeOrThrow(node);
   options.top_k = top;
   options.exact = exact;
+  options.index_scores = index_scores;
   if (where)
     for (const auto& [key, value] : *where) options.where.emplace_back(py::str(key), py::str(value));
   if (alpha) options.alpha = *alpha;
@@ -374,7 +376,12 @@ void RegisterDatabase(py::module_& m) {
           "distance",
           [](const QueryHit& h) { return std::isnan(h.distance) ? py::object(py::none()) : py::object(py::float_(h.distance)); },
           "The exact stage's distance (None when the query ran without it).")
-      .def_readonly("index_score", &QueryHit::index_score, "The index's fused score of the query node.")
+      .def_property_readonly(
+          "index_score",
+          [](const QueryHit& h) {
+            return std::isnan(h.index_score) ? py::object(py::none()) : py::object(py::float_(h.index_score));
+          },
+          "The index's fused score of the query node (None unless the query asked for index_scores).")
       .def_property_readonly("frames", [](const QueryHit& h) { return py::make_tuple(h.begin, h.end); },
                              "The frames (begin, end) of the hit compared with the example.")
       .def_property_readonly(
@@ -471,12 +478,13 @@ void RegisterDatabase(py::module_& m) {
            "writing nothing, when its estimated peak is above it.")
       .def("query", &Query, py::arg("seq") = py::none(), py::arg("frames") = py::none(), py::kw_only(),
            py::arg("file") = py::none(), py::arg("motion") = py::none(), py::arg("node") = "body",
-           py::arg("top") = QueryOptions().top_k, py::arg("exact") = QueryOptions().exact, py::arg("where") = py::none(),
+           py::arg("top") = QueryOptions().top_k, py::arg("exact") = QueryOptions().exact,
+           py::arg("index_scores") = QueryOptions().index_scores, py::arg("where") = py::none(),
            py::arg("exclude_self") = py::none(), py::arg("alpha") = py::none(),
            py::arg("max_candidates") = py::none(),
            "Finds the stored sequences most like an example: a stored sequence (seq=, frames=), a "
            "capture file (file=) or a Motion (motion=), among those whose tags hold every key: value of "
-           "where=. Returns Hits, best first.")
+           "where=. Returns Hits, best first; index_scores=True also gives each its index scores.")
       .def(
           "export",
           [](PyDatabase& self, const py::handle& seq, const py::object& path, const std::optional<py::tuple>& frames,

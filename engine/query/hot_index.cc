@@ -21,7 +21,7 @@ std::span<const float> HotIndex::GlobalTable(Node node) const {
   std::lock_guard<std::mutex> lock(tables_mutex_);
   if (!tables_[n]) {
     const size_t width = static_cast<size_t>(GlobalTermsWidth(node));
-    auto table = std::make_unique<std::vector<float>>(rows_.size() * width);
+    auto table = std::make_unique<HugeVector<float>>(rows_.size() * width);
     features::NodeGlobals scratch;
     for (size_t r = 0; r < rows_.size(); ++r) {
       features::GlobalsOf(rows_[r].summary, node, &scratch);

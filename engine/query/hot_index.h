@@ -37,6 +37,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "engine/core/huge_pages.h"
 #include "engine/features/signature.h"
 #include "engine/store/lmdb_env.h"
 #include "motiondb/options.h"
@@ -84,11 +85,15 @@ class HotIndex {
   Status Append(const store::Txn& txn, uint64_t id, std::string_view key, std::string_view value);
   uint64_t txn_id_ = 0;
   uint64_t generation_ = 0;
-  std::vector<Row> rows_;                 // in id order
-  std::vector<float> shapes_;             // rows_.size() x kShapeValues
+  // The large arrays in huge pages (core/huge_pages.h): a process's first
+  // query fills them, and page faults were most of its time.
+  template <typename T>
+  using HugeVector = std::vector<T, HugePageAllocator<T>>;
+  HugeVector<Row> rows_;                  // in id order
+  HugeVector<float> shapes_;              // rows_.size() x kShapeValues
   std::unordered_map<uint64_t, size_t> row_of_;
   mutable std::mutex tables_mutex_;
-  mutable std::array<std::unique_ptr<const std::vector<float>>, kNodeCount> tables_;
+  mutable std::array<std::unique_ptr<const HugeVector<float>>, kNodeCount> tables_;
 };
 
 class HotIndexCache {

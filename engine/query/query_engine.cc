@@ -62,25 +62,27 @@ NodeString FromList(const index::PatternList& list, uint32_t begin, uint32_t end
   return s;
 }
 
-// Everything that gives one node of a candidate the index's own score.
+// Everything that gives one node of a candidate the index's own score. The
+// affinity of the soft alignment needs the node's pattern library and its
+// neighbourhoods, so it is made only when a score is asked for; KMP alone
+// (the window of a long hit) needs neither.
 struct NodeMatcher {
-  NodeMatcher(int n, const Neighbourhoods& neighbourhoods, const NodeString& query)
-      : node(n), exact(query.view()), soft(query.view()), affinity(neighbourhoods, query.symbols) {}
+  NodeMatcher(int n, const NodeString& query) : node(n), exact(query.view()), soft(query.view()) {}
 
   // The node's similarity (README.md, "Node score"): the mean of the exact
   // (KMP) similarity and the soft alignment — the same evidence read at two
   // resolutions, the pattern itself and its neighbourhood. *range gets KMP's
-  // best-matching frames.
+  // best-matching frames. REQUIRES: affinity.
   float Score(PatternListView stored, FrameRange* range) {
     const SimilarityResult r = exact.Score(stored);
     *range = r.range;
-    return 0.5f * (r.score + soft.Score(stored, affinity));
+    return 0.5f * (r.score + soft.Score(stored, *affinity));
   }
 
   int node;
   QueryScorer exact;
   SoftAligner soft;
-  PatternAffinity affinity;
+  std::unique_ptr<PatternAffinity> affinity;
 };
 
 // The example: its pattern strings (for the index stage and the hits' index
@@ -144,19 +146,20 @@ Status MotionExample(const store::Txn& txn, index::LibraryCache& libraries, cons
   return Status::OK();
 }
 
-// The example's NodeMatchers, each made on first use: when every candidate
-// fits under the cap, a query needs them only for its hits' index scores and
-// its long hits' windows.
+// The example's NodeMatchers, each made on first use, with its affinity only
+// when a stage asks for it (`with_affinity`): a default query of a collection
+// under the candidate cap needs KMP alone, for its long hits' windows.
 class Matchers {
  public:
   Matchers(const store::Txn& txn, QueryCaches& caches, const index::IndexMeta& meta, const Example& example)
       : txn_(txn), caches_(caches), meta_(meta), example_(example) {}
 
-  Status Get(int node, NodeMatcher** out) {
-    if (!of_[node]) {
+  Status Get(int node, bool with_affinity, NodeMatcher** out) {
+    if (!of_[node]) of_[node] = std::make_unique<NodeMatcher>(node, example_.strings[node]);
+    if (with_affinity && !of_[node]->affinity) {
       std::shared_ptr<const Neighbourhoods> near;
       MOTIONDB_RETURN_IF_ERROR(caches_.neighbourhoods.Get(txn_, caches_.libraries, static_cast<Node>(node), meta_, &near));
-      of_[node] = std::make_unique<NodeMatcher>(node, *near, example_.strings[node]);
+      of_[node]->affinity = std::make_unique<PatternAffinity>(*near, example_.strings[node].symbols);
     }
     *out = of_[node].get();
     return Status::OK();
@@ -234,8 +237,8 @@ Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeM
   for (int n = 0; n < kNodeCount; ++n) {
     if (!mask[n]) continue;
     NodeMatcher* matcher = nullptr;
-    MOTIONDB_RETURN_IF_ERROR(matchers.Get(n, &matcher));
-    for (const auto& [p, a] : matcher->affinity.Neighbourhood()) {
+    MOTIONDB_RETURN_IF_ERROR(matchers.Get(n, /*with_affinity=*/true, &matcher));
+    for (const auto& [p, a] : matcher->affinity->Neighbourhood()) {
       MOTIONDB_RETURN_IF_ERROR(index::LoadPosting(txn, static_cast<Node>(n), p, &entries));
       stats->postings_read += entries.size();
       ids.clear();
@@ -381,8 +384,9 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
     visit.pop();
     if (c.deferred) {
       NodeMatcher* matcher = nullptr;
-      MOTIONDB_RETURN_IF_ERROR(matchers.Get(query_node, &matcher));
+      MOTIONDB_RETURN_IF_ERROR(matchers.Get(query_node, /*with_affinity=*/false, &matcher));
       MOTIONDB_RETURN_IF_ERROR(OpenWindow(txn, hot.row(c.row).id, *matcher, example_frames, &c));
+      ++stats->windows;
       c.bound = std::max(c.bound, ChainBound(chain, features::SummaryOf(*c.window)));
       c.deferred = false;
       visit.push({c.bound, static_cast<size_t>(&c - candidates.data())});
@@ -468,7 +472,7 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
     for (int n = 0; n < kNodeCount; ++n) {
       if (!mask[n]) continue;
       NodeMatcher* m = nullptr;
-      MOTIONDB_RETURN_IF_ERROR(matchers.Get(n, &m));
+      MOTIONDB_RETURN_IF_ERROR(matchers.Get(n, /*with_affinity=*/true, &m));
       index::PatternList list;
       MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, hot->row(row).id, static_cast<Node>(m->node), &list));
       FrameRange range;
@@ -511,7 +515,7 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
   for (const Scored& s : best) {
     QueryHit h;
     h.id = hot->row(s.row).id;
-    MOTIONDB_RETURN_IF_ERROR(index_scores(s.row, &h));
+    if (!options.exact || options.index_scores) MOTIONDB_RETURN_IF_ERROR(index_scores(s.row, &h));
     if (options.exact) {
       h.distance = s.distance;
       h.score = 1.0f / (1.0f + s.distance);

@@ -46,9 +46,17 @@ def test_query_by_stored_sequence(indexed):
     begin, end = h.frames
     assert 0 <= begin < end <= indexed.sequence(h.id).frames
     assert set(h.node_scores) == set(motiondb.NODES) and len(h.node_scores) == 18
-    assert h.node_scores["body"] is not None
+    assert h.index_score is None and all(s is None for s in h.node_scores.values())  # not asked for
     scores = [x.score for x in hits]
     assert scores == sorted(scores, reverse=True)
+
+
+def test_query_with_index_scores(indexed):
+    first = indexed.sequences()[0]
+    plain = indexed.query(seq=first.name, top=5)
+    scored = indexed.query(seq=first.name, top=5, index_scores=True)
+    assert [h.id for h in scored] == [h.id for h in plain]  # the same hits, with the index's view of them
+    assert all(0 <= h.index_score <= 1 and h.node_scores["body"] is not None for h in scored)
 
 
 def test_query_a_part(indexed):

@@ -452,11 +452,15 @@ TEST(Query, FindsItselfAndItsClassAndPartsFindTheirAction) {
   EXPECT_NEAR(hits[0].distance, 0.0f, 1e-4f);
   EXPECT_NEAR(hits[0].score, 1.0f, 1e-4f);
 
+  EXPECT_TRUE(std::isnan(hits[0].index_score)) << "index scores not asked for";
+  EXPECT_TRUE(std::isnan(hits[0].node_scores[static_cast<int>(Node::kBody)]));
+
   // A left-hand wave, matched on the left arm chain, ranks left waves above right waves.
   for (const auto& info : list) {
     if (info.tag("content") != "wave_left") continue;
     q.node = Node::kLeftArmChain;
     q.exclude_self = true;
+    q.index_scores = true;
     q.top_k = 6;
     ASSERT_TRUE(db->QueryStored(info.id, 0, UINT32_MAX, q, &hits, &stats).ok());
     ASSERT_FALSE(hits.empty());
@@ -471,7 +475,8 @@ TEST(Query, FindsItselfAndItsClassAndPartsFindTheirAction) {
 
   // The best k are exactly the first k of the whole ranking: the bounds only
   // skip what cannot enter them. Sorted by distance, score = 1 / (1 + distance),
-  // frames inside the hit, index scores of the nodes the fusion reads.
+  // frames inside the hit, index scores of the nodes the fusion reads (asked
+  // for by the top-5 query only: they do not change the hits).
   for (Node node : {Node::kBody, Node::kRightArmChain, Node::kLeftFoot}) {
     q = QueryOptions();
     q.node = node;
@@ -481,6 +486,7 @@ TEST(Query, FindsItselfAndItsClassAndPartsFindTheirAction) {
     ASSERT_TRUE(db->QueryStored(list[2].id, 0, UINT32_MAX, q, &all, &stats).ok());
     ASSERT_EQ(all.size(), list.size() - 1);
     q.top_k = 5;
+    q.index_scores = true;
     ASSERT_TRUE(db->QueryStored(list[2].id, 0, UINT32_MAX, q, &hits, &stats).ok());
     ASSERT_EQ(hits.size(), 5u);
     EXPECT_LT(stats.exact.considered, all.size()) << "the bounds skipped nothing";

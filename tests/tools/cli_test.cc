@@ -223,12 +223,18 @@ TEST_F(CliTest, QueryRanksByDistanceIndexOnlyAndWhere) {
   ASSERT_EQ(exact["hits"].size(), 3u);
   for (size_t i = 0; i < 3; ++i) {
     const nlohmann::json& hit = exact["hits"][i];
-    EXPECT_TRUE(hit.contains("distance") && hit.contains("index_score") && hit["id"] != 1);
+    EXPECT_TRUE(hit.contains("distance") && !hit.contains("index_score") && hit["id"] != 1);
     if (i > 0) {
       EXPECT_LE(exact["hits"][i - 1]["distance"].get<double>(), hit["distance"].get<double>());
     }
   }
   for (const char* stage : {"index", "bound", "exact"}) EXPECT_TRUE(exact["stages"].contains(stage)) << stage;
+  const nlohmann::json scored = query({"--index-scores"});
+  ASSERT_EQ(scored["hits"].size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(scored["hits"][i]["id"], exact["hits"][i]["id"]) << "index scores changed the hits";
+    EXPECT_TRUE(scored["hits"][i].contains("index_score") && scored["hits"][i]["node_scores"].contains("body"));
+  }
   const nlohmann::json plain = query({"--index-only"});
   ASSERT_EQ(plain["hits"].size(), 3u);
   for (const auto& h : plain["hits"]) EXPECT_FALSE(h.contains("distance") || h["id"] == 1);

@@ -23,7 +23,7 @@ struct QueryArgs {
   std::string node = std::string(NodeName(QueryOptions().node));
   size_t top = QueryOptions().top_k;
   float alpha = QueryOptions().alpha;
-  bool index_only = false, json = false;
+  bool index_only = false, index_scores = false, json = false;
   size_t max_candidates = QueryOptions().max_candidates;
   std::vector<std::string> where;
 };
@@ -52,6 +52,7 @@ int RunQueryCommand(const QueryArgs& a) {
   options.top_k = a.top;
   options.alpha = a.alpha;
   options.exact = !a.index_only;
+  options.index_scores = a.index_scores;
   options.max_candidates = a.max_candidates;
   std::unique_ptr<Database> db;
   s = OpenDatabase(a.db, true, &db);
@@ -101,11 +102,16 @@ int RunQueryCommand(const QueryArgs& a) {
   std::printf("node %s: %zu candidates of %zu with evidence, %zu bounded past, %zu aligned; %.2f ms\n",
               a.node.c_str(), stats.index.passed, stats.index.considered, stats.bound.passed,
               stats.exact.considered, stats.seconds * 1e3);
-  std::printf("%4s %6s  %-48s %7s  %s\n", "rank", "id", "name", "score", "frames");
-  for (size_t i = 0; i < hits.size(); ++i)
-    std::printf("%4zu %6llu  %-48s %7.3f  [%u, %u)\n", i + 1, (unsigned long long)hits[i].id,
-                Printable(hits[i].name).c_str(),
-                hits[i].score, hits[i].begin, hits[i].end);
+  // The index's own score gets a column when it was asked for and is not
+  // already the score (--index-only).
+  const bool index_column = a.index_scores && options.exact;
+  std::printf("%4s %6s  %-48s %7s%s  %s\n", "rank", "id", "name", "score", index_column ? "   index" : "", "frames");
+  for (const QueryHit& h : hits) {
+    std::printf("%4zu %6llu  %-48s %7.3f", size_t(&h - hits.data()) + 1, (unsigned long long)h.id,
+                Printable(h.name).c_str(), h.score);
+    if (index_column) std::printf(" %7.3f", h.index_score);
+    std::printf("  [%u, %u)\n", h.begin, h.end);
+  }
   return kExitOk;
 }
 
@@ -241,6 +247,10 @@ void AddQuery(CLI::App& app, Outcome& out) {
       ->capture_default_str()
       ->check(RealIn(0, 1));
   AddIndexOnlyOption(cmd, &a->index_only);
+  cmd->add_flag("--index-scores", a->index_scores,
+                "Also give each hit the index's own scores (KMP and soft alignment of every node's pattern list, "
+                "fused: the `index` column, and index_score / node_scores in --json); they cost a read of the "
+                "hits' pattern lists and the pattern libraries");
   cmd->add_option("--where", a->where,
                   "Only sequences tagged KEY=VALUE (repeatable; all must hold); applied before scoring");
   cmd->add_option("--max-candidates", a->max_candidates,

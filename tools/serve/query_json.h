@@ -10,12 +10,13 @@
 
 namespace motiondb::serve {
 
-// {"id", "name", "score", "index_score", "frames": [begin, end], "node_scores":
-// {node: score} for every scored node, "distance" when the exact stage ran}.
+// {"id", "name", "score", "frames": [begin, end], "node_scores": {node: score}
+// for every scored node, "index_score" when the query computed index scores,
+// "distance" when the exact stage ran}.
 nlohmann::json HitJson(const QueryHit& hit);
 
 // {"node", "stages": {"index"|"bound"|"exact": {"considered", "passed",
-// "seconds"}}, "postings_read", "seconds", "hits": [HitJson...]}.
+// "seconds"}}, "postings_read", "windows", "seconds", "hits": [HitJson...]}.
 nlohmann::json QueryJson(const std::string& node, const std::vector<QueryHit>& hits, const QueryStats& stats);
 
 }  // namespace motiondb::serve

@@ -243,6 +243,7 @@ json WebServer::Impl::Query(const httplib::Request& req) const {
     throw Refusal{400, "top must be in [1, " + std::to_string(this->options.max_top) + "]"};
   if (req.has_param("exact")) options.exact = StringParam(req, "exact") != "0";
   options.exclude_self = true;
+  options.index_scores = true;  // the page shows every node's score
   uint32_t begin, end;
   bool given = false;
   FramesParam(req, &begin, &end, &given);

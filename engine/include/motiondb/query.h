@@ -13,8 +13,9 @@
 //           no bound can beat the best `top_k`: the hits are the exact best
 //           `top_k` of the candidates. For a part query the distance is the
 //           hierarchical fusion of the node's and its ancestors' distances.
-// Each hit then gets the index's own scores: KMP and soft alignment of its 18
-// pattern lists, fused over the tree (node_scores, index_score).
+// On request (QueryOptions::index_scores) each hit also gets the index's own
+// scores: KMP and soft alignment of its 18 pattern lists, fused over the tree
+// (node_scores, index_score).
 //
 // Thread safety: plain values; a query runs through Database or Snapshot,
 // whose headers say which threads may call them.
@@ -55,10 +56,23 @@ struct QueryOptions {
   // index's own fused score (KMP + soft alignment), the paper's method alone;
   // for measuring the index.
   bool exact = true;
+  // Also give every hit the index's own scores (QueryHit::index_score,
+  // node_scores). Off by default: a whole-body query reads the hits' 18
+  // pattern lists and the pattern libraries for them, which took two thirds
+  // of its time at 2,730 captures (docs/experiments.md, "Latency"). Always on
+  // when `exact` is false: they are the ranking then.
+  bool index_scores = false;
   // Record in QueryStats which sequences each stage passed on (for measuring
   // the stages, as `eval` does; it costs memory, not time).
   bool trace = false;
 };
+
+// 18 NaNs: QueryHit::node_scores before anything is scored.
+constexpr std::array<float, kNodeCount> NoNodeScores() {
+  std::array<float, kNodeCount> a{};
+  a.fill(std::numeric_limits<float>::quiet_NaN());
+  return a;
+}
 
 struct QueryHit {
   uint64_t id = 0;
@@ -69,12 +83,13 @@ struct QueryHit {
   // The exact stage's distance (engine/query/motion_distance.h); NaN when the
   // query ran without it.
   float distance = std::numeric_limits<float>::quiet_NaN();
-  // The index's fused score of the query node, in [0, 1].
-  float index_score = 0;
+  // The index's fused score of the query node, in [0, 1]; NaN unless the
+  // query asked for index scores (QueryOptions::index_scores).
+  float index_score = std::numeric_limits<float>::quiet_NaN();
   // The index's raw score (KMP + soft alignment) of every node the fusion
   // reads: all 18 for a whole-body query, the node and its ancestors for a
-  // part; NaN for the others.
-  std::array<float, kNodeCount> node_scores{};
+  // part; NaN for the others, and for all without index scores.
+  std::array<float, kNodeCount> node_scores = NoNodeScores();
   uint32_t begin = 0, end = 0;  // the frames [begin, end) of the hit compared with the example
 };
 
@@ -88,11 +103,14 @@ struct QueryStage {
 struct QueryStats {
   size_t query_segments = 0;  // the example's segments at the query node
   size_t postings_read = 0;   // posting entries the index stage read
+  // Candidates over 4x the example's length whose window (the stretch the
+  // index matches best) the exact stage read and compared.
+  size_t windows = 0;
   // index: sequences with evidence -> candidates (after the cap and filters);
   // bound: candidates bounded -> those visited by the exact stage;
   // exact: candidates aligned -> hits.
   QueryStage index, bound, exact;
-  double seconds = 0;         // the whole query, index scores of the hits included
+  double seconds = 0;         // the whole query, the hits' index scores (if asked for) included
   // With QueryOptions::trace: the ids the index stage passed on (the
   // candidates) and those the bound stage passed on (visited by the exact
   // stage); the exact stage's are the hits.
