@@ -3,6 +3,7 @@
 # Each stage folder has its own CMakeLists.txt calling motiondb_stage().
 motiondb_stage(motiondb_core
   SOURCES core/status.cc core/motion.cc core/rotation.cc core/kinematics.cc core/tags.cc core/printable.cc
+          core/halves.cc
   DEPS Eigen3::Eigen)
 
 foreach(stage io body features segment pattern store index query db ingest eval)

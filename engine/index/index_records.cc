@@ -7,6 +7,7 @@
 #include "format/keys.h"
 #include "format/record.h"
 #include "format/varint.h"
+#include "engine/core/halves.h"
 #include "engine/store/flatbuffer_record.h"
 #include "engine/store/tags_record.h"
 #include "index_generated.h"
@@ -71,6 +72,21 @@ flatbuffers::Offset<fb::CoarseFeaturesRecord> BuildCoarse(flatbuffers::FlatBuffe
   return fb::CreateCoarseFeaturesRecord(b, c.fps, c.frames, c.source_fps, c.source_frames, v);
 }
 
+// A flatbuffer vector of half bits as floats (core/halves.h: converted in
+// runs, the hot index's load converts every sequence's signature).
+void HalvesOf(const flatbuffers::Vector<uint16_t>& v, float* out) {
+#if FLATBUFFERS_LITTLEENDIAN
+  HalvesToFloats(v.data(), v.size(), out);
+#else
+  for (flatbuffers::uoffset_t i = 0; i < v.size(); ++i) out[i] = HalfToFloat(v.Get(i));
+#endif
+}
+std::vector<float> HalvesOf(const flatbuffers::Vector<uint16_t>& v) {
+  std::vector<float> out(v.size());
+  HalvesOf(v, out.data());
+  return out;
+}
+
 Status ReadCoarse(const fb::CoarseFeaturesRecord& r, uint32_t analysis_frames,
                   features::SequenceFeatures* out) {
   auto bad = [](const std::string& what) { return store::BadRecord(RecordType::kSegments, "coarse features: " + what); };
@@ -86,13 +102,13 @@ Status ReadCoarse(const fb::CoarseFeaturesRecord& r, uint32_t analysis_frames,
   c.fps = r.fps();
   c.source_fps = r.source_fps();
   c.source_frames = r.source_frames();
+  const std::vector<float> values = HalvesOf(*r.values());
   size_t k = 0;
   for (size_t l = 0; l < c.leaf.size(); ++l) c.leaf[l].resize(c.frames, features::kLeafDims[l]);
   for (uint32_t i = 0; i < c.frames; ++i) {
     for (Eigen::MatrixXf& leaf : c.leaf) {
       for (Eigen::Index j = 0; j < leaf.cols(); ++j) {
-        const float x = static_cast<float>(
-            Eigen::numext::bit_cast<Eigen::half>(r.values()->Get(static_cast<flatbuffers::uoffset_t>(k++))));
+        const float x = values[k++];
         if (!std::isfinite(x)) return bad("non-finite value");
         leaf(i, j) = x;
       }
@@ -103,7 +119,6 @@ Status ReadCoarse(const fb::CoarseFeaturesRecord& r, uint32_t analysis_frames,
 }
 
 uint16_t HalfBits(float v) { return Eigen::numext::bit_cast<uint16_t>(Eigen::half(features::RoundToHalf(v))); }
-float FromHalfBits(uint16_t bits) { return static_cast<float>(Eigen::numext::bit_cast<Eigen::half>(bits)); }
 
 flatbuffers::Offset<fb::SignatureRecord> BuildSignature(flatbuffers::FlatBufferBuilder& b,
                                                         const features::SequenceSignature& s) {
@@ -126,11 +141,8 @@ Status ReadSignature(const fb::SignatureRecord& r, features::SequenceSignature* 
   features::SequenceSignature s;
   s.frames = r.frames();
   s.shape.resize(features::kSignatureFrames, features::kSignatureDims);
-  for (size_t i = 0; i < kShape; ++i) {
-    const float x = FromHalfBits(r.shape()->Get(static_cast<flatbuffers::uoffset_t>(i)));
-    if (!std::isfinite(x)) return bad("non-finite shape value");
-    s.shape.data()[i] = x;
-  }
+  HalvesOf(*r.shape(), s.shape.data());
+  if (!s.shape.allFinite()) return bad("non-finite shape value");
   for (int l = 0; l < kLeafCount; ++l) {
     const float ms = r.leaf_ms()->Get(static_cast<flatbuffers::uoffset_t>(l));
     if (!(ms >= 0) || !std::isfinite(ms)) return bad("leaf movement not a finite value >= 0");
