@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <cpuid.h>
 #include <immintrin.h>
 #define MOTIONDB_HAVE_F16C_PATH 1
 #endif
@@ -21,8 +22,14 @@ __attribute__((target("avx,f16c"))) void HalvesToFloatsF16c(const uint16_t* in, 
   for (; i < n; ++i) out[i] = _cvtsh_ss(in[i]);
 }
 
+// AVX with the OS's support for it (what __builtin_cpu_supports checks), and
+// F16C from CPUID leaf 1 (ECX bit 29), which not every compiler's builtin names.
 bool HasF16c() {
-  static const bool has = __builtin_cpu_supports("avx") && __builtin_cpu_supports("f16c");
+  static const bool has = [] {
+    unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+    if (!__builtin_cpu_supports("avx") || !__get_cpuid(1, &eax, &ebx, &ecx, &edx)) return false;
+    return (ecx & (1u << 29)) != 0;
+  }();
   return has;
 }
 #endif
