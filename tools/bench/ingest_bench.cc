@@ -3,11 +3,23 @@
 // storage ratios. Not a test: numbers depend on the machine.
 //
 //   ingest_bench [DATA_DIR] [--index]
+//   ingest_bench DATA_DIR --into DB [--into DB ...] [--rounds N]
+//
+// --into: ingests DATA_DIR into a copy of each indexed database DB (the
+// originals are never written), N rounds alternating the databases, and
+// prints one row per (database, round): how fast an ingest indexes as the
+// database grows. The copies are made outside the timed part and removed.
+#include <sys/resource.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 #include "motiondb/ingest.h"
 #include "motiondb/database.h"
@@ -29,16 +41,74 @@ int Fail(const Status& s) {
   return 1;
 }
 
+double CpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) / 1e6;
+}
+
+double LoadAverage() {
+  double load = 0;
+  std::ifstream("/proc/loadavg") >> load;
+  return load;
+}
+
+// One row of --into: DATA_DIR ingested into a fresh copy of `source`.
+Status IngestInto(const fs::path& source, const std::vector<ingest::PlannedFile>& files, const fs::path& copy) {
+  fs::remove_all(copy);
+  std::error_code ec;
+  fs::copy(source, copy, fs::copy_options::recursive, ec);
+  if (ec) return Status::IOError(source.string() + ": cannot copy: " + ec.message());
+  std::unique_ptr<Database> db;
+  MOTIONDB_RETURN_IF_ERROR(Database::Open(copy, {}, &db));
+  std::vector<SequenceInfo> before;
+  MOTIONDB_RETURN_IF_ERROR(db->List(&before));
+  const double load = LoadAverage(), cpu = CpuSeconds();
+  ingest::BulkSummary summary;
+  MOTIONDB_RETURN_IF_ERROR(ingest::IngestFiles(*db, files, {}, {}, &summary));
+  const double spent = CpuSeconds() - cpu;
+  if (summary.ingested != files.size())
+    return Status::InvalidArgument(source.string() + ": " + std::to_string(files.size() - summary.ingested) +
+                                   " captures not ingested (names or content already stored?)");
+  std::printf("%-28s %9zu %9zu %9llu %8.2f %9.0f %8.2f %9.1f %6.1f\n", source.filename().string().c_str(),
+              before.size(), summary.ingested, (unsigned long long)summary.frames, summary.seconds,
+              summary.frames / summary.seconds, spent, 1e3 * spent / summary.ingested, load);
+  std::fflush(stdout);
+  db.reset();
+  fs::remove_all(copy);
+  return Status::OK();
+}
+
+int IntoDatabases(const fs::path& data, const std::vector<fs::path>& sources, int rounds) {
+  std::vector<ingest::PlannedFile> files;
+  Status s = ingest::PlanPaths({data.string()}, &files);
+  if (!s.ok()) return Fail(s);
+  const fs::path copy = fs::temp_directory_path() / ("motiondb-ingest-into-" + std::to_string(getpid()));
+  std::printf("ingest of %s into copies of indexed databases (%d rounds, alternating)\n", data.string().c_str(),
+              rounds);
+  std::printf("%-28s %9s %9s %9s %8s %9s %8s %9s %6s\n", "database", "stored", "ingested", "frames", "seconds",
+              "frames/s", "CPU s", "CPU ms/c", "load");
+  for (int r = 0; r < rounds; ++r)
+    for (const fs::path& source : sources)
+      if (s = IngestInto(source, files, copy); !s.ok()) return fs::remove_all(copy), Fail(s);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   fs::path data = fs::path(MOTIONDB_SOURCE_DIR) / ".." / "shared" / "data" / "bandai";
   bool with_index = false;
+  std::vector<fs::path> into;
+  int rounds = 1;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--index") with_index = true;
+    else if (a == "--into" && i + 1 < argc) into.push_back(argv[++i]);
+    else if (a == "--rounds" && i + 1 < argc) rounds = std::max(1, std::atoi(argv[++i]));
     else data = a;
   }
+  if (!into.empty()) return IntoDatabases(data, into, rounds);
   const fs::path dir = fs::temp_directory_path() / ("motiondb-ingest-bench-" + std::to_string(getpid()));
   fs::remove_all(dir);
   std::unique_ptr<Database> db;
