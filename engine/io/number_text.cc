@@ -1,5 +1,6 @@
 #include "engine/io/number_text.h"
 
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -66,10 +67,60 @@ const char* ParseFloatOutOfRange(const char* p, const char* end, float* out) {
   return next;
 }
 
+// Powers of ten that float (up to 10^10: 5^10 < 2^24) and double (up to
+// 10^22: 5^22 < 2^53) hold exactly.
+constexpr float kExactPowerF[] = {1e0f, 1e1f, 1e2f, 1e3f, 1e4f, 1e5f, 1e6f, 1e7f, 1e8f, 1e9f, 1e10f};
+constexpr double kExactPowerD[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                   1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+// Capture files spell nearly every number as [-]digits[.digits] with few
+// digits. Such a number m / 10^f with m and 10^f both exact in float (or in
+// double) is one correctly rounded division away (Clinger's fast path), the
+// same float from_chars gives, at a fraction of its cost. Returns nullptr for
+// anything else (an exponent, many digits, no digits), which from_chars
+// parses. The double path rounds twice, which differs from rounding once only
+// when the double lands exactly halfway between two floats (any other double
+// is nearer the true value than every halfway point, itself a double): that
+// case also goes to from_chars.
+const char* ParseSimpleDecimal(const char* p, const char* end, float* out) {
+  const bool negative = p < end && *p == '-';
+  if (negative) ++p;
+  uint64_t m = 0;
+  int digits = 0, fraction = 0;  // significant digits in m; digits after the point
+  const char* start = p;
+  // Digits from the first non-zero one are counted whatever m holds: past 19
+  // it may have wrapped, and the number is refused below.
+  auto digit = [&](unsigned d) {
+    digits += digits > 0 || d != 0;
+    m = m * 10 + d;
+  };
+  for (; p < end && static_cast<unsigned>(*p - '0') < 10; ++p) digit(static_cast<unsigned>(*p - '0'));
+  const char* integer_end = p;
+  if (p < end && *p == '.')
+    for (++p; p < end && static_cast<unsigned>(*p - '0') < 10; ++p, ++fraction) digit(static_cast<unsigned>(*p - '0'));
+  if (integer_end == start && fraction == 0) return nullptr;  // "", "-", ".", "-."
+  if (digits > 19 || fraction > 22 || (p < end && (*p == 'e' || *p == 'E'))) return nullptr;
+  float v;
+  if (m <= (uint64_t{1} << 24) && fraction <= 10) {
+    v = static_cast<float>(m) / kExactPowerF[fraction];
+  } else if (m <= (uint64_t{1} << 53)) {
+    const double d = static_cast<double>(m) / kExactPowerD[fraction];
+    // Halfway: of the 29 mantissa bits a (normal) float drops, only the top
+    // one is set. Such a d goes to from_chars, which rounds once.
+    if ((std::bit_cast<uint64_t>(d) & ((uint64_t{1} << 29) - 1)) == uint64_t{1} << 28) return nullptr;
+    v = static_cast<float>(d);
+  } else {
+    return nullptr;
+  }
+  *out = negative ? -v : v;
+  return p;
+}
+
 }  // namespace
 
 const char* ParseFloatPrefix(const char* p, const char* end, float* out) {
   p = SkipPlus(p, end);
+  if (const char* next = ParseSimpleDecimal(p, end, out)) return next;
   auto [next, ec] = std::from_chars(p, end, *out);
   if (ec == std::errc()) return std::isfinite(*out) ? next : nullptr;
   if (ec == std::errc::result_out_of_range) return ParseFloatOutOfRange(p, end, out);
