@@ -52,23 +52,20 @@ Records IndexRecords(const fs::path& path) {
   return out;
 }
 
+// Short captures, so that the sanitizer build analyses them in seconds.
 synth::SynthOptions Captures() {
   synth::SynthOptions o = testing::Small();
-  o.count = 16;
+  o.count = 10;
   o.seed = 11;
+  o.min_seconds = 2;
+  o.max_seconds = 3;
   return o;
 }
 
-// The first `indexed` files ingested and indexed by a build, ready for the rest.
-std::unique_ptr<Database> IndexedStart(const fs::path& path, const std::vector<ingest::PlannedFile>& files,
-                                       size_t indexed) {
-  auto db = Open(path);
-  ingest::BulkSummary summary;
-  const std::vector<ingest::PlannedFile> head(files.begin(), files.begin() + static_cast<std::ptrdiff_t>(indexed));
-  EXPECT_TRUE(ingest::IngestFiles(*db, head, {}, {}, &summary).ok());
-  IndexBuildReport report;
-  EXPECT_TRUE(db->BuildIndex({}, &report).ok());
-  return db;
+// A copy of the indexed database at `start`, ready for the rest of the files.
+std::unique_ptr<Database> CopyOf(const fs::path& start, const fs::path& path) {
+  fs::copy(start, path, fs::copy_options::recursive);
+  return Open(path);
 }
 
 TEST(IndexedIngest, GroupingAndParallelPreparationChangeNoIndexRecord) {
@@ -77,13 +74,23 @@ TEST(IndexedIngest, GroupingAndParallelPreparationChangeNoIndexRecord) {
   ASSERT_TRUE(synth::WriteDataset(captures, Captures()).ok());
   std::vector<ingest::PlannedFile> files;
   ASSERT_TRUE(ingest::PlanPaths({captures.string()}, &files).ok());
-  ASSERT_EQ(files.size(), 16u);
-  constexpr size_t kIndexed = 5;
-  const std::vector<ingest::PlannedFile> rest(files.begin() + kIndexed, files.end());
+  ASSERT_EQ(files.size(), 10u);
+  // The first 4 files ingested and indexed by a build; each way below starts
+  // from a copy of that database.
+  constexpr size_t kIndexed = 4;
+  const std::vector<ingest::PlannedFile> head(files.begin(), files.begin() + kIndexed), rest(files.begin() + kIndexed, files.end());
+  const fs::path start = dir.path() / "start";
+  {
+    auto db = Open(start);
+    ingest::BulkSummary summary;
+    ASSERT_TRUE(ingest::IngestFiles(*db, head, {}, {}, &summary).ok());
+    IndexBuildReport report;
+    ASSERT_TRUE(db->BuildIndex({}, &report).ok());
+  }
 
   // One transaction per capture.
   {
-    auto db = IndexedStart(dir.path() / "one", files, kIndexed);
+    auto db = CopyOf(start, dir.path() / "one");
     for (const ingest::PlannedFile& f : rest) {
       Motion motion;
       ASSERT_TRUE(io::ImportFile(f.path, {}, &motion).ok());
@@ -98,7 +105,7 @@ TEST(IndexedIngest, GroupingAndParallelPreparationChangeNoIndexRecord) {
   }
   // Every capture prepared first, all stored in one transaction.
   {
-    auto db = IndexedStart(dir.path() / "group", files, kIndexed);
+    auto db = CopyOf(start, dir.path() / "group");
     std::vector<PreparedCapture> prepared(rest.size());
     for (size_t i = 0; i < rest.size(); ++i) {
       Motion motion;
@@ -116,14 +123,14 @@ TEST(IndexedIngest, GroupingAndParallelPreparationChangeNoIndexRecord) {
   }
   // The bulk pipeline: prepared on every core, stored in groups.
   {
-    auto db = IndexedStart(dir.path() / "bulk", files, kIndexed);
+    auto db = CopyOf(start, dir.path() / "bulk");
     ingest::BulkSummary summary;
     ASSERT_TRUE(ingest::IngestFiles(*db, rest, {}, {}, &summary).ok());
     EXPECT_EQ(summary.ingested, rest.size());
     ExpectVerifies(*db);
   }
   const Records one = IndexRecords(dir.path() / "one");
-  EXPECT_GT(one.size(), 16u * 18u);  // at least the pattern lists
+  EXPECT_GT(one.size(), 10u * 18u);  // at least the pattern lists
   EXPECT_TRUE(IndexRecords(dir.path() / "group") == one);
   EXPECT_TRUE(IndexRecords(dir.path() / "bulk") == one);
 }
