@@ -8,7 +8,8 @@
 // --into: ingests DATA_DIR into a copy of each indexed database DB (the
 // originals are never written), N rounds alternating the databases, and
 // prints one row per (database, round): how fast an ingest indexes as the
-// database grows. The copies are made outside the timed part and removed.
+// database grows, and how long the writable open took. The copies are made
+// outside the timed part and removed.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -59,8 +60,12 @@ Status IngestInto(const fs::path& source, const std::vector<ingest::PlannedFile>
   std::error_code ec;
   fs::copy(source, copy, fs::copy_options::recursive, ec);
   if (ec) return Status::IOError(source.string() + ": cannot copy: " + ec.message());
+  // A writable open walks every page once (store::Env::CheckAllPages): the
+  // part of an ingest command that grows with the file.
+  const auto opening = std::chrono::steady_clock::now();
   std::unique_ptr<Database> db;
   MOTIONDB_RETURN_IF_ERROR(Database::Open(copy, {}, &db));
+  const double open_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - opening).count();
   std::vector<SequenceInfo> before;
   MOTIONDB_RETURN_IF_ERROR(db->List(&before));
   const double load = LoadAverage(), cpu = CpuSeconds();
@@ -70,8 +75,8 @@ Status IngestInto(const fs::path& source, const std::vector<ingest::PlannedFile>
   if (summary.ingested != files.size())
     return Status::InvalidArgument(source.string() + ": " + std::to_string(files.size() - summary.ingested) +
                                    " captures not ingested (names or content already stored?)");
-  std::printf("%-28s %9zu %9zu %9llu %8.2f %9.0f %8.2f %9.1f %6.1f\n", source.filename().string().c_str(),
-              before.size(), summary.ingested, (unsigned long long)summary.frames, summary.seconds,
+  std::printf("%-28s %9zu %7.2f %9zu %9llu %8.2f %9.0f %8.2f %9.1f %6.1f\n", source.filename().string().c_str(),
+              before.size(), open_seconds, summary.ingested, (unsigned long long)summary.frames, summary.seconds,
               summary.frames / summary.seconds, spent, 1e3 * spent / summary.ingested, load);
   std::fflush(stdout);
   db.reset();
@@ -86,8 +91,8 @@ int IntoDatabases(const fs::path& data, const std::vector<fs::path>& sources, in
   const fs::path copy = fs::temp_directory_path() / ("motiondb-ingest-into-" + std::to_string(getpid()));
   std::printf("ingest of %s into copies of indexed databases (%d rounds, alternating)\n", data.string().c_str(),
               rounds);
-  std::printf("%-28s %9s %9s %9s %8s %9s %8s %9s %6s\n", "database", "stored", "ingested", "frames", "seconds",
-              "frames/s", "CPU s", "CPU ms/c", "load");
+  std::printf("%-28s %9s %7s %9s %9s %8s %9s %8s %9s %6s\n", "database", "stored", "open s", "ingested", "frames",
+              "seconds", "frames/s", "CPU s", "CPU ms/c", "load");
   for (int r = 0; r < rounds; ++r)
     for (const fs::path& source : sources)
       if (s = IngestInto(source, files, copy); !s.ok()) return fs::remove_all(copy), Fail(s);
