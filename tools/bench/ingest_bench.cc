@@ -3,13 +3,15 @@
 // storage ratios. Not a test: numbers depend on the machine.
 //
 //   ingest_bench [DATA_DIR] [--index]
-//   ingest_bench DATA_DIR --into DB [--into DB ...] [--rounds N]
+//   ingest_bench DATA_DIR --into DB [--into DB ...] [--rounds N] [--batches B]
 //
 // --into: ingests DATA_DIR into a copy of each indexed database DB (the
 // originals are never written), N rounds alternating the databases, and
 // prints one row per (database, round): how fast an ingest indexes as the
-// database grows, and how long the writable open took. The copies are made
-// outside the timed part and removed.
+// database grows, and how long the writable open took. --batches B ingests
+// the folder into each copy as B consecutive ingests, a row each, so one run
+// shows the cost as the copy grows. The copies are made outside the timed
+// part and removed.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -54,48 +56,55 @@ double LoadAverage() {
   return load;
 }
 
-// One row of --into: DATA_DIR ingested into a fresh copy of `source`.
-Status IngestInto(const fs::path& source, const std::vector<ingest::PlannedFile>& files, const fs::path& copy) {
+// Rows of --into: DATA_DIR ingested into a fresh copy of `source`, in
+// `batches` consecutive slices, each its own open and ingest (as that many
+// ingest commands would be), one row per slice.
+Status IngestInto(const fs::path& source, const std::vector<ingest::PlannedFile>& files, size_t batches,
+                  const fs::path& copy) {
   fs::remove_all(copy);
   std::error_code ec;
   fs::copy(source, copy, fs::copy_options::recursive, ec);
   if (ec) return Status::IOError(source.string() + ": cannot copy: " + ec.message());
-  // A writable open walks every page once (store::Env::CheckAllPages): the
-  // part of an ingest command that grows with the file.
-  const auto opening = std::chrono::steady_clock::now();
-  std::unique_ptr<Database> db;
-  MOTIONDB_RETURN_IF_ERROR(Database::Open(copy, {}, &db));
-  const double open_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - opening).count();
-  std::vector<SequenceInfo> before;
-  MOTIONDB_RETURN_IF_ERROR(db->List(&before));
-  const double load = LoadAverage(), cpu = CpuSeconds();
-  ingest::BulkSummary summary;
-  MOTIONDB_RETURN_IF_ERROR(ingest::IngestFiles(*db, files, {}, {}, &summary));
-  const double spent = CpuSeconds() - cpu;
-  if (summary.ingested != files.size())
-    return Status::InvalidArgument(source.string() + ": " + std::to_string(files.size() - summary.ingested) +
-                                   " captures not ingested (names or content already stored?)");
-  std::printf("%-28s %9zu %7.2f %9zu %9llu %8.2f %9.0f %8.2f %9.1f %6.1f\n", source.filename().string().c_str(),
-              before.size(), open_seconds, summary.ingested, (unsigned long long)summary.frames, summary.seconds,
-              summary.frames / summary.seconds, spent, 1e3 * spent / summary.ingested, load);
-  std::fflush(stdout);
-  db.reset();
+  for (size_t b = 0; b < batches; ++b) {
+    const std::vector<ingest::PlannedFile> slice(files.begin() + files.size() * b / batches,
+                                                 files.begin() + files.size() * (b + 1) / batches);
+    // A writable open walks every page once (store::Env::CheckAllPages): the
+    // part of an ingest command that grows with the file.
+    const auto opening = std::chrono::steady_clock::now();
+    std::unique_ptr<Database> db;
+    MOTIONDB_RETURN_IF_ERROR(Database::Open(copy, {}, &db));
+    const double open_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - opening).count();
+    std::vector<SequenceInfo> before;
+    MOTIONDB_RETURN_IF_ERROR(db->List(&before));
+    const double load = LoadAverage(), cpu = CpuSeconds();
+    ingest::BulkSummary summary;
+    MOTIONDB_RETURN_IF_ERROR(ingest::IngestFiles(*db, slice, {}, {}, &summary));
+    const double spent = CpuSeconds() - cpu;
+    if (summary.ingested != slice.size())
+      return Status::InvalidArgument(source.string() + ": " + std::to_string(slice.size() - summary.ingested) +
+                                     " captures not ingested (names or content already stored?)");
+    std::printf("%-28s %9zu %7.2f %9zu %9llu %8.2f %9.0f %8.2f %9.1f %6.1f\n", source.filename().string().c_str(),
+                before.size(), open_seconds, summary.ingested, (unsigned long long)summary.frames, summary.seconds,
+                summary.frames / summary.seconds, spent, 1e3 * spent / summary.ingested, load);
+    std::fflush(stdout);
+  }
   fs::remove_all(copy);
   return Status::OK();
 }
 
-int IntoDatabases(const fs::path& data, const std::vector<fs::path>& sources, int rounds) {
+int IntoDatabases(const fs::path& data, const std::vector<fs::path>& sources, int rounds, size_t batches) {
   std::vector<ingest::PlannedFile> files;
   Status s = ingest::PlanPaths({data.string()}, &files);
   if (!s.ok()) return Fail(s);
+  batches = std::clamp<size_t>(batches, 1, std::max<size_t>(files.size(), 1));
   const fs::path copy = fs::temp_directory_path() / ("motiondb-ingest-into-" + std::to_string(getpid()));
-  std::printf("ingest of %s into copies of indexed databases (%d rounds, alternating)\n", data.string().c_str(),
-              rounds);
+  std::printf("ingest of %s into copies of indexed databases (%d rounds, alternating; %zu batches each)\n",
+              data.string().c_str(), rounds, batches);
   std::printf("%-28s %9s %7s %9s %9s %8s %9s %8s %9s %6s\n", "database", "stored", "open s", "ingested", "frames",
               "seconds", "frames/s", "CPU s", "CPU ms/c", "load");
   for (int r = 0; r < rounds; ++r)
     for (const fs::path& source : sources)
-      if (s = IngestInto(source, files, copy); !s.ok()) return fs::remove_all(copy), Fail(s);
+      if (s = IngestInto(source, files, batches, copy); !s.ok()) return fs::remove_all(copy), Fail(s);
   return 0;
 }
 
@@ -106,14 +115,16 @@ int main(int argc, char** argv) {
   bool with_index = false;
   std::vector<fs::path> into;
   int rounds = 1;
+  size_t batches = 1;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--index") with_index = true;
     else if (a == "--into" && i + 1 < argc) into.push_back(argv[++i]);
     else if (a == "--rounds" && i + 1 < argc) rounds = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--batches" && i + 1 < argc) batches = static_cast<size_t>(std::max(1, std::atoi(argv[++i])));
     else data = a;
   }
-  if (!into.empty()) return IntoDatabases(data, into, rounds);
+  if (!into.empty()) return IntoDatabases(data, into, rounds, batches);
   const fs::path dir = fs::temp_directory_path() / ("motiondb-ingest-bench-" + std::to_string(getpid()));
   fs::remove_all(dir);
   std::unique_ptr<Database> db;
