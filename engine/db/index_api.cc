@@ -45,7 +45,11 @@ Status Estimate(const Database::Impl& impl, const index::IndexParams& params, co
   std::unique_ptr<store::ReadTxn> txn;
   MOTIONDB_RETURN_IF_ERROR(impl.env->BeginRead(&txn));
   out->limit_bytes = options.memory_limit_bytes != 0 ? options.memory_limit_bytes : index::DefaultMemoryLimitBytes();
-  return store::AsDamage(index::EstimateBuildMemory(*txn, params, pattern::internal::ThreadCount({}), out),
+  return store::AsDamage(index::EstimateBuildMemory(
+                             *txn, params,
+                             options.threads != 0 ? static_cast<int>(options.threads)
+                                                  : pattern::internal::ThreadCount({}),
+                             out),
                          impl.data_file);
 }
 
@@ -72,7 +76,7 @@ Status Database::BuildIndex(const std::function<void(size_t, size_t, const char*
     report->estimate = estimate;
     return refused;
   }
-  Status s = index::BuildIndex(*impl_->env, params, progress, report);
+  Status s = index::BuildIndex(*impl_->env, params, progress, report, static_cast<int>(options.threads));
   report->estimate = estimate;
   {
     std::lock_guard<std::mutex> lock(impl_->writer_mutex);

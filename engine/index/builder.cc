@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <functional>
 #include <iterator>
 #include <map>
+#include <mutex>
 
 #include "engine/body/body_map.h"
 #include "engine/core/parallel.h"
@@ -86,52 +89,164 @@ std::vector<size_t> SampleOrder(const std::vector<store::SequenceRow>& rows) {
   return order;
 }
 
-// Features and segmentation of the captures rows[order[k]] for k in [first,
-// first + count), on all cores, appended to the plan in that order.
-Status AnalyseBatch(const store::Txn& txn, const std::vector<store::SequenceRow>& rows,
-                    const std::vector<size_t>& order, size_t first, size_t count, const IndexParams& params,
-                    Plan* plan, BuildReport* report, AnalysisTimings* timings) {
+// One capture between the analysis workers and the consumer: loaded and
+// analysed by a worker, then handed over in order (AnalyseInOrder).
+struct Slot {
+  Loaded loaded;
+  std::array<NodeSegments, kNodeCount> nodes;
+  bool done = false;
+};
+
+// The captures of a batch, on all cores, at most this many per thread ahead of
+// the consumer: enough that the workers keep analysing while the consumer
+// clusters or joins, few enough that the analysed captures held stay small
+// (descriptors only: a capture's frames and features are dropped once it is
+// analysed; builder_memory.cc counts the window).
+constexpr size_t kWindowPerThread = 8;
+
+// Loads capture rows[order[first + k]] into *slot and analyses it (features,
+// segmentation, descriptors); `txn_mutex` serialises the loads, which share
+// one transaction. Errors of the store end the build; a capture that cannot
+// be mapped or analysed is only marked skipped (slot->loaded.status).
+Status LoadAndAnalyse(const store::Txn& txn, std::mutex* txn_mutex, const store::SequenceRow& row,
+                      const IndexParams& params, Slot* slot, double* decode_cpu, AnalysisTimings* timings) {
   segment::StageClock clock(true);
-  std::vector<Loaded> loaded(count);
-  for (size_t i = 0; i < count; ++i) MOTIONDB_RETURN_IF_ERROR(LoadOne(txn, rows[order[first + i]], &loaded[i]));
-  clock.Lap(&report->decode_cpu_seconds);
-  std::vector<SequenceAnalysis> analyses(count);
-  std::atomic<size_t> next{0};
-  const size_t threads = std::min<size_t>(static_cast<size_t>(pattern::internal::ThreadCount({})), count);
-  std::vector<AnalysisTimings> spent(threads);
+  {
+    std::lock_guard<std::mutex> lock(*txn_mutex);
+    MOTIONDB_RETURN_IF_ERROR(LoadOne(txn, row, &slot->loaded));
+  }
+  clock.Lap(decode_cpu);
+  if (slot->loaded.status.ok()) {
+    SequenceAnalysis a;
+    slot->loaded.status = AnalyzeMotion(slot->loaded.motion, slot->loaded.map, params, AllNodes(), &a, timings);
+    slot->nodes = std::move(a.nodes);
+  }
+  slot->loaded.motion = Motion();  // its frames are not needed past the analysis
+  return Status::OK();
+}
+
+// Called on AnalyseInOrder's calling thread with each capture's position k,
+// in increasing order; a non-OK status stops the analysis and is returned.
+using Consume = std::function<Status(size_t k, Slot& slot)>;
+
+// Loads and analyses the captures rows[order[first + k]] for k in [0, count)
+// and hands each to `consume`, in the order of k, on the calling thread.
+// `workers` threads (0: none) load and analyse while the calling thread
+// consumes, so decoding, the analysis of different captures and the
+// consumer's serial work (exact QT, joins) overlap, and no batch waits for
+// its slowest capture. The loads share `txn` one at a time: any thread may use
+// a read snapshot (MDB_NOTLS), but only its own thread a write transaction,
+// so one is analysed with no workers, on the calling thread alone.
+// The result does not depend on the thread count: consume sees the same
+// captures in the same order.
+Status AnalyseInOrder(const store::Txn& txn, const std::vector<store::SequenceRow>& rows,
+                      const std::vector<size_t>& order, size_t first, size_t count, const IndexParams& params,
+                      size_t workers, BuildReport* report, AnalysisTimings* timings, const Consume& consume) {
+  std::mutex txn_mutex;
+  workers = std::min(workers, count);
+  if (workers == 0) {
+    for (size_t k = 0; k < count; ++k) {
+      Slot slot;
+      MOTIONDB_RETURN_IF_ERROR(LoadAndAnalyse(txn, &txn_mutex, rows[order[first + k]], params, &slot,
+                                              &report->decode_cpu_seconds, timings));
+      MOTIONDB_RETURN_IF_ERROR(consume(k, slot));
+    }
+    return Status::OK();
+  }
+  const size_t window = kWindowPerThread * workers;
+  std::vector<Slot> slots(window);  // capture k in slots[k % window]
+  std::vector<double> decode(workers + 1, 0.0);
+  std::vector<AnalysisTimings> spent(workers + 1);
+  std::mutex mutex;  // guards the four below and every slot's `done`
+  std::condition_variable changed;
+  size_t next = 0, consumed = 0;
+  bool stop = false;
+  Status failure;  // the first worker's error
+  auto halt = [&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    stop = true;
+    changed.notify_all();
+  };
+  // A worker takes the next capture within the window, loads and analyses it.
   auto work = [&](size_t worker) {
-    for (size_t i; (i = next.fetch_add(1)) < count;) {
-      if (loaded[i].status.ok()) {
-        loaded[i].status =
-            AnalyzeMotion(loaded[i].motion, loaded[i].map, params, AllNodes(), &analyses[i], &spent[worker]);
+    std::unique_lock<std::mutex> lock(mutex);
+    for (;;) {
+      changed.wait(lock, [&] { return stop || next == count || next < consumed + window; });
+      if (stop || next == count) return;
+      const size_t k = next++;
+      lock.unlock();
+      Status s;
+      try {
+        s = LoadAndAnalyse(txn, &txn_mutex, rows[order[first + k]], params, &slots[k % window], &decode[worker],
+                           &spent[worker]);
+      } catch (...) {
+        halt();  // the consumer must not wait for a capture that never comes
+        throw;
       }
+      lock.lock();
+      if (!s.ok() && failure.ok()) failure = s;
+      if (!s.ok()) stop = true;
+      slots[k % window].done = s.ok();
+      changed.notify_all();
     }
   };
-  if (threads > 0) RunOnThreads(threads, work);
-  for (const AnalysisTimings& t : spent) *timings += t;
-  for (size_t i = 0; i < count; ++i) {
-    if (!loaded[i].status.ok()) {
-      report->skipped.push_back(loaded[i].name + ": " + loaded[i].status.message());
+  // The calling thread takes the captures in order as they are done.
+  auto take_all = [&]() -> Status {
+    for (size_t k = 0; k < count; ++k) {
+      Slot& slot = slots[k % window];
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        changed.wait(lock, [&] { return stop || slot.done; });
+        if (!slot.done) return failure;
+      }
+      // No worker touches the slot until `consumed` passes k.
+      MOTIONDB_RETURN_IF_ERROR(consume(k, slot));
+      slot = Slot();
+      std::lock_guard<std::mutex> lock(mutex);
+      ++consumed;
+      changed.notify_all();
+    }
+    return Status::OK();
+  };
+  Status result;
+  RunOnThreads(workers + 1, [&](size_t t) {
+    if (t > 0) return work(t);
+    try {
+      result = take_all();
+    } catch (...) {
+      halt();
+      throw;
+    }
+    if (!result.ok()) halt();
+  });
+  for (size_t w = 0; w <= workers; ++w) report->decode_cpu_seconds += decode[w], *timings += spent[w];
+  return result;
+}
+
+// Adds an analysed capture to the plan (or, when it could not be analysed, to
+// the report's skipped list; *added = false) and, until the exact sets are
+// clustered, to the exact set of every node whose prefix it still fits.
+void Admit(Slot& slot, size_t stored, const IndexParams& params, Plan* plan, BuildReport* report, bool* added) {
+  *added = slot.loaded.status.ok();
+  if (!*added) {
+    report->skipped.push_back(slot.loaded.name + ": " + slot.loaded.status.message());
+    return;
+  }
+  Analysed a{slot.loaded.id, stored, slot.loaded.map.landmarks, std::move(slot.nodes), {}};
+  const size_t position = plan->sequences.size();
+  for (int n = 0; n < kNodeCount && !plan->exact_closed; ++n) {
+    // A node's exact set is a prefix of the sample order: the first capture
+    // that would pass the limit ends it (the first capture always joins).
+    const size_t segments = a.nodes[n].size();
+    if (plan->exact_full[n]) continue;
+    if (!plan->exact[n].empty() && plan->exact_segments[n] + segments > params.qt_exact_limit) {
+      plan->exact_full[n] = true;
       continue;
     }
-    Analysed a{loaded[i].id, order[first + i], loaded[i].map.landmarks,
-               std::move(analyses[i].nodes), {}};
-    const size_t position = plan->sequences.size();
-    for (int n = 0; n < kNodeCount && !plan->exact_closed; ++n) {
-      // A node's exact set is a prefix of the sample order: the first capture
-      // that would pass the limit ends it (the first capture always joins).
-      const size_t segments = a.nodes[n].size();
-      if (plan->exact_full[n]) continue;
-      if (!plan->exact[n].empty() && plan->exact_segments[n] + segments > params.qt_exact_limit) {
-        plan->exact_full[n] = true;
-        continue;
-      }
-      plan->exact[n].push_back(position);
-      plan->exact_segments[n] += segments;
-    }
-    plan->sequences.push_back(std::move(a));
+    plan->exact[n].push_back(position);
+    plan->exact_segments[n] += segments;
   }
-  return Status::OK();
+  plan->sequences.push_back(std::move(a));
 }
 
 // Segments of one node that joined no pattern, waiting to be clustered by QT
@@ -227,9 +342,6 @@ Status AssignRest(const IndexParams& params, size_t from, Plan* plan, std::array
   return Status::OK();
 }
 
-// Analysis and pattern assignment of every stored capture. Captures are read
-// from the snapshot in batches, so memory holds one batch of motions plus the
-// descriptors of the exact sets, not the database's.
 // Adds the CPU seconds of `timings` to the report's stage figures.
 void ReportTimings(const AnalysisTimings& timings, BuildReport* report) {
   report->features_cpu_seconds = timings.features;
@@ -238,63 +350,65 @@ void ReportTimings(const AnalysisTimings& timings, BuildReport* report) {
   report->eigen_solve_cpu_seconds = timings.segment.eigen_solve;
   report->cut_rule_cpu_seconds = timings.segment.cut_rule;
   report->descriptors_cpu_seconds = timings.descriptors;
+  report->analysis_cpu_seconds = report->decode_cpu_seconds + timings.features + timings.segment.neighbour_graph +
+                                 timings.segment.geodesics + timings.segment.eigen_solve +
+                                 timings.segment.cut_rule + timings.descriptors;
 }
 
-Status PlanAll(store::Env& env, const IndexParams& params, const BuildProgress& progress, Plan* plan,
-               BuildReport* report, AnalysisTimings* timings) {
+// Wall and CPU seconds of the calling thread spent in f(), added to *wall and
+// *cpu: the consumer's stages, which run beside the analysis workers (so
+// process CPU would count theirs too).
+template <class F>
+Status Timed(double* wall, double* cpu, F&& f) {
+  const auto t0 = Clock::now();
+  const double cpu0 = segment::ThreadCpuSeconds();
+  Status s = f();
+  *wall += Since(t0);
+  *cpu += segment::ThreadCpuSeconds() - cpu0;
+  return s;
+}
+
+// Analysis and pattern assignment of every stored capture, in sample order.
+// Captures are analysed on all cores a window ahead of the calling thread,
+// which admits each to the plan, clusters the exact sets as soon as every
+// node's is complete and from then on places each capture's segments (joins,
+// QT rounds of the leftovers) while the next ones are analysed. Memory holds
+// the window and the descriptors of the exact sets, not the database's.
+Status PlanAll(store::Env& env, const IndexParams& params, size_t workers, const BuildProgress& progress,
+               Plan* plan, BuildReport* report, AnalysisTimings* timings) {
   std::unique_ptr<store::ReadTxn> txn;
   MOTIONDB_RETURN_IF_ERROR(env.BeginRead(&txn));
   std::vector<store::SequenceRow> rows;
   MOTIONDB_RETURN_IF_ERROR(store::ListSequences(*txn, &rows));
   for (const store::SequenceRow& row : rows) plan->ids.push_back(row.info.id);
   const std::vector<size_t> order = SampleOrder(rows);
-  // 8 captures per thread keep every core busy to the end of a batch while a
-  // batch of motions stays a few MB.
-  const size_t batch = 8 * static_cast<size_t>(pattern::internal::ThreadCount({}));
   auto all_full = [&] { return std::all_of(plan->exact_full.begin(), plan->exact_full.end(), [](bool f) { return f; }); };
-  size_t first = 0;
-  auto t0 = Clock::now();
-  double cpu0 = segment::ProcessCpuSeconds();
-  for (; first < rows.size() && !all_full(); first += batch) {
-    MOTIONDB_RETURN_IF_ERROR(
-        AnalyseBatch(*txn, rows, order, first, std::min(batch, rows.size() - first), params, plan, report,
-                     timings));
-    if (progress) progress(std::min(first + batch, rows.size()), rows.size(), "analyse");
-  }
-  report->analysis_seconds += Since(t0);
-  report->analysis_cpu_seconds += segment::ProcessCpuSeconds() - cpu0;
-  t0 = Clock::now();
-  cpu0 = segment::ProcessCpuSeconds();
-  MOTIONDB_RETURN_IF_ERROR(ClusterExact(params, progress, plan));
-  for (int n = 0; n < kNodeCount; ++n) report->exact_segments += plan->exact_segments[n];
-  report->clustering_seconds += Since(t0);
-  report->clustering_cpu_seconds += segment::ProcessCpuSeconds() - cpu0;
   std::array<Pending, kNodeCount> pending;
-  auto assign = [&](size_t from) {
-    t0 = Clock::now();
-    cpu0 = segment::ProcessCpuSeconds();
-    Status s = AssignRest(params, from, plan, &pending, report);
-    report->assign_seconds += Since(t0);
-    report->assign_cpu_seconds += segment::ProcessCpuSeconds() - cpu0;
-    return s;
+  auto cluster_then_assign = [&]() -> Status {
+    MOTIONDB_RETURN_IF_ERROR(Timed(&report->clustering_seconds, &report->clustering_cpu_seconds,
+                                   [&] { return ClusterExact(params, progress, plan); }));
+    for (int n = 0; n < kNodeCount; ++n) report->exact_segments += plan->exact_segments[n];
+    return Timed(&report->assign_seconds, &report->assign_cpu_seconds,
+                 [&] { return AssignRest(params, 0, plan, &pending, report); });
   };
-  MOTIONDB_RETURN_IF_ERROR(assign(0));
-  for (; first < rows.size(); first += batch) {
-    t0 = Clock::now();
-    cpu0 = segment::ProcessCpuSeconds();
-    const size_t from = plan->sequences.size();
-    MOTIONDB_RETURN_IF_ERROR(AnalyseBatch(*txn, rows, order, first, std::min(batch, rows.size() - first), params,
-                                          plan, report, timings));
-    report->analysis_seconds += Since(t0);
-    report->analysis_cpu_seconds += segment::ProcessCpuSeconds() - cpu0;
-    MOTIONDB_RETURN_IF_ERROR(assign(from));
-    if (progress) progress(std::min(first + batch, rows.size()), rows.size(), "analyse");
-  }
-  t0 = Clock::now();
-  cpu0 = segment::ProcessCpuSeconds();
-  for (int n = 0; n < kNodeCount; ++n) MOTIONDB_RETURN_IF_ERROR(FlushPending(params, n, plan, &pending[n]));
-  report->assign_seconds += Since(t0);
-  report->assign_cpu_seconds += segment::ProcessCpuSeconds() - cpu0;
+  const auto t0 = Clock::now();
+  MOTIONDB_RETURN_IF_ERROR(AnalyseInOrder(
+      *txn, rows, order, 0, rows.size(), params, workers, report, timings,
+      [&](size_t k, Slot& slot) -> Status {
+        bool added = false;
+        Admit(slot, order[k], params, plan, report, &added);
+        if (progress) progress(k + 1, rows.size(), "analyse");
+        if (!plan->exact_closed) return all_full() ? cluster_then_assign() : Status::OK();
+        if (!added) return Status::OK();
+        return Timed(&report->assign_seconds, &report->assign_cpu_seconds,
+                     [&] { return AssignRest(params, plan->sequences.size() - 1, plan, &pending, report); });
+      }));
+  report->analysis_seconds += Since(t0);
+  if (!plan->exact_closed) MOTIONDB_RETURN_IF_ERROR(cluster_then_assign());
+  MOTIONDB_RETURN_IF_ERROR(Timed(&report->assign_seconds, &report->assign_cpu_seconds, [&]() -> Status {
+    for (int n = 0; n < kNodeCount; ++n) MOTIONDB_RETURN_IF_ERROR(FlushPending(params, n, plan, &pending[n]));
+    return Status::OK();
+  }));
   std::sort(plan->sequences.begin(), plan->sequences.end(),
             [](const Analysed& x, const Analysed& y) { return x.id < y.id; });
   return Status::OK();
@@ -304,8 +418,9 @@ Status PlanAll(store::Env& env, const IndexParams& params, const BuildProgress& 
 // since it was made (their patterns keep their counts, as after `rm`) and
 // analyses those added, whose segments join the plan's patterns or are
 // clustered by QT in rounds, as every segment outside the exact sets is
-// (AssignRest). *added / *removed: how many.
-Status CatchUp(const store::Txn& txn, const IndexParams& params, Plan* plan, BuildReport* report,
+// (AssignRest). `workers`: as AnalyseInOrder's (0 for a write transaction).
+// *added / *removed: how many.
+Status CatchUp(const store::Txn& txn, const IndexParams& params, size_t workers, Plan* plan, BuildReport* report,
                AnalysisTimings* timings, size_t* added, size_t* removed) {
   std::vector<store::SequenceRow> rows;
   MOTIONDB_RETURN_IF_ERROR(store::ListSequences(txn, &rows));
@@ -323,14 +438,15 @@ Status CatchUp(const store::Txn& txn, const IndexParams& params, Plan* plan, Bui
                 [&](const Analysed& a) { return std::binary_search(gone.begin(), gone.end(), a.id); });
   const auto t0 = Clock::now();
   const double cpu0 = segment::ProcessCpuSeconds();
-  const size_t batch = 8 * static_cast<size_t>(pattern::internal::ThreadCount({}));
   std::array<Pending, kNodeCount> pending;
-  for (size_t first = 0; first < arrived.size(); first += batch) {
-    const size_t from = plan->sequences.size();
-    MOTIONDB_RETURN_IF_ERROR(AnalyseBatch(txn, rows, arrived, first, std::min(batch, arrived.size() - first), params,
-                                          plan, report, timings));
-    MOTIONDB_RETURN_IF_ERROR(AssignRest(params, from, plan, &pending, report));
-  }
+  MOTIONDB_RETURN_IF_ERROR(AnalyseInOrder(txn, rows, arrived, 0, arrived.size(), params, workers, report, timings,
+                                          [&](size_t k, Slot& slot) -> Status {
+                                            bool in = false;
+                                            Admit(slot, arrived[k], params, plan, report, &in);
+                                            if (!in) return Status::OK();
+                                            return AssignRest(params, plan->sequences.size() - 1, plan, &pending,
+                                                              report);
+                                          }));
   for (int n = 0; n < kNodeCount; ++n) MOTIONDB_RETURN_IF_ERROR(FlushPending(params, n, plan, &pending[n]));
   report->catch_up_seconds += Since(t0);
   report->catch_up_cpu_seconds += segment::ProcessCpuSeconds() - cpu0;
@@ -395,12 +511,14 @@ Status WriteAll(store::WriteTxn& txn, const IndexParams& params, const Plan& pla
 }  // namespace
 
 Status BuildIndex(store::Env& env, const IndexParams& params, const BuildProgress& progress,
-                  BuildReport* report) {
+                  BuildReport* report, int threads) {
+  const size_t workers = static_cast<size_t>(threads > 0 ? threads : pattern::internal::ThreadCount({}));
+  const auto build_t0 = Clock::now();
   const double build_cpu0 = segment::ProcessCpuSeconds();
   *report = BuildReport();
   AnalysisTimings timings;
   Plan plan;
-  MOTIONDB_RETURN_IF_ERROR(PlanAll(env, params, progress, &plan, report, &timings));
+  MOTIONDB_RETURN_IF_ERROR(PlanAll(env, params, workers, progress, &plan, report, &timings));
   // Captures ingested or removed while the plan was made are caught up on a
   // fresh snapshot, round after round: each round has only what arrived
   // during the one before, so under a steady stream of ingests (slower than
@@ -413,7 +531,7 @@ Status BuildIndex(store::Env& env, const IndexParams& params, const BuildProgres
     std::unique_ptr<store::ReadTxn> txn;
     MOTIONDB_RETURN_IF_ERROR(env.BeginRead(&txn));
     size_t added = 0, removed = 0;
-    MOTIONDB_RETURN_IF_ERROR(CatchUp(*txn, params, &plan, report, &timings, &added, &removed));
+    MOTIONDB_RETURN_IF_ERROR(CatchUp(*txn, params, workers, &plan, report, &timings, &added, &removed));
     if (added + removed == 0) break;
     if (progress) progress(static_cast<size_t>(round + 1), kCatchUpRounds, "catch up");
   }
@@ -422,7 +540,7 @@ Status BuildIndex(store::Env& env, const IndexParams& params, const BuildProgres
   const double catch_up0 = report->catch_up_seconds, catch_up_cpu0 = report->catch_up_cpu_seconds;
   MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) {
     size_t added = 0, removed = 0;
-    MOTIONDB_RETURN_IF_ERROR(CatchUp(txn, params, &plan, report, &timings, &added, &removed));
+    MOTIONDB_RETURN_IF_ERROR(CatchUp(txn, params, /*workers=*/0, &plan, report, &timings, &added, &removed));
     return WriteAll(txn, params, plan);
   }));
   // The write's own time, without a catch-up inside it (counted above).
@@ -434,6 +552,7 @@ Status BuildIndex(store::Env& env, const IndexParams& params, const BuildProgres
     for (int n = 0; n < kNodeCount; ++n) report->segments += a.nodes[n].size();
   for (int n = 0; n < kNodeCount; ++n) report->patterns += plan.libraries[n].size();
   report->cpu_seconds = segment::ProcessCpuSeconds() - build_cpu0;
+  report->seconds = Since(build_t0);
   if (progress) progress(1, 1, "write");
   return Status::OK();
 }

@@ -36,7 +36,9 @@ using BuildReport = IndexBuildReport;
 // (done, total, stage) where stage is "analyse", "cluster", "catch up" or "write".
 using BuildProgress = std::function<void(size_t, size_t, const char*)>;
 
+// `threads`: the analysis workers (0: one per core); the result does not
+// depend on it.
 Status BuildIndex(store::Env& env, const IndexParams& params, const BuildProgress& progress,
-                  BuildReport* report);
+                  BuildReport* report, int threads = 0);
 
 }  // namespace motiondb::index

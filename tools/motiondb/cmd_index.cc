@@ -29,9 +29,9 @@ void PrintBuildStages(const IndexBuildReport& r) {
     std::printf("%-18s %9.2f %9.2f   (%llu captures ingested during the build)\n", "catch up", r.catch_up_seconds,
                 r.catch_up_cpu_seconds, (unsigned long long)r.caught_up);
   std::printf("%-18s %9.2f %9.2f\n", "write", r.write_seconds, r.write_cpu_seconds);
-  std::printf("%-18s %9.2f %9.2f\n", "total",
-              r.analysis_seconds + r.clustering_seconds + r.assign_seconds + r.catch_up_seconds + r.write_seconds,
-              r.cpu_seconds);
+  std::printf("%-18s %9.2f %9.2f\n", "total", r.seconds, r.cpu_seconds);
+  std::printf("(clustering and joins run beside the analysis, on the thread that takes its captures in order: "
+              "their wall time overlaps it, their CPU is that thread's; QT's helper threads count in the total)\n");
 }
 
 // "--memory-limit": bytes, or a number with K, M, G or T (powers of 1024, an
@@ -102,6 +102,10 @@ void AddIndexBuild(CLI::App& parent, Outcome& out) {
                   "Segments per node clustered by exact QT; above it a sample is, and the rest join "
                   "as at ingest (default " + std::to_string(kDefaultQtExactLimit) + "; kept by later rebuilds)")
       ->check(WholeIn(1, 4294967295u));
+  cmd->add_option("--threads", options->threads,
+                  "Threads that decode and analyse captures (default: one per core; the index is the same "
+                  "for any count)")
+      ->check(WholeIn(1, 256));
   cmd->add_option("--memory-limit", options->memory_limit_bytes,
                   "Refuse to start, writing nothing, when the estimated memory is above SIZE (512M, 2G; "
                   "default " + std::to_string(static_cast<int>(kDefaultMemoryLimitFraction * 100)) +

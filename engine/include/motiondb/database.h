@@ -103,9 +103,10 @@ struct IndexBuildReport {
   uint64_t exact_segments = 0;     // clustered by exact QT over the sample (all, within the limit)
   uint64_t joined_segments = 0;    // outside it, joined a pattern as at ingest (the rest: QT rounds)
   double analysis_seconds = 0;     // features + segmentation
-  double clustering_seconds = 0;   // QT + merge
-  double assign_seconds = 0;       // segments outside the exact sets
+  double clustering_seconds = 0;   // QT + merge (beside the analysis: the stages overlap)
+  double assign_seconds = 0;       // segments outside the exact sets (beside the analysis too)
   double write_seconds = 0;
+  double seconds = 0;              // the whole build
   // Captures ingested while the build ran, indexed by catching up on a later
   // snapshot (or, for the last few, inside the write transaction).
   uint64_t caught_up = 0;
@@ -120,7 +121,9 @@ struct IndexBuildReport {
   double eigen_solve_cpu_seconds = 0;      // MDS
   double cut_rule_cpu_seconds = 0;         // curve analysis and cuts
   double descriptors_cpu_seconds = 0;      // segment descriptors
-  // and of each phase (their wall times are above):
+  // and of each phase (their wall times are above): the analysis's is the sum
+  // of its steps; clustering's and assignment's, which run beside it, the CPU
+  // of the thread that runs them.
   double analysis_cpu_seconds = 0;
   double clustering_cpu_seconds = 0;
   double assign_cpu_seconds = 0;  // joins and QT rounds of the leftovers

@@ -70,6 +70,9 @@ struct IndexBuildOptions {
   // ingest, and those that join none are clustered by QT in rounds of at most
   // this many. 0: the index's own limit, or kDefaultQtExactLimit.
   uint32_t qt_exact_limit = 0;
+  // Threads that decode and analyse captures (0: one per core). The index
+  // built is the same for every count.
+  uint32_t threads = 0;
   // The build estimates its peak memory before it starts
   // (Database::EstimateIndexBuild) and refuses, with ResourceLimit and before
   // it writes anything, when the memory it would allocate is above this many
