@@ -34,6 +34,7 @@ std::string_view RecordTypeName(RecordType type) {
     case RecordType::kPosting: return "posting";
     case RecordType::kIndexMeta: return "index meta";
     case RecordType::kSignature: return "signature";
+    case RecordType::kSummaryBlock: return "summary block";
   }
   return "unknown";
 }

@@ -32,6 +32,7 @@ enum class RecordType : uint8_t {
   kPosting = 11,
   kIndexMeta = 12,
   kSignature = 13,
+  kSummaryBlock = 14,
 };
 
 // Current version of each record's payload layout (all 1 in format version 1).

@@ -388,6 +388,14 @@ void IndexRecordSeeds(const fs::path& dir) {
   features::SequenceSignature signature;
   Require(index::DecodeSignature(key, value, &signature), "signature seed");
   WriteRecord(dir, "signature", RecordCase::kSignature, value);
+  key = KeyOf(RecordCase::kSummaryBlock);
+  index::SummaryBlock block;
+  block.block = index::SummaryBlockOf(fuzz::kSequenceId);
+  for (uint64_t id : {fuzz::kSequenceId, fuzz::kSequenceId + 1})
+    block.rows.push_back({id, fuzz::kSequenceFrames, features::SummaryOf(signature)});
+  value = index::EncodeSummaryBlock(block, key);
+  Require(index::DecodeSummaryBlock(key, value, &block), "summary block seed");
+  WriteRecord(dir, "summary_block", RecordCase::kSummaryBlock, value);
 
   index::PatternRow pattern{fuzz::kNode, fuzz::kPatternId, 7, 0.25f, Eigen::VectorXf::LinSpaced(13, -1.0f, 1.0f)};
   key = KeyOf(RecordCase::kPattern);

@@ -3,7 +3,7 @@
 //
 //   input := selector:u8 rest:bytes
 //
-// selector & 0x0f picks the decoder (RecordCase below; 12-15 wrap to meta):
+// selector & 0x0f picks the decoder (RecordCase below; 14-15 wrap to meta):
 // the store's records and the index's (engine/index/index_records.h).
 // selector & 0x10 set: `rest` is a FlatBuffer payload, and the target seals it
 // in a valid envelope (type, version, XXH3 checksum) under the case's fixed
@@ -38,8 +38,9 @@ enum class RecordCase : uint8_t {
   kPatternList = 10,
   kPosting = 11,
   kSignature = 12,
+  kSummaryBlock = 13,
 };
-inline constexpr int kRecordCaseCount = 13;
+inline constexpr int kRecordCaseCount = 14;
 inline constexpr uint8_t kSealFlag = 0x10;
 
 inline RecordCase CaseOf(uint8_t selector) {
@@ -78,6 +79,7 @@ inline format::RecordType TypeOf(RecordCase c) {
     case RecordCase::kPatternList: return format::RecordType::kPatternList;
     case RecordCase::kPosting: return format::RecordType::kPosting;
     case RecordCase::kSignature: return format::RecordType::kSignature;
+    case RecordCase::kSummaryBlock: return format::RecordType::kSummaryBlock;
   }
   return format::RecordType::kMeta;
 }
@@ -97,6 +99,7 @@ inline std::string KeyOf(RecordCase c) {
     case RecordCase::kPatternList: return format::PatternListKey(kSequenceId, kNode);
     case RecordCase::kPosting: return format::PostingChunkKey(kNode, kPatternId, kSequenceId);
     case RecordCase::kSignature: return format::IdKey(kSequenceId);
+    case RecordCase::kSummaryBlock: return format::IdKey(0);  // the block of kSequenceId, whatever its size
   }
   return std::string();
 }

@@ -172,6 +172,20 @@ void FuzzSignature(std::string_view key, std::string_view value) {
   Check(std::memcmp(&back.travel, &s.travel, sizeof s.travel) == 0);
 }
 
+void FuzzSummaryBlock(std::string_view key, std::string_view value) {
+  index::SummaryBlock b;
+  if (!index::DecodeSummaryBlock(key, value, &b).ok()) return;
+  index::SummaryBlock back;
+  Check(index::DecodeSummaryBlock(key, index::EncodeSummaryBlock(b, key), &back).ok());
+  Check(back.block == b.block && back.rows.size() == b.rows.size());
+  for (size_t i = 0; i < b.rows.size(); ++i) {
+    const index::SummaryRow &x = b.rows[i], &y = back.rows[i];
+    Check(x.sequence_id == y.sequence_id && x.source_frames == y.source_frames && x.summary.frames == y.summary.frames);
+    Check(x.summary.leaf_pyramid == y.summary.leaf_pyramid && x.summary.leaf_ms == y.summary.leaf_ms);
+    Check(std::memcmp(&x.summary.travel, &y.summary.travel, sizeof x.summary.travel) == 0);
+  }
+}
+
 void FuzzPattern(std::string_view key, std::string_view value) {
   index::PatternRow p;
   if (!index::DecodePattern(key, value, &p).ok()) return;
@@ -227,6 +241,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     case RecordCase::kPatternList: FuzzPatternList(key, rest); break;
     case RecordCase::kPosting: FuzzPosting(key, rest); break;
     case RecordCase::kSignature: FuzzSignature(key, rest); break;
+    case RecordCase::kSummaryBlock: FuzzSummaryBlock(key, rest); break;
   }
   return 0;
 }

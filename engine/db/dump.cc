@@ -160,6 +160,11 @@ class Dumper {
       Status st = index::DecodeSignature(k, v, &signature);
       return st.ok() ? (Emit(dump::SignatureJson(*format::ParseIdKey(k), signature)), st) : st;
     }));
+    MOTIONDB_RETURN_IF_ERROR(Each(Table::kSummaries, [&](std::string_view k, std::string_view v) {
+      index::SummaryBlock block;
+      Status st = index::DecodeSummaryBlock(k, v, &block);
+      return st.ok() ? (Emit(dump::SummaryBlockJson(block)), st) : st;
+    }));
     MOTIONDB_RETURN_IF_ERROR(Each(Table::kPatterns, [&](std::string_view k, std::string_view v) {
       index::PatternRow p;
       Status st = index::DecodePattern(k, v, &p);

@@ -63,6 +63,18 @@ json SignatureJson(uint64_t sequence_id, const features::SequenceSignature& s) {
           {"shape", shape}};
 }
 
+json SummaryBlockJson(const index::SummaryBlock& b) {
+  json rows = json::array();
+  for (const index::SummaryRow& r : b.rows) {
+    const features::SignatureSummary& s = r.summary;
+    const features::TravelSignature& t = s.travel;
+    rows.push_back({{"sequence", r.sequence_id}, {"source_frames", r.source_frames}, {"frames", s.frames},
+                    {"leaf_pyramid", ShortestFloats(s.leaf_pyramid)}, {"leaf_ms", ShortestFloats(s.leaf_ms)},
+                    {"travel", ShortestFloats(std::array<float, 6>{t.gait, t.stepping, t.moving, t.forward, t.left, t.turn})}});
+  }
+  return {{"table", "summaries"}, {"block", b.block}, {"rows", rows}};
+}
+
 json PatternJson(const index::PatternRow& p) {
   return {{"table", "patterns"}, {"node", NodeNameOf(p.node)}, {"id", p.id}, {"count", p.count},
           {"radius", ShortestAsDouble(p.radius)}, {"representative", ShortestFloats(p.representative)}};

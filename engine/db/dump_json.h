@@ -40,6 +40,7 @@ nlohmann::json IndexMetaJson(const index::IndexMeta& meta);
 nlohmann::json SequenceIndexJson(const index::SequenceIndex& s);
 // shape: frame by frame, kSignatureDims values each (FORMAT.md SignatureRecord).
 nlohmann::json SignatureJson(uint64_t sequence_id, const features::SequenceSignature& s);
+nlohmann::json SummaryBlockJson(const index::SummaryBlock& b);
 nlohmann::json PatternJson(const index::PatternRow& p);
 nlohmann::json PatternListJson(const index::PatternList& l);
 // One posting chunk, with the node and pattern of its key.

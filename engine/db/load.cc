@@ -151,8 +151,8 @@ class Loader {
     if (table == "names") return Name(n, j);
     if (table == "hashes") return Hash(n, j);
     if (table == "frames") return Frames(n, j);
-    if (table == "segments" || table == "signatures" || table == "patterns" || table == "pattern_lists" ||
-        table == "postings")
+    if (table == "segments" || table == "signatures" || table == "summaries" || table == "patterns" ||
+        table == "pattern_lists" || table == "postings")
       return Status::OK();  // derived from the captures: the index is rebuilt (Finish)
     return BadLine(n, "unknown table '" + table + "'");
   }

@@ -208,7 +208,7 @@ std::optional<RecordType> TableRecordType(std::string_view table, std::string_vi
       {"hashes", RecordType::kHashRef},       {"frames", RecordType::kFrameChunk},
       {"segments", RecordType::kSegments},    {"patterns", RecordType::kPattern},
       {"pattern_lists", RecordType::kPatternList}, {"postings", RecordType::kPosting},
-      {"signatures", RecordType::kSignature}};
+      {"signatures", RecordType::kSignature}, {"summaries", RecordType::kSummaryBlock}};
   if (table == "meta") return key == format::kIndexMetaKey ? RecordType::kIndexMeta : RecordType::kMeta;
   for (const auto& [name, type] : kTypes)
     if (name == table) return type;

@@ -1,5 +1,6 @@
 #include "engine/db/verify_index.h"
 
+#include <cstring>
 #include <set>
 #include <tuple>
 
@@ -15,6 +16,45 @@ namespace {
 
 // (node, pattern, sequence, position) of one symbol.
 using Symbol = std::tuple<int, uint32_t, uint64_t, uint32_t>;
+
+bool SameSummary(const features::SignatureSummary& a, const features::SignatureSummary& b) {
+  return a.leaf_pyramid == b.leaf_pyramid && a.leaf_ms == b.leaf_ms && a.frames == b.frames &&
+         std::memcmp(&a.travel, &b.travel, sizeof a.travel) == 0;
+}
+
+// The summary blocks: each row that of an indexed sequence's signature (and
+// its capture's length), every indexed sequence in one.
+Status VerifySummaries(const store::Txn& txn, const std::map<uint64_t, uint32_t>& sequences,
+                       const std::set<uint64_t>& indexed, const std::function<void(std::string)>& problem,
+                       uint64_t* records) {
+  std::set<uint64_t> summarised;
+  MOTIONDB_RETURN_IF_ERROR(txn.Scan(Table::kSummaries, "", [&](std::string_view k, std::string_view v) {
+    ++*records;
+    index::SummaryBlock block;
+    Status st = index::DecodeSummaryBlock(k, v, &block);
+    if (!st.ok()) return problem(st.message()), true;
+    for (const index::SummaryRow& row : block.rows) {
+      const std::string what = "summary of sequence " + std::to_string(row.sequence_id);
+      summarised.insert(row.sequence_id);
+      if (!indexed.count(row.sequence_id)) {
+        problem(what + ", which is not indexed");
+        continue;
+      }
+      const auto seq = sequences.find(row.sequence_id);
+      if (seq != sequences.end() && row.source_frames != seq->second)
+        problem(what + ": " + std::to_string(row.source_frames) + " frames for " + std::to_string(seq->second));
+      features::SequenceSignature signature;
+      if (!index::LoadSignature(txn, row.sequence_id, &signature).ok()) continue;  // reported with its sequence
+      if (!SameSummary(features::SummaryOf(signature), row.summary)) problem(what + ": not that of its signature");
+    }
+    return true;
+  }));
+  size_t missing = 0;
+  for (uint64_t id : indexed) missing += summarised.count(id) ? 0 : 1;
+  if (missing)
+    problem(std::to_string(missing) + " indexed sequences have no summary row; " + std::string(index::kRebuildIndex));
+  return Status::OK();
+}
 
 }  // namespace
 
@@ -82,6 +122,7 @@ Status VerifyIndex(const store::Txn& txn, const std::map<uint64_t, uint32_t>& se
             " signature records of sequences that are not indexed");
   for (const auto& [id, frames] : sequences)
     if (!indexed.count(id)) problem("sequence " + std::to_string(id) + " is not indexed");
+  MOTIONDB_RETURN_IF_ERROR(VerifySummaries(txn, sequences, indexed, problem, records));
   size_t lists = 0;
   MOTIONDB_RETURN_IF_ERROR(txn.Scan(Table::kPatternLists, "", [&](std::string_view k, std::string_view v) {
     ++*records;

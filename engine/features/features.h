@@ -97,9 +97,13 @@ inline constexpr double kAnalysisFps = 30.0;
 //   4: the signatures have a table of their own (`signatures`, FORMAT.md),
 //      so what every query reads of every sequence is 4 KB, not its whole
 //      segments record.
+//   5: the signatures' summaries are stored too, 64 sequences to a record
+//      (`summaries`), so what every query reads of every sequence is ~1 KB
+//      in a few contiguous values; the shapes are read only for the
+//      candidates the bounds let through.
 // The version covers everything derived from the features that an index
 // stores, and where it stores it: the coarse features and the signatures.
-inline constexpr uint32_t kFeaturesVersion = 4;
+inline constexpr uint32_t kFeaturesVersion = 5;
 
 // The time unit of the root-travel terms: one step of a natural walk (cadence
 // ~110-120 steps/min), so a walk's speed reads as its step length in leg

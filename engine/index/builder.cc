@@ -458,7 +458,8 @@ Status CatchUp(const store::Txn& txn, const IndexParams& params, size_t workers,
 }
 
 Status ClearIndex(store::WriteTxn& txn) {
-  for (Table t : {Table::kSegments, Table::kPatterns, Table::kPatternLists, Table::kPostings, Table::kSignatures})
+  for (Table t : {Table::kSegments, Table::kPatterns, Table::kPatternLists, Table::kPostings, Table::kSignatures,
+                  Table::kSummaries})
     MOTIONDB_RETURN_IF_ERROR(txn.Clear(t));
   Status s = txn.Delete(Table::kMeta, format::kIndexMetaKey);
   return s.IsNotFound() ? Status::OK() : s;

@@ -203,6 +203,85 @@ Status DecodeSignature(std::string_view key, std::string_view value, features::S
   return ReadSignature(*r->signature(), out);
 }
 
+// ---- summary blocks ----
+
+namespace {
+
+constexpr size_t kPyramidValues = features::kPyramidParts * size_t{features::kSignatureDims};
+constexpr size_t kTravelValues = 6;
+
+}  // namespace
+
+std::string EncodeSummaryBlock(const SummaryBlock& block, std::string_view key) {
+  std::vector<uint64_t> ids;
+  std::vector<uint32_t> source_frames, frames;
+  std::vector<float> pyramid, leaf_ms, travel;
+  for (const SummaryRow& row : block.rows) {
+    const features::SignatureSummary& s = row.summary;
+    ids.push_back(row.sequence_id);
+    source_frames.push_back(row.source_frames);
+    frames.push_back(s.frames);
+    pyramid.insert(pyramid.end(), s.leaf_pyramid.begin(), s.leaf_pyramid.end());
+    leaf_ms.insert(leaf_ms.end(), s.leaf_ms.begin(), s.leaf_ms.end());
+    const features::TravelSignature& t = s.travel;
+    travel.insert(travel.end(), {t.gait, t.stepping, t.moving, t.forward, t.left, t.turn});
+  }
+  flatbuffers::FlatBufferBuilder b;
+  b.Finish(fb::CreateSummaryBlockRecord(b, block.block, b.CreateVector(ids), b.CreateVector(source_frames),
+                                        b.CreateVector(frames), b.CreateVector(pyramid), b.CreateVector(leaf_ms),
+                                        b.CreateVector(travel)));
+  return store::SealBuilder(b, RecordType::kSummaryBlock, key);
+}
+
+Status DecodeSummaryBlock(std::string_view key, std::string_view value, SummaryBlock* out) {
+  auto bad = [](const std::string& what) { return store::BadRecord(RecordType::kSummaryBlock, what); };
+  std::string scratch;
+  const fb::SummaryBlockRecord* r = nullptr;
+  MOTIONDB_RETURN_IF_ERROR(store::OpenTable(RecordType::kSummaryBlock, key, value, &scratch, &r));
+  if (format::ParseIdKey(key) != r->block()) return bad("stored under another key");
+  if (!r->ids() || r->ids()->size() == 0) return bad("no rows");
+  if (!store::ElementsAligned(r->ids())) return bad("misaligned sequence ids");
+  const size_t n = r->ids()->size();
+  auto sized = [n](const auto* v, size_t width) { return v && v->size() == n * width; };
+  if (!sized(r->source_frames(), 1) || !sized(r->frames(), 1) || !sized(r->leaf_pyramid(), kPyramidValues) ||
+      !sized(r->leaf_ms(), kLeafCount) || !sized(r->travel(), kTravelValues))
+    return bad("value count");
+  SummaryBlock block;
+  block.block = r->block();
+  block.rows.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const auto k = static_cast<flatbuffers::uoffset_t>(i);
+    SummaryRow& row = block.rows[i];
+    row.sequence_id = r->ids()->Get(k);
+    if (SummaryBlockOf(row.sequence_id) != block.block) return bad("a sequence id outside the block");
+    if (i > 0 && row.sequence_id <= block.rows[i - 1].sequence_id) return bad("sequence ids not ascending");
+    row.source_frames = r->source_frames()->Get(k);
+    features::SignatureSummary& s = row.summary;
+    s.frames = r->frames()->Get(k);
+    if (s.frames == 0) return bad("no frames");
+    const float* pyramid = r->leaf_pyramid()->data() + i * kPyramidValues;
+    const float* leaf_ms = r->leaf_ms()->data() + i * kLeafCount;
+    const float* travel = r->travel()->data() + i * kTravelValues;
+    for (size_t v = 0; v < kPyramidValues; ++v) {
+      s.leaf_pyramid[v] = flatbuffers::ReadScalar<float>(pyramid + v);
+      if (!std::isfinite(s.leaf_pyramid[v])) return bad("non-finite shape mean");
+    }
+    for (int l = 0; l < kLeafCount; ++l) {
+      const float ms = flatbuffers::ReadScalar<float>(leaf_ms + l);
+      if (!(ms >= 0) || !std::isfinite(ms)) return bad("leaf movement not a finite value >= 0");
+      s.leaf_ms[static_cast<size_t>(l)] = ms;
+    }
+    float t[kTravelValues];
+    for (size_t v = 0; v < kTravelValues; ++v) {
+      t[v] = flatbuffers::ReadScalar<float>(travel + v);
+      if (!std::isfinite(t[v])) return bad("non-finite travel value");
+    }
+    s.travel = {t[0], t[1], t[2], t[3], t[4], t[5]};
+  }
+  *out = std::move(block);
+  return Status::OK();
+}
+
 // ---- patterns ----
 
 std::string EncodePattern(const PatternRow& p, std::string_view key) {

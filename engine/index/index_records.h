@@ -73,6 +73,28 @@ Status DecodeSequenceIndex(std::string_view key, std::string_view value, Sequenc
 std::string EncodeSignature(uint64_t sequence_id, const features::SequenceSignature& s, std::string_view key);
 Status DecodeSignature(std::string_view key, std::string_view value, features::SequenceSignature* out);
 
+// The summaries (features::SummaryOf their signatures) of the indexed
+// sequences whose ids share a block, stored under IdKey(block) in
+// `summaries`: what every query reads of every sequence, in a few contiguous
+// values rather than one page per sequence (at 2,730 captures the page faults
+// of reading one record per sequence were most of a CLI query's time;
+// docs/experiments.md). A block is rewritten whole when one of its sequences
+// is indexed or removed, so it is kept small: 64 ids make at most ~65 KB.
+inline constexpr uint64_t kSummaryBlockIds = 64;
+inline uint64_t SummaryBlockOf(uint64_t sequence_id) { return sequence_id / kSummaryBlockIds; }
+
+struct SummaryRow {
+  uint64_t sequence_id = 0;
+  uint32_t source_frames = 0;  // the capture's frame count
+  features::SignatureSummary summary;
+};
+struct SummaryBlock {
+  uint64_t block = 0;
+  std::vector<SummaryRow> rows;  // ascending ids, each in the block
+};
+std::string EncodeSummaryBlock(const SummaryBlock& b, std::string_view key);
+Status DecodeSummaryBlock(std::string_view key, std::string_view value, SummaryBlock* out);
+
 std::string EncodePattern(const PatternRow& p, std::string_view key);
 Status DecodePattern(std::string_view key, std::string_view value, PatternRow* out);
 

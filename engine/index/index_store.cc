@@ -265,7 +265,54 @@ Status WriteSequenceIndex(store::WriteTxn& txn, uint64_t sequence_id,
   MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kSegments, key, EncodeSequenceIndex(si, key)));
   if (si.coarse.frames == 0)
     return Status::InvalidArgument("sequence " + std::to_string(sequence_id) + " has no frames to index");
-  return txn.Put(Table::kSignatures, key, EncodeSignature(sequence_id, features::SignatureOf(si.coarse, 0, si.coarse.frames), key));
+  const features::SequenceSignature signature = features::SignatureOf(si.coarse, 0, si.coarse.frames);
+  MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kSignatures, key, EncodeSignature(sequence_id, signature, key)));
+  return PutSummary(txn, {sequence_id, si.coarse.source_frames, features::SummaryOf(signature)});
+}
+
+Status LoadSummaryBlock(const store::Txn& txn, uint64_t block, SummaryBlock* out, bool* exists) {
+  const std::string key = format::IdKey(block);
+  std::string_view value;
+  Status s = txn.Get(Table::kSummaries, key, &value);
+  *exists = s.ok();
+  if (s.IsNotFound()) {
+    *out = SummaryBlock{block, {}};
+    return Status::OK();
+  }
+  MOTIONDB_RETURN_IF_ERROR(s);
+  return DecodeSummaryBlock(key, value, out);
+}
+
+namespace {
+
+// The block of `block` rewritten with `rows`, or deleted when they are none.
+Status StoreSummaryBlock(store::WriteTxn& txn, const SummaryBlock& block) {
+  const std::string key = format::IdKey(block.block);
+  if (!block.rows.empty()) return txn.Put(Table::kSummaries, key, EncodeSummaryBlock(block, key));
+  Status s = txn.Delete(Table::kSummaries, key);
+  return s.IsNotFound() ? Status::OK() : s;
+}
+
+}  // namespace
+
+Status PutSummary(store::WriteTxn& txn, const SummaryRow& row) {
+  SummaryBlock block;
+  bool exists = false;
+  MOTIONDB_RETURN_IF_ERROR(LoadSummaryBlock(txn, SummaryBlockOf(row.sequence_id), &block, &exists));
+  auto at = std::lower_bound(block.rows.begin(), block.rows.end(), row.sequence_id,
+                             [](const SummaryRow& r, uint64_t id) { return r.sequence_id < id; });
+  if (at != block.rows.end() && at->sequence_id == row.sequence_id) *at = row;
+  else block.rows.insert(at, row);
+  return StoreSummaryBlock(txn, block);
+}
+
+Status RemoveSummary(store::WriteTxn& txn, uint64_t sequence_id) {
+  SummaryBlock block;
+  bool exists = false;
+  MOTIONDB_RETURN_IF_ERROR(LoadSummaryBlock(txn, SummaryBlockOf(sequence_id), &block, &exists));
+  const size_t before = block.rows.size();
+  std::erase_if(block.rows, [&](const SummaryRow& r) { return r.sequence_id == sequence_id; });
+  return block.rows.size() == before ? Status::OK() : StoreSummaryBlock(txn, block);
 }
 
 Status ComputeStoredFeatures(const store::Txn& txn, uint64_t id, const body::BodyMap& map,
@@ -332,7 +379,7 @@ Status UnindexSequence(store::WriteTxn& txn, uint64_t sequence_id) {
     Status s = txn.Delete(t, format::IdKey(sequence_id));
     if (!s.ok() && !s.IsNotFound()) return s;
   }
-  return Status::OK();
+  return RemoveSummary(txn, sequence_id);
 }
 
 }  // namespace motiondb::index

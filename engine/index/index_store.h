@@ -46,9 +46,18 @@ body::BodyMap MapFromLandmarks(const std::array<int, body::kLandmarkCount>& land
 // were recorded, the built-in rules applied to its skeleton (their error).
 Status StoredBodyMap(const store::SequenceRow& row, const Skeleton& skeleton, body::BodyMap* out);
 
+// The summary block `block` (index_records.h, SummaryBlock); *exists = false
+// and an empty block when there is none.
+Status LoadSummaryBlock(const store::Txn& txn, uint64_t block, SummaryBlock* out, bool* exists);
+// Puts `row` into its block (replacing the row of the same sequence), or
+// takes the sequence's row out of its block (deleting a block left empty).
+Status PutSummary(store::WriteTxn& txn, const SummaryRow& row);
+Status RemoveSummary(store::WriteTxn& txn, uint64_t sequence_id);
+
 // Writes the SequenceIndexRecord of a sequence analysed with `landmarks` into
 // `features` (its analysis-rate features; the record keeps their frame count
-// and their coarse version, features::Coarsen).
+// and their coarse version, features::Coarsen), its signature record and its
+// row of the summary blocks.
 Status WriteSequenceIndex(store::WriteTxn& txn, uint64_t sequence_id,
                           const std::array<int, body::kLandmarkCount>& landmarks,
                           const features::SequenceFeatures& features);

@@ -3,18 +3,16 @@
 #include <lmdb.h>
 
 #include "engine/index/index_records.h"
+#include "engine/index/index_store.h"
 #include "engine/query/motion_distance.h"
 #include "engine/store/catalog.h"
 #include "format/keys.h"
 
 namespace motiondb::query {
 
-HotIndex::HotIndex(const HotIndex& other)
-    : txn_id_(other.txn_id_),
-      generation_(other.generation_),
-      rows_(other.rows_),
-      shapes_(other.shapes_),
-      row_of_(other.row_of_) {}
+HotIndex::~HotIndex() {
+  if (shapes_) HugePageAllocator<float>().deallocate(shapes_, rows_.size() * kShapeValues);
+}
 
 std::span<const float> HotIndex::GlobalTable(Node node) const {
   const int n = static_cast<int>(node);
@@ -34,14 +32,17 @@ std::span<const float> HotIndex::GlobalTable(Node node) const {
 
 namespace {
 
-// Every indexed sequence (a segments record) has a signature record: a query
-// that read only the signatures would otherwise miss sequences silently.
-Status CheckEverySequenceHasASignature(const store::Txn& txn, size_t signatures) {
-  MDB_stat st;
-  MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSegments, &st));
-  if (st.ms_entries == signatures) return Status::OK();
-  return Status::Corruption(std::to_string(st.ms_entries) + " indexed sequences but " + std::to_string(signatures) +
-                            " signature records; " + std::string(index::kRebuildIndex));
+// Every indexed sequence (a segments record) has a summary row and a
+// signature record: a query that read only the rows would otherwise miss
+// sequences silently.
+Status CheckCounts(const store::Txn& txn, size_t rows) {
+  MDB_stat segments, signatures;
+  MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSegments, &segments));
+  MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSignatures, &signatures));
+  if (segments.ms_entries == rows && signatures.ms_entries == rows) return Status::OK();
+  return Status::Corruption(std::to_string(segments.ms_entries) + " indexed sequences, " +
+                            std::to_string(signatures.ms_entries) + " signature records and " + std::to_string(rows) +
+                            " summary rows; " + std::string(index::kRebuildIndex));
 }
 
 }  // namespace
@@ -53,14 +54,57 @@ int64_t HotIndex::RowOf(uint64_t id) const {
   return it == row_of_.end() ? -1 : static_cast<int64_t>(it->second);
 }
 
-Status HotIndex::Append(const store::Txn& txn, uint64_t id, std::string_view key, std::string_view value) {
+Status HotIndex::AppendBlock(const index::SummaryBlock& block, uint64_t after) {
+  for (const index::SummaryRow& r : block.rows) {
+    if (r.sequence_id <= after) continue;
+    if (!rows_.empty() && r.sequence_id <= rows_.back().id)
+      return Status::Corruption("summary blocks: sequence " + std::to_string(r.sequence_id) + " out of order");
+    row_of_[r.sequence_id] = rows_.size();
+    rows_.push_back({r.sequence_id, r.source_frames, r.summary});
+  }
+  return Status::OK();
+}
+
+Status HotIndex::Finish(const store::Txn& txn, const HotIndex* previous) {
+  MOTIONDB_RETURN_IF_ERROR(CheckCounts(txn, rows_.size()));
+  if (rows_.empty()) return Status::OK();
+  shapes_ = HugePageAllocator<float>().allocate(rows_.size() * kShapeValues);
+  shape_read_ = std::make_unique<std::atomic<bool>[]>(rows_.size());
+  if (!previous) return Status::OK();
+  for (size_t i = 0; i < previous->size(); ++i) {
+    if (!previous->shape_read_[i].load(std::memory_order_acquire)) continue;
+    std::copy_n(previous->shapes_ + i * kShapeValues, kShapeValues, shapes_ + i * kShapeValues);
+    shape_read_[i].store(true, std::memory_order_relaxed);
+  }
+  return Status::OK();
+}
+
+Status HotIndex::Shape(const store::Txn& txn, size_t i, const float** out) const {
+  float* shape = shapes_ + i * kShapeValues;
+  *out = shape;
+  if (shape_read_[i].load(std::memory_order_acquire)) return Status::OK();
+  std::lock_guard<std::mutex> lock(shapes_mutex_);
+  if (shape_read_[i].load(std::memory_order_relaxed)) return Status::OK();
   features::SequenceSignature signature;
-  MOTIONDB_RETURN_IF_ERROR(index::DecodeSignature(key, value, &signature));
-  store::SequenceRow sequence;
-  MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, id, &sequence));
-  row_of_[id] = rows_.size();
-  rows_.push_back({id, sequence.info.frame_count, features::SummaryOf(signature), std::move(sequence.info.tags)});
-  shapes_.insert(shapes_.end(), signature.shape.data(), signature.shape.data() + kShapeValues);
+  MOTIONDB_RETURN_IF_ERROR(index::LoadSignature(txn, rows_[i].id, &signature));
+  std::copy_n(signature.shape.data(), kShapeValues, shape);
+  shape_read_[i].store(true, std::memory_order_release);
+  return Status::OK();
+}
+
+Status HotIndex::RowTags(const store::Txn& txn, std::span<const Tags>* out) const {
+  std::lock_guard<std::mutex> lock(tags_mutex_);
+  if (!tags_) {
+    auto tags = std::make_unique<std::vector<Tags>>();
+    tags->reserve(rows_.size());
+    for (const Row& row : rows_) {
+      store::SequenceRow sequence;
+      MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, row.id, &sequence));
+      tags->push_back(std::move(sequence.info.tags));
+    }
+    tags_ = std::move(tags);
+  }
+  *out = *tags_;
   return Status::OK();
 }
 
@@ -69,43 +113,47 @@ Status HotIndex::Load(const store::Txn& txn, uint64_t generation, std::shared_pt
   hot->txn_id_ = SnapshotId(txn);
   hot->generation_ = generation;
   MDB_stat st;
-  MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSignatures, &st));
-  MOTIONDB_RETURN_IF_ERROR(CheckEverySequenceHasASignature(txn, st.ms_entries));
+  MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSegments, &st));
   hot->rows_.reserve(st.ms_entries);
-  hot->shapes_.reserve(st.ms_entries * kShapeValues);
-  // Each record decoded where the scan finds it: one read per sequence.
+  // Each block decoded where the scan finds it.
   Status appended;
-  MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kSignatures, "", [&](std::string_view key, std::string_view value) {
-    const auto id = format::ParseIdKey(key);
-    appended = id ? hot->Append(txn, *id, key, value) : Status::Corruption("signatures: a key that is not a sequence id");
+  MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kSummaries, "", [&](std::string_view key, std::string_view value) {
+    index::SummaryBlock block;
+    appended = index::DecodeSummaryBlock(key, value, &block);
+    if (appended.ok()) appended = hot->AppendBlock(block, 0);
     return appended.ok();
   }));
   MOTIONDB_RETURN_IF_ERROR(appended);
+  MOTIONDB_RETURN_IF_ERROR(hot->Finish(txn, nullptr));
   *out = std::move(hot);
   return Status::OK();
 }
 
 Status HotIndex::Advance(const store::Txn& txn, uint64_t generation, std::shared_ptr<const HotIndex>* out) const {
   if (generation != generation_) return Load(txn, generation, out);
-  auto hot = std::make_shared<HotIndex>(*this);
+  auto hot = std::make_shared<HotIndex>();
   hot->txn_id_ = SnapshotId(txn);
-  // Ids only grow: the sequences indexed since are those above the last row.
+  hot->generation_ = generation_;
+  hot->rows_ = rows_;
+  hot->row_of_ = row_of_;
+  // Ids only grow: the sequences indexed since are those above the last row,
+  // in its block and the blocks after it.
   store::Meta meta;
   MOTIONDB_RETURN_IF_ERROR(store::LoadMeta(txn, &meta));
   const uint64_t last = rows_.empty() ? 0 : rows_.back().id;
-  for (uint64_t id = last + 1; id < meta.next_sequence_id; ++id) {
-    const std::string key = format::IdKey(id);
-    std::string_view value;
-    const Status s = txn.Get(store::Table::kSignatures, key, &value);
-    if (s.IsNotFound()) continue;
-    MOTIONDB_RETURN_IF_ERROR(s);
-    MOTIONDB_RETURN_IF_ERROR(hot->Append(txn, id, key, value));
+  if (meta.next_sequence_id > last + 1) {
+    for (uint64_t b = index::SummaryBlockOf(last + 1); b <= index::SummaryBlockOf(meta.next_sequence_id - 1); ++b) {
+      index::SummaryBlock block;
+      bool exists = false;
+      MOTIONDB_RETURN_IF_ERROR(index::LoadSummaryBlock(txn, b, &block, &exists));
+      MOTIONDB_RETURN_IF_ERROR(hot->AppendBlock(block, last));
+    }
   }
-  // Anything else (a removal) shows in the count: read it all again.
+  // Anything else (a removal) shows in the counts: read it all again.
   MDB_stat st;
-  MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSignatures, &st));
+  MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSegments, &st));
   if (st.ms_entries != hot->rows_.size()) return Load(txn, generation, out);
-  MOTIONDB_RETURN_IF_ERROR(CheckEverySequenceHasASignature(txn, hot->rows_.size()));
+  MOTIONDB_RETURN_IF_ERROR(hot->Finish(txn, this));
   *out = std::move(hot);
   return Status::OK();
 }

@@ -1,33 +1,40 @@
-// What every query reads of every indexed sequence, kept in memory: its id,
-// its signature's summary (features/signature.h: what the cheap terms of the
-// distance compare, ~1 KB), its signature's shape (what the alignment
-// compares, 7.5 KB as floats), its length and its tags (for `where`
-// filters); and, made on the first query of each node, the table of every
-// row's global terms for that node (motion_distance.h, GlobalTerms; 0.5 KB
-// per row for the whole body), which the bound stage reads in one pass.
-// About 9 KB per sequence in all: 90 MB at 10,000 captures.
+// What queries read of every indexed sequence, kept in memory: its id, its
+// length, and its signature's summary (features/signature.h: what the cheap
+// terms of the distance compare, ~1 KB), read from the summary blocks
+// (index_records.h: 64 sequences to a record, so that loading them touches a
+// few contiguous values, not a page per sequence); and, each on first use,
+// the table of every row's global terms for a node (motion_distance.h,
+// GlobalTerms; 0.5 KB per row for the whole body), which the bound stage reads
+// in one pass, a row's signature shape (what the alignment compares, 7.5 KB as
+// floats), read for the candidates the bounds let through, and every row's
+// tags (for `where` filters). About 1.5 KB per sequence up front: 15 MB at
+// 10,000 captures, plus 7.5 KB per sequence an alignment has reached.
 //
 // A HotIndex is the state of one LMDB snapshot, named by its transaction id
-// (mdb_txn_id: the last write committed before the snapshot), and never
-// changes once made: queries and threads share one through a shared_ptr.
-// HotIndexCache keeps the newest and moves it forward when a query runs on a
-// later snapshot (another process or thread ingested or removed): sequences
-// added since are read and appended; a removal or a new index generation
-// reloads it whole. A query on an older snapshot than the cache's gets a
-// HotIndex of its own, read from that snapshot, so every query sees exactly
-// its snapshot.
+// (mdb_txn_id: the last write committed before the snapshot), and its rows
+// never change once made: queries and threads share one through a
+// shared_ptr. What it reads on first use (tables, shapes, tags) it reads from
+// the snapshot of the query that asks, which holds the same records for its
+// rows: a sequence's index records change only with a new index generation,
+// which makes a new HotIndex. HotIndexCache keeps the newest and moves it
+// forward when a query runs on a later snapshot (another process or thread
+// ingested or removed): sequences added since are read and appended; a
+// removal or a new index generation reloads it whole. A query on an older
+// snapshot than the cache's gets a HotIndex of its own, read from that
+// snapshot, so every query sees exactly its snapshot.
 //
-// The rows are the sequences with a signature record (`signatures`): every
-// indexed sequence of at least one coarse frame.
+// The rows are the indexed sequences (one summary row each, one signature
+// record each: a query refuses an index where the counts differ).
 //
 // Errors: those of reading the index's records (Corruption, I/O).
 //
-// Thread safety: HotIndex is immutable but for the node tables, which it
-// makes under a lock; any number of threads may share one. HotIndexCache::Get
-// may be called from any number of threads.
+// Thread safety: any number of threads may share a HotIndex (what it makes
+// on first use it makes under a lock). HotIndexCache::Get may be called from
+// any number of threads.
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -39,6 +46,7 @@
 
 #include "engine/core/huge_pages.h"
 #include "engine/features/signature.h"
+#include "engine/index/index_records.h"
 #include "engine/store/lmdb_env.h"
 #include "motiondb/options.h"
 #include "motiondb/status.h"
@@ -51,12 +59,11 @@ class HotIndex {
     uint64_t id = 0;
     uint32_t source_frames = 0;  // the capture's frames
     features::SignatureSummary summary;
-    Tags tags;
   };
 
   HotIndex() = default;
-  // A copy of the rows (the node tables are made again on use).
-  HotIndex(const HotIndex& other);
+  ~HotIndex();
+  HotIndex(const HotIndex&) = delete;
   HotIndex& operator=(const HotIndex&) = delete;
 
   // Reads every indexed sequence of `txn`'s snapshot.
@@ -68,8 +75,11 @@ class HotIndex {
   uint64_t generation() const { return generation_; }
   size_t size() const { return rows_.size(); }
   const Row& row(size_t i) const { return rows_[i]; }
-  // Row i's signature shape: kSignatureFrames x kSignatureDims floats, row-major.
-  const float* shape(size_t i) const { return shapes_.data() + i * kShapeValues; }
+  // Row i's signature shape: kSignatureFrames x kSignatureDims floats,
+  // row-major, read through `txn` on first use (see above).
+  Status Shape(const store::Txn& txn, size_t i, const float** out) const;
+  // Every row's tags, row by row, read through `txn` on first use.
+  Status RowTags(const store::Txn& txn, std::span<const Tags>* out) const;
   // Every row's GlobalTerms for `node`, row after row (GlobalTermsWidth(node)
   // values each), made on the first call for the node.
   std::span<const float> GlobalTable(Node node) const;
@@ -81,19 +91,29 @@ class HotIndex {
 
  private:
   static constexpr size_t kShapeValues = size_t{features::kSignatureFrames} * features::kSignatureDims;
-  // Adds sequence `id`, whose signature record `value` is stored under `key`.
-  Status Append(const store::Txn& txn, uint64_t id, std::string_view key, std::string_view value);
+  // Appends the rows of summary block `block` with ids above `after`.
+  Status AppendBlock(const index::SummaryBlock& block, uint64_t after);
+  // Checks the rows against the index's record counts, then makes room for
+  // their shapes, keeping those `previous` (whose rows are a prefix of these)
+  // has read.
+  Status Finish(const store::Txn& txn, const HotIndex* previous);
   uint64_t txn_id_ = 0;
   uint64_t generation_ = 0;
   // The large arrays in huge pages (core/huge_pages.h): a process's first
   // query fills them, and page faults were most of its time.
   template <typename T>
   using HugeVector = std::vector<T, HugePageAllocator<T>>;
-  HugeVector<Row> rows_;                  // in id order
-  HugeVector<float> shapes_;              // rows_.size() x kShapeValues
+  HugeVector<Row> rows_;  // in id order
   std::unordered_map<uint64_t, size_t> row_of_;
   mutable std::mutex tables_mutex_;
   mutable std::array<std::unique_ptr<const HugeVector<float>>, kNodeCount> tables_;
+  // Room for every row's shape (size() x kShapeValues floats, uninitialised),
+  // and whether row i's is there yet; filled under shapes_mutex_.
+  float* shapes_ = nullptr;
+  std::unique_ptr<std::atomic<bool>[]> shape_read_;
+  mutable std::mutex shapes_mutex_;
+  mutable std::mutex tags_mutex_;
+  mutable std::unique_ptr<const std::vector<Tags>> tags_;
 };
 
 class HotIndexCache {

@@ -218,11 +218,15 @@ class CandidateWeights {
 Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeMask& mask, Matchers& matchers,
                   uint64_t exclude, const QueryOptions& options, std::vector<size_t>* out, QueryStats* stats) {
   out->clear();
+  // The rows the filter admits (tags are read only when there is a filter).
+  std::span<const Tags> tags;
+  if (!options.where.empty()) MOTIONDB_RETURN_IF_ERROR(hot.RowTags(txn, &tags));
+  auto admitted = [&](size_t r) {
+    return hot.row(r).id != exclude && (options.where.empty() || TagsMatch(tags[r], options.where));
+  };
   if (options.exact) {
-    for (size_t r = 0; r < hot.size(); ++r) {
-      const HotIndex::Row& row = hot.row(r);
-      if (row.id != exclude && TagsMatch(row.tags, options.where)) out->push_back(r);
-    }
+    for (size_t r = 0; r < hot.size(); ++r)
+      if (admitted(r)) out->push_back(r);
     if (options.max_candidates == 0 || out->size() <= options.max_candidates) {
       stats->index.considered = stats->index.passed = out->size();
       if (options.trace)
@@ -252,9 +256,8 @@ Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeM
   const bool all = options.max_candidates == 0;
   std::vector<std::pair<double, size_t>> ranked;  // (-weight, row)
   for (size_t r = 0; r < hot.size(); ++r) {
-    const HotIndex::Row& row = hot.row(r);
-    if (row.id == exclude || !TagsMatch(row.tags, options.where)) continue;
-    const double w = weight.Of(row.id);
+    if (!admitted(r)) continue;
+    const double w = weight.Of(hot.row(r).id);
     if (w > 0 || all) ranked.push_back({-w, r});
   }
   const size_t limit = all ? ranked.size() : std::min(options.max_candidates, ranked.size());
@@ -395,7 +398,9 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
     ++stats->bound.passed;
     const HotIndex::Row& row = hot.row(c.row);
     if (trace) stats->bound_ids.push_back(row.id);
-    const float* shape = c.window ? c.window->shape.data() : hot.shape(c.row);
+    const float* shape = nullptr;
+    if (c.window) shape = c.window->shape.data();
+    else MOTIONDB_RETURN_IF_ERROR(hot.Shape(txn, c.row, &shape));
     const auto& leaf_ms = c.window ? c.window->leaf_ms : row.summary.leaf_ms;
     float distance = c.bound, lower = c.bound;
     for (size_t k = 0; k < chain.size(); ++k) {

@@ -24,11 +24,15 @@ namespace {
 constexpr std::string_view kTableNames[kTableCount] = {
     "meta",    "skeletons", "skeleton_hashes", "sequences",     "names",   "hashes",
     "frames",  "segments",  "patterns",        "pattern_lists", "postings",      "signatures",
+    "summaries",
 };
 
 // Tables added after the first databases were made: a writable open creates
 // one that is missing, a read-only open reads it as empty (FORMAT.md, "Tables").
-bool AddedLater(int table) { return static_cast<Table>(table) == Table::kSignatures; }
+bool AddedLater(int table) {
+  const Table t = static_cast<Table>(table);
+  return t == Table::kSignatures || t == Table::kSummaries;
+}
 
 // How long a writer that needs a bigger map waits for this process's readers to
 // finish. Long enough for any query; short enough to report a stuck reader.

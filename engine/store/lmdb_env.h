@@ -64,8 +64,9 @@ enum class Table : int {
   kPatternLists,
   kPostings,
   kSignatures,
+  kSummaries,
 };
-inline constexpr int kTableCount = 12;
+inline constexpr int kTableCount = 13;
 std::string_view TableName(Table t);
 
 class Env;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <thread>
 #include <cstdint>
 
 #include "engine/index/index_records.h"
@@ -331,6 +332,45 @@ TEST(Index, AnIndexWithoutSignaturesAsksForARebuild) {
   ExpectARebuildMendsIt(*db);
 }
 
+// Summary blocks gone from an index that should have them: verify says so
+// once, queries refuse it naming the rebuild, and a rebuild mends it.
+TEST(Index, AnIndexWithoutSummariesAsksForARebuild) {
+  TempDir dir;
+  const auto path = dir.path() / "db";
+  MakeIndexedDatabase(path, 4);
+  Tamper(path, [](store::WriteTxn& txn) { return txn.Clear(store::Table::kSummaries); });
+  const std::vector<std::string> problems = VerifyProblems(path);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("4 indexed sequences have no summary row"), std::string::npos) << problems[0];
+  EXPECT_NE(problems[0].find("rebuild the index"), std::string::npos) << problems[0];
+
+  auto db = Open(path);
+  std::vector<QueryHit> hits;
+  const Status s = db->QueryStored(1, 0, UINT32_MAX, QueryOptions(), &hits);
+  EXPECT_TRUE(s.IsCorruption()) << s.ToString();
+  EXPECT_NE(s.message().find("motiondb index build"), std::string::npos) << s.message();
+  ExpectARebuildMendsIt(*db);
+}
+
+// A summary row that is not its signature's, or of another length than its
+// capture, is named by verify.
+TEST(Index, VerifyCatchesASummaryThatIsNotItsSignatures) {
+  auto problems = ProblemsAfter([](store::WriteTxn& txn) {
+    index::SummaryBlock block;
+    bool exists = false;
+    MOTIONDB_RETURN_IF_ERROR(index::LoadSummaryBlock(txn, index::SummaryBlockOf(2), &block, &exists));
+    for (index::SummaryRow& row : block.rows) {
+      if (row.sequence_id == 2) row.summary.leaf_pyramid[5] += 0.5f;
+      if (row.sequence_id == 3) row.source_frames += 1;
+      MOTIONDB_RETURN_IF_ERROR(index::PutSummary(txn, row));
+    }
+    return Status::OK();
+  });
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_NE(problems[0].find("summary of sequence 2: not that of its signature"), std::string::npos) << problems[0];
+  EXPECT_NE(problems[1].find("summary of sequence 3: "), std::string::npos) << problems[1];
+}
+
 // An index of an older layout (one version number, params.h's
 // kIndexLayoutVersion): verify says so once, queries refuse, rm still
 // removes the capture, and a rebuild mends it.
@@ -553,6 +593,48 @@ TEST(Query, WhereFiltersTheCandidates) {
   q.where = {{"half", "odd"}, {"half", "even"}};
   ASSERT_TRUE(db->QueryStored(1, 0, UINT32_MAX, q, &hits, &stats).ok());
   EXPECT_TRUE(hits.empty());
+}
+
+// A handle's queries see what was ingested and removed since its last query,
+// exactly: the same hits and distances as a handle opened afterwards, also
+// from two threads at once on a handle that has read nothing yet (its hot
+// index reads shapes on first use).
+TEST(Query, QueriesSeeIngestsAndRemovalsSinceTheLastQuery) {
+  TempDir dir;
+  const auto path = dir.path() / "db";
+  QueryOptions q;
+  q.top_k = 100;  // every indexed sequence is a hit
+  auto ranking = [&](const Database& db) {
+    std::vector<QueryHit> hits;
+    const Status s = db.QueryStored(1, 0, UINT32_MAX, q, &hits);
+    EXPECT_TRUE(s.ok()) << s.ToString();
+    std::vector<std::pair<uint64_t, float>> out;
+    for (const QueryHit& h : hits) out.push_back({h.id, h.distance});
+    return out;
+  };
+  std::vector<std::pair<uint64_t, float>> seen;
+  {
+    auto db = Open(path);
+    IngestRange(*db, 0, 6);
+    IndexBuildReport report;
+    ASSERT_TRUE(db->BuildIndex({}, &report).ok());
+    EXPECT_EQ(ranking(*db).size(), 6u);
+    IngestRange(*db, 6, 9);  // indexed on ingest
+    EXPECT_EQ(ranking(*db).size(), 9u);
+    ASSERT_TRUE(db->Remove("4").ok());
+    IngestRange(*db, 9, 10);
+    seen = ranking(*db);
+    ASSERT_EQ(seen.size(), 9u);
+    for (const auto& [id, distance] : seen) EXPECT_NE(id, 4u);
+    EXPECT_NE(std::find_if(seen.begin(), seen.end(), [](const auto& h) { return h.first == 10; }), seen.end());
+  }
+  auto fresh = Open(path);
+  std::vector<std::pair<uint64_t, float>> a, b;
+  std::thread other([&] { a = ranking(*fresh); });
+  b = ranking(*fresh);
+  other.join();
+  EXPECT_EQ(a, seen);
+  EXPECT_EQ(b, seen);
 }
 
 // A hit more than 4x the query's length is compared on a window as long as
