@@ -25,7 +25,7 @@ set(configure_flags -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX} "-DCMAKE_CXX_FLA
 if(MODE STREQUAL "install")
   set(prefix ${WORK}/prefix)
   run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
-  foreach(installed include/motiondb/database.h include/motiondb/version.h bin/motiondb)
+  foreach(installed include/motiondb/database.h include/motiondb/version.h bin/motiondb bin/motiondb-serve)
     if(NOT EXISTS ${prefix}/${installed})
       message(FATAL_ERROR "cmake --install did not install ${installed}")
     endif()

@@ -1,52 +1,54 @@
-// motiondb serve DB [--port N] [--host H]: a local web page over the database
-// (tools/serve/server.h says what it serves and how it stays safe).
-#include <csignal>
+// motiondb serve DB [--port N] [--host H] [--threads T]: a local web page
+// over the database (tools/serve/server.h says what it serves and how it
+// stays safe). The server is the program motiondb-serve beside this one
+// (serve_options.h says why): this subcommand checks the command line, so
+// that `motiondb serve --help` and its errors are those of every other
+// subcommand, then runs it in this process's place.
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
-#include <thread>
+#include <cstring>
+#include <filesystem>
 
 #include "tools/motiondb/cli.h"
-#include "tools/serve/server.h"
+#include "tools/motiondb/serve_options.h"
 
 namespace motiondb::cli {
 
 namespace {
 
-serve::WebServer* g_server = nullptr;
+// The server program: motiondb-serve in this executable's directory.
+Status ServerProgram(std::filesystem::path* out) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return Status::IOError("cannot find this program's directory: " + ec.message());
+  *out = self.parent_path() / "motiondb-serve";
+  return Status::OK();
+}
 
-void StopOnSignal(int) {
-  if (g_server) g_server->Stop();
+// Replaces this process with the server; returns only when that fails.
+Status RunServer(const ServeArgs& args) {
+  std::filesystem::path program;
+  MOTIONDB_RETURN_IF_ERROR(ServerProgram(&program));
+  std::vector<std::string> argv_strings = ServeArgv(args);
+  argv_strings.insert(argv_strings.begin(), "motiondb-serve");
+  std::vector<char*> argv;
+  for (std::string& a : argv_strings) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(nullptr);
+  execv(program.c_str(), argv.data());
+  return Status::IOError("cannot run " + program.string() + ": " + std::strerror(errno) +
+                         " (motiondb serve runs the motiondb-serve installed beside motiondb)");
 }
 
 }  // namespace
 
 void AddServe(CLI::App& app, Outcome& out) {
   auto* cmd = app.add_subcommand("serve", "Serve a local web page to browse, play and query the database");
-  auto db_path = std::make_shared<std::string>();
-  auto options = std::make_shared<serve::ServeOptions>();
-  cmd->add_option("DB", *db_path, "Database directory")->required();
-  cmd->add_option("--port", options->port, "TCP port (0: any free port)")->capture_default_str()->check(WholeIn(0, 65535));
-  cmd->add_option("--host", options->host,
-                  "Address to listen on; anything but 127.0.0.1 lets other machines read the database")
-      ->capture_default_str();
-  cmd->add_option("--threads", options->threads, "Requests served at once")->capture_default_str()->check(WholeIn(1, 64));
-  cmd->callback([&out, db_path, options] {
-    std::unique_ptr<serve::WebServer> server;
-    Status s = serve::WebServer::Create(*db_path, *options, &server);
-    if (s.ok()) s = server->Bind();
-    if (!s.ok()) return void(out.exit_code = Report("serve", s));
-    if (!serve::WebServer::HasThree())
-      std::fprintf(stderr, "motiondb serve: three.js was not fetched when motiondb was built: the page has no 3D view\n");
-    const std::string host = options->host.find(':') != std::string::npos ? "[" + options->host + "]" : options->host;
-    std::printf("serving %s read-only at http://%s:%d/ (Ctrl-C stops)\n", Printable(*db_path).c_str(),
-                Printable(host).c_str(), server->port());
-    std::fflush(stdout);
-    g_server = server.get();
-    std::signal(SIGINT, StopOnSignal);
-    std::signal(SIGTERM, StopOnSignal);
-    s = server->Run();
-    g_server = nullptr;
-    if (!s.ok()) return void(out.exit_code = Report("serve", s));
-  });
+  auto args = std::make_shared<ServeArgs>();
+  AddServeOptions(*cmd, args.get());
+  cmd->callback([&out, args] { out.exit_code = Report("serve", RunServer(*args)); });
 }
 
 }  // namespace motiondb::cli

@@ -24,7 +24,13 @@ add_custom_command(OUTPUT ${three_files}
   VERBATIM)
 add_custom_target(motiondb_three DEPENDS ${three_files})
 
-add_library(motiondb_serve STATIC server.cc query_json.cc)
+# The JSON of query hits, shared with `motiondb query --json`: apart from the
+# server so that the CLI does not link cpp-httplib (tools/motiondb/serve_options.h).
+add_library(motiondb_query_json STATIC query_json.cc)
+target_include_directories(motiondb_query_json PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_SOURCE_DIR}/engine/include)
+target_link_libraries(motiondb_query_json PUBLIC motiondb_db nlohmann_json::nlohmann_json)
+
+add_library(motiondb_serve STATIC server.cc)
 include(${PROJECT_SOURCE_DIR}/cmake/motiondb_embed.cmake)
 set(web ${CMAKE_CURRENT_SOURCE_DIR}/web)
 motiondb_embed(motiondb_serve motiondb_serve_page FILES
@@ -35,4 +41,4 @@ motiondb_embed(motiondb_serve motiondb_serve_three FILES
 add_dependencies(motiondb_serve motiondb_three)
 target_include_directories(motiondb_serve PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_SOURCE_DIR}/engine/include)
 target_link_libraries(motiondb_serve PUBLIC motiondb_db nlohmann_json::nlohmann_json
-                      PRIVATE motiondb_view motiondb_eval motiondb_io PkgConfig::HTTPLIB)
+                      PRIVATE motiondb_query_json motiondb_view motiondb_eval motiondb_io PkgConfig::HTTPLIB)
