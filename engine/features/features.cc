@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "engine/core/halves.h"
 #include "engine/features/body_points.h"
 #include "engine/features/frame_features.h"
 #include "engine/features/resample.h"
@@ -133,11 +134,7 @@ Eigen::MatrixXf SequenceFeatures::Node(motiondb::Node n) const {
   return out;
 }
 
-float RoundToHalf(float v) {
-  // Saturate: half's largest finite value is 65504; features are ~1.
-  constexpr float kHalfMax = 65504.0f;
-  return static_cast<float>(Eigen::half(std::clamp(v, -kHalfMax, kHalfMax)));
-}
+float RoundToHalf(float v) { return HalfToFloat(FloatToHalf(v)); }
 
 SequenceFeatures Coarsen(const SequenceFeatures& f, int step) {
   SequenceFeatures out;
@@ -153,7 +150,7 @@ SequenceFeatures Coarsen(const SequenceFeatures& f, int step) {
       const Eigen::Index b = i * step, e = std::min<Eigen::Index>(b + step, x.rows());
       y.row(i) = x.middleRows(b, e - b).colwise().mean();
     }
-    y = y.unaryExpr([](float v) { return RoundToHalf(v); });
+    RoundToHalves(y.data(), static_cast<size_t>(y.size()));
   }
   return out;
 }

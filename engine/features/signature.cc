@@ -4,6 +4,8 @@
 #include <cmath>
 #include <span>
 
+#include "engine/core/halves.h"
+
 namespace motiondb::features {
 
 namespace {
@@ -68,7 +70,8 @@ SequenceSignature SignatureOf(const SequenceFeatures& coarse, uint32_t begin, ui
     s.leaf_ms[static_cast<size_t>(l)] = moved.squaredNorm() / static_cast<float>(n);
     centred.middleCols(LeafColumn(leaf), moved.cols()) = moved;
   }
-  s.shape = Resample(centred, kSignatureFrames).unaryExpr([](float v) { return RoundToHalf(v); });
+  s.shape = Resample(centred, kSignatureFrames);
+  RoundToHalves(s.shape.data(), static_cast<size_t>(s.shape.size()));
   s.travel = TravelOf(coarse, begin, end);
   return s;
 }

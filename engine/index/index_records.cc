@@ -3,6 +3,7 @@
 #include <flatbuffers/flatbuffers.h>
 
 #include <cmath>
+#include <memory>
 
 #include "format/keys.h"
 #include "format/record.h"
@@ -62,12 +63,13 @@ size_t CoarseWidth() { return static_cast<size_t>(features::NodeDim(Node::kBody)
 
 flatbuffers::Offset<fb::CoarseFeaturesRecord> BuildCoarse(flatbuffers::FlatBufferBuilder& b,
                                                           const features::SequenceFeatures& c) {
-  std::vector<uint16_t> values;
-  values.reserve(size_t{c.frames} * CoarseWidth());
+  std::vector<float> frames;
+  frames.reserve(size_t{c.frames} * CoarseWidth());
   for (uint32_t i = 0; i < c.frames; ++i)
     for (const Eigen::MatrixXf& leaf : c.leaf)
-      for (Eigen::Index j = 0; j < leaf.cols(); ++j)
-        values.push_back(Eigen::numext::bit_cast<uint16_t>(Eigen::half(features::RoundToHalf(leaf(i, j)))));
+      for (Eigen::Index j = 0; j < leaf.cols(); ++j) frames.push_back(leaf(i, j));
+  std::vector<uint16_t> values(frames.size());
+  FloatsToHalves(frames.data(), frames.size(), values.data());
   auto v = b.CreateVector(values);
   return fb::CreateCoarseFeaturesRecord(b, c.fps, c.frames, c.source_fps, c.source_frames, v);
 }
@@ -81,9 +83,10 @@ void HalvesOf(const flatbuffers::Vector<uint16_t>& v, float* out) {
   for (flatbuffers::uoffset_t i = 0; i < v.size(); ++i) out[i] = HalfToFloat(v.Get(i));
 #endif
 }
-std::vector<float> HalvesOf(const flatbuffers::Vector<uint16_t>& v) {
-  std::vector<float> out(v.size());
-  HalvesOf(v, out.data());
+// Not zeroed first: every value is written.
+std::unique_ptr<float[]> HalvesOf(const flatbuffers::Vector<uint16_t>& v) {
+  auto out = std::make_unique_for_overwrite<float[]>(v.size());
+  HalvesOf(v, out.get());
   return out;
 }
 
@@ -102,7 +105,7 @@ Status ReadCoarse(const fb::CoarseFeaturesRecord& r, uint32_t analysis_frames,
   c.fps = r.fps();
   c.source_fps = r.source_fps();
   c.source_frames = r.source_frames();
-  const std::vector<float> values = HalvesOf(*r.values());
+  const std::unique_ptr<float[]> values = HalvesOf(*r.values());
   size_t k = 0;
   for (size_t l = 0; l < c.leaf.size(); ++l) c.leaf[l].resize(c.frames, features::kLeafDims[l]);
   for (uint32_t i = 0; i < c.frames; ++i) {
@@ -118,13 +121,10 @@ Status ReadCoarse(const fb::CoarseFeaturesRecord& r, uint32_t analysis_frames,
   return Status::OK();
 }
 
-uint16_t HalfBits(float v) { return Eigen::numext::bit_cast<uint16_t>(Eigen::half(features::RoundToHalf(v))); }
-
 flatbuffers::Offset<fb::SignatureRecord> BuildSignature(flatbuffers::FlatBufferBuilder& b,
                                                         const features::SequenceSignature& s) {
-  std::vector<uint16_t> shape;
-  shape.reserve(static_cast<size_t>(s.shape.size()));
-  for (Eigen::Index i = 0; i < s.shape.size(); ++i) shape.push_back(HalfBits(s.shape.data()[i]));
+  std::vector<uint16_t> shape(static_cast<size_t>(s.shape.size()));
+  FloatsToHalves(s.shape.data(), shape.size(), shape.data());
   const features::TravelSignature& t = s.travel;
   const std::vector<float> travel = {t.gait, t.stepping, t.moving, t.forward, t.left, t.turn};
   return fb::CreateSignatureRecord(b, s.frames, b.CreateVector(shape), b.CreateVector(s.leaf_ms.data(), s.leaf_ms.size()),
