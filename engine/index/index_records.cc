@@ -83,15 +83,11 @@ void HalvesOf(const flatbuffers::Vector<uint16_t>& v, float* out) {
   for (flatbuffers::uoffset_t i = 0; i < v.size(); ++i) out[i] = HalfToFloat(v.Get(i));
 #endif
 }
-// Not zeroed first: every value is written.
-std::unique_ptr<float[]> HalvesOf(const flatbuffers::Vector<uint16_t>& v) {
-  auto out = std::make_unique_for_overwrite<float[]>(v.size());
-  HalvesOf(v, out.get());
-  return out;
-}
 
-Status ReadCoarse(const fb::CoarseFeaturesRecord& r, uint32_t analysis_frames,
-                  features::SequenceFeatures* out) {
+// The coarse features' frame count and rates (the leaf matrices empty),
+// every count checked against the record.
+Status ReadCoarseHeader(const fb::CoarseFeaturesRecord& r, uint32_t analysis_frames,
+                        features::SequenceFeatures* out) {
   auto bad = [](const std::string& what) { return store::BadRecord(RecordType::kSegments, "coarse features: " + what); };
   // Written at this rate from the analysis frames (features::Coarsen).
   if (r.fps() != features::kCoarseFps) return bad("rate " + std::to_string(r.fps()) + " fps");
@@ -105,20 +101,49 @@ Status ReadCoarse(const fb::CoarseFeaturesRecord& r, uint32_t analysis_frames,
   c.fps = r.fps();
   c.source_fps = r.source_fps();
   c.source_frames = r.source_frames();
-  const std::unique_ptr<float[]> values = HalvesOf(*r.values());
+  *out = std::move(c);
+  return Status::OK();
+}
+
+// Frames [begin, end) of coarse features whose header is `whole` into *out:
+// features of end - begin frames with the whole's rates. REQUIRES: begin <
+// end <= whole.frames, the record checked by ReadCoarseHeader.
+Status ReadCoarseFrames(const fb::CoarseFeaturesRecord& r, const features::SequenceFeatures& whole, uint32_t begin,
+                        uint32_t end, features::SequenceFeatures* out) {
+  const size_t width = CoarseWidth(), count = size_t{end - begin} * width;
+  auto values = std::make_unique_for_overwrite<float[]>(count);
+#if FLATBUFFERS_LITTLEENDIAN
+  HalvesToFloats(r.values()->data() + size_t{begin} * width, count, values.get());
+#else
+  for (size_t k = 0; k < count; ++k)
+    values[k] = HalfToFloat(r.values()->Get(static_cast<flatbuffers::uoffset_t>(size_t{begin} * width + k)));
+#endif
+  features::SequenceFeatures c = whole;
+  c.frames = end - begin;
   size_t k = 0;
   for (size_t l = 0; l < c.leaf.size(); ++l) c.leaf[l].resize(c.frames, features::kLeafDims[l]);
   for (uint32_t i = 0; i < c.frames; ++i) {
     for (Eigen::MatrixXf& leaf : c.leaf) {
       for (Eigen::Index j = 0; j < leaf.cols(); ++j) {
         const float x = values[k++];
-        if (!std::isfinite(x)) return bad("non-finite value");
+        if (!std::isfinite(x)) return store::BadRecord(RecordType::kSegments, "coarse features: non-finite value");
         leaf(i, j) = x;
       }
     }
   }
   *out = std::move(c);
   return Status::OK();
+}
+
+Status ReadCoarse(const fb::CoarseFeaturesRecord& r, uint32_t analysis_frames, features::SequenceFeatures* out) {
+  features::SequenceFeatures header;
+  MOTIONDB_RETURN_IF_ERROR(ReadCoarseHeader(r, analysis_frames, &header));
+  if (header.frames == 0) {
+    for (size_t l = 0; l < header.leaf.size(); ++l) header.leaf[l].resize(0, features::kLeafDims[l]);
+    *out = std::move(header);
+    return Status::OK();
+  }
+  return ReadCoarseFrames(r, header, 0, header.frames, out);
 }
 
 flatbuffers::Offset<fb::SignatureRecord> BuildSignature(flatbuffers::FlatBufferBuilder& b,
@@ -185,6 +210,22 @@ Status DecodeSequenceIndex(std::string_view key, std::string_view value, Sequenc
   }
   *out = std::move(s);
   return Status::OK();
+}
+
+Status CoarseStretches::Open(std::string_view key, std::string_view value) {
+  const fb::SequenceIndexRecord* r = nullptr;
+  MOTIONDB_RETURN_IF_ERROR(store::OpenTable(RecordType::kSegments, key, value, &scratch_, &r));
+  if (format::ParseIdKey(key) != r->sequence_id()) return store::BadRecord(RecordType::kSegments, "stored under another key");
+  if (!r->coarse()) return Status::NotSupported("the index predates signatures; " + std::string(kRebuildIndex));
+  record_ = r->coarse();
+  return ReadCoarseHeader(*record_, r->analysis_frames(), &whole_);
+}
+
+Status CoarseStretches::Stretch(uint32_t begin, uint32_t end, features::SequenceFeatures* out) const {
+  if (!(begin < end && end <= whole_.frames))
+    return Status::InvalidArgument("coarse frames [" + std::to_string(begin) + ", " + std::to_string(end) +
+                                   ") of " + std::to_string(whole_.frames));
+  return ReadCoarseFrames(*record_, whole_, begin, end, out);
 }
 
 std::string EncodeSignature(uint64_t sequence_id, const features::SequenceSignature& s, std::string_view key) {

@@ -17,6 +17,10 @@
 #include "motiondb/motion.h"
 #include "motiondb/status.h"
 
+namespace motiondb::fbs {
+struct CoarseFeaturesRecord;
+}  // namespace motiondb::fbs
+
 namespace motiondb::index {
 
 struct IndexMeta {
@@ -67,6 +71,28 @@ Status DecodeIndexMeta(std::string_view value, IndexMeta* out);
 
 std::string EncodeSequenceIndex(const SequenceIndex& s, std::string_view key);
 Status DecodeSequenceIndex(std::string_view key, std::string_view value, SequenceIndex* out);
+
+// A segments record's coarse features read a stretch at a time: the record is
+// opened and checked once, and only the frames asked for are decoded (a query
+// reads a few seconds of a long capture for its window; decoding all of it
+// was most of the window's cost). Owns a copy of the record's bytes.
+class CoarseStretches {
+ public:
+  // NotSupported when the record predates coarse features.
+  Status Open(std::string_view key, std::string_view value);
+  // The whole's frame count and rates (its leaf matrices empty).
+  const features::SequenceFeatures& whole() const { return whole_; }
+  // Coarse frames [begin, end) as features of end - begin frames with the
+  // whole's rates: what features::SignatureOf(whole, begin, end) reads, so
+  // SignatureOf(stretch, 0, end - begin) gives the same signature.
+  // InvalidArgument unless begin < end <= whole().frames.
+  Status Stretch(uint32_t begin, uint32_t end, features::SequenceFeatures* out) const;
+
+ private:
+  std::string scratch_;
+  const fbs::CoarseFeaturesRecord* record_ = nullptr;  // in scratch_
+  features::SequenceFeatures whole_;
+};
 // A sequence's signature (features::SignatureOf its coarse features), stored
 // under `key` = IdKey(sequence_id) in `signatures`: what every query reads of
 // every sequence.

@@ -30,6 +30,15 @@ Status LoadSequenceIndex(const store::Txn& txn, uint64_t sequence_id, SequenceIn
   return DecodeSequenceIndex(key, value, out);
 }
 
+Status LoadCoarseStretches(const store::Txn& txn, uint64_t sequence_id, CoarseStretches* out) {
+  const std::string key = format::IdKey(sequence_id);
+  std::string_view value;
+  Status s = txn.Get(Table::kSegments, key, &value);
+  if (s.IsNotFound()) return Status::Corruption("sequence " + std::to_string(sequence_id) + " is not indexed");
+  MOTIONDB_RETURN_IF_ERROR(s);
+  return out->Open(key, value);
+}
+
 Status LoadSignature(const store::Txn& txn, uint64_t sequence_id, features::SequenceSignature* out) {
   const std::string key = format::IdKey(sequence_id);
   std::string_view value;

@@ -18,6 +18,9 @@ namespace motiondb::index {
 // *exists = false (and OK) when the database has no index yet.
 Status LoadIndexMeta(const store::Txn& txn, IndexMeta* meta, bool* exists);
 Status LoadSequenceIndex(const store::Txn& txn, uint64_t sequence_id, SequenceIndex* out);
+// The sequence's segments record, opened for reading stretches of its coarse
+// features (CoarseStretches).
+Status LoadCoarseStretches(const store::Txn& txn, uint64_t sequence_id, CoarseStretches* out);
 // The sequence's signature record (DecodeSignature).
 Status LoadSignature(const store::Txn& txn, uint64_t sequence_id, features::SequenceSignature* out);
 Status LoadPatternList(const store::Txn& txn, uint64_t sequence_id, Node node, PatternList* out);

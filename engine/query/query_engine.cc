@@ -327,16 +327,17 @@ float ChainBound(const std::vector<ChainNode>& chain, const features::SignatureS
 }
 
 // The window of a long hit compared with the example: KMP's best match at the
-// query node, widened around its centre to the example's length.
+// query node, widened around its centre to the example's length. `coarse` is
+// reused from window to window: its copy of a long hit's record keeps its
+// memory (allocating it anew for each was most of a window's cost).
 Status OpenWindow(const store::Txn& txn, uint64_t id, NodeMatcher& matcher, uint32_t example_frames,
-                  Candidate* c) {
+                  index::CoarseStretches& coarse, Candidate* c) {
   index::PatternList list;
   MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, id, static_cast<Node>(matcher.node), &list));
   const FrameRange range = matcher.exact.Score(FromList(list, 0, UINT32_MAX).view()).range;
-  index::SequenceIndex si;
-  MOTIONDB_RETURN_IF_ERROR(index::LoadSequenceIndex(txn, id, &si));
-  if (!si.has_coarse) return Status::NotSupported("the index predates signatures; " + std::string(index::kRebuildIndex));
-  const features::SequenceFeatures& f = si.coarse;
+  MOTIONDB_RETURN_IF_ERROR(index::LoadCoarseStretches(txn, id, &coarse));
+  const features::SequenceFeatures& f = coarse.whole();
+  if (f.frames == 0) return Status::Corruption("sequence " + std::to_string(id) + ": indexed without coarse frames");
   uint32_t b = 0, e = f.frames;
   if (range.end > range.begin) b = f.AnalysisFrame(range.begin), e = std::max(b + 1, f.AnalysisFrame(range.end));
   if (e - b < example_frames) {
@@ -346,7 +347,12 @@ Status OpenWindow(const store::Txn& txn, uint64_t id, NodeMatcher& matcher, uint
     b = e > example_frames ? e - example_frames : 0;
   }
   e = std::min(e, f.frames);
-  c->window = std::make_unique<features::SequenceSignature>(features::SignatureOf(f, b, e));
+  // The frames SignatureOf(f, b, e) would read, clamped alike.
+  const uint32_t read_end = std::max<uint32_t>(e, 1), read_begin = std::min(b, read_end - 1);
+  features::SequenceFeatures stretch;
+  MOTIONDB_RETURN_IF_ERROR(coarse.Stretch(read_begin, read_end, &stretch));
+  c->window = std::make_unique<features::SequenceSignature>(
+      features::SignatureOf(stretch, 0, read_end - read_begin));
   // Being longer never makes a hit cheaper (kWholeHitRatio).
   c->window->frames = std::max(c->window->frames, kWholeHitRatio * example_frames);
   c->begin = f.SourceFrame(b);
@@ -381,6 +387,7 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
   std::vector<std::vector<features::FrameMatrix>> aspects(chain.size());
   std::vector<AlignmentTails> tails(chain.size());
   std::vector<float> bounds(chain.size());  // each chain node's weighted, saturated alignment bound
+  index::CoarseStretches coarse;            // the windows' records
   while (!visit.empty()) {
     Candidate& c = candidates[visit.top().second];
     if (!(c.bound < worst())) break;
@@ -388,7 +395,7 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
     if (c.deferred) {
       NodeMatcher* matcher = nullptr;
       MOTIONDB_RETURN_IF_ERROR(matchers.Get(query_node, /*with_affinity=*/false, &matcher));
-      MOTIONDB_RETURN_IF_ERROR(OpenWindow(txn, hot.row(c.row).id, *matcher, example_frames, &c));
+      MOTIONDB_RETURN_IF_ERROR(OpenWindow(txn, hot.row(c.row).id, *matcher, example_frames, coarse, &c));
       ++stats->windows;
       c.bound = std::max(c.bound, ChainBound(chain, features::SummaryOf(*c.window)));
       c.deferred = false;

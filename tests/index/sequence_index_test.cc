@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "engine/index/index_records.h"
@@ -73,6 +74,36 @@ TEST(SequenceIndexRecord, RoundTripIsExact) {
 
 // Coarse features are stored in half precision, which Coarsen already rounds
 // to, saturating: a glitch of a huge value stays finite, and the record valid.
+// A stretch read on its own gives the signature of the same frames of the
+// whole (what a query's window of a long hit relies on), and a stretch
+// outside the whole is refused.
+TEST(SequenceIndexRecord, AStretchHasTheSignatureOfThoseFramesOfTheWhole) {
+  const SequenceIndex si = WithCoarse(200);
+  const std::string key = format::IdKey(kId);
+  const std::string value = EncodeSequenceIndex(si, key);
+  SequenceIndex whole;
+  ASSERT_TRUE(DecodeSequenceIndex(key, value, &whole).ok());
+  CoarseStretches stretches;
+  ASSERT_TRUE(stretches.Open(key, value).ok());
+  const uint32_t frames = whole.coarse.frames;
+  ASSERT_EQ(stretches.whole().frames, frames);
+  ASSERT_GT(frames, 10u);
+  for (auto [b, e] : {std::pair<uint32_t, uint32_t>{0, frames}, {0, 1}, {3, 9}, {frames - 4, frames}, {5, 6}}) {
+    features::SequenceFeatures stretch;
+    ASSERT_TRUE(stretches.Stretch(b, e, &stretch).ok()) << b << " " << e;
+    EXPECT_EQ(stretch.frames, e - b);
+    const features::SequenceSignature want = features::SignatureOf(whole.coarse, b, e);
+    const features::SequenceSignature got = features::SignatureOf(stretch, 0, e - b);
+    EXPECT_EQ(got.shape, want.shape) << b << " " << e;
+    EXPECT_EQ(got.leaf_ms, want.leaf_ms) << b << " " << e;
+    EXPECT_EQ(got.frames, want.frames);
+    EXPECT_EQ(std::memcmp(&got.travel, &want.travel, sizeof got.travel), 0) << b << " " << e;
+  }
+  features::SequenceFeatures stretch;
+  EXPECT_TRUE(stretches.Stretch(4, 4, &stretch).IsInvalidArgument());
+  EXPECT_TRUE(stretches.Stretch(0, frames + 1, &stretch).IsInvalidArgument());
+}
+
 TEST(SequenceIndexRecord, CoarseValuesAreHalvesAndSaturate) {
   EXPECT_EQ(features::RoundToHalf(0.5f), 0.5f);
   EXPECT_EQ(features::RoundToHalf(1e9f), 65504.0f);
