@@ -69,26 +69,32 @@ Status HotIndex::Finish(const store::Txn& txn, const HotIndex* previous) {
   MOTIONDB_RETURN_IF_ERROR(CheckCounts(txn, rows_.size()));
   if (rows_.empty()) return Status::OK();
   shapes_ = HugePageAllocator<float>().allocate(rows_.size() * kShapeValues);
-  shape_read_ = std::make_unique<std::atomic<bool>[]>(rows_.size());
+  slot_of_ = std::make_unique<std::atomic<uint32_t>[]>(rows_.size());
   if (!previous) return Status::OK();
+  std::lock_guard<std::mutex> lock(previous->shapes_mutex_);
   for (size_t i = 0; i < previous->size(); ++i) {
-    if (!previous->shape_read_[i].load(std::memory_order_acquire)) continue;
-    std::copy_n(previous->shapes_ + i * kShapeValues, kShapeValues, shapes_ + i * kShapeValues);
-    shape_read_[i].store(true, std::memory_order_relaxed);
+    const uint32_t slot = previous->slot_of_[i].load(std::memory_order_relaxed);
+    if (slot == 0) continue;
+    std::copy_n(previous->shapes_ + (slot - 1) * kShapeValues, kShapeValues, shapes_ + next_slot_ * kShapeValues);
+    slot_of_[i].store(++next_slot_, std::memory_order_relaxed);
   }
   return Status::OK();
 }
 
 Status HotIndex::Shape(const store::Txn& txn, size_t i, const float** out) const {
-  float* shape = shapes_ + i * kShapeValues;
-  *out = shape;
-  if (shape_read_[i].load(std::memory_order_acquire)) return Status::OK();
-  std::lock_guard<std::mutex> lock(shapes_mutex_);
-  if (shape_read_[i].load(std::memory_order_relaxed)) return Status::OK();
-  features::SequenceSignature signature;
-  MOTIONDB_RETURN_IF_ERROR(index::LoadSignature(txn, rows_[i].id, &signature));
-  std::copy_n(signature.shape.data(), kShapeValues, shape);
-  shape_read_[i].store(true, std::memory_order_release);
+  uint32_t slot = slot_of_[i].load(std::memory_order_acquire);
+  if (slot == 0) {
+    std::lock_guard<std::mutex> lock(shapes_mutex_);
+    slot = slot_of_[i].load(std::memory_order_relaxed);
+    if (slot == 0) {
+      features::SequenceSignature signature;
+      MOTIONDB_RETURN_IF_ERROR(index::LoadSignature(txn, rows_[i].id, &signature));
+      std::copy_n(signature.shape.data(), kShapeValues, shapes_ + next_slot_ * kShapeValues);
+      slot = ++next_slot_;
+      slot_of_[i].store(slot, std::memory_order_release);
+    }
+  }
+  *out = shapes_ + (slot - 1) * kShapeValues;
   return Status::OK();
 }
 

@@ -108,9 +108,13 @@ class HotIndex {
   mutable std::mutex tables_mutex_;
   mutable std::array<std::unique_ptr<const HugeVector<float>>, kNodeCount> tables_;
   // Room for every row's shape (size() x kShapeValues floats, uninitialised),
-  // and whether row i's is there yet; filled under shapes_mutex_.
+  // filled in the order they are read, so that a query's few hundred shapes
+  // share a huge page or two rather than one each (each zeroed whole on first
+  // touch); slot_of_[i] is row i's slot + 1, or 0 until it is read. Filled
+  // under shapes_mutex_.
   float* shapes_ = nullptr;
-  std::unique_ptr<std::atomic<bool>[]> shape_read_;
+  std::unique_ptr<std::atomic<uint32_t>[]> slot_of_;
+  mutable uint32_t next_slot_ = 0;
   mutable std::mutex shapes_mutex_;
   mutable std::mutex tags_mutex_;
   mutable std::unique_ptr<const std::vector<Tags>> tags_;
