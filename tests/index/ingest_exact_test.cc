@@ -3,7 +3,7 @@
 // transaction (Database::Ingest), prepared up front and stored in one
 // transaction (IngestPrepared), and through the bulk pipeline (IngestFiles)
 // give byte-identical index records — patterns, pattern lists, postings,
-// sequence index records, signatures and the index's meta record.
+// sequence index records, signatures, summary blocks and the index's meta record.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -40,7 +40,7 @@ Records IndexRecords(const fs::path& path) {
   std::unique_ptr<store::ReadTxn> txn;
   EXPECT_TRUE(env->BeginRead(&txn).ok());
   for (store::Table t : {store::Table::kPatterns, store::Table::kPatternLists, store::Table::kPostings,
-                         store::Table::kSegments, store::Table::kSignatures}) {
+                         store::Table::kSegments, store::Table::kSignatures, store::Table::kSummaries}) {
     EXPECT_TRUE(txn->Scan(t, "", [&](std::string_view k, std::string_view v) {
                      out[{static_cast<int>(t), std::string(k)}] = std::string(v);
                      return true;
