@@ -74,8 +74,8 @@ Status DecodeSequenceIndex(std::string_view key, std::string_view value, Sequenc
 
 // A segments record's coarse features read a stretch at a time: the record is
 // opened and checked once, and only the frames asked for are decoded (a query
-// reads a few seconds of a long capture for its window; decoding all of it
-// was most of the window's cost). Owns a copy of the record's bytes.
+// compares a few seconds of a long capture for its window, which may run for
+// minutes). Owns a copy of the record's bytes.
 class CoarseStretches {
  public:
   // NotSupported when the record predates coarse features.

@@ -21,21 +21,29 @@ Status LoadIndexMeta(const store::Txn& txn, IndexMeta* meta, bool* exists) {
   return DecodeIndexMeta(value, meta);
 }
 
-Status LoadSequenceIndex(const store::Txn& txn, uint64_t sequence_id, SequenceIndex* out) {
-  const std::string key = format::IdKey(sequence_id);
-  std::string_view value;
-  Status s = txn.Get(Table::kSegments, key, &value);
+namespace {
+
+// The segments record of `sequence_id`; Corruption when it is not indexed.
+Status GetSegmentsRecord(const store::Txn& txn, uint64_t sequence_id, std::string* key, std::string_view* value) {
+  *key = format::IdKey(sequence_id);
+  Status s = txn.Get(Table::kSegments, *key, value);
   if (s.IsNotFound()) return Status::Corruption("sequence " + std::to_string(sequence_id) + " is not indexed");
-  MOTIONDB_RETURN_IF_ERROR(s);
+  return s;
+}
+
+}  // namespace
+
+Status LoadSequenceIndex(const store::Txn& txn, uint64_t sequence_id, SequenceIndex* out) {
+  std::string key;
+  std::string_view value;
+  MOTIONDB_RETURN_IF_ERROR(GetSegmentsRecord(txn, sequence_id, &key, &value));
   return DecodeSequenceIndex(key, value, out);
 }
 
 Status LoadCoarseStretches(const store::Txn& txn, uint64_t sequence_id, CoarseStretches* out) {
-  const std::string key = format::IdKey(sequence_id);
+  std::string key;
   std::string_view value;
-  Status s = txn.Get(Table::kSegments, key, &value);
-  if (s.IsNotFound()) return Status::Corruption("sequence " + std::to_string(sequence_id) + " is not indexed");
-  MOTIONDB_RETURN_IF_ERROR(s);
+  MOTIONDB_RETURN_IF_ERROR(GetSegmentsRecord(txn, sequence_id, &key, &value));
   return out->Open(key, value);
 }
 

@@ -118,10 +118,8 @@ Status HotIndex::Load(const store::Txn& txn, uint64_t generation, std::shared_pt
   auto hot = std::make_shared<HotIndex>();
   hot->txn_id_ = SnapshotId(txn);
   hot->generation_ = generation;
-  MDB_stat st;
-  MOTIONDB_RETURN_IF_ERROR(txn.TableStat(store::Table::kSegments, &st));
-  hot->rows_.reserve(st.ms_entries);
-  // Each block decoded where the scan finds it.
+  // Each block decoded where the scan finds it. (No reserve from a table's
+  // count: a damaged file could claim any number.)
   Status appended;
   MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kSummaries, "", [&](std::string_view key, std::string_view value) {
     index::SummaryBlock block;

@@ -328,8 +328,8 @@ float ChainBound(const std::vector<ChainNode>& chain, const features::SignatureS
 
 // The window of a long hit compared with the example: KMP's best match at the
 // query node, widened around its centre to the example's length. `coarse` is
-// reused from window to window: its copy of a long hit's record keeps its
-// memory (allocating it anew for each was most of a window's cost).
+// reused from window to window, so that its copy of a long hit's record
+// keeps its memory.
 Status OpenWindow(const store::Txn& txn, uint64_t id, NodeMatcher& matcher, uint32_t example_frames,
                   index::CoarseStretches& coarse, Candidate* c) {
   index::PatternList list;
