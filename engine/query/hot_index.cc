@@ -71,6 +71,7 @@ Status HotIndex::Finish(const store::Txn& txn, const HotIndex* previous) {
   shapes_ = HugePageAllocator<float>().allocate(rows_.size() * kShapeValues);
   slot_of_ = std::make_unique<std::atomic<uint32_t>[]>(rows_.size());
   if (!previous) return Status::OK();
+  queries_.store(previous->queries_.load(std::memory_order_relaxed), std::memory_order_relaxed);
   std::lock_guard<std::mutex> lock(previous->shapes_mutex_);
   for (size_t i = 0; i < previous->size(); ++i) {
     const uint32_t slot = previous->slot_of_[i].load(std::memory_order_relaxed);
@@ -81,20 +82,34 @@ Status HotIndex::Finish(const store::Txn& txn, const HotIndex* previous) {
   return Status::OK();
 }
 
+Status HotIndex::ReadShapeLocked(const store::Txn& txn, size_t i, uint32_t* slot) const {
+  *slot = slot_of_[i].load(std::memory_order_relaxed);
+  if (*slot != 0) return Status::OK();
+  features::SequenceSignature signature;
+  MOTIONDB_RETURN_IF_ERROR(index::LoadSignature(txn, rows_[i].id, &signature));
+  std::copy_n(signature.shape.data(), kShapeValues, shapes_ + next_slot_ * kShapeValues);
+  *slot = ++next_slot_;
+  slot_of_[i].store(*slot, std::memory_order_release);
+  return Status::OK();
+}
+
 Status HotIndex::Shape(const store::Txn& txn, size_t i, const float** out) const {
   uint32_t slot = slot_of_[i].load(std::memory_order_acquire);
   if (slot == 0) {
     std::lock_guard<std::mutex> lock(shapes_mutex_);
-    slot = slot_of_[i].load(std::memory_order_relaxed);
-    if (slot == 0) {
-      features::SequenceSignature signature;
-      MOTIONDB_RETURN_IF_ERROR(index::LoadSignature(txn, rows_[i].id, &signature));
-      std::copy_n(signature.shape.data(), kShapeValues, shapes_ + next_slot_ * kShapeValues);
-      slot = ++next_slot_;
-      slot_of_[i].store(slot, std::memory_order_release);
-    }
+    MOTIONDB_RETURN_IF_ERROR(ReadShapeLocked(txn, i, &slot));
   }
   *out = shapes_ + (slot - 1) * kShapeValues;
+  return Status::OK();
+}
+
+Status HotIndex::BeginQuery(const store::Txn& txn) const {
+  if (queries_.fetch_add(1, std::memory_order_relaxed) == 0 || all_shapes_read_.load(std::memory_order_acquire))
+    return Status::OK();
+  std::lock_guard<std::mutex> lock(shapes_mutex_);
+  uint32_t slot = 0;
+  for (size_t i = 0; i < rows_.size(); ++i) MOTIONDB_RETURN_IF_ERROR(ReadShapeLocked(txn, i, &slot));
+  all_shapes_read_.store(true, std::memory_order_release);
   return Status::OK();
 }
 

@@ -78,6 +78,13 @@ class HotIndex {
   // Row i's signature shape: kSignatureFrames x kSignatureDims floats,
   // row-major, read through `txn` on first use (see above).
   Status Shape(const store::Txn& txn, size_t i, const float** out) const;
+  // Called by every query before it reads the index: from the second query
+  // on (of this index or of the one it advanced from) every shape not read
+  // yet is read, once. A process that asks one query (the CLI) reads only the
+  // shapes it aligns; one that asks many (a server, a notebook, a benchmark)
+  // would otherwise read a few hundred more with each of its next queries,
+  // which doubled their median at 10,000 captures (docs/experiments.md).
+  Status BeginQuery(const store::Txn& txn) const;
   // Every row's tags, row by row, read through `txn` on first use.
   Status RowTags(const store::Txn& txn, std::span<const Tags>* out) const;
   // Every row's GlobalTerms for `node`, row after row (GlobalTermsWidth(node)
@@ -93,6 +100,9 @@ class HotIndex {
   static constexpr size_t kShapeValues = size_t{features::kSignatureFrames} * features::kSignatureDims;
   // Appends the rows of summary block `block` with ids above `after`.
   Status AppendBlock(const index::SummaryBlock& block, uint64_t after);
+  // Reads row i's shape into the next slot unless it is there; *slot gets
+  // its slot + 1. REQUIRES: shapes_mutex_ held.
+  Status ReadShapeLocked(const store::Txn& txn, size_t i, uint32_t* slot) const;
   // Checks the rows against the index's record counts, then makes room for
   // their shapes, keeping those `previous` (whose rows are a prefix of these)
   // has read.
@@ -116,6 +126,8 @@ class HotIndex {
   std::unique_ptr<std::atomic<uint32_t>[]> slot_of_;
   mutable uint32_t next_slot_ = 0;
   mutable std::mutex shapes_mutex_;
+  mutable std::atomic<uint64_t> queries_{0};
+  mutable std::atomic<bool> all_shapes_read_{false};
   mutable std::mutex tags_mutex_;
   mutable std::unique_ptr<const std::vector<Tags>> tags_;
 };
