@@ -287,11 +287,10 @@ Status WriteSequenceIndex(store::WriteTxn& txn, uint64_t sequence_id,
   return PutSummary(txn, {sequence_id, si.coarse.source_frames, features::SummaryOf(signature)});
 }
 
-Status LoadSummaryBlock(const store::Txn& txn, uint64_t block, SummaryBlock* out, bool* exists) {
+Status LoadSummaryBlock(const store::Txn& txn, uint64_t block, SummaryBlock* out) {
   const std::string key = format::IdKey(block);
   std::string_view value;
   Status s = txn.Get(Table::kSummaries, key, &value);
-  *exists = s.ok();
   if (s.IsNotFound()) {
     *out = SummaryBlock{block, {}};
     return Status::OK();
@@ -314,8 +313,7 @@ Status StoreSummaryBlock(store::WriteTxn& txn, const SummaryBlock& block) {
 
 Status PutSummary(store::WriteTxn& txn, const SummaryRow& row) {
   SummaryBlock block;
-  bool exists = false;
-  MOTIONDB_RETURN_IF_ERROR(LoadSummaryBlock(txn, SummaryBlockOf(row.sequence_id), &block, &exists));
+  MOTIONDB_RETURN_IF_ERROR(LoadSummaryBlock(txn, SummaryBlockOf(row.sequence_id), &block));
   auto at = std::lower_bound(block.rows.begin(), block.rows.end(), row.sequence_id,
                              [](const SummaryRow& r, uint64_t id) { return r.sequence_id < id; });
   if (at != block.rows.end() && at->sequence_id == row.sequence_id) *at = row;
@@ -325,8 +323,7 @@ Status PutSummary(store::WriteTxn& txn, const SummaryRow& row) {
 
 Status RemoveSummary(store::WriteTxn& txn, uint64_t sequence_id) {
   SummaryBlock block;
-  bool exists = false;
-  MOTIONDB_RETURN_IF_ERROR(LoadSummaryBlock(txn, SummaryBlockOf(sequence_id), &block, &exists));
+  MOTIONDB_RETURN_IF_ERROR(LoadSummaryBlock(txn, SummaryBlockOf(sequence_id), &block));
   const size_t before = block.rows.size();
   std::erase_if(block.rows, [&](const SummaryRow& r) { return r.sequence_id == sequence_id; });
   return block.rows.size() == before ? Status::OK() : StoreSummaryBlock(txn, block);

@@ -49,9 +49,9 @@ body::BodyMap MapFromLandmarks(const std::array<int, body::kLandmarkCount>& land
 // were recorded, the built-in rules applied to its skeleton (their error).
 Status StoredBodyMap(const store::SequenceRow& row, const Skeleton& skeleton, body::BodyMap* out);
 
-// The summary block `block` (index_records.h, SummaryBlock); *exists = false
-// and an empty block when there is none.
-Status LoadSummaryBlock(const store::Txn& txn, uint64_t block, SummaryBlock* out, bool* exists);
+// The summary block `block` (index_records.h, SummaryBlock); an empty block
+// when there is none.
+Status LoadSummaryBlock(const store::Txn& txn, uint64_t block, SummaryBlock* out);
 // Puts `row` into its block (replacing the row of the same sequence), or
 // takes the sequence's row out of its block (deleting a block left empty).
 Status PutSummary(store::WriteTxn& txn, const SummaryRow& row);

@@ -163,8 +163,7 @@ Status HotIndex::Advance(const store::Txn& txn, uint64_t generation, std::shared
   if (meta.next_sequence_id > last + 1) {
     for (uint64_t b = index::SummaryBlockOf(last + 1); b <= index::SummaryBlockOf(meta.next_sequence_id - 1); ++b) {
       index::SummaryBlock block;
-      bool exists = false;
-      MOTIONDB_RETURN_IF_ERROR(index::LoadSummaryBlock(txn, b, &block, &exists));
+      MOTIONDB_RETURN_IF_ERROR(index::LoadSummaryBlock(txn, b, &block));
       MOTIONDB_RETURN_IF_ERROR(hot->AppendBlock(block, last));
     }
   }

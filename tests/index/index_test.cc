@@ -357,8 +357,7 @@ TEST(Index, AnIndexWithoutSummariesAsksForARebuild) {
 TEST(Index, VerifyCatchesASummaryThatIsNotItsSignatures) {
   auto problems = ProblemsAfter([](store::WriteTxn& txn) {
     index::SummaryBlock block;
-    bool exists = false;
-    MOTIONDB_RETURN_IF_ERROR(index::LoadSummaryBlock(txn, index::SummaryBlockOf(2), &block, &exists));
+    MOTIONDB_RETURN_IF_ERROR(index::LoadSummaryBlock(txn, index::SummaryBlockOf(2), &block));
     for (index::SummaryRow& row : block.rows) {
       if (row.sequence_id == 2) row.summary.leaf_pyramid[5] += 0.5f;
       if (row.sequence_id == 3) row.source_frames += 1;
