@@ -13,4 +13,9 @@ if(NOT MOTIONDB_SANITIZE)
   motiondb_test(eval_data_test
     SOURCES bandai_retrieval_test.cc
     DEPS motiondb_eval motiondb_io motiondb_variants)
+  # ../shared/data/cmu: another studio's rigs and frame rates, as variants
+  # with their own take hidden and as the real takes, against the baseline.
+  motiondb_test(eval_cmu_test
+    SOURCES cmu_retrieval_test.cc
+    DEPS motiondb_eval motiondb_io motiondb_variants)
 endif()
