@@ -17,7 +17,10 @@ The protocol is `eval`'s: leave-one-out over the whole ranking (`query
 without a relevant item skipped.
 
 Usage: tools/take_eval.py DB LABELS [--column class] [--exclude-column take]
-       [--by COLUMN] [--queries NAME ...] [--motiondb build/tools/motiondb/motiondb]
+       [--by COLUMN] [--queries NAME ...] [--json] [--motiondb build/tools/motiondb/motiondb]
+`--json` prints {"overall": {queries, p_at_1, map}, "groups": {VALUE: {label,
+queries, p_at_1, map}}} (label: the group's relevance label, or null when its
+queries have several), with `eval --json`'s names.
 """
 import argparse
 import collections
@@ -55,6 +58,7 @@ def main():
     p.add_argument("--exclude-column", default="", help="leave out items sharing the query's value here (e.g. take)")
     p.add_argument("--by", default="", help="column to report per value of (default: the exclude column)")
     p.add_argument("--queries", nargs="*", default=None, help="only these sequences are queries")
+    p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--motiondb", default="build/tools/motiondb/motiondb", help="the CLI")
     a = p.parse_args()
     header, rows = read_labels(a.labels)
@@ -71,6 +75,7 @@ def main():
         return n == q or (a.exclude_column and rows[n][a.exclude_column] == rows[q][a.exclude_column])
 
     groups = collections.defaultdict(list)
+    labels_of = collections.defaultdict(set)
     for q in queries:
         label = rows[q][a.column]
         relevant = sum(1 for n in rows if not hidden(q, n) and rows[n][a.column] == label)
@@ -84,16 +89,26 @@ def main():
                 precision_sum += found / i
         p1 = 1.0 if ranked and rows[ranked[0]][a.column] == label else 0.0
         groups[rows[q][by]].append((precision_sum / relevant, p1))
+        labels_of[rows[q][by]].add(label)
 
+    def measures(ms):
+        n = len(ms)
+        return {"queries": n, "p_at_1": sum(m[1] for m in ms) / n if n else 0.0,
+                "map": sum(m[0] for m in ms) / n if n else 0.0}
+
+    report = {"groups": {}, "overall": measures([m for ms in groups.values() for m in ms])}
+    for value, ms in sorted(groups.items()):
+        only = labels_of[value]
+        report["groups"][value] = dict(measures(ms), label=next(iter(only)) if len(only) == 1 else None)
+    if a.json:
+        json.dump(report, sys.stdout, indent=2, sort_keys=True)
+        print()
+        return
     print(f"{by:32s} {a.column:12s} queries   P@1     AP")
-    for value, measures in sorted(groups.items()):
-        label = rows[next(q for q in queries if rows[q][by] == value)][a.column]
-        n = len(measures)
-        print(f"{value:32s} {label:12s} {n:7d} {sum(m[1] for m in measures) / n:5.3f}  {sum(m[0] for m in measures) / n:5.3f}")
-    every = [m for ms in groups.values() for m in ms]
-    if every:
-        print(f"{'all (mAP)':45s} {len(every):7d} {sum(m[1] for m in every) / len(every):5.3f}  "
-              f"{sum(m[0] for m in every) / len(every):5.3f}")
+    for value, g in report["groups"].items():
+        print(f"{value:32s} {g['label'] or '(several)':12s} {g['queries']:7d} {g['p_at_1']:5.3f}  {g['map']:5.3f}")
+    o = report["overall"]
+    print(f"{'all (mAP)':45s} {o['queries']:7d} {o['p_at_1']:5.3f}  {o['map']:5.3f}")
 
 
 if __name__ == "__main__":

@@ -18,4 +18,12 @@ if(NOT MOTIONDB_SANITIZE)
   motiondb_test(eval_cmu_test
     SOURCES cmu_retrieval_test.cc
     DEPS motiondb_eval motiondb_io motiondb_variants)
+  # tools/take_eval.py (AP per take, through the CLI) against `eval --json`
+  # on 24 synthetic captures: ~6 s, all of it CLI processes.
+  find_package(Python3 3.8 QUIET COMPONENTS Interpreter)
+  if(Python3_FOUND)
+    add_test(NAME take_eval_test
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/take_eval_test.py $<TARGET_FILE:motiondb>
+              ${PROJECT_SOURCE_DIR})
+  endif()
 endif()
