@@ -54,24 +54,35 @@ std::vector<Edge> NearestNeighborEdges(const Eigen::MatrixXd& points, int k) {
   const uint32_t n = static_cast<uint32_t>(points.cols());
   std::vector<Edge> edges;
   edges.reserve(static_cast<size_t>(n) * k);
-  // The k best so far, kept sorted by (distance, index); scanning candidates in
-  // index order and inserting only strictly better ones (after any equal
-  // entry) breaks ties to the lower index. Most candidates cost one comparison
-  // with the current k-th; an insertion shifts the worse entries up by one.
+  // The k best so far, kept sorted by (distance, index): the k nearest are the
+  // k smallest pairs in that order, whatever order the candidates come in.
+  // The frames of a motion are a time series, so the nearest ones are mostly
+  // the frames beside `self` in time: those are offered first, which makes the
+  // k-th best good at once, and most of the others then cost one comparison
+  // with it (offered in index order, frames closing in on `self` would each
+  // displace the k-th and shift the list).
   std::vector<std::pair<double, uint32_t>> best(static_cast<size_t>(k));
   ForEachDistanceBlock(points, [&](Eigen::Index first, const auto& d2) {
     for (Eigen::Index c = 0; c < d2.cols(); ++c) {
       const uint32_t self = static_cast<uint32_t>(first + c);
       const double* column = &d2.coeffRef(0, c);
       int count = 0;
-      for (uint32_t i = 0; i < n; ++i) {
-        if (i == self) continue;
+      auto offer = [&](uint32_t i) {
         const double d = column[i];
-        if (count == k && !(d < best[k - 1].first)) continue;
+        const auto before = [&](const std::pair<double, uint32_t>& b) {
+          return d < b.first || (d == b.first && i < b.second);
+        };
+        if (count == k && !before(best[k - 1])) return;
         int at = count < k ? count++ : k - 1;
-        for (; at > 0 && best[at - 1].first > d; --at) best[at] = best[at - 1];
+        for (; at > 0 && before(best[at - 1]); --at) best[at] = best[at - 1];
         best[at] = {d, i};
-      }
+      };
+      const uint32_t near_first = self - std::min<uint32_t>(self, k);
+      const uint32_t near_last = std::min<uint32_t>(n - 1, self + k);  // inclusive
+      for (uint32_t i = near_first; i <= near_last; ++i)
+        if (i != self) offer(i);
+      for (uint32_t i = 0; i < near_first; ++i) offer(i);
+      for (uint32_t i = near_last + 1; i < n; ++i) offer(i);
       for (const auto& [d, other] : best) {
         edges.push_back({std::min(self, other), std::max(self, other),
                          ColumnDistance(points, self, other)});
