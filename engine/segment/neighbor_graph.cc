@@ -197,10 +197,61 @@ int BuildNeighborGraph(const Eigen::MatrixXd& points, int neighbors, NeighborGra
   return components;
 }
 
-// Floyd-Warshall's column loop is one of the hottest loops of ingest and
-// index builds: with AVX2 (simd.h) it takes 4 doubles a step instead of
-// SSE2's 2: full ISOMAP of 200 frames 6.6 -> 4.3 ms CPU (segment_bench).
-MOTIONDB_AVX2_CLONE
+namespace {
+
+// Rounds of Floyd-Warshall taken in one pass over the matrix. Each pass reads
+// and writes every column once, whatever the number of rounds in it, so the
+// loop stops being bound by memory traffic; the vias of the rounds (4 columns
+// of n doubles, 9.6 KB at n = 300) stay in L1. 4 was the fastest of 1, 2, 4
+// and 8 on segment_bench's full ISOMAP (docs/experiments.md, "Floyd-Warshall
+// in fused rounds").
+constexpr Eigen::Index kFusedRounds = 4;
+
+// d(i, j) of the upper triangle (the one the rounds keep current).
+inline double Upper(const Eigen::MatrixXd& d, Eigen::Index i, Eigen::Index j) {
+  return i <= j ? d(i, j) : d(j, i);
+}
+
+// Rounds first .. first + R - 1 over the upper triangle of d. via[r] gets
+// column first + r as round first + r reads it: its values after the rounds
+// before it, computed as those rounds compute them. Then every column is
+// updated by all R rounds in turn, each element going through the same
+// min(d, via_i + via_j) steps in the same order as R single rounds would
+// take it, so the result is the same bit for bit.
+template <int R>
+MOTIONDB_AVX2_CLONE void FloydWarshallRounds(Eigen::MatrixXd* matrix, Eigen::Index first,
+                                             std::vector<double>* scratch) {
+  Eigen::MatrixXd& d = *matrix;
+  const Eigen::Index n = d.rows();
+  double* via[R];
+  for (int r = 0; r < R; ++r) via[r] = scratch->data() + r * n;
+  for (int r = 0; r < R; ++r) {
+    const Eigen::Index k = first + r;
+    double* out = via[r];
+    for (Eigen::Index i = 0; i < n; ++i) out[i] = Upper(d, i, k);
+    for (int q = 0; q < r; ++q) {
+      const double* __restrict earlier = via[q];
+      const double at = earlier[k];
+      for (Eigen::Index i = 0; i < n; ++i) out[i] = std::min(out[i], earlier[i] + at);
+    }
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  for (Eigen::Index j = 1; j < n; ++j) {
+    double at[R];
+    bool any = false;
+    for (int r = 0; r < R; ++r) at[r] = via[r][j], any |= at[r] != inf;
+    if (!any) continue;  // every step would be min(d, inf)
+    double* __restrict column = d.col(j).data();
+    for (Eigen::Index i = 0; i < j; ++i) {
+      double x = column[i];
+      for (int r = 0; r < R; ++r) x = std::min(x, via[r][i] + at[r]);
+      column[i] = x;
+    }
+  }
+}
+
+}  // namespace
+
 Eigen::MatrixXd AllPairsShortestPaths(const NeighborGraph& graph) {
   const Eigen::Index n = graph.node_count();
   Eigen::MatrixXd d = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
@@ -213,21 +264,14 @@ Eigen::MatrixXd AllPairsShortestPaths(const NeighborGraph& graph) {
   // only values of the round before. The edge weights are symmetric bit for
   // bit, and addition commutes, so d(i, k) + d(k, j) and d(j, k) + d(k, i)
   // are the same number and d stays exactly symmetric: only the upper
-  // triangle is computed (half of the min-plus steps), from a copy of column
-  // k, and mirrored at the end. Each inner loop is a contiguous stretch of a
-  // column.
-  std::vector<double> through(static_cast<size_t>(n));
-  for (Eigen::Index k = 0; k < n; ++k) {
-    for (Eigen::Index i = 0; i < k; ++i) through[i] = d(i, k);
-    for (Eigen::Index i = k; i < n; ++i) through[i] = d(k, i);
-    const double* __restrict via_k = through.data();
-    for (Eigen::Index j = 1; j < n; ++j) {
-      const double via = via_k[j];
-      if (j == k || via == std::numeric_limits<double>::infinity()) continue;
-      double* __restrict column = d.col(j).data();
-      for (Eigen::Index i = 0; i < j; ++i) column[i] = std::min(column[i], via_k[i] + via);
-    }
-  }
+  // triangle is computed (half of the min-plus steps) and mirrored at the
+  // end. Steps through an infinite via leave d as it is, and d(k, k) = 0
+  // makes row and column k's own steps leave them as they are, so the passes
+  // need not skip them to give the textbook's numbers.
+  std::vector<double> scratch(static_cast<size_t>(kFusedRounds * n));
+  Eigen::Index k = 0;
+  for (; k + kFusedRounds <= n; k += kFusedRounds) FloydWarshallRounds<kFusedRounds>(&d, k, &scratch);
+  for (; k < n; ++k) FloydWarshallRounds<1>(&d, k, &scratch);
   for (Eigen::Index j = 0; j < n; ++j)
     for (Eigen::Index i = j + 1; i < n; ++i) d(i, j) = d(j, i);
   return d;
