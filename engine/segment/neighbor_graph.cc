@@ -26,26 +26,39 @@ double ColumnDistance(const Eigen::MatrixXd& points, uint32_t a, uint32_t b) {
   return (points.col(a) - points.col(b)).norm();
 }
 
-// Calls visit(first, d2) for consecutive blocks of columns, where d2(i, c) is the
-// squared distance between point i and point first + c. The Gram-matrix form
+// |x|^2 + |y|^2 - 2 x.y for one column of the product block: (product +
+// |x_i|^2) + |y|^2, floored at 0, as one pass into a buffer that stays in L1
+// (the steps whole-block Eigen expressions took, in their order).
+MOTIONDB_AVX2_CLONE
+void FinishColumn(const double* __restrict product, const double* __restrict norms, double own,
+                  Eigen::Index n, double* __restrict out) {
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double d2 = (product[i] + norms[i]) + own;
+    out[i] = d2 < 0.0 ? 0.0 : d2;
+  }
+}
+
+// Calls visit(self, d2) for every point in index order, where d2[i] is the
+// squared distance between point i and point self. The Gram-matrix form
 // (|x|^2 + |y|^2 - 2 x.y) turns the quadratic search into a matrix product; it
 // loses precision for near-equal points, so it only *ranks* candidates and the
-// edge weights are recomputed exactly. Blocks hold at most 2^21 doubles (16 MiB,
-// one buffer reused) so memory stays bounded for long sequences.
+// edge weights are recomputed exactly. Product blocks hold at most 2^21 doubles
+// (16 MiB, one buffer reused) so memory stays bounded for long sequences.
 template <class Visit>
-void ForEachDistanceBlock(const Eigen::MatrixXd& points, Visit visit) {
+void ForEachDistanceColumn(const Eigen::MatrixXd& points, Visit visit) {
   const Eigen::Index n = points.cols();
   const Eigen::VectorXd norms = points.colwise().squaredNorm().transpose();
   const Eigen::Index block = std::clamp<Eigen::Index>((Eigen::Index{1} << 21) / n, 1, 512);
-  Eigen::MatrixXd d2(n, std::min(block, n));
+  Eigen::MatrixXd products(n, std::min(block, n));
+  std::vector<double> column(static_cast<size_t>(n));
   for (Eigen::Index first = 0; first < n; first += block) {
     const Eigen::Index width = std::min(block, n - first);
-    auto view = d2.leftCols(width);
+    auto view = products.leftCols(width);
     view.noalias() = -2.0 * points.transpose() * points.middleCols(first, width);
-    view.colwise() += norms;
-    view.rowwise() += norms.segment(first, width).transpose();
-    view = view.cwiseMax(0.0);
-    visit(first, view);
+    for (Eigen::Index c = 0; c < width; ++c) {
+      FinishColumn(view.col(c).data(), norms.data(), norms(first + c), n, column.data());
+      visit(static_cast<uint32_t>(first + c), static_cast<const double*>(column.data()));
+    }
   }
 }
 
@@ -62,31 +75,44 @@ std::vector<Edge> NearestNeighborEdges(const Eigen::MatrixXd& points, int k) {
   // with it (offered in index order, frames closing in on `self` would each
   // displace the k-th and shift the list).
   std::vector<std::pair<double, uint32_t>> best(static_cast<size_t>(k));
-  ForEachDistanceBlock(points, [&](Eigen::Index first, const auto& d2) {
-    for (Eigen::Index c = 0; c < d2.cols(); ++c) {
-      const uint32_t self = static_cast<uint32_t>(first + c);
-      const double* column = &d2.coeffRef(0, c);
-      int count = 0;
-      auto offer = [&](uint32_t i) {
-        const double d = column[i];
-        const auto before = [&](const std::pair<double, uint32_t>& b) {
-          return d < b.first || (d == b.first && i < b.second);
-        };
-        if (count == k && !before(best[k - 1])) return;
-        int at = count < k ? count++ : k - 1;
-        for (; at > 0 && before(best[at - 1]); --at) best[at] = best[at - 1];
-        best[at] = {d, i};
+  ForEachDistanceColumn(points, [&](uint32_t self, const double* column) {
+    int count = 0;
+    auto offer = [&](uint32_t i) {
+      const double d = column[i];
+      const auto before = [&](const std::pair<double, uint32_t>& b) {
+        return d < b.first || (d == b.first && i < b.second);
       };
-      const uint32_t near_first = self - std::min<uint32_t>(self, k);
-      const uint32_t near_last = std::min<uint32_t>(n - 1, self + k);  // inclusive
-      for (uint32_t i = near_first; i <= near_last; ++i)
-        if (i != self) offer(i);
-      for (uint32_t i = 0; i < near_first; ++i) offer(i);
-      for (uint32_t i = near_last + 1; i < n; ++i) offer(i);
-      for (const auto& [d, other] : best) {
-        edges.push_back({std::min(self, other), std::max(self, other),
-                         ColumnDistance(points, self, other)});
+      if (count == k && !before(best[k - 1])) return;
+      int at = count < k ? count++ : k - 1;
+      for (; at > 0 && before(best[at - 1]); --at) best[at] = best[at - 1];
+      best[at] = {d, i};
+    };
+    // The rest four at a time: a group with no distance at most the k-th
+    // best's (after the seeding below there always are k) is passed over
+    // with one branch.
+    auto offer_range = [&](uint32_t begin, uint32_t end) {
+      uint32_t i = begin;
+      for (; i + 4 <= end; i += 4) {
+        const double limit = best[k - 1].first;
+        const bool any = (column[i] <= limit) | (column[i + 1] <= limit) | (column[i + 2] <= limit) |
+                         (column[i + 3] <= limit);
+        if (!any) continue;
+        for (uint32_t j = i; j < i + 4; ++j) offer(j);
       }
+      for (; i < end; ++i) offer(i);
+    };
+    // Nearest in time first: distances then mostly grow, and each new entry
+    // lands at the end of the list instead of shifting it.
+    for (uint32_t o = 1; o <= static_cast<uint32_t>(k); ++o) {
+      if (o <= self) offer(self - o);
+      if (self + o < n) offer(self + o);
+    }
+    const uint32_t near_first = self - std::min<uint32_t>(self, k);
+    const uint32_t near_last = std::min<uint32_t>(n - 1, self + k);  // inclusive
+    offer_range(0, near_first);
+    offer_range(near_last + 1, n);
+    for (const auto& [d, other] : best) {
+      edges.push_back({std::min(self, other), std::max(self, other), ColumnDistance(points, self, other)});
     }
   });
   return edges;
@@ -157,16 +183,13 @@ std::vector<Edge> BridgeEdges(const Eigen::MatrixXd& points, const std::vector<i
     uint32_t u = 0, v = 0;
   };
   std::vector<Best> best(static_cast<size_t>(components) * components);
-  ForEachDistanceBlock(points, [&](Eigen::Index first, const auto& d2) {
-    for (Eigen::Index c = 0; c < d2.cols(); ++c) {
-      const uint32_t v = static_cast<uint32_t>(first + c);
-      for (uint32_t u = 0; u < v; ++u) {
-        if (labels[u] == labels[v]) continue;
-        const int lo = std::min(labels[u], labels[v]), hi = std::max(labels[u], labels[v]);
-        Best& b = best[static_cast<size_t>(lo) * components + hi];
-        // Strictly smaller only: the first pair in (v, u) scan order wins ties.
-        if (d2(u, c) < b.d2) b = {d2(u, c), u, v};
-      }
+  ForEachDistanceColumn(points, [&](uint32_t v, const double* d2) {
+    for (uint32_t u = 0; u < v; ++u) {
+      if (labels[u] == labels[v]) continue;
+      const int lo = std::min(labels[u], labels[v]), hi = std::max(labels[u], labels[v]);
+      Best& b = best[static_cast<size_t>(lo) * components + hi];
+      // Strictly smaller only: the first pair in (v, u) scan order wins ties.
+      if (d2[u] < b.d2) b = {d2[u], u, v};
     }
   });
   std::vector<Edge> bridges;
