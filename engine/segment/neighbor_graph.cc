@@ -242,7 +242,7 @@ inline double Upper(const Eigen::MatrixXd& d, Eigen::Index i, Eigen::Index j) {
 // min(d, via_i + via_j) steps in the same order as R single rounds would
 // take it, so the result is the same bit for bit.
 template <int R>
-MOTIONDB_AVX2_CLONE void FloydWarshallRounds(Eigen::MatrixXd* matrix, Eigen::Index first,
+MOTIONDB_AVX512_CLONE void FloydWarshallRounds(Eigen::MatrixXd* matrix, Eigen::Index first,
                                              std::vector<double>* scratch) {
   Eigen::MatrixXd& d = *matrix;
   const Eigen::Index n = d.rows();

@@ -9,8 +9,15 @@
 // both clones give the same bits.
 #pragma once
 
+//
+// MOTIONDB_AVX512_CLONE adds an AVX-512 clone (8 doubles a step), for loops
+// of additions and minima only: AVX-512F has fused multiply-add instructions
+// of its own, so a loop with products could be contracted differently in
+// that clone and give other bits.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define MOTIONDB_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
+#define MOTIONDB_AVX512_CLONE __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define MOTIONDB_AVX2_CLONE
+#define MOTIONDB_AVX512_CLONE
 #endif
