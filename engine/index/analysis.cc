@@ -45,18 +45,21 @@ Status DescribeSegments(const features::SequenceFeatures& features, Node node, s
 }
 
 Status AnalyzeMotion(const Motion& motion, const body::BodyMap& map, const IndexParams& params,
-                     const NodeMask& mask, SequenceAnalysis* out, AnalysisTimings* timings) {
+                     const NodeMask& mask, SequenceAnalysis* out, AnalysisTimings* timings,
+                     size_t threads) {
   SequenceAnalysis a;
   segment::StageClock clock(timings != nullptr);
   AnalysisTimings spent[2];
   MOTIONDB_RETURN_IF_ERROR(features::ComputeFeatures(motion, map, &a.features));
   clock.Lap(&spent[0].features);
   // Nodes are independent: segment them on two threads (the machines motiondb
-  // targets have at least two cores; ISOMAP dominates ingest time).
+  // targets have at least two cores; ISOMAP dominates ingest time), or on
+  // this one alone, in node order, when the caller keeps the cores busy.
   Status status[kNodeCount];
+  const int stride = threads >= 2 ? 2 : 1;
   auto work = [&](int parity) {
     AnalysisTimings& t = spent[parity];
-    for (int n = parity; n < kNodeCount; n += 2) {
+    for (int n = parity; n < kNodeCount; n += stride) {
       if (!mask[n]) continue;
       const Node node = static_cast<Node>(n);
       segment::StageClock node_clock(timings != nullptr);
@@ -73,7 +76,11 @@ Status AnalyzeMotion(const Motion& motion, const body::BodyMap& map, const Index
       a.analysed[n] = status[n].ok();
     }
   };
-  RunOnThreads(2, work);
+  if (stride == 1) {
+    work(0);
+  } else {
+    RunOnThreads(2, work);
+  }
   for (const Status& s : status) MOTIONDB_RETURN_IF_ERROR(s);
   if (timings) *timings += spent[0], *timings += spent[1];
   *out = std::move(a);

@@ -60,8 +60,12 @@ NodeMask AllNodes();
 // Features of `motion` (mapped by `map`) and, for every node in `mask`, its
 // segments and descriptors. A sequence too short to segment gets one segment;
 // one of 0 frames gets none. Adds its CPU time per step to *timings when given.
+// The nodes are segmented on `threads` threads (1 or 2): 1 on the calling
+// thread alone, for callers that already analyse captures on every core.
+// The result is the same either way.
 Status AnalyzeMotion(const Motion& motion, const body::BodyMap& map, const IndexParams& params,
-                     const NodeMask& mask, SequenceAnalysis* out, AnalysisTimings* timings = nullptr);
+                     const NodeMask& mask, SequenceAnalysis* out, AnalysisTimings* timings = nullptr,
+                     size_t threads = 2);
 
 // Descriptors and source ranges of `node` from cuts already known (an index
 // rebuild re-uses stored cuts and skips ISOMAP).

@@ -108,8 +108,10 @@ constexpr size_t kWindowPerThread = 8;
 // segmentation, descriptors); `txn_mutex` serialises the loads, which share
 // one transaction. Errors of the store end the build; a capture that cannot
 // be mapped or analysed is only marked skipped (slot->loaded.status).
+// `node_threads`: AnalyzeMotion's threads.
 Status LoadAndAnalyse(const store::Txn& txn, std::mutex* txn_mutex, const store::SequenceRow& row,
-                      const IndexParams& params, Slot* slot, double* decode_cpu, AnalysisTimings* timings) {
+                      const IndexParams& params, size_t node_threads, Slot* slot, double* decode_cpu,
+                      AnalysisTimings* timings) {
   segment::StageClock clock(true);
   {
     std::lock_guard<std::mutex> lock(*txn_mutex);
@@ -118,7 +120,8 @@ Status LoadAndAnalyse(const store::Txn& txn, std::mutex* txn_mutex, const store:
   clock.Lap(decode_cpu);
   if (slot->loaded.status.ok()) {
     SequenceAnalysis a;
-    slot->loaded.status = AnalyzeMotion(slot->loaded.motion, slot->loaded.map, params, AllNodes(), &a, timings);
+    slot->loaded.status =
+        AnalyzeMotion(slot->loaded.motion, slot->loaded.map, params, AllNodes(), &a, timings, node_threads);
     slot->nodes = std::move(a.nodes);
   }
   slot->loaded.motion = Motion();  // its frames are not needed past the analysis
@@ -147,13 +150,18 @@ Status AnalyseInOrder(const store::Txn& txn, const std::vector<store::SequenceRo
   if (workers == 0) {
     for (size_t k = 0; k < count; ++k) {
       Slot slot;
-      MOTIONDB_RETURN_IF_ERROR(LoadAndAnalyse(txn, &txn_mutex, rows[order[first + k]], params, &slot,
+      MOTIONDB_RETURN_IF_ERROR(LoadAndAnalyse(txn, &txn_mutex, rows[order[first + k]], params, 2, &slot,
                                               &report->decode_cpu_seconds, timings));
       MOTIONDB_RETURN_IF_ERROR(consume(k, slot));
     }
     return Status::OK();
   }
   const size_t window = kWindowPerThread * workers;
+  // Two or more workers keep the cores busy with a capture each: a worker
+  // then segments its capture's nodes alone, so it spawns no thread per
+  // capture and its scratch arrays (segment/scratch.h) stay its own from one
+  // capture to the next. One worker still uses two threads per capture.
+  const size_t node_threads = workers >= 2 ? 1 : 2;
   std::vector<Slot> slots(window);  // capture k in slots[k % window]
   std::vector<double> decode(workers + 1, 0.0);
   std::vector<AnalysisTimings> spent(workers + 1);
@@ -177,8 +185,8 @@ Status AnalyseInOrder(const store::Txn& txn, const std::vector<store::SequenceRo
       lock.unlock();
       Status s;
       try {
-        s = LoadAndAnalyse(txn, &txn_mutex, rows[order[first + k]], params, &slots[k % window], &decode[worker],
-                           &spent[worker]);
+        s = LoadAndAnalyse(txn, &txn_mutex, rows[order[first + k]], params, node_threads, &slots[k % window],
+                           &decode[worker], &spent[worker]);
       } catch (...) {
         halt();  // the consumer must not wait for a capture that never comes
         throw;

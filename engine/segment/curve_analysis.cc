@@ -4,9 +4,16 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/segment/scratch.h"
+
 namespace motiondb::segment {
 
 namespace {
+
+// Scratch arrays of this file (scratch.h), one per use.
+struct NoveltyBand;
+struct NoveltyAfter;
+struct NoveltyBefore;
 
 // The median of `values` (the upper one for an even count); 0 when empty.
 double Median(std::vector<double> values) {
@@ -195,7 +202,8 @@ std::vector<double> NoveltyScores(const Eigen::MatrixXd& curve, uint32_t window,
   // order, as a squaredNorm of the row difference sums); +inf where x - o or
   // x is outside the sequence, so no minimum below ever takes it.
   const int64_t span = 2 * w - 1;
-  std::vector<double> band(static_cast<size_t>((span + 1) * stride), inf);
+  ScratchLease<NoveltyBand> band_lease(static_cast<size_t>((span + 1) * stride), inf);
+  std::vector<double>& band = band_lease.array();
   for (int64_t o = 1; o <= std::min(span, n - 1); ++o) {
     double* __restrict row = &cell(band, o, 0);
     for (int64_t x = o; x < n; ++x) row[x] = 0;
@@ -211,7 +219,8 @@ std::vector<double> NoveltyScores(const Eigen::MatrixXd& curve, uint32_t window,
   // are those of the direct double loop, bit for bit.
   // after(u, j), u = j - t in [0, w): nearest to frame j among the frames
   // [max(t - w, 0), t) before t, i.e. offsets [u + 1, u + w].
-  std::vector<double> after(static_cast<size_t>(w * stride), 0.0);
+  ScratchLease<NoveltyAfter> after_lease(static_cast<size_t>(w * stride), 0.0);
+  std::vector<double>& after = after_lease.array();
   for (int64_t x = 0; x < n; ++x) cell(after, w - 1, x) = cell(band, w, x);
   for (int64_t u = w - 2; u >= 0; --u) {
     double* __restrict out = &cell(after, u, 0);
@@ -228,7 +237,8 @@ std::vector<double> NoveltyScores(const Eigen::MatrixXd& curve, uint32_t window,
   // before(v, i), v = t - i in [1, w]: nearest to frame i among the frames
   // [t, min(t + w, n)) from t on, i.e. offsets [v, v + w - 1], read along
   // band's diagonals: diagonal(o, i) = band(o, i + o).
-  std::vector<double> before(static_cast<size_t>((w + 1) * stride), 0.0);
+  ScratchLease<NoveltyBefore> before_lease(static_cast<size_t>((w + 1) * stride), 0.0);
+  std::vector<double>& before = before_lease.array();
   auto diagonal_min = [&](int64_t o, const double* with, double* out) {
     const double* b = &cell(band, o, 0) + o;  // b[i] = band(o, i + o)
     for (int64_t i = 0; i < std::max<int64_t>(n - o, 0); ++i) out[i] = std::min(b[i], with[i]);

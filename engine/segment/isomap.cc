@@ -11,11 +11,17 @@
 #include <vector>
 
 #include "engine/segment/neighbor_graph.h"
+#include "engine/segment/scratch.h"
 #include "engine/segment/simd.h"
 
 namespace motiondb::segment {
 
 namespace {
+
+// Scratch arrays of this file (scratch.h), one per use.
+struct FrameColumns;
+struct SquaredGeodesics;
+struct GramMatrix;
 
 // Up to this size a dense eigendecomposition (O(n^3), exact, no convergence
 // question) is cheaper than setting up Lanczos iterations.
@@ -45,11 +51,12 @@ Status CheckArguments(const Eigen::MatrixXf& frames, int neighbors, int dims, in
 // One pass, each element computed as -0.5 * (((s - r_i) - r_j) + m), the
 // order the four whole-matrix steps of the textbook form take. *max_abs gets
 // the largest |element| (0: nothing moves).
-Eigen::MatrixXd DoubleCentre(const Eigen::MatrixXd& squared, double* max_abs) {
+void DoubleCentre(const Eigen::Ref<const Eigen::MatrixXd>& squared, double* max_abs,
+                  Eigen::Map<Eigen::MatrixXd>* gram_out) {
   const Eigen::VectorXd row_mean = squared.rowwise().mean();
   const double total_mean = row_mean.mean();
   const Eigen::Index n = squared.rows();
-  Eigen::MatrixXd gram(n, squared.cols());
+  Eigen::Map<Eigen::MatrixXd>& gram = *gram_out;
   double largest = 0;
   for (Eigen::Index j = 0; j < gram.cols(); ++j) {
     const double* in = squared.col(j).data();
@@ -61,10 +68,9 @@ Eigen::MatrixXd DoubleCentre(const Eigen::MatrixXd& squared, double* max_abs) {
     }
   }
   *max_abs = largest;
-  return gram;
 }
 
-void DenseTopEigenpairs(const Eigen::MatrixXd& sym, int count, Eigen::VectorXd* values,
+void DenseTopEigenpairs(const Eigen::Ref<const Eigen::MatrixXd>& sym, int count, Eigen::VectorXd* values,
                         Eigen::MatrixXd* vectors) {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(sym);
   // Eigen sorts ascending: the largest are the last columns, reversed.
@@ -105,18 +111,19 @@ void SymmetricProduct(const double* a, Eigen::Index n, const double* x, double* 
 class SymmetricOp {
  public:
   using Scalar = double;
-  explicit SymmetricOp(const Eigen::MatrixXd& a) : a_(a) {}
-  Eigen::Index rows() const { return a_.rows(); }
-  Eigen::Index cols() const { return a_.cols(); }
-  void perform_op(const double* x, double* y) const { SymmetricProduct(a_.data(), a_.rows(), x, y); }
+  explicit SymmetricOp(const Eigen::Ref<const Eigen::MatrixXd>& a) : a_(a.data()), n_(a.rows()) {}
+  Eigen::Index rows() const { return n_; }
+  Eigen::Index cols() const { return n_; }
+  void perform_op(const double* x, double* y) const { SymmetricProduct(a_, n_, x, y); }
 
  private:
-  const Eigen::MatrixXd& a_;
+  const double* a_;
+  Eigen::Index n_;
 };
 
 // The `count` algebraically largest eigenpairs of a symmetric matrix, values in
 // decreasing order. REQUIRES: count <= rows.
-void TopEigenpairs(const Eigen::MatrixXd& sym, int count, Eigen::VectorXd* values,
+void TopEigenpairs(const Eigen::Ref<const Eigen::MatrixXd>& sym, int count, Eigen::VectorXd* values,
                    Eigen::MatrixXd* vectors) {
   const Eigen::Index n = sym.rows();
   // Spectra needs count < ncv <= n; 2*count+1 Lanczos vectors (at least 20) is
@@ -149,11 +156,13 @@ void CanonicalizeSigns(Eigen::MatrixXd* coords) {
 }
 
 // Classical MDS of a symmetric squared-distance matrix: n x dims coordinates.
-Eigen::MatrixXd ClassicalMds(const Eigen::MatrixXd& squared, int dims) {
+Eigen::MatrixXd ClassicalMds(const Eigen::Ref<const Eigen::MatrixXd>& squared, int dims) {
   const Eigen::Index n = squared.rows();
   Eigen::MatrixXd coords = Eigen::MatrixXd::Zero(n, dims);
   double max_abs = 0;
-  const Eigen::MatrixXd gram = DoubleCentre(squared, &max_abs);
+  ScratchLease<GramMatrix> gram_lease(static_cast<size_t>(n * n));
+  Eigen::Map<Eigen::MatrixXd> gram(gram_lease.data(), n, n);
+  DoubleCentre(squared, &max_abs, &gram);
   if (n < 2 || max_abs == 0.0) return coords;  // nothing moves
   const int count = static_cast<int>(std::min<Eigen::Index>(dims, n));
   Eigen::VectorXd values;
@@ -166,8 +175,13 @@ Eigen::MatrixXd ClassicalMds(const Eigen::MatrixXd& squared, int dims) {
   return coords;
 }
 
-Eigen::MatrixXd FramesAsColumns(const Eigen::MatrixXf& frames) {
-  return frames.transpose().cast<double>();
+// The frames as columns of doubles (what the neighbour search takes), in a
+// scratch array: `lease` must outlive the map.
+Eigen::Map<Eigen::MatrixXd> FramesAsColumns(const Eigen::MatrixXf& frames,
+                                            ScratchLease<FrameColumns>* lease) {
+  Eigen::Map<Eigen::MatrixXd> points(lease->data(), frames.cols(), frames.rows());
+  points = frames.transpose().cast<double>();
+  return points;
 }
 
 // Centres the configuration and rotates it onto its principal axes, so a
@@ -193,10 +207,16 @@ Status Isomap(const Eigen::MatrixXf& frames, int neighbors, int dims, Eigen::Mat
   SegmentTimings& t = timings ? *timings : local;
   StageClock clock(timings != nullptr);
   NeighborGraph graph;
-  BuildNeighborGraph(FramesAsColumns(frames), neighbors, &graph);
+  {
+    ScratchLease<FrameColumns> points(static_cast<size_t>(frames.size()));
+    BuildNeighborGraph(FramesAsColumns(frames, &points), neighbors, &graph);
+  }
   clock.Lap(&t.neighbour_graph);
   // Exactly symmetric, as the eigensolver wants (AllPairsShortestPaths).
-  const Eigen::MatrixXd squared = AllPairsShortestPaths(graph).cwiseAbs2();
+  ScratchLease<SquaredGeodesics> squared_lease(static_cast<size_t>(n * n));
+  Eigen::Map<Eigen::MatrixXd> squared(squared_lease.data(), n, n);
+  AllPairsShortestPaths(graph, squared.data());
+  squared = squared.cwiseAbs2();
   clock.Lap(&t.geodesics);
   Eigen::MatrixXd coords = ClassicalMds(squared, dims);
   CanonicalizeSigns(&coords);
@@ -217,7 +237,10 @@ Status LandmarkIsomap(const Eigen::MatrixXf& frames, int neighbors, int dims, in
   SegmentTimings& t = timings ? *timings : local;
   StageClock clock(timings != nullptr);
   NeighborGraph graph;
-  BuildNeighborGraph(FramesAsColumns(frames), neighbors, &graph);
+  {
+    ScratchLease<FrameColumns> points(static_cast<size_t>(frames.size()));
+    BuildNeighborGraph(FramesAsColumns(frames, &points), neighbors, &graph);
+  }
   clock.Lap(&t.neighbour_graph);
 
   // Farthest-point landmarks; their Dijkstra rows are the triangulation input.

@@ -1,9 +1,11 @@
 #include "engine/segment/neighbor_graph.h"
 
+#include "engine/segment/scratch.h"
 #include "engine/segment/simd.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cstring>
 #include <functional>
 #include <iterator>
 #include <limits>
@@ -14,6 +16,9 @@ namespace motiondb::segment {
 
 namespace {
 
+// Scratch arrays of this file (scratch.h), one per use.
+struct TransposedPoints;
+
 struct Edge {
   uint32_t u, v;  // u < v
   double weight;
@@ -21,49 +26,103 @@ struct Edge {
 
 // Exact Euclidean distance between two columns, always in (lower, higher)
 // order so both directions of an edge get bit-identical weights.
-double ColumnDistance(const Eigen::MatrixXd& points, uint32_t a, uint32_t b) {
+double ColumnDistance(const Eigen::Ref<const Eigen::MatrixXd>& points, uint32_t a, uint32_t b) {
   if (a > b) std::swap(a, b);
   return (points.col(a) - points.col(b)).norm();
 }
 
-// |x|^2 + |y|^2 - 2 x.y for one column of the product block: (product +
-// |x_i|^2) + |y|^2, floored at 0, as one pass into a buffer that stays in L1
-// (the steps whole-block Eigen expressions took, in their order).
+// Four doubles: one AVX2 register in the AVX2 clone, two SSE2 ones in the
+// baseline (GCC's generic vectors).
+typedef double Double4 __attribute__((vector_size(32)));
+
+// x_i . y for every point i and W points y at once: out[w * n + i] for the
+// w-th of them (columns w of `y`, leading dimension ldy). `transposed` is
+// the points as n x dim, column-major. Each sum runs over the coordinates in
+// order from 0, with separate products and additions (the AVX2 clone has no
+// FMA), which are the sums Eigen's matrix product takes, bit for bit, for
+// every width tested (1-300, docs/experiments.md). Tiles of 8 points x W
+// columns keep their sums in registers over all coordinates; at the widths
+// of body nodes (6-59) this is twice as fast as Eigen's product, compiled
+// for the x86-64 baseline.
+template <int W>
+MOTIONDB_AVX2_CLONE void DotColumns(const double* __restrict transposed, Eigen::Index n, Eigen::Index dim,
+                                    const double* __restrict y, Eigen::Index ldy, double* __restrict out) {
+  Eigen::Index i = 0;
+  for (; i + 8 <= n; i += 8) {
+    Double4 sum[W][2];
+    for (int w = 0; w < W; ++w) sum[w][0] = sum[w][1] = Double4{0, 0, 0, 0};
+    for (Eigen::Index k = 0; k < dim; ++k) {
+      Double4 x0, x1;
+      std::memcpy(&x0, transposed + k * n + i, sizeof x0);
+      std::memcpy(&x1, transposed + k * n + i + 4, sizeof x1);
+      for (int w = 0; w < W; ++w) {
+        const double s = y[w * ldy + k];
+        const Double4 weight = {s, s, s, s};
+        sum[w][0] += x0 * weight;
+        sum[w][1] += x1 * weight;
+      }
+    }
+    for (int w = 0; w < W; ++w) {
+      std::memcpy(out + w * n + i, &sum[w][0], sizeof sum[w][0]);
+      std::memcpy(out + w * n + i + 4, &sum[w][1], sizeof sum[w][1]);
+    }
+  }
+  for (; i < n; ++i) {
+    for (int w = 0; w < W; ++w) {
+      double sum = 0.0;
+      for (Eigen::Index k = 0; k < dim; ++k) sum += transposed[k * n + i] * y[w * ldy + k];
+      out[w * n + i] = sum;
+    }
+  }
+}
+
+// |x_i|^2 + |y|^2 - 2 x_i.y for one column of dot products: (-2 dot +
+// |x_i|^2) + |y|^2, floored at 0, the steps (and the order) of the Gram
+// form the neighbour search has always ranked by.
 MOTIONDB_AVX2_CLONE
-void FinishColumn(const double* __restrict product, const double* __restrict norms, double own,
-                  Eigen::Index n, double* __restrict out) {
+void FinishColumn(const double* __restrict dot, const double* __restrict norms, double own, Eigen::Index n,
+                  double* __restrict out) {
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double d2 = (product[i] + norms[i]) + own;
+    const double d2 = (-2.0 * dot[i] + norms[i]) + own;
     out[i] = d2 < 0.0 ? 0.0 : d2;
   }
 }
 
 // Calls visit(self, d2) for every point in index order, where d2[i] is the
 // squared distance between point i and point self. The Gram-matrix form
-// (|x|^2 + |y|^2 - 2 x.y) turns the quadratic search into a matrix product; it
+// (|x|^2 + |y|^2 - 2 x.y) turns the quadratic search into dot products; it
 // loses precision for near-equal points, so it only *ranks* candidates and the
-// edge weights are recomputed exactly. Product blocks hold at most 2^21 doubles
-// (16 MiB, one buffer reused) so memory stays bounded for long sequences.
+// edge weights are recomputed exactly. Memory: the points once more, and
+// kDotColumns + 1 columns of n doubles.
+constexpr int kDotColumns = 4;
 template <class Visit>
-void ForEachDistanceColumn(const Eigen::MatrixXd& points, Visit visit) {
-  const Eigen::Index n = points.cols();
+void ForEachDistanceColumn(const Eigen::Ref<const Eigen::MatrixXd>& points, Visit visit) {
+  const Eigen::Index n = points.cols(), dim = points.rows();
   const Eigen::VectorXd norms = points.colwise().squaredNorm().transpose();
-  const Eigen::Index block = std::clamp<Eigen::Index>((Eigen::Index{1} << 21) / n, 1, 512);
-  Eigen::MatrixXd products(n, std::min(block, n));
-  std::vector<double> column(static_cast<size_t>(n));
-  for (Eigen::Index first = 0; first < n; first += block) {
-    const Eigen::Index width = std::min(block, n - first);
-    auto view = products.leftCols(width);
-    view.noalias() = -2.0 * points.transpose() * points.middleCols(first, width);
-    for (Eigen::Index c = 0; c < width; ++c) {
-      FinishColumn(view.col(c).data(), norms.data(), norms(first + c), n, column.data());
-      visit(static_cast<uint32_t>(first + c), static_cast<const double*>(column.data()));
+  ScratchLease<TransposedPoints> transposed_lease(static_cast<size_t>(n * dim));
+  Eigen::Map<Eigen::MatrixXd> transposed(transposed_lease.data(), n, dim);
+  transposed = points.transpose();
+  std::vector<double> dots(static_cast<size_t>(kDotColumns * n)), column(static_cast<size_t>(n));
+  Eigen::Index first = 0;
+  auto finish = [&](int width) {
+    for (int w = 0; w < width; ++w) {
+      FinishColumn(dots.data() + w * n, norms.data(), norms(first + w), n, column.data());
+      visit(static_cast<uint32_t>(first + w), static_cast<const double*>(column.data()));
     }
+    first += width;
+  };
+  while (first + kDotColumns <= n) {
+    DotColumns<kDotColumns>(transposed.data(), n, dim, points.col(first).data(), dim, dots.data());
+    finish(kDotColumns);
+  }
+  while (first < n) {
+    DotColumns<1>(transposed.data(), n, dim, points.col(first).data(), dim, dots.data());
+    finish(1);
   }
 }
 
 // The k nearest neighbours of every point, as edges (u < v), ties to the lower index.
-std::vector<Edge> NearestNeighborEdges(const Eigen::MatrixXd& points, int k) {
+std::vector<Edge> NearestNeighborEdges(const Eigen::Ref<const Eigen::MatrixXd>& points, int k) {
   const uint32_t n = static_cast<uint32_t>(points.cols());
   std::vector<Edge> edges;
   edges.reserve(static_cast<size_t>(n) * k);
@@ -176,7 +235,7 @@ int LabelComponents(const NeighborGraph& graph, std::vector<int>* labels) {
 
 // The shortest edge between every pair of components (scikit-learn's
 // _fix_connected_components): one extra pass of the distance blocks.
-std::vector<Edge> BridgeEdges(const Eigen::MatrixXd& points, const std::vector<int>& labels,
+std::vector<Edge> BridgeEdges(const Eigen::Ref<const Eigen::MatrixXd>& points, const std::vector<int>& labels,
                               int components) {
   struct Best {
     double d2 = std::numeric_limits<double>::infinity();
@@ -204,7 +263,7 @@ std::vector<Edge> BridgeEdges(const Eigen::MatrixXd& points, const std::vector<i
 
 }  // namespace
 
-int BuildNeighborGraph(const Eigen::MatrixXd& points, int neighbors, NeighborGraph* graph) {
+int BuildNeighborGraph(const Eigen::Ref<const Eigen::MatrixXd>& points, int neighbors, NeighborGraph* graph) {
   const uint32_t n = static_cast<uint32_t>(points.cols());
   const int k = static_cast<int>(std::min<int64_t>(neighbors, int64_t{n} - 1));
   std::vector<Edge> edges;
@@ -231,7 +290,7 @@ namespace {
 constexpr Eigen::Index kFusedRounds = 4;
 
 // d(i, j) of the upper triangle (the one the rounds keep current).
-inline double Upper(const Eigen::MatrixXd& d, Eigen::Index i, Eigen::Index j) {
+inline double Upper(const Eigen::Map<Eigen::MatrixXd>& d, Eigen::Index i, Eigen::Index j) {
   return i <= j ? d(i, j) : d(j, i);
 }
 
@@ -242,9 +301,9 @@ inline double Upper(const Eigen::MatrixXd& d, Eigen::Index i, Eigen::Index j) {
 // min(d, via_i + via_j) steps in the same order as R single rounds would
 // take it, so the result is the same bit for bit.
 template <int R>
-MOTIONDB_AVX512_CLONE void FloydWarshallRounds(Eigen::MatrixXd* matrix, Eigen::Index first,
-                                             std::vector<double>* scratch) {
-  Eigen::MatrixXd& d = *matrix;
+MOTIONDB_AVX512_CLONE void FloydWarshallRounds(Eigen::Map<Eigen::MatrixXd>* matrix, Eigen::Index first,
+                                               std::vector<double>* scratch) {
+  Eigen::Map<Eigen::MatrixXd>& d = *matrix;
   const Eigen::Index n = d.rows();
   double* via[R];
   for (int r = 0; r < R; ++r) via[r] = scratch->data() + r * n;
@@ -276,8 +335,15 @@ MOTIONDB_AVX512_CLONE void FloydWarshallRounds(Eigen::MatrixXd* matrix, Eigen::I
 }  // namespace
 
 Eigen::MatrixXd AllPairsShortestPaths(const NeighborGraph& graph) {
+  Eigen::MatrixXd d(graph.node_count(), graph.node_count());
+  AllPairsShortestPaths(graph, d.data());
+  return d;
+}
+
+void AllPairsShortestPaths(const NeighborGraph& graph, double* out) {
   const Eigen::Index n = graph.node_count();
-  Eigen::MatrixXd d = Eigen::MatrixXd::Constant(n, n, std::numeric_limits<double>::infinity());
+  Eigen::Map<Eigen::MatrixXd> d(out, n, n);
+  d.setConstant(std::numeric_limits<double>::infinity());
   for (Eigen::Index v = 0; v < n; ++v) {
     d(v, v) = 0.0;
     for (uint32_t e = graph.offsets[v]; e < graph.offsets[v + 1]; ++e) d(graph.targets[e], v) = graph.weights[e];
@@ -297,7 +363,6 @@ Eigen::MatrixXd AllPairsShortestPaths(const NeighborGraph& graph) {
   for (; k < n; ++k) FloydWarshallRounds<1>(&d, k, &scratch);
   for (Eigen::Index j = 0; j < n; ++j)
     for (Eigen::Index i = j + 1; i < n; ++i) d(i, j) = d(j, i);
-  return d;
 }
 
 void ShortestPaths(const NeighborGraph& graph, uint32_t source, std::vector<double>* distances) {

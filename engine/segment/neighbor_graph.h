@@ -47,7 +47,7 @@ struct NeighborGraph {
 // The effective k is min(neighbors, n - 1). Returns the number of connected
 // components the k-NN graph had before they were joined (1 when connected).
 // REQUIRES: neighbors >= 1; every value finite.
-int BuildNeighborGraph(const Eigen::MatrixXd& points, int neighbors, NeighborGraph* graph);
+int BuildNeighborGraph(const Eigen::Ref<const Eigen::MatrixXd>& points, int neighbors, NeighborGraph* graph);
 
 // Shortest-path lengths from `source` to every node, into *distances (resized
 // to node_count()). Unreachable nodes would get +infinity, but graphs from
@@ -64,5 +64,7 @@ void ShortestPaths(const NeighborGraph& graph, uint32_t source, std::vector<doub
 // ShortestPaths' in the last bits. REQUIRES: each edge has the same weight in
 // both directions (BuildNeighborGraph's graphs do).
 Eigen::MatrixXd AllPairsShortestPaths(const NeighborGraph& graph);
+// The same into `out`: n x n doubles, column-major, whatever they held before.
+void AllPairsShortestPaths(const NeighborGraph& graph, double* out);
 
 }  // namespace motiondb::segment
