@@ -40,10 +40,10 @@ typedef double Double4 __attribute__((vector_size(32)));
 // the points as n x dim, column-major. Each sum runs over the coordinates in
 // order from 0, with separate products and additions (the AVX2 clone has no
 // FMA), which are the sums Eigen's matrix product takes, bit for bit, for
-// every width tested (1-300, docs/experiments.md). Tiles of 8 points x W
-// columns keep their sums in registers over all coordinates; at the widths
-// of body nodes (6-59) this is twice as fast as Eigen's product, compiled
-// for the x86-64 baseline.
+// every width tested (1-300; docs/experiments.md, "ISOMAP's CPU per
+// node"). Tiles of 8 points x W columns keep their sums in registers over
+// all coordinates; at the widths of body nodes (6-59) this is twice as fast
+// as Eigen's product, compiled for the x86-64 baseline.
 template <int W>
 MOTIONDB_AVX2_CLONE void DotColumns(const double* __restrict transposed, Eigen::Index n, Eigen::Index dim,
                                     const double* __restrict y, Eigen::Index ldy, double* __restrict out) {
@@ -285,8 +285,8 @@ namespace {
 // and writes every column once, whatever the number of rounds in it, so the
 // loop stops being bound by memory traffic; the vias of the rounds (4 columns
 // of n doubles, 9.6 KB at n = 300) stay in L1. 4 was the fastest of 1, 2, 4
-// and 8 on segment_bench's full ISOMAP (docs/experiments.md, "Floyd-Warshall
-// in fused rounds").
+// and 8 rounds on k-NN graphs of 150-300 frames (docs/experiments.md,
+// "ISOMAP's CPU per node").
 constexpr Eigen::Index kFusedRounds = 4;
 
 // d(i, j) of the upper triangle (the one the rounds keep current).

@@ -17,8 +17,8 @@
 // Neighbour ties are broken by the lower frame index, so the graph (and
 // everything built on it) is a deterministic function of the input.
 //
-// Cost: the neighbour search is brute force, O(n^2 * dim) time in blocks of
-// bounded memory (a few MiB); Dijkstra is O(E log n) per source and
+// Cost: the neighbour search is brute force, O(n^2 * dim) time in tiles of
+// dot products, O(n * dim) memory; Dijkstra is O(E log n) per source and
 // Floyd-Warshall O(n^3) for all of them.
 //
 // Thread safety: plain values and pure functions.

@@ -6,7 +6,7 @@
 // that large come from the kernel as new pages (glibc serves them by mmap or
 // trims them off the heap again when they are freed), and zeroing those pages
 // on the first touch cost more CPU than some of the steps that use them
-// (docs/experiments.md, "Segmentation without page faults"). Leased from a
+// (docs/experiments.md, "ISOMAP's CPU per node"). Leased from a
 // per-thread array instead, they are the same memory from one node to the
 // next. Either the lease sets every element, or its holder writes every
 // element before reading it, so nothing depends on what an earlier call left.
