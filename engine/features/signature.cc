@@ -92,7 +92,30 @@ float AspectScale(const std::array<float, kLeafCount>& leaf_ms, std::span<const 
 
 constexpr Node kTorsoAlone[] = {Node::kTorso};
 
+// The part means of the leaves `part` side by side, times `factor` and the
+// part's AspectScale, appended to *out part after part.
+void AppendScaledPyramid(const SignatureSummary& s, std::span<const Node> part, float factor,
+                         std::vector<float>* out) {
+  const float scale = AspectScale(s.leaf_ms, part) * factor;
+  for (int p = 0; p < kPyramidParts; ++p)
+    for (Node l : part) {
+      const float* from = s.leaf_pyramid.data() + p * kSignatureDims + LeafColumn(l);
+      for (int c = 0; c < LeafDim(l); ++c) out->push_back(from[c] * scale);
+    }
+}
+
 }  // namespace
+
+int AspectCount(Node node) { return node == Node::kBody ? 2 : 1; }
+
+std::span<const Node> AspectLeaves(Node node, int aspect) {
+  return aspect == 0 ? NodeLeaves(node) : std::span<const Node>(kTorsoAlone);
+}
+
+void AspectPyramid(const SignatureSummary& s, Node node, int aspect, std::vector<float>* out) {
+  out->clear();
+  AppendScaledPyramid(s, AspectLeaves(node, aspect), 1.0f, out);
+}
 
 SignatureSummary SummaryOf(const SequenceSignature& s) {
   SignatureSummary out;
@@ -122,12 +145,7 @@ void GlobalsOf(const SignatureSummary& s, Node node, NodeGlobals* out) {
   for (Node l : leaves) total += LeafMs(s.leaf_ms, l);
   const bool moves = total > 0 && std::isfinite(total);
   for (Node l : leaves) g.shares.push_back(moves ? std::sqrt(LeafMs(s.leaf_ms, l) / total) : 0.0f);
-  const float scale = AspectScale(s.leaf_ms, leaves) / std::sqrt(static_cast<float>(kPyramidParts));
-  for (int p = 0; p < kPyramidParts; ++p)
-    for (Node l : leaves) {
-      const float* from = s.leaf_pyramid.data() + p * kSignatureDims + LeafColumn(l);
-      for (int c = 0; c < LeafDim(l); ++c) g.pyramid.push_back(from[c] * scale);
-    }
+  AppendScaledPyramid(s, leaves, 1.0f / std::sqrt(static_cast<float>(kPyramidParts)), &g.pyramid);
   g.log_seconds = std::log(static_cast<float>(std::max<uint32_t>(s.frames, 1)) / static_cast<float>(kCoarseFps));
   g.travels = node == Node::kBody;
   g.travel = s.travel;
@@ -141,34 +159,26 @@ std::vector<FrameMatrix> AspectsOf(const SequenceSignature& s, Node node) {
 
 void AspectsOf(const float* shape, const std::array<float, kLeafCount>& leaf_ms, Node node,
                std::vector<FrameMatrix>* out) {
-  // The leaves' columns side by side, copied a frame at a time in runs of
-  // adjacent columns (a node's leaves are mostly adjacent in the shape: the
-  // whole body is one run), scaled as they are copied.
-  auto aspect = [&](std::span<const Node> part, FrameMatrix* m) {
-    struct Run {
-      int from, to, width;
-    };
-    std::array<Run, kLeafCount> runs;
-    size_t count = 0;
-    int width = 0;
-    for (Node l : part) {
-      const int from = LeafColumn(l), w = LeafDim(l);
-      if (count > 0 && runs[count - 1].from + runs[count - 1].width == from) runs[count - 1].width += w;
-      else runs[count++] = {from, width, w};
-      width += w;
-    }
-    const float scale = AspectScale(leaf_ms, part);
-    m->resize(kSignatureFrames, width);
+  out->resize(static_cast<size_t>(AspectCount(node)));
+  for (int a = 0; a < AspectCount(node); ++a) {
+    const AspectSlice slice = AspectSliceOf(leaf_ms, node, a);
+    FrameMatrix& m = (*out)[static_cast<size_t>(a)];
+    m.resize(kSignatureFrames, slice.width);
     for (int f = 0; f < kSignatureFrames; ++f) {
-      const float* in = shape + f * kSignatureDims;
-      float* row = m->data() + f * width;
-      for (size_t r = 0; r < count; ++r)
-        for (int c = 0; c < runs[r].width; ++c) row[runs[r].to + c] = in[runs[r].from + c] * scale;
+      const float* in = shape + f * kSignatureDims + slice.column;
+      float* row = m.data() + f * slice.width;
+      for (int c = 0; c < slice.width; ++c) row[c] = in[c] * slice.scale;
     }
-  };
-  out->resize(node == Node::kBody ? 2 : 1);
-  aspect(NodeLeaves(node), &(*out)[0]);
-  if (node == Node::kBody) aspect(kTorsoAlone, &(*out)[1]);
+  }
+}
+
+AspectSlice AspectSliceOf(const std::array<float, kLeafCount>& leaf_ms, Node node, int aspect) {
+  const std::span<const Node> leaves = AspectLeaves(node, aspect);
+  AspectSlice slice;
+  slice.column = LeafColumn(leaves.front());
+  for (Node l : leaves) slice.width += LeafDim(l);
+  slice.scale = AspectScale(leaf_ms, leaves);
+  return slice;
 }
 
 NodeView ViewOf(const SequenceSignature& s, Node node) {

@@ -32,6 +32,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "engine/features/features.h"
@@ -104,6 +105,27 @@ std::vector<FrameMatrix> AspectsOf(const SequenceSignature& s, Node node);
 // and its leaf_ms, into *out, reusing its matrices' memory (for loops over many).
 void AspectsOf(const float* shape, const std::array<float, kLeafCount>& leaf_ms, Node node,
                std::vector<FrameMatrix>* out);
+
+// How many aspects a node has (2 for the whole body, else 1), and the leaves
+// of each, in the order of the aspect's columns.
+int AspectCount(Node node);
+std::span<const Node> AspectLeaves(Node node, int aspect);
+
+// Where an aspect lies in its shape: every frame's columns [column, column +
+// width), times scale. A node's leaves are adjacent in the shape (NodeLeaves
+// is one run of the leaves in tree order), so an aspect is a view of the
+// shape, read in place by the exact stage; AspectsOf copies these.
+struct AspectSlice {
+  int column = 0;
+  int width = 0;
+  float scale = 1;
+};
+AspectSlice AspectSliceOf(const std::array<float, kLeafCount>& leaf_ms, Node node, int aspect);
+
+// The kPyramidParts part means of one aspect of a node (AspectsOf's matrix's
+// means over kSignatureFrames / kPyramidParts frames each), from the summary
+// alone: part after part, each the aspect's width, into *out (resized).
+void AspectPyramid(const SignatureSummary& s, Node node, int aspect, std::vector<float>* out);
 
 // Both views of a signature for one node.
 struct NodeView {

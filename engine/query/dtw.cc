@@ -73,10 +73,10 @@ float DtwDistance(FrameView a, FrameView b, size_t radius, float abandon_above, 
   for (size_t i = 0; i < n; ++i) {
     std::fill(cur + cur_cells.lo, cur + cur_cells.hi + 1, kNoAlignment);
     const ColumnRange cols = BandColumns(i, n, m, radius);
-    const float* x = a.data + i * d;
+    const auto x = Frame(a.frame(i), dims) * a.scale;
     float row_min = kNoAlignment;
     for (size_t j = cols.lo; j <= cols.hi; ++j) {
-      const float cost = (Frame(x, dims) - Frame(b.data + j * d, dims)).squaredNorm();
+      const float cost = (x - Frame(b.frame(j), dims) * b.scale).squaredNorm();
       cur[j + 1] = cost + std::min({prev[j], prev[j + 1], cur[j]});
       row_min = std::min(row_min, cur[j + 1]);
     }
@@ -129,8 +129,8 @@ float LbKeogh(FrameView upper, FrameView lower, FrameView candidate, float aband
   float sum = 0.0f;
   for (size_t i = 0; i < candidate.frames; ++i) {
     // Eigen sums a row in vector lanes (a plain float loop must add in order).
-    const Row c(candidate.data + i * candidate.dims, d), u(upper.data + i * candidate.dims, d),
-        l(lower.data + i * candidate.dims, d);
+    const auto c = Row(candidate.frame(i), d) * candidate.scale;
+    const Row u(upper.frame(i), d), l(lower.frame(i), d);
     const float term = ((c - u).max(0.0f).square() + (l - c).max(0.0f).square()).sum();
     if (tail) tail[i] = term;
     sum += term;

@@ -51,11 +51,17 @@ inline float BoundAfter(const float* bounds, size_t count, size_t k) {
   return kBoundShare * sum;
 }
 
-// Frames side by side in memory: frame i is data[i * dims, (i + 1) * dims).
+// Frames in memory: frame i is `scale` times the `dims` values from
+// data + i * stride (stride 0: dims, frames side by side). A stride and a
+// scale let the exact stage read an aspect in place: some adjacent columns of
+// a wider frame, normalised (features::AspectSlice).
 struct FrameView {
   const float* data = nullptr;
   size_t frames = 0;
   size_t dims = 0;
+  size_t stride = 0;
+  float scale = 1;
+  const float* frame(size_t i) const { return data + i * (stride ? stride : dims); }
 };
 
 struct DtwOptions {

@@ -17,6 +17,18 @@ float Square(float x) { return x * x; }
 
 const size_t kAlignmentRadius = BandRadius(features::kSignatureFrames, features::kSignatureFrames, kDefaultDtwBand);
 
+// The means of a matrix's rows over kPyramidParts equal parts, part after part.
+Eigen::ArrayXf PartMeans(const FrameMatrix& m) {
+  const Eigen::Index part = m.rows() / features::kPyramidParts;
+  Eigen::ArrayXf out(features::kPyramidParts * m.cols());
+  for (int p = 0; p < features::kPyramidParts; ++p)
+    out.segment(p * m.cols(), m.cols()) = m.middleRows(p * part, part).colwise().mean().transpose().array();
+  return out;
+}
+
+// Where GlobalTerms puts the pyramid: after the shares and the tempo.
+int PyramidOffset(Node node) { return static_cast<int>(NodeLeaves(node).size()) + 1; }
+
 FrameView View(const FrameMatrix& m) {
   return {m.data(), static_cast<size_t>(m.rows()), static_cast<size_t>(m.cols())};
 }
@@ -78,6 +90,7 @@ QueryView PrepareQuery(const SequenceSignature& s, Node node) {
   v.globals = features::GlobalsOf(features::SummaryOf(s), node);
   v.terms.resize(static_cast<size_t>(GlobalTermsWidth(node)));
   GlobalTerms(v.globals, node, v.terms.data());
+  v.node = node;
   v.aspects = features::AspectsOf(s, node);
   const Eigen::Index r = static_cast<Eigen::Index>(kAlignmentRadius);
   for (const FrameMatrix& a : v.aspects) {
@@ -87,13 +100,58 @@ QueryView PrepareQuery(const SequenceSignature& s, Node node) {
       up.row(i) = a.middleRows(first, last - first + 1).colwise().maxCoeff();
       lo.row(i) = a.middleRows(first, last - first + 1).colwise().minCoeff();
     }
+    v.upper_parts.push_back(PartMeans(up));
+    v.lower_parts.push_back(PartMeans(lo));
     v.upper.push_back(std::move(up));
     v.lower.push_back(std::move(lo));
   }
   return v;
 }
 
-float AlignmentCost(const QueryView& q, const std::vector<FrameMatrix>& h, float abandon_above,
+float PartsBound(const QueryView& q, const float* h_terms, const features::SignatureSummary& h,
+                 std::vector<float>* scratch, const DistanceWeights& w) {
+  using Row = Eigen::Map<const Eigen::ArrayXf>;
+  auto lb_keogh = [](const Eigen::ArrayXf& u, const Eigen::ArrayXf& l, const auto& x) {
+    return ((x - u).max(0.0f).square() + (l - x).max(0.0f).square()).sum();
+  };
+  float sum = 0;
+  for (size_t a = 0; a < q.upper_parts.size(); ++a) {
+    const Eigen::ArrayXf& up = q.upper_parts[a];
+    const Eigen::Index width = up.size();
+    if (a == 0) {
+      // The first aspect's part means are GlobalTerms' pyramid, scaled back.
+      const float to_means = 2.0f / std::sqrt(w.pyramid);  // sqrt(kPyramidParts) / sqrt(w.pyramid)
+      sum += lb_keogh(up, q.lower_parts[a], Row(h_terms + PyramidOffset(q.node), width) * to_means);
+    } else {
+      features::AspectPyramid(h, q.node, static_cast<int>(a), scratch);
+      if (static_cast<Eigen::Index>(scratch->size()) != width) return 0.0f;  // not this node's aspect
+      sum += lb_keogh(up, q.lower_parts[a], Row(scratch->data(), width));
+    }
+  }
+  constexpr float kPartFrames = float(features::kSignatureFrames / features::kPyramidParts);
+  const float bound = 0.999f * kPartFrames * sum / (2.0f * features::kSignatureFrames);
+  return std::isfinite(bound) ? bound : 0.0f;
+}
+
+AspectViews ViewAspects(const float* shape, const std::array<float, kLeafCount>& leaf_ms, Node node) {
+  AspectViews out;
+  out.count = static_cast<size_t>(features::AspectCount(node));
+  for (size_t a = 0; a < out.count; ++a) {
+    const features::AspectSlice slice = features::AspectSliceOf(leaf_ms, node, static_cast<int>(a));
+    out.view[a] = {shape + slice.column, features::kSignatureFrames, static_cast<size_t>(slice.width),
+                   features::kSignatureDims, slice.scale};
+  }
+  return out;
+}
+
+AspectViews ViewAspects(const std::vector<FrameMatrix>& aspects) {
+  AspectViews out;
+  out.count = std::min(aspects.size(), out.view.size());
+  for (size_t a = 0; a < out.count; ++a) out.view[a] = View(aspects[a]);
+  return out;
+}
+
+float AlignmentCost(const QueryView& q, std::span<const FrameView> h, float abandon_above,
                     const AlignmentTails* tails) {
   if (h.size() != q.aspects.size()) return kNoAlignment;
   const float pairs = 2.0f * features::kSignatureFrames;
@@ -104,22 +162,22 @@ float AlignmentCost(const QueryView& q, const std::vector<FrameMatrix>& h, float
     const float left = abandon_above - total - later;
     const float limit = std::isfinite(left) ? left * pairs : kNoAlignment;
     // The candidate's frames are the rows, so LB_Keogh's terms bound them.
-    const float cost = tails ? DtwDistance(View(h[k]), View(q.aspects[k]), kAlignmentRadius, limit, tails->tail[k].data())
-                             : DtwDistance(View(q.aspects[k]), View(h[k]), kAlignmentRadius, limit);
+    const float cost = tails ? DtwDistance(h[k], View(q.aspects[k]), kAlignmentRadius, limit, tails->tail[k].data())
+                             : DtwDistance(View(q.aspects[k]), h[k], kAlignmentRadius, limit);
     total += cost / pairs;
     if (!(total < abandon_above)) return kNoAlignment;
   }
   return total;
 }
 
-float AlignmentBound(const QueryView& q, const std::vector<FrameMatrix>& h, float abandon_above,
+float AlignmentBound(const QueryView& q, std::span<const FrameView> h, float abandon_above,
                      AlignmentTails* tails) {
   if (h.size() != q.aspects.size()) return kNoAlignment;
   const float pairs = 2.0f * features::kSignatureFrames;
   if (tails) tails->bound.resize(h.size()), tails->tail.resize(h.size());
   float total = 0;
   for (size_t k = 0; k < h.size(); ++k) {
-    const float bound = LbKeogh(View(q.upper[k]), View(q.lower[k]), View(h[k]), (abandon_above - total) * pairs,
+    const float bound = LbKeogh(View(q.upper[k]), View(q.lower[k]), h[k], (abandon_above - total) * pairs,
                                 tails ? tails->tail[k].data() : nullptr) / pairs;
     if (tails) tails->bound[k] = bound;
     total += bound;

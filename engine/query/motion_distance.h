@@ -30,6 +30,8 @@
 // Thread safety: pure functions; a QueryView is read-only once made.
 #pragma once
 
+#include <array>
+#include <span>
 #include <vector>
 
 #include "engine/query/dtw.h"
@@ -82,12 +84,28 @@ float AlignmentBudget(float s, const DistanceWeights& w = kDistanceWeights);
 // The query's side of one node, prepared once per query: its view and each
 // aspect's LB_Keogh envelope.
 struct QueryView {
+  Node node = Node::kBody;
   NodeGlobals globals;
   std::vector<float> terms;  // GlobalTerms of globals
   std::vector<FrameMatrix> aspects;
   std::vector<FrameMatrix> upper, lower;
+  // Per aspect, the envelope's means over the kPyramidParts parts of the
+  // frames, part after part (PartsBound).
+  std::vector<Eigen::ArrayXf> upper_parts, lower_parts;
 };
 QueryView PrepareQuery(const SequenceSignature& s, Node node);
+
+// A node's aspects of a signature's shape (kSignatureFrames x
+// kSignatureDims, row-major) as views read in place: AspectsOf without the
+// copy. `count` of them are set.
+struct AspectViews {
+  std::array<FrameView, 2> view;
+  size_t count = 0;
+  std::span<const FrameView> span() const { return {view.data(), count}; }
+};
+AspectViews ViewAspects(const float* shape, const std::array<float, kLeafCount>& leaf_ms, Node node);
+// Views of matrices AspectsOf made.
+AspectViews ViewAspects(const std::vector<FrameMatrix>& aspects);
 
 // What AlignmentBound learns of a candidate that AlignmentCost uses to give
 // up sooner: each aspect's LB_Keogh (in units of A) and its per-frame terms
@@ -102,11 +120,22 @@ struct AlignmentTails {
 // With `tails` from AlignmentBound(q, h) the DTW of each aspect abandons as
 // soon as its rows so far, the bound of its remaining rows and the bounds of
 // the aspects after it reach the limit.
-float AlignmentCost(const QueryView& q, const std::vector<FrameMatrix>& h, float abandon_above = kNoAlignment,
+float AlignmentCost(const QueryView& q, std::span<const FrameView> h, float abandon_above = kNoAlignment,
                     const AlignmentTails* tails = nullptr);
 // LB_Keogh of A: <= AlignmentCost(q, h). *tails (optional) is filled when
 // the bound is below `abandon_above`.
-float AlignmentBound(const QueryView& q, const std::vector<FrameMatrix>& h, float abandon_above = kNoAlignment,
+float AlignmentBound(const QueryView& q, std::span<const FrameView> h, float abandon_above = kNoAlignment,
                      AlignmentTails* tails = nullptr);
+
+// A lower bound of AlignmentBound(q, AspectsOf(h)) that reads no shape:
+// LB_Keogh of the envelope's part means against h's aspects' part means
+// (the first aspect's from h's GlobalTerms for q's node, `h_terms`, any
+// other from its summary, AspectPyramid). For a part of m frames and any
+// values x_i, sum (x_i)+^2 >= m (mean x)+^2 (Cauchy-Schwarz, then
+// sum x+ >= (sum x)+), taken for x = h - upper and x = lower - h. Rounded
+// down a little, so that float rounding never lifts it above the LB_Keogh
+// it bounds. *scratch keeps its memory across calls.
+float PartsBound(const QueryView& q, const float* h_terms, const features::SignatureSummary& h,
+                 std::vector<float>* scratch, const DistanceWeights& w = kDistanceWeights);
 
 }  // namespace motiondb::query

@@ -282,7 +282,11 @@ struct ChainNode {
 // A candidate on its way through the bound and exact stages.
 struct Candidate {
   size_t row = 0;
+  // The visit's key: a lower bound of the distance. First the global terms
+  // (`global`), then, once `refined`, also the alignment's PartsBound.
   float bound = 0;
+  float global = 0;
+  bool refined = false;
   // Set for a candidate compared on a window: the window's signature and its
   // frames [begin, end) in the hit; otherwise the whole sequence is compared.
   std::unique_ptr<features::SequenceSignature> window;
@@ -312,17 +316,21 @@ float ChainBound(const std::vector<ChainNode>& chain, size_t row) {
     bound += c.weight * GlobalTermsDistance(c.query.terms.data(), c.table.data() + row * size_t(c.width), c.width);
   return bound;
 }
-// Of a window's summary:
-float ChainBound(const std::vector<ChainNode>& chain, const features::SignatureSummary& s) {
-  float bound = 0;
+// The global terms of a window's summary, for each node of the chain.
+std::vector<std::vector<float>> ChainTerms(const std::vector<ChainNode>& chain, const features::SignatureSummary& s) {
+  std::vector<std::vector<float>> terms(chain.size());
   features::NodeGlobals globals;
-  std::vector<float> terms;
-  for (const ChainNode& c : chain) {
-    features::GlobalsOf(s, c.node, &globals);
-    terms.resize(size_t(c.width));
-    GlobalTerms(globals, c.node, terms.data());
-    bound += c.weight * GlobalTermsDistance(c.query.terms.data(), terms.data(), c.width);
+  for (size_t k = 0; k < chain.size(); ++k) {
+    features::GlobalsOf(s, chain[k].node, &globals);
+    terms[k].resize(size_t(chain[k].width));
+    GlobalTerms(globals, chain[k].node, terms[k].data());
   }
+  return terms;
+}
+float ChainBound(const std::vector<ChainNode>& chain, const std::vector<std::vector<float>>& terms) {
+  float bound = 0;
+  for (size_t k = 0; k < chain.size(); ++k)
+    bound += chain[k].weight * GlobalTermsDistance(chain[k].query.terms.data(), terms[k].data(), chain[k].width);
   return bound;
 }
 
@@ -384,22 +392,43 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
   std::priority_queue<Scored> heap;  // the best so far, worst on top
   auto worst = [&] { return heap.size() < top_k ? kNoAlignment : heap.top().distance; };
   // Reused across visits: no allocation per candidate.
-  std::vector<std::vector<features::FrameMatrix>> aspects(chain.size());
+  std::vector<AspectViews> aspects(chain.size());
   std::vector<AlignmentTails> tails(chain.size());
   std::vector<float> bounds(chain.size());  // each chain node's weighted, saturated alignment bound
+  std::vector<float> parts;                 // PartsBound's scratch
+  // Each candidate's weighted, saturated PartsBound per chain node, once refined.
+  std::vector<float> part_bounds(candidates.size() * chain.size());
   index::CoarseStretches coarse;            // the windows' records
   while (!visit.empty()) {
     Candidate& c = candidates[visit.top().second];
     if (!(c.bound < worst())) break;
     visit.pop();
+    // The alignment's bounds that read no shape, before one is read (for a
+    // window, from its global terms `terms`; a row's are in the hot table).
+    auto refine = [&](const features::SignatureSummary& summary, const std::vector<std::vector<float>>* terms) {
+      float* pb = part_bounds.data() + size_t(&c - candidates.data()) * chain.size();
+      for (size_t k = 0; k < chain.size(); ++k) {
+        const float* h = terms ? (*terms)[k].data() : chain[k].table.data() + c.row * size_t(chain[k].width);
+        pb[k] = chain[k].weight * SaturatedAlignment(PartsBound(chain[k].query, h, summary, &parts));
+        c.bound += pb[k];
+      }
+      c.refined = true;
+      visit.push({c.bound, static_cast<size_t>(&c - candidates.data())});
+    };
     if (c.deferred) {
       NodeMatcher* matcher = nullptr;
       MOTIONDB_RETURN_IF_ERROR(matchers.Get(query_node, /*with_affinity=*/false, &matcher));
       MOTIONDB_RETURN_IF_ERROR(OpenWindow(txn, hot.row(c.row).id, *matcher, example_frames, coarse, &c));
       ++stats->windows;
-      c.bound = std::max(c.bound, ChainBound(chain, features::SummaryOf(*c.window)));
+      const features::SignatureSummary summary = features::SummaryOf(*c.window);
+      const std::vector<std::vector<float>> terms = ChainTerms(chain, summary);
+      c.global = c.bound = std::max(c.bound, ChainBound(chain, terms));
       c.deferred = false;
-      visit.push({c.bound, static_cast<size_t>(&c - candidates.data())});
+      refine(summary, &terms);
+      continue;
+    }
+    if (!c.refined) {
+      refine(hot.row(c.row).summary, nullptr);
       continue;
     }
     ++stats->bound.passed;
@@ -409,20 +438,31 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
     if (c.window) shape = c.window->shape.data();
     else MOTIONDB_RETURN_IF_ERROR(hot.Shape(txn, c.row, &shape));
     const auto& leaf_ms = c.window ? c.window->leaf_ms : row.summary.leaf_ms;
-    float distance = c.bound, lower = c.bound;
-    for (size_t k = 0; k < chain.size(); ++k) {
-      features::AspectsOf(shape, leaf_ms, chain[k].node, &aspects[k]);
-      bounds[k] = chain[k].weight * SaturatedAlignment(AlignmentBound(chain[k].query, aspects[k], kNoAlignment, &tails[k]));
-      lower += bounds[k];
+    // LB_Keogh node by node, the query's own node first (it weighs most),
+    // the nodes after it counted at their PartsBound: a candidate is given
+    // up at the first node whose bound shows it cannot enter.
+    const float* pb = part_bounds.data() + size_t(&c - candidates.data()) * chain.size();
+    float lower = c.global;
+    for (size_t k = 0; k < chain.size(); ++k) lower += pb[k];
+    bool cannot_enter = false;
+    for (size_t k = 0; k < chain.size() && !cannot_enter; ++k) {
+      aspects[k] = ViewAspects(shape, leaf_ms, chain[k].node);
+      const float others = lower - pb[k];
+      const float budget = AlignmentBudget((worst() - others) / chain[k].weight);
+      bounds[k] = chain[k].weight *
+                  SaturatedAlignment(AlignmentBound(chain[k].query, aspects[k].span(), budget, &tails[k]));
+      lower = others + bounds[k];
+      cannot_enter = !(lower < worst());
     }
-    if (!(lower < worst())) continue;
+    if (cannot_enter) continue;
     ++stats->exact.considered;
     // Each node's alignment may spend what the k-th best leaves after the
     // bounds of the nodes after it.
+    float distance = c.global;
     for (size_t k = 0; k < chain.size() && distance < worst(); ++k) {
       const float later = BoundAfter(bounds.data(), bounds.size(), k);
       const float budget = AlignmentBudget((worst() - distance - later) / chain[k].weight);
-      distance += chain[k].weight * SaturatedAlignment(AlignmentCost(chain[k].query, aspects[k], budget, &tails[k]));
+      distance += chain[k].weight * SaturatedAlignment(AlignmentCost(chain[k].query, aspects[k].span(), budget, &tails[k]));
     }
     if (!(distance < worst()) && heap.size() >= top_k) continue;
     const bool windowed = c.window != nullptr;
@@ -512,7 +552,7 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
       c.row = rows[i];
       const HotIndex::Row& row = hot->row(c.row);
       c.deferred = row.summary.frames > kWholeHitRatio * example_frames;
-      c.bound = c.deferred ? window_floor : ChainBound(chain, c.row);
+      c.global = c.bound = c.deferred ? window_floor : ChainBound(chain, c.row);
     }
     stats->bound.considered = candidates.size();
     stats->bound.seconds = SecondsSince(t);

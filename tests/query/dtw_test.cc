@@ -122,5 +122,29 @@ TEST(DtwTest, LbKeoghNeverExceedsDtw) {
   }
 }
 
+// A view with a stride and a scale reads what a scaled copy of those columns
+// holds: DTW and LB_Keogh give the same bits either way.
+TEST(DtwTest, StridedScaledViewsEqualScaledCopies) {
+  std::mt19937 rng(31);
+  for (int trial = 0; trial < 50; ++trial) {
+    const int n = 4 + trial % 20, wide = 9, first = trial % 4, d = 1 + trial % 5;
+    const float scale = 0.25f + 0.1f * static_cast<float>(trial);
+    using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const RowMajor frames = RandomWalk(&rng, n, wide);
+    const RowMajor copy = frames.middleCols(first, d) * scale;
+    const RowMajor other = RandomWalk(&rng, n, d);
+    const FrameView in_place{frames.data() + first, size_t(n), size_t(d), size_t(wide), scale};
+    const FrameView copied{copy.data(), size_t(n), size_t(d)};
+    const FrameView q{other.data(), size_t(n), size_t(d)};
+    const size_t radius = BandRadius(n, n, 0.1f);
+    EXPECT_EQ(DtwDistance(in_place, q, radius), DtwDistance(copied, q, radius)) << trial;
+    EXPECT_EQ(DtwDistance(q, in_place, radius), DtwDistance(q, copied, radius)) << trial;
+    const KeoghEnvelope env = MakeKeoghEnvelope(other, radius);
+    const RowMajor up = env.upper, lo = env.lower;
+    const FrameView u{up.data(), size_t(n), size_t(d)}, l{lo.data(), size_t(n), size_t(d)};
+    EXPECT_EQ(LbKeogh(u, l, in_place), LbKeogh(u, l, copied)) << trial;
+  }
+}
+
 }  // namespace
 }  // namespace motiondb::query

@@ -1,7 +1,7 @@
 // The exact stage's distance in the form the query stages compute it
 // (query/motion_distance.h, GlobalTerms): the same global terms as
-// GlobalDistance, for every node, and aspects made in place equal to
-// AspectsOf's.
+// GlobalDistance, for every node; aspects read in place equal to
+// AspectsOf's; and the alignment's bounds below it.
 #include "engine/query/motion_distance.h"
 
 #include <gtest/gtest.h>
@@ -51,7 +51,7 @@ TEST(GlobalTerms, NonFiniteTermsAreNoAlignment) {
   EXPECT_EQ(GlobalTermsDistance(q.data(), h.data(), 2), kNoAlignment);
 }
 
-TEST(AspectsInPlace, EqualAspectsOfAndReuseTheirMemory) {
+TEST(AspectsInPlace, AreAspectsOfReadInPlace) {
   std::mt19937 rng(11);
   std::vector<features::FrameMatrix> reused;
   for (int n = 0; n < kNodeCount; ++n) {
@@ -59,9 +59,67 @@ TEST(AspectsInPlace, EqualAspectsOfAndReuseTheirMemory) {
     const Node node = static_cast<Node>(n);
     features::AspectsOf(s.shape.data(), s.leaf_ms, node, &reused);
     const std::vector<features::FrameMatrix> fresh = features::AspectsOf(s, node);
+    const AspectViews views = ViewAspects(s.shape.data(), s.leaf_ms, node);
     ASSERT_EQ(reused.size(), fresh.size()) << NodeName(node);
-    for (size_t k = 0; k < fresh.size(); ++k) EXPECT_EQ(reused[k], fresh[k]) << NodeName(node);
+    ASSERT_EQ(views.count, fresh.size()) << NodeName(node);
+    for (size_t k = 0; k < fresh.size(); ++k) {
+      EXPECT_EQ(reused[k], fresh[k]) << NodeName(node);
+      // The aspect's leaves' columns side by side, in leaf order.
+      const std::span<const Node> leaves = features::AspectLeaves(node, static_cast<int>(k));
+      int width = 0;
+      for (Node l : leaves) {
+        for (int c = 0; c < features::LeafDim(l); ++c)
+          for (int f = 0; f < features::kSignatureFrames; ++f)
+            ASSERT_EQ(fresh[k](f, width + c), s.shape(f, features::LeafColumn(l) + c) * views.view[k].scale)
+                << NodeName(node) << " leaf " << NodeName(l);
+        width += features::LeafDim(l);
+      }
+      ASSERT_EQ(views.view[k].dims, static_cast<size_t>(width));
+      for (int f = 0; f < features::kSignatureFrames; ++f)
+        for (int c = 0; c < width; ++c)
+          EXPECT_EQ(views.view[k].frame(f)[c] * views.view[k].scale, fresh[k](f, c)) << NodeName(node);
+    }
   }
+}
+
+// PartsBound <= LB_Keogh (AlignmentBound) <= the alignment (AlignmentCost),
+// read in place or from copies alike; and the parts bound is not vacuous
+// where two stretches hold different poses.
+TEST(AlignmentBounds, PartsBoundIsBelowLbKeoghWhichIsBelowTheAlignment) {
+  std::mt19937 rng(5);
+  std::normal_distribution<float> offset(0.0f, 0.5f);
+  int informative = 0, pairs = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    features::SequenceSignature a = RandomSignature(rng), b = RandomSignature(rng);
+    // Smooth the shapes (neighbouring frames alike, as real motion is) and
+    // move b's pose in some parts of its frames.
+    for (auto* s : {&a, &b})
+      for (int f = 1; f < features::kSignatureFrames; ++f) s->shape.row(f) = 0.7f * s->shape.row(f - 1) + 0.3f * s->shape.row(f);
+    for (int c = 0; c < features::kSignatureDims; ++c) {
+      const float shift = offset(rng);
+      for (int f = 0; f < features::kSignatureFrames / 2; ++f) b.shape(f, c) += shift;
+    }
+    for (int n = 0; n < kNodeCount; ++n) {
+      const Node node = static_cast<Node>(n);
+      const QueryView q = PrepareQuery(a, node);
+      const features::SignatureSummary summary = features::SummaryOf(b);
+      std::vector<float> terms(static_cast<size_t>(GlobalTermsWidth(node))), scratch;
+      GlobalTerms(features::GlobalsOf(summary, node), node, terms.data());
+      const float parts = PartsBound(q, terms.data(), summary, &scratch);
+      const std::vector<features::FrameMatrix> copies = features::AspectsOf(b, node);
+      const AspectViews in_place = ViewAspects(b.shape.data(), b.leaf_ms, node);
+      const float lb = AlignmentBound(q, in_place.span());
+      EXPECT_EQ(lb, AlignmentBound(q, ViewAspects(copies).span())) << NodeName(node);
+      const float cost = AlignmentCost(q, in_place.span());
+      EXPECT_EQ(cost, AlignmentCost(q, ViewAspects(copies).span())) << NodeName(node);
+      EXPECT_GE(parts, 0.0f);
+      EXPECT_LE(parts, lb) << NodeName(node);
+      EXPECT_LE(lb, cost * (1 + 1e-5f)) << NodeName(node);
+      ++pairs;
+      if (parts > 0.2f * lb) ++informative;
+    }
+  }
+  EXPECT_GT(informative, pairs / 4) << "the parts bound is rarely informative";
 }
 
 }  // namespace
