@@ -49,17 +49,11 @@ Status CheckCounts(const store::Txn& txn, size_t rows) {
 
 uint64_t HotIndex::SnapshotId(const store::Txn& txn) { return mdb_txn_id(txn.raw()); }
 
-int64_t HotIndex::RowOf(uint64_t id) const {
-  auto it = row_of_.find(id);
-  return it == row_of_.end() ? -1 : static_cast<int64_t>(it->second);
-}
-
 Status HotIndex::AppendBlock(const index::SummaryBlock& block, uint64_t after) {
   for (const index::SummaryRow& r : block.rows) {
     if (r.sequence_id <= after) continue;
     if (!rows_.empty() && r.sequence_id <= rows_.back().id)
       return Status::Corruption("summary blocks: sequence " + std::to_string(r.sequence_id) + " out of order");
-    row_of_[r.sequence_id] = rows_.size();
     rows_.push_back({r.sequence_id, r.source_frames, r.summary});
   }
   return Status::OK();
@@ -134,7 +128,10 @@ Status HotIndex::Load(const store::Txn& txn, uint64_t generation, std::shared_pt
   hot->txn_id_ = SnapshotId(txn);
   hot->generation_ = generation;
   // Each block decoded where the scan finds it. (No reserve from a table's
-  // count: a damaged file could claim any number.)
+  // count: a damaged file could claim any number.) The rows start in a huge
+  // page: grown from nothing in ordinary pages, a few hundred page faults
+  // were half of a CLI query's at 2,730 captures.
+  hot->rows_.reserve(kHugePageBytes / sizeof(Row));
   Status appended;
   MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kSummaries, "", [&](std::string_view key, std::string_view value) {
     index::SummaryBlock block;
@@ -154,7 +151,6 @@ Status HotIndex::Advance(const store::Txn& txn, uint64_t generation, std::shared
   hot->txn_id_ = SnapshotId(txn);
   hot->generation_ = generation_;
   hot->rows_ = rows_;
-  hot->row_of_ = row_of_;
   // Ids only grow: the sequences indexed since are those above the last row,
   // in its block and the blocks after it.
   store::Meta meta;

@@ -41,7 +41,6 @@
 #include <span>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 #include "engine/core/huge_pages.h"
@@ -90,8 +89,6 @@ class HotIndex {
   // Every row's GlobalTerms for `node`, row after row (GlobalTermsWidth(node)
   // values each), made on the first call for the node.
   std::span<const float> GlobalTable(Node node) const;
-  // The row of sequence `id`, or -1 when it is not indexed.
-  int64_t RowOf(uint64_t id) const;
 
   // The transaction id of `txn`'s snapshot.
   static uint64_t SnapshotId(const store::Txn& txn);
@@ -114,7 +111,6 @@ class HotIndex {
   template <typename T>
   using HugeVector = std::vector<T, HugePageAllocator<T>>;
   HugeVector<Row> rows_;  // in id order
-  std::unordered_map<uint64_t, size_t> row_of_;
   mutable std::mutex tables_mutex_;
   mutable std::array<std::unique_ptr<const HugeVector<float>>, kNodeCount> tables_;
   // Room for every row's shape (size() x kShapeValues floats, uninitialised),
