@@ -85,6 +85,7 @@ Status Database::Open(const std::filesystem::path& path, const OpenOptions& opti
     if (impl->meta.format_version < 1)
       return Status::NotSupported(path.string() + ": unknown database format version " +
                                   std::to_string(impl->meta.format_version));
+    impl->query_caches.hot.WarmFrom(impl->env.get());
     out->reset(new Database(std::move(impl)));
     return Status::OK();
   });

@@ -97,13 +97,20 @@ Status HotIndex::Shape(const store::Txn& txn, size_t i, const float** out) const
   return Status::OK();
 }
 
-Status HotIndex::BeginQuery(const store::Txn& txn) const {
-  if (queries_.fetch_add(1, std::memory_order_relaxed) == 0 || all_shapes_read_.load(std::memory_order_acquire))
-    return Status::OK();
+bool HotIndex::CountQuery() const {
+  if (queries_.fetch_add(1, std::memory_order_relaxed) == 0) return false;
+  return !warm_started_.exchange(true, std::memory_order_relaxed);
+}
+
+Status HotIndex::ReadShapes(const store::Txn& txn, size_t limit, bool* done) const {
   std::lock_guard<std::mutex> lock(shapes_mutex_);
   uint32_t slot = 0;
-  for (size_t i = 0; i < rows_.size(); ++i) MOTIONDB_RETURN_IF_ERROR(ReadShapeLocked(txn, i, &slot));
-  all_shapes_read_.store(true, std::memory_order_release);
+  for (size_t read = 0; next_unread_ < rows_.size() && read < limit; ++next_unread_) {
+    if (slot_of_[next_unread_].load(std::memory_order_relaxed) != 0) continue;
+    MOTIONDB_RETURN_IF_ERROR(ReadShapeLocked(txn, next_unread_, &slot));
+    ++read;
+  }
+  *done = next_unread_ == rows_.size();
   return Status::OK();
 }
 
@@ -170,6 +177,51 @@ Status HotIndex::Advance(const store::Txn& txn, uint64_t generation, std::shared
   MOTIONDB_RETURN_IF_ERROR(hot->Finish(txn, this));
   *out = std::move(hot);
   return Status::OK();
+}
+
+namespace {
+
+// A warm-up chunk: about half a millisecond of reads, the longest a query
+// that needs a shape waits for the lock. A read transaction of the warm-up
+// holds this many chunks: a write of this process that must grow the map
+// waits for at most one (lmdb_env.h, "Growth").
+constexpr size_t kWarmChunkShapes = 64;
+constexpr int kWarmChunksPerTxn = 16;
+
+}  // namespace
+
+HotIndexCache::~HotIndexCache() {
+  std::lock_guard<std::mutex> lock(warm_mutex_);
+  warmer_ = std::jthread();  // requests the stop, then joins
+}
+
+Status HotIndexCache::BeginQuery(const store::Txn& txn, const std::shared_ptr<const HotIndex>& hot) {
+  if (!hot->CountQuery()) return Status::OK();
+  if (!env_) {
+    bool done = false;
+    return hot->ReadShapes(txn, SIZE_MAX, &done);
+  }
+  std::lock_guard<std::mutex> lock(warm_mutex_);
+  warmer_ = std::jthread();  // the last warm-up's index is older than this one
+  warmer_ = std::jthread([this, hot](std::stop_token stop) { Warm(stop, hot); });
+  return Status::OK();
+}
+
+void HotIndexCache::Warm(std::stop_token stop, std::shared_ptr<const HotIndex> hot) {
+  try {
+    bool done = false;
+    while (!done && !stop.stop_requested()) {
+      std::unique_ptr<store::ReadTxn> txn;
+      if (!env_->BeginRead(&txn).ok()) return;
+      index::IndexMeta meta;
+      bool exists = false;
+      if (!index::LoadIndexMeta(*txn, &meta, &exists).ok() || !exists || meta.generation != hot->generation()) return;
+      for (int c = 0; c < kWarmChunksPerTxn && !done && !stop.stop_requested(); ++c)
+        if (!hot->ReadShapes(*txn, kWarmChunkShapes, &done).ok()) return;
+    }
+  } catch (...) {
+    // Advisory: a query reads any shape still missing itself.
+  }
 }
 
 Status HotIndexCache::Get(const store::Txn& txn, uint64_t generation, std::shared_ptr<const HotIndex>* out) {

@@ -41,6 +41,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include "engine/core/huge_pages.h"
@@ -77,13 +78,17 @@ class HotIndex {
   // Row i's signature shape: kSignatureFrames x kSignatureDims floats,
   // row-major, read through `txn` on first use (see above).
   Status Shape(const store::Txn& txn, size_t i, const float** out) const;
-  // Called by every query before it reads the index: from the second query
-  // on (of this index or of the one it advanced from) every shape not read
-  // yet is read, once. A process that asks one query (the CLI) reads only the
-  // shapes it aligns; one that asks many (a server, a notebook, a benchmark)
-  // would otherwise read a few hundred more with each of its next queries,
-  // which doubled their median at 10,000 captures (docs/experiments.md).
-  Status BeginQuery(const store::Txn& txn) const;
+  // Counts a query of this index (and of the one it advanced from): true
+  // once, for the first query after one has run, from which reading every
+  // shape not read yet pays (HotIndexCache::BeginQuery). A process that asks
+  // one query (the CLI) reads only the shapes it aligns; one that asks many
+  // (a server, a notebook, a benchmark) would otherwise read a few hundred
+  // more with each of its next queries, which doubled their median at
+  // 10,000 captures (docs/experiments.md).
+  bool CountQuery() const;
+  // Reads up to `limit` shapes not read yet, in row order from where the last
+  // call stopped; *done once every shape is read.
+  Status ReadShapes(const store::Txn& txn, size_t limit, bool* done) const;
   // Every row's tags, row by row, read through `txn` on first use.
   Status RowTags(const store::Txn& txn, std::span<const Tags>* out) const;
   // Every row's GlobalTerms for `node`, row after row (GlobalTermsWidth(node)
@@ -123,19 +128,40 @@ class HotIndex {
   mutable uint32_t next_slot_ = 0;
   mutable std::mutex shapes_mutex_;
   mutable std::atomic<uint64_t> queries_{0};
-  mutable std::atomic<bool> all_shapes_read_{false};
+  mutable std::atomic<bool> warm_started_{false};
+  mutable size_t next_unread_ = 0;  // ReadShapes' position, under shapes_mutex_
   mutable std::mutex tags_mutex_;
   mutable std::unique_ptr<const std::vector<Tags>> tags_;
 };
 
+// Keeps the newest HotIndex, and reads the shapes its queries have not read
+// yet on a thread of its own, so that no query waits for them.
 class HotIndexCache {
  public:
+  HotIndexCache() = default;
+  ~HotIndexCache();  // stops the warm-up (within a chunk of shapes) and joins it
+  HotIndexCache(const HotIndexCache&) = delete;
+  HotIndexCache& operator=(const HotIndexCache&) = delete;
+
+  // The database the warm-up reads from (its own read transactions). Without
+  // one, the query that would start the warm-up reads the shapes itself.
+  void WarmFrom(store::Env* env) { env_ = env; }
   // The HotIndex of `txn`'s snapshot for index generation `generation`.
   Status Get(const store::Txn& txn, uint64_t generation, std::shared_ptr<const HotIndex>* out);
+  // Called by every query with the index it reads (HotIndex::CountQuery).
+  Status BeginQuery(const store::Txn& txn, const std::shared_ptr<const HotIndex>& hot);
 
  private:
+  // Reads `hot`'s missing shapes, a chunk at a time, in read transactions of
+  // a few chunks each; stops at a request, at any error (the queries read
+  // what is missing themselves) or at a snapshot of another index generation.
+  void Warm(std::stop_token stop, std::shared_ptr<const HotIndex> hot);
+
   std::mutex mutex_;
   std::shared_ptr<const HotIndex> current_;
+  store::Env* env_ = nullptr;
+  std::mutex warm_mutex_;
+  std::jthread warmer_;  // under warm_mutex_
 };
 
 }  // namespace motiondb::query

@@ -511,7 +511,7 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
   stats->query_segments = example.strings[qn].symbols.size();
   std::shared_ptr<const HotIndex> hot;
   MOTIONDB_RETURN_IF_ERROR(caches.hot.Get(txn, meta.generation, &hot));
-  MOTIONDB_RETURN_IF_ERROR(hot->BeginQuery(txn));
+  MOTIONDB_RETURN_IF_ERROR(caches.hot.BeginQuery(txn, hot));
   Matchers matchers(txn, caches, meta, example);
   const uint64_t exclude = !ex.motion && options.exclude_self ? ex.sequence_id : 0;
   std::vector<size_t> rows;
