@@ -76,11 +76,14 @@ Status HotIndex::Finish(const store::Txn& txn, const HotIndex* previous) {
   return Status::OK();
 }
 
-Status HotIndex::ReadShapeLocked(const store::Txn& txn, size_t i, uint32_t* slot) const {
-  *slot = slot_of_[i].load(std::memory_order_relaxed);
+Status HotIndex::ReadShape(const store::Txn& txn, size_t i, uint32_t* slot) const {
+  *slot = slot_of_[i].load(std::memory_order_acquire);
   if (*slot != 0) return Status::OK();
   features::SequenceSignature signature;
   MOTIONDB_RETURN_IF_ERROR(index::LoadSignature(txn, rows_[i].id, &signature));
+  std::lock_guard<std::mutex> lock(shapes_mutex_);
+  *slot = slot_of_[i].load(std::memory_order_relaxed);
+  if (*slot != 0) return Status::OK();  // another thread read it meanwhile
   std::copy_n(signature.shape.data(), kShapeValues, shapes_ + next_slot_ * kShapeValues);
   *slot = ++next_slot_;
   slot_of_[i].store(*slot, std::memory_order_release);
@@ -88,11 +91,8 @@ Status HotIndex::ReadShapeLocked(const store::Txn& txn, size_t i, uint32_t* slot
 }
 
 Status HotIndex::Shape(const store::Txn& txn, size_t i, const float** out) const {
-  uint32_t slot = slot_of_[i].load(std::memory_order_acquire);
-  if (slot == 0) {
-    std::lock_guard<std::mutex> lock(shapes_mutex_);
-    MOTIONDB_RETURN_IF_ERROR(ReadShapeLocked(txn, i, &slot));
-  }
+  uint32_t slot = 0;
+  MOTIONDB_RETURN_IF_ERROR(ReadShape(txn, i, &slot));
   *out = shapes_ + (slot - 1) * kShapeValues;
   return Status::OK();
 }
@@ -103,11 +103,11 @@ bool HotIndex::CountQuery() const {
 }
 
 Status HotIndex::ReadShapes(const store::Txn& txn, size_t limit, bool* done) const {
-  std::lock_guard<std::mutex> lock(shapes_mutex_);
+  std::lock_guard<std::mutex> lock(unread_mutex_);
   uint32_t slot = 0;
   for (size_t read = 0; next_unread_ < rows_.size() && read < limit; ++next_unread_) {
     if (slot_of_[next_unread_].load(std::memory_order_relaxed) != 0) continue;
-    MOTIONDB_RETURN_IF_ERROR(ReadShapeLocked(txn, next_unread_, &slot));
+    MOTIONDB_RETURN_IF_ERROR(ReadShape(txn, next_unread_, &slot));
     ++read;
   }
   *done = next_unread_ == rows_.size();

@@ -103,8 +103,10 @@ class HotIndex {
   // Appends the rows of summary block `block` with ids above `after`.
   Status AppendBlock(const index::SummaryBlock& block, uint64_t after);
   // Reads row i's shape into the next slot unless it is there; *slot gets
-  // its slot + 1. REQUIRES: shapes_mutex_ held.
-  Status ReadShapeLocked(const store::Txn& txn, size_t i, uint32_t* slot) const;
+  // its slot + 1. The record is read outside shapes_mutex_, which is held
+  // only to claim a slot and copy (a read takes tens of microseconds, and
+  // queries and the warm-up must not wait for each other's).
+  Status ReadShape(const store::Txn& txn, size_t i, uint32_t* slot) const;
   // Checks the rows against the index's record counts, then makes room for
   // their shapes, keeping those `previous` (whose rows are a prefix of these)
   // has read.
@@ -129,7 +131,8 @@ class HotIndex {
   mutable std::mutex shapes_mutex_;
   mutable std::atomic<uint64_t> queries_{0};
   mutable std::atomic<bool> warm_started_{false};
-  mutable size_t next_unread_ = 0;  // ReadShapes' position, under shapes_mutex_
+  mutable std::mutex unread_mutex_;
+  mutable size_t next_unread_ = 0;  // ReadShapes' position, under unread_mutex_
   mutable std::mutex tags_mutex_;
   mutable std::unique_ptr<const std::vector<Tags>> tags_;
 };
