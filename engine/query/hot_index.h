@@ -21,7 +21,11 @@
 // ingested or removed): sequences added since are read and appended; a
 // removal or a new index generation reloads it whole. A query on an older
 // snapshot than the cache's gets a HotIndex of its own, read from that
-// snapshot, so every query sees exactly its snapshot.
+// snapshot, so every query sees exactly its snapshot. From a Database
+// handle's second query on, HotIndexCache reads the shapes no query has read
+// yet on a thread of its own, in read transactions of its own of the same
+// index generation (a sequence's shape is the same in every snapshot of one
+// generation that holds it).
 //
 // The rows are the indexed sequences (one summary row each, one signature
 // record each: a query refuses an index where the counts differ).
