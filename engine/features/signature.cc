@@ -92,29 +92,12 @@ float AspectScale(const std::array<float, kLeafCount>& leaf_ms, std::span<const 
 
 constexpr Node kTorsoAlone[] = {Node::kTorso};
 
-// The part means of the leaves `part` side by side, times `factor` and the
-// part's AspectScale, appended to *out part after part.
-void AppendScaledPyramid(const SignatureSummary& s, std::span<const Node> part, float factor,
-                         std::vector<float>* out) {
-  const float scale = AspectScale(s.leaf_ms, part) * factor;
-  for (int p = 0; p < kPyramidParts; ++p)
-    for (Node l : part) {
-      const float* from = s.leaf_pyramid.data() + p * kSignatureDims + LeafColumn(l);
-      for (int c = 0; c < LeafDim(l); ++c) out->push_back(from[c] * scale);
-    }
-}
-
 }  // namespace
 
 int AspectCount(Node node) { return node == Node::kBody ? 2 : 1; }
 
 std::span<const Node> AspectLeaves(Node node, int aspect) {
   return aspect == 0 ? NodeLeaves(node) : std::span<const Node>(kTorsoAlone);
-}
-
-void AspectPyramid(const SignatureSummary& s, Node node, int aspect, std::vector<float>* out) {
-  out->clear();
-  AppendScaledPyramid(s, AspectLeaves(node, aspect), 1.0f, out);
 }
 
 SignatureSummary SummaryOf(const SequenceSignature& s) {
@@ -145,7 +128,12 @@ void GlobalsOf(const SignatureSummary& s, Node node, NodeGlobals* out) {
   for (Node l : leaves) total += LeafMs(s.leaf_ms, l);
   const bool moves = total > 0 && std::isfinite(total);
   for (Node l : leaves) g.shares.push_back(moves ? std::sqrt(LeafMs(s.leaf_ms, l) / total) : 0.0f);
-  AppendScaledPyramid(s, leaves, 1.0f / std::sqrt(static_cast<float>(kPyramidParts)), &g.pyramid);
+  const float scale = AspectScale(s.leaf_ms, leaves) / std::sqrt(static_cast<float>(kPyramidParts));
+  for (int p = 0; p < kPyramidParts; ++p)
+    for (Node l : leaves) {
+      const float* from = s.leaf_pyramid.data() + p * kSignatureDims + LeafColumn(l);
+      for (int c = 0; c < LeafDim(l); ++c) g.pyramid.push_back(from[c] * scale);
+    }
   g.log_seconds = std::log(static_cast<float>(std::max<uint32_t>(s.frames, 1)) / static_cast<float>(kCoarseFps));
   g.travels = node == Node::kBody;
   g.travel = s.travel;

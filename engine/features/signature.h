@@ -122,11 +122,6 @@ struct AspectSlice {
 };
 AspectSlice AspectSliceOf(const std::array<float, kLeafCount>& leaf_ms, Node node, int aspect);
 
-// The kPyramidParts part means of one aspect of a node (AspectsOf's matrix's
-// means over kSignatureFrames / kPyramidParts frames each), from the summary
-// alone: part after part, each the aspect's width, into *out (resized).
-void AspectPyramid(const SignatureSummary& s, Node node, int aspect, std::vector<float>* out);
-
 // Both views of a signature for one node.
 struct NodeView {
   NodeGlobals globals;

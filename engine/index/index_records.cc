@@ -84,6 +84,21 @@ void HalvesOf(const flatbuffers::Vector<uint16_t>& v, float* out) {
 #endif
 }
 
+// Whether every half of a flatbuffer vector is finite (its exponent bits
+// not all set), in one pass over the bits the compiler vectorises. (Eigen's
+// allFinite of the floats computes x - x twice: a tenth of a 10,000-capture
+// query benchmark's instructions went there, reading signatures.)
+bool AllHalvesFinite(const flatbuffers::Vector<uint16_t>& v) {
+  bool finite = true;
+#if FLATBUFFERS_LITTLEENDIAN
+  const uint16_t* bits = v.data();
+  for (flatbuffers::uoffset_t i = 0; i < v.size(); ++i) finite &= (bits[i] & 0x7C00u) != 0x7C00u;
+#else
+  for (flatbuffers::uoffset_t i = 0; i < v.size(); ++i) finite &= (v.Get(i) & 0x7C00u) != 0x7C00u;
+#endif
+  return finite;
+}
+
 // The coarse features' frame count and rates (the leaf matrices empty),
 // every count checked against the record.
 Status ReadCoarseHeader(const fb::CoarseFeaturesRecord& r, uint32_t analysis_frames,
@@ -166,8 +181,8 @@ Status ReadSignature(const fb::SignatureRecord& r, features::SequenceSignature* 
   features::SequenceSignature s;
   s.frames = r.frames();
   s.shape.resize(features::kSignatureFrames, features::kSignatureDims);
+  if (!AllHalvesFinite(*r.shape())) return bad("non-finite shape value");
   HalvesOf(*r.shape(), s.shape.data());
-  if (!s.shape.allFinite()) return bad("non-finite shape value");
   for (int l = 0; l < kLeafCount; ++l) {
     const float ms = r.leaf_ms()->Get(static_cast<flatbuffers::uoffset_t>(l));
     if (!(ms >= 0) || !std::isfinite(ms)) return bad("leaf movement not a finite value >= 0");

@@ -70,14 +70,31 @@ float DtwDistance(FrameView a, FrameView b, size_t radius, float abandon_above, 
   prev[0] = 0.0f;  // virtual row -1: the free predecessor of cell (0, 0)
   ColumnRange cur_cells{0, 0};  // cur's stale cells (all +inf at first; harmless)
   ColumnRange prev_cells{0, 0};
+  // Row i's frame of `a`, scaled once for the row, and the row's frame
+  // distances, computed before the recursion runs through them (they do not
+  // depend on each other; the recursion is one chain of adds and mins).
+  constexpr size_t kStackDims = 256;
+  std::array<float, kStackDims> x_stack;
+  std::vector<float> x_heap;
+  float* x_data = x_stack.data();
+  if (d > kStackDims) x_heap.resize(d), x_data = x_heap.data();
+  Eigen::Map<Eigen::VectorXf> x(x_data, dims);
+  std::array<float, kStackFrames> cost_stack;
+  std::vector<float> cost_heap;
+  float* cost = cost_stack.data();
+  if (m > kStackFrames) cost_heap.resize(m), cost = cost_heap.data();
   for (size_t i = 0; i < n; ++i) {
     std::fill(cur + cur_cells.lo, cur + cur_cells.hi + 1, kNoAlignment);
     const ColumnRange cols = BandColumns(i, n, m, radius);
-    const auto x = Frame(a.frame(i), dims) * a.scale;
+    x = Frame(a.frame(i), dims) * a.scale;
+    if (b.scale == 1.0f) {
+      for (size_t j = cols.lo; j <= cols.hi; ++j) cost[j] = (x - Frame(b.frame(j), dims)).squaredNorm();
+    } else {
+      for (size_t j = cols.lo; j <= cols.hi; ++j) cost[j] = (x - Frame(b.frame(j), dims) * b.scale).squaredNorm();
+    }
     float row_min = kNoAlignment;
     for (size_t j = cols.lo; j <= cols.hi; ++j) {
-      const float cost = (x - Frame(b.frame(j), dims) * b.scale).squaredNorm();
-      cur[j + 1] = cost + std::min({prev[j], prev[j + 1], cur[j]});
+      cur[j + 1] = cost[j] + std::min({prev[j], prev[j + 1], cur[j]});
       row_min = std::min(row_min, cur[j + 1]);
     }
     // Costs only grow along a path, and every path crosses every row.

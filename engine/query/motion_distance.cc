@@ -26,6 +26,18 @@ Eigen::ArrayXf PartMeans(const FrameMatrix& m) {
   return out;
 }
 
+// The LB_Keogh envelope of frames `a` in the alignment's band.
+void Envelope(const FrameMatrix& a, FrameMatrix* up, FrameMatrix* lo) {
+  const Eigen::Index r = static_cast<Eigen::Index>(kAlignmentRadius);
+  up->resize(a.rows(), a.cols());
+  lo->resize(a.rows(), a.cols());
+  for (Eigen::Index i = 0; i < a.rows(); ++i) {
+    const Eigen::Index first = std::max<Eigen::Index>(0, i - r), last = std::min<Eigen::Index>(a.rows() - 1, i + r);
+    up->row(i) = a.middleRows(first, last - first + 1).colwise().maxCoeff();
+    lo->row(i) = a.middleRows(first, last - first + 1).colwise().minCoeff();
+  }
+}
+
 // Where GlobalTerms puts the pyramid: after the shares and the tempo.
 int PyramidOffset(Node node) { return static_cast<int>(NodeLeaves(node).size()) + 1; }
 
@@ -92,14 +104,9 @@ QueryView PrepareQuery(const SequenceSignature& s, Node node) {
   GlobalTerms(v.globals, node, v.terms.data());
   v.node = node;
   v.aspects = features::AspectsOf(s, node);
-  const Eigen::Index r = static_cast<Eigen::Index>(kAlignmentRadius);
   for (const FrameMatrix& a : v.aspects) {
-    FrameMatrix up(a.rows(), a.cols()), lo(a.rows(), a.cols());
-    for (Eigen::Index i = 0; i < a.rows(); ++i) {
-      const Eigen::Index first = std::max<Eigen::Index>(0, i - r), last = std::min<Eigen::Index>(a.rows() - 1, i + r);
-      up.row(i) = a.middleRows(first, last - first + 1).colwise().maxCoeff();
-      lo.row(i) = a.middleRows(first, last - first + 1).colwise().minCoeff();
-    }
+    FrameMatrix up, lo;
+    Envelope(a, &up, &lo);
     v.upper_parts.push_back(PartMeans(up));
     v.lower_parts.push_back(PartMeans(lo));
     v.upper.push_back(std::move(up));
@@ -109,9 +116,9 @@ QueryView PrepareQuery(const SequenceSignature& s, Node node) {
 }
 
 float PartsBound(const QueryView& q, const float* h_terms, const features::SignatureSummary& h,
-                 std::vector<float>* scratch, const DistanceWeights& w) {
+                 const DistanceWeights& w) {
   using Row = Eigen::Map<const Eigen::ArrayXf>;
-  auto lb_keogh = [](const Eigen::ArrayXf& u, const Eigen::ArrayXf& l, const auto& x) {
+  auto lb_keogh = [](const auto& u, const auto& l, const auto& x) {
     return ((x - u).max(0.0f).square() + (l - x).max(0.0f).square()).sum();
   };
   float sum = 0;
@@ -123,9 +130,15 @@ float PartsBound(const QueryView& q, const float* h_terms, const features::Signa
       const float to_means = 2.0f / std::sqrt(w.pyramid);  // sqrt(kPyramidParts) / sqrt(w.pyramid)
       sum += lb_keogh(up, q.lower_parts[a], Row(h_terms + PyramidOffset(q.node), width) * to_means);
     } else {
-      features::AspectPyramid(h, q.node, static_cast<int>(a), scratch);
-      if (static_cast<Eigen::Index>(scratch->size()) != width) return 0.0f;  // not this node's aspect
-      sum += lb_keogh(up, q.lower_parts[a], Row(scratch->data(), width));
+      // Part after part, the aspect's columns of the summary's pyramid, scaled.
+      const features::AspectSlice slice = features::AspectSliceOf(h.leaf_ms, q.node, static_cast<int>(a));
+      if (slice.width * features::kPyramidParts != width) return 0.0f;  // not this node's aspect
+      for (int p = 0; p < features::kPyramidParts; ++p) {
+        const Eigen::Index at = p * slice.width;
+        sum += lb_keogh(up.segment(at, slice.width), q.lower_parts[a].segment(at, slice.width),
+                        Row(h.leaf_pyramid.data() + p * features::kSignatureDims + slice.column, slice.width) *
+                            slice.scale);
+      }
     }
   }
   constexpr float kPartFrames = float(features::kSignatureFrames / features::kPyramidParts);

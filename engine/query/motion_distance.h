@@ -130,12 +130,12 @@ float AlignmentBound(const QueryView& q, std::span<const FrameView> h, float aba
 // A lower bound of AlignmentBound(q, AspectsOf(h)) that reads no shape:
 // LB_Keogh of the envelope's part means against h's aspects' part means
 // (the first aspect's from h's GlobalTerms for q's node, `h_terms`, any
-// other from its summary, AspectPyramid). For a part of m frames and any
+// other from its summary's pyramid). For a part of m frames and any
 // values x_i, sum (x_i)+^2 >= m (mean x)+^2 (Cauchy-Schwarz, then
 // sum x+ >= (sum x)+), taken for x = h - upper and x = lower - h. Rounded
 // down a little, so that float rounding never lifts it above the LB_Keogh
-// it bounds. *scratch keeps its memory across calls.
+// it bounds.
 float PartsBound(const QueryView& q, const float* h_terms, const features::SignatureSummary& h,
-                 std::vector<float>* scratch, const DistanceWeights& w = kDistanceWeights);
+                 const DistanceWeights& w = kDistanceWeights);
 
 }  // namespace motiondb::query

@@ -395,7 +395,6 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
   std::vector<AspectViews> aspects(chain.size());
   std::vector<AlignmentTails> tails(chain.size());
   std::vector<float> bounds(chain.size());  // each chain node's weighted, saturated alignment bound
-  std::vector<float> parts;                 // PartsBound's scratch
   // Each candidate's weighted, saturated PartsBound per chain node, once refined.
   std::vector<float> part_bounds(candidates.size() * chain.size());
   index::CoarseStretches coarse;            // the windows' records
@@ -409,7 +408,7 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
       float* pb = part_bounds.data() + size_t(&c - candidates.data()) * chain.size();
       for (size_t k = 0; k < chain.size(); ++k) {
         const float* h = terms ? (*terms)[k].data() : chain[k].table.data() + c.row * size_t(chain[k].width);
-        pb[k] = chain[k].weight * SaturatedAlignment(PartsBound(chain[k].query, h, summary, &parts));
+        pb[k] = chain[k].weight * SaturatedAlignment(PartsBound(chain[k].query, h, summary));
         c.bound += pb[k];
       }
       c.refined = true;

@@ -103,9 +103,9 @@ TEST(AlignmentBounds, PartsBoundIsBelowLbKeoghWhichIsBelowTheAlignment) {
       const Node node = static_cast<Node>(n);
       const QueryView q = PrepareQuery(a, node);
       const features::SignatureSummary summary = features::SummaryOf(b);
-      std::vector<float> terms(static_cast<size_t>(GlobalTermsWidth(node))), scratch;
+      std::vector<float> terms(static_cast<size_t>(GlobalTermsWidth(node)));
       GlobalTerms(features::GlobalsOf(summary, node), node, terms.data());
-      const float parts = PartsBound(q, terms.data(), summary, &scratch);
+      const float parts = PartsBound(q, terms.data(), summary);
       const std::vector<features::FrameMatrix> copies = features::AspectsOf(b, node);
       const AspectViews in_place = ViewAspects(b.shape.data(), b.leaf_ms, node);
       const float lb = AlignmentBound(q, in_place.span());

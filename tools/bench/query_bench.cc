@@ -22,6 +22,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -53,6 +54,14 @@ Latency Percentiles(std::vector<double> v) {
 }
 
 double Median(std::vector<double> v) { return Percentiles(std::move(v)).median; }
+
+// The calling thread's CPU time: what a query costs whatever the machine's
+// load (a shared machine stretches wall time, not this).
+double ThreadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
 
 // `count` indices spread evenly over [0, n).
 std::vector<size_t> Spread(size_t n, size_t count) {
@@ -127,10 +136,12 @@ int main(int argc, char** argv) {
     s = db->QueryStored(infos[examples[0]].id, 0, UINT32_MAX, q, &hits, &stats);
     if (!s.ok()) return std::fprintf(stderr, "query_bench: %s\n", s.ToString().c_str()), 1;
     const double warm_ms = Ms(warm);
-    std::vector<double> total, index, bound, exact, candidates, visited, aligned;
+    std::vector<double> total, cpu, index, bound, exact, candidates, visited, aligned;
     for (size_t e : examples) {
       const Clock::time_point t = Clock::now();
+      const double cpu_start = ThreadCpuMs();
       s = db->QueryStored(infos[e].id, 0, UINT32_MAX, q, &hits, &stats);
+      cpu.push_back(ThreadCpuMs() - cpu_start);
       total.push_back(Ms(t));
       if (!s.ok()) return std::fprintf(stderr, "query_bench: %s\n", s.ToString().c_str()), 1;
       index.push_back(stats.index.seconds * 1e3), bound.push_back(stats.bound.seconds * 1e3);
@@ -166,7 +177,8 @@ int main(int argc, char** argv) {
     std::printf("%-44s %9.3f %9.3f %8s | %8.3f %8.3f %8.3f | %10.0f %8.0f %8.0f\n",
                 ("motiondb, " + std::string(NodeName(node))).c_str(), ours.median, ours.p99, ratio, Median(index),
                 Median(bound), Median(exact), Median(candidates), Median(visited), Median(aligned));
-    std::printf("  (its first query, loading what the open database keeps: %.1f ms)\n", warm_ms);
+    std::printf("  (its first query, loading what the open database keeps: %.1f ms; the querying thread's CPU time: "
+                "median %.3f ms)\n", warm_ms, Median(cpu));
     if (!cli.empty()) {
       std::vector<double> wall;
       for (size_t i = 0; i < std::min<size_t>(10, examples.size()); ++i) {
