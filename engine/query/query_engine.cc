@@ -448,10 +448,13 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
       aspects[k] = ViewAspects(shape, leaf_ms, chain[k].node);
       const float others = lower - pb[k];
       const float budget = AlignmentBudget((worst() - others) / chain[k].weight);
-      bounds[k] = chain[k].weight *
-                  SaturatedAlignment(AlignmentBound(chain[k].query, aspects[k].span(), budget, &tails[k]));
+      const float keogh = AlignmentBound(chain[k].query, aspects[k].span(), budget, &tails[k]);
+      bounds[k] = chain[k].weight * SaturatedAlignment(keogh);
       lower = others + bounds[k];
-      cannot_enter = !(lower < worst());
+      // A bound that reached its budget stopped early, its tails unfilled:
+      // the candidate is given up even where rounding left `lower` a hair
+      // below the k-th best.
+      cannot_enter = !(keogh < budget) || !(lower < worst());
     }
     if (cannot_enter) continue;
     ++stats->exact.considered;
