@@ -181,10 +181,11 @@ Status HotIndex::Advance(const store::Txn& txn, uint64_t generation, std::shared
 
 namespace {
 
-// A warm-up chunk: about half a millisecond of reads, the longest a query
-// that needs a shape waits for the lock. A read transaction of the warm-up
-// holds this many chunks: a write of this process that must grow the map
-// waits for at most one (lmdb_env.h, "Growth").
+// A warm-up chunk: about half a millisecond of reads, after which the
+// warm-up looks for a request to stop (a closing handle waits at most that).
+// A read transaction of the warm-up holds this many chunks (~8 ms): a write
+// of this process that must grow the map waits at most that long for it
+// (lmdb_env.h, "Growth").
 constexpr size_t kWarmChunkShapes = 64;
 constexpr int kWarmChunksPerTxn = 16;
 
