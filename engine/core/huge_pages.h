@@ -1,7 +1,12 @@
 // An allocator for the large arrays a process reads on its first query (the
-// hot index's shapes and tables): blocks of 2 MB or more are aligned to 2 MB
-// and marked for transparent huge pages (madvise MADV_HUGEPAGE), so filling
-// 20 MB takes ten page faults instead of five thousand. Linux's default THP
+// hot index's shapes and tables): blocks of 256 KB or more are rounded up to
+// whole 2 MB pages, aligned to 2 MB and marked for transparent huge pages
+// (madvise MADV_HUGEPAGE), so filling 20 MB takes ten page faults instead of
+// five thousand. Why from 256 KB: a page fault costs 20-40 us on this
+// project's virtual machines and zeroing a huge page about 100 us, so 64
+// ordinary pages already cost more than one huge page (the tables of a
+// part query's chain nodes, 0.5-1.6 MB at 2,730 captures, were 500 of its
+// 1,150 faults). Linux's default THP
 // mode on Debian, "madvise", gives huge pages only to memory marked so; a
 // machine where they are off, or another OS, gets ordinary pages and the
 // same behaviour. Smaller blocks come from operator new as usual.
@@ -21,6 +26,7 @@
 namespace motiondb {
 
 inline constexpr size_t kHugePageBytes = size_t{2} << 20;
+inline constexpr size_t kHugePageFromBytes = size_t{256} << 10;
 
 template <typename T>
 struct HugePageAllocator {
@@ -33,7 +39,7 @@ struct HugePageAllocator {
   T* allocate(size_t n) {
     if (n > static_cast<size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
     const size_t bytes = n * sizeof(T);
-    if (bytes < kHugePageBytes) return static_cast<T*>(::operator new(bytes));
+    if (bytes < kHugePageFromBytes) return static_cast<T*>(::operator new(bytes));
     const size_t rounded = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
     void* p = std::aligned_alloc(kHugePageBytes, rounded);
     if (p == nullptr) throw std::bad_alloc();
@@ -44,7 +50,7 @@ struct HugePageAllocator {
   }
 
   void deallocate(T* p, size_t n) {
-    if (n * sizeof(T) < kHugePageBytes) ::operator delete(p);
+    if (n * sizeof(T) < kHugePageFromBytes) ::operator delete(p);
     else std::free(p);
   }
 

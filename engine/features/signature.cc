@@ -128,12 +128,15 @@ void GlobalsOf(const SignatureSummary& s, Node node, NodeGlobals* out) {
   for (Node l : leaves) total += LeafMs(s.leaf_ms, l);
   const bool moves = total > 0 && std::isfinite(total);
   for (Node l : leaves) g.shares.push_back(moves ? std::sqrt(LeafMs(s.leaf_ms, l) / total) : 0.0f);
-  const float scale = AspectScale(s.leaf_ms, leaves) / std::sqrt(static_cast<float>(kPyramidParts));
-  for (int p = 0; p < kPyramidParts; ++p)
-    for (Node l : leaves) {
-      const float* from = s.leaf_pyramid.data() + p * kSignatureDims + LeafColumn(l);
-      for (int c = 0; c < LeafDim(l); ++c) g.pyramid.push_back(from[c] * scale);
-    }
+  // The first aspect's columns (its leaves' run of the shape), part after part.
+  const AspectSlice slice = AspectSliceOf(s.leaf_ms, node, 0);
+  const float scale = slice.scale / std::sqrt(static_cast<float>(kPyramidParts));
+  g.pyramid.resize(static_cast<size_t>(kPyramidParts * slice.width));
+  for (int p = 0; p < kPyramidParts; ++p) {
+    const float* from = s.leaf_pyramid.data() + p * kSignatureDims + slice.column;
+    float* to = g.pyramid.data() + p * slice.width;
+    for (int c = 0; c < slice.width; ++c) to[c] = from[c] * scale;
+  }
   g.log_seconds = std::log(static_cast<float>(std::max<uint32_t>(s.frames, 1)) / static_cast<float>(kCoarseFps));
   g.travels = node == Node::kBody;
   g.travel = s.travel;
