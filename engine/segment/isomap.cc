@@ -30,6 +30,14 @@ constexpr Eigen::Index kDenseEigenLimit = 64;
 // rank-deficient Gram matrix (double precision has ~1e-16 relative error, and
 // the matrix products here amplify it by at most ~1e4): their axes are zero.
 constexpr double kRelativeEigenFloor = 1e-12;
+// Lanczos stops when every wanted eigenpair's residual is below this
+// fraction of its eigenvalue: the embedded curve is then right to ~1e-6 of
+// its largest axis, far below what the cut rule resolves after smoothing it
+// (saliences against 0.5, novelty ratios against 3). 1e-6 instead of 1e-10
+// saves 19 % of the matrix products and gave the same cuts on every node of
+// dataset-2 and its 2,730 variants (docs/experiments.md, "ISOMAP's CPU per
+// node").
+constexpr double kLanczosTolerance = 1e-6;
 
 Status CheckArguments(const Eigen::MatrixXf& frames, int neighbors, int dims, int landmarks) {
   if (neighbors < 1) return Status::InvalidArgument("isomap: neighbors must be >= 1");
@@ -136,7 +144,7 @@ void TopEigenpairs(const Eigen::Ref<const Eigen::MatrixXd>& sym, int count, Eige
   const Eigen::Index ncv = std::min<Eigen::Index>(n, std::max(2 * count + 1, 20));
   Spectra::SymEigsSolver<SymmetricOp> solver(op, count, ncv);
   solver.init();
-  solver.compute(Spectra::SortRule::LargestAlge, /*maxit=*/1000, /*tol=*/1e-10);
+  solver.compute(Spectra::SortRule::LargestAlge, /*maxit=*/1000, kLanczosTolerance);
   if (solver.info() != Spectra::CompInfo::Successful) {
     DenseTopEigenpairs(sym, count, values, vectors);  // rare: clustered spectra
     return;
