@@ -115,6 +115,23 @@ py::dict ToDict(const IndexBuildReport& r) {
   d["clustering_seconds"] = r.clustering_seconds;
   d["assign_seconds"] = r.assign_seconds;
   d["write_seconds"] = r.write_seconds;
+  d["seconds"] = r.seconds;
+  d["cpu_seconds"] = r.cpu_seconds;
+  d["caught_up"] = r.caught_up;
+  // CPU seconds per stage, as `index build --verbose` prints them.
+  py::dict stages;
+  stages["decode"] = r.decode_cpu_seconds;
+  stages["features"] = r.features_cpu_seconds;
+  stages["neighbour_graph"] = r.neighbour_graph_cpu_seconds;
+  stages["geodesics"] = r.geodesics_cpu_seconds;
+  stages["eigen_solve"] = r.eigen_solve_cpu_seconds;
+  stages["cut_rule"] = r.cut_rule_cpu_seconds;
+  stages["descriptors"] = r.descriptors_cpu_seconds;
+  stages["clustering"] = r.clustering_cpu_seconds;
+  stages["assign"] = r.assign_cpu_seconds;
+  stages["catch_up"] = r.catch_up_cpu_seconds;
+  stages["write"] = r.write_cpu_seconds;
+  d["stage_cpu_seconds"] = stages;
   d["skipped"] = r.skipped;
   d["estimated_peak_bytes"] = r.estimate.peak_bytes();
   d["estimated_allocated_bytes"] = r.estimate.heap_bytes;

@@ -12,6 +12,10 @@ def test_build_index_reports_progress(empty, captures):
     calls = []
     report = empty.build_index(progress=lambda done, total, stage: calls.append((done, total, stage)))
     assert report["sequences"] == 8 and report["patterns"] > 0
+    assert report["seconds"] > 0 and report["cpu_seconds"] > 0
+    stages = report["stage_cpu_seconds"]
+    assert stages["features"] > 0 and stages["write"] >= 0
+    assert sum(stages.values()) <= report["cpu_seconds"] * 1.5 + 0.1
     assert calls and all(isinstance(stage, str) for _, _, stage in calls)
     assert empty.index_stat()["exists"]
 
