@@ -85,14 +85,31 @@ struct NodeMatcher {
   std::unique_ptr<PatternAffinity> affinity;
 };
 
-// The example: its pattern strings (for the index stage and the hits' index
-// scores) and its signature (for the exact stage).
+// The example: its pattern strings (for the index stage, long hits' windows
+// and the hits' index scores) and its signature (for the exact stage). A
+// stored example's strings are read when first asked for (`Strings`): a
+// default query under the candidate cap needs the query node's at most.
 struct Example {
   std::array<NodeString, kNodeCount> strings;
+  std::array<bool, kNodeCount> has_string{};
+  // A stored example: the sequence and frames [begin, end) its strings are read from.
+  uint64_t sequence_id = 0;
+  uint32_t begin = 0, end = 0;
   features::SequenceSignature signature;
+
+  Status Strings(const store::Txn& txn, int node, const NodeString** out) {
+    if (!has_string[node]) {
+      index::PatternList list;
+      MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, sequence_id, static_cast<Node>(node), &list));
+      strings[node] = FromList(list, begin, end);
+      has_string[node] = true;
+    }
+    *out = &strings[node];
+    return Status::OK();
+  }
 };
 
-Status StoredExample(const store::Txn& txn, const QueryExample& ex, const index::NodeMask& mask, Example* out) {
+Status StoredExample(const store::Txn& txn, const QueryExample& ex, Example* out) {
   store::SequenceRow row;
   MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, ex.sequence_id, &row));
   const uint32_t frames = row.info.frame_count;
@@ -101,12 +118,9 @@ Status StoredExample(const store::Txn& txn, const QueryExample& ex, const index:
     return Status::InvalidArgument("frames " + std::to_string(ex.begin) + ":" + std::to_string(end) + " of sequence " +
                                    std::to_string(ex.sequence_id) + " (" + row.info.name + ") are not within its " +
                                    std::to_string(frames) + " frames");
-  for (int n = 0; n < kNodeCount; ++n) {
-    if (!mask[n]) continue;
-    index::PatternList list;
-    MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, ex.sequence_id, static_cast<Node>(n), &list));
-    out->strings[n] = FromList(list, ex.begin, end);
-  }
+  out->sequence_id = ex.sequence_id;
+  out->begin = ex.begin;
+  out->end = end;
   // The whole sequence has its signature stored; a part is made from the
   // coarse features, as a stored one was.
   if (ex.begin == 0 && end == frames) return index::LoadSignature(txn, ex.sequence_id, &out->signature);
@@ -139,6 +153,7 @@ Status MotionExample(const store::Txn& txn, index::LibraryCache& libraries, cons
       out->strings[n].symbols.push_back(static_cast<Symbol>(m.index));
       out->strings[n].ranges.push_back({segs.begins[static_cast<size_t>(i)], segs.ends[static_cast<size_t>(i)]});
     }
+    out->has_string[n] = true;
   }
   const features::SequenceFeatures coarse = features::Coarsen(analysis.features);
   if (coarse.frames == 0) return Status::InvalidArgument("the example has no frames");
@@ -151,11 +166,15 @@ Status MotionExample(const store::Txn& txn, index::LibraryCache& libraries, cons
 // under the candidate cap needs KMP alone, for its long hits' windows.
 class Matchers {
  public:
-  Matchers(const store::Txn& txn, QueryCaches& caches, const index::IndexMeta& meta, const Example& example)
+  Matchers(const store::Txn& txn, QueryCaches& caches, const index::IndexMeta& meta, Example& example)
       : txn_(txn), caches_(caches), meta_(meta), example_(example) {}
 
   Status Get(int node, bool with_affinity, NodeMatcher** out) {
-    if (!of_[node]) of_[node] = std::make_unique<NodeMatcher>(node, example_.strings[node]);
+    if (!of_[node]) {
+      const NodeString* string = nullptr;
+      MOTIONDB_RETURN_IF_ERROR(example_.Strings(txn_, node, &string));
+      of_[node] = std::make_unique<NodeMatcher>(node, *string);
+    }
     if (with_affinity && !of_[node]->affinity) {
       std::shared_ptr<const Neighbourhoods> near;
       MOTIONDB_RETURN_IF_ERROR(caches_.neighbourhoods.Get(txn_, caches_.libraries, static_cast<Node>(node), meta_, &near));
@@ -169,7 +188,7 @@ class Matchers {
   const store::Txn& txn_;
   QueryCaches& caches_;
   const index::IndexMeta& meta_;
-  const Example& example_;
+  Example& example_;
   std::array<std::unique_ptr<NodeMatcher>, kNodeCount> of_;
 };
 
@@ -509,8 +528,10 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
   // The index stage.
   Example example;
   if (ex.motion) MOTIONDB_RETURN_IF_ERROR(MotionExample(txn, caches.libraries, meta, *ex.motion, mask, &example));
-  else MOTIONDB_RETURN_IF_ERROR(StoredExample(txn, ex, mask, &example));
-  stats->query_segments = example.strings[qn].symbols.size();
+  else MOTIONDB_RETURN_IF_ERROR(StoredExample(txn, ex, &example));
+  const NodeString* query_string = nullptr;
+  MOTIONDB_RETURN_IF_ERROR(example.Strings(txn, qn, &query_string));
+  stats->query_segments = query_string->symbols.size();
   std::shared_ptr<const HotIndex> hot;
   MOTIONDB_RETURN_IF_ERROR(caches.hot.Get(txn, meta.generation, &hot));
   MOTIONDB_RETURN_IF_ERROR(caches.hot.BeginQuery(txn, hot));
