@@ -100,13 +100,17 @@ std::span<const Node> AspectLeaves(Node node, int aspect) {
   return aspect == 0 ? NodeLeaves(node) : std::span<const Node>(kTorsoAlone);
 }
 
+void PartMeans(const FrameMatrix& m, float* out) {
+  const Eigen::Index part = m.rows() / kPyramidParts;
+  for (int p = 0; p < kPyramidParts; ++p) {
+    const Eigen::RowVectorXf mean = m.middleRows(p * part, part).colwise().mean();
+    std::copy(mean.data(), mean.data() + m.cols(), out + p * m.cols());
+  }
+}
+
 SignatureSummary SummaryOf(const SequenceSignature& s) {
   SignatureSummary out;
-  const Eigen::Index part = kSignatureFrames / kPyramidParts;
-  for (int p = 0; p < kPyramidParts; ++p) {
-    const Eigen::RowVectorXf mean = s.shape.middleRows(p * part, part).colwise().mean();
-    std::copy(mean.data(), mean.data() + kSignatureDims, out.leaf_pyramid.begin() + p * kSignatureDims);
-  }
+  PartMeans(s.shape, out.leaf_pyramid.data());
   out.leaf_ms = s.leaf_ms;
   out.travel = s.travel;
   out.frames = s.frames;

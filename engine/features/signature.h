@@ -80,6 +80,10 @@ struct SignatureSummary {
   uint32_t frames = 0;
 };
 SignatureSummary SummaryOf(const SequenceSignature& s);
+// The means of `m`'s rows over kPyramidParts equal parts, part after part:
+// kPyramidParts * m.cols() values into `out` (a summary's leaf_pyramid is
+// this of its shape). REQUIRES: m.rows() a multiple of kPyramidParts.
+void PartMeans(const FrameMatrix& m, float* out);
 
 // A node's view of a signature's summary: the terms compared without
 // alignment (motion_distance.h).

@@ -17,25 +17,10 @@ float Square(float x) { return x * x; }
 
 const size_t kAlignmentRadius = BandRadius(features::kSignatureFrames, features::kSignatureFrames, kDefaultDtwBand);
 
-// The means of a matrix's rows over kPyramidParts equal parts, part after part.
 Eigen::ArrayXf PartMeans(const FrameMatrix& m) {
-  const Eigen::Index part = m.rows() / features::kPyramidParts;
   Eigen::ArrayXf out(features::kPyramidParts * m.cols());
-  for (int p = 0; p < features::kPyramidParts; ++p)
-    out.segment(p * m.cols(), m.cols()) = m.middleRows(p * part, part).colwise().mean().transpose().array();
+  features::PartMeans(m, out.data());
   return out;
-}
-
-// The LB_Keogh envelope of frames `a` in the alignment's band.
-void Envelope(const FrameMatrix& a, FrameMatrix* up, FrameMatrix* lo) {
-  const Eigen::Index r = static_cast<Eigen::Index>(kAlignmentRadius);
-  up->resize(a.rows(), a.cols());
-  lo->resize(a.rows(), a.cols());
-  for (Eigen::Index i = 0; i < a.rows(); ++i) {
-    const Eigen::Index first = std::max<Eigen::Index>(0, i - r), last = std::min<Eigen::Index>(a.rows() - 1, i + r);
-    up->row(i) = a.middleRows(first, last - first + 1).colwise().maxCoeff();
-    lo->row(i) = a.middleRows(first, last - first + 1).colwise().minCoeff();
-  }
 }
 
 // Where GlobalTerms puts the pyramid: after the shares and the tempo.
@@ -104,9 +89,14 @@ QueryView PrepareQuery(const SequenceSignature& s, Node node) {
   GlobalTerms(v.globals, node, v.terms.data());
   v.node = node;
   v.aspects = features::AspectsOf(s, node);
+  const Eigen::Index r = static_cast<Eigen::Index>(kAlignmentRadius);
   for (const FrameMatrix& a : v.aspects) {
-    FrameMatrix up, lo;
-    Envelope(a, &up, &lo);
+    FrameMatrix up(a.rows(), a.cols()), lo(a.rows(), a.cols());
+    for (Eigen::Index i = 0; i < a.rows(); ++i) {
+      const Eigen::Index first = std::max<Eigen::Index>(0, i - r), last = std::min<Eigen::Index>(a.rows() - 1, i + r);
+      up.row(i) = a.middleRows(first, last - first + 1).colwise().maxCoeff();
+      lo.row(i) = a.middleRows(first, last - first + 1).colwise().minCoeff();
+    }
     v.upper_parts.push_back(PartMeans(up));
     v.lower_parts.push_back(PartMeans(lo));
     v.upper.push_back(std::move(up));
@@ -127,7 +117,7 @@ float PartsBound(const QueryView& q, const float* h_terms, const features::Signa
     const Eigen::Index width = up.size();
     if (a == 0) {
       // The first aspect's part means are GlobalTerms' pyramid, scaled back.
-      const float to_means = 2.0f / std::sqrt(w.pyramid);  // sqrt(kPyramidParts) / sqrt(w.pyramid)
+      const float to_means = std::sqrt(static_cast<float>(features::kPyramidParts) / w.pyramid);
       sum += lb_keogh(up, q.lower_parts[a], Row(h_terms + PyramidOffset(q.node), width) * to_means);
     } else {
       // Part after part, the aspect's columns of the summary's pyramid, scaled.
