@@ -11,12 +11,12 @@ motiondb_test(eval_test
 # baseline) runs under the sanitizers in the io, index, query and eval tests.
 if(NOT MOTIONDB_SANITIZE)
   motiondb_test(eval_data_test
-    SOURCES bandai_retrieval_test.cc
+    SOURCES bandai_retrieval_test.cc ingest_variants.cc
     DEPS motiondb_eval motiondb_io motiondb_variants)
   # ../shared/data/cmu: another studio's rigs and frame rates, as variants
   # with their own take hidden and as the real takes, against the baseline.
   motiondb_test(eval_cmu_test
-    SOURCES cmu_retrieval_test.cc
+    SOURCES cmu_retrieval_test.cc ingest_variants.cc
     DEPS motiondb_eval motiondb_io motiondb_variants)
   # tools/take_eval.py (AP per take, through the CLI) against `eval --json`
   # on 24 synthetic captures: ~6 s, all of it CLI processes.

@@ -25,8 +25,8 @@
 #include "motiondb/ingest.h"
 #include "engine/io/import.h"
 #include "motiondb/database.h"
+#include "ingest_variants.h"
 #include "testing/test_env.h"
-#include "tools/synth/variants.h"
 
 namespace motiondb::eval {
 namespace {
@@ -147,27 +147,13 @@ TEST(BandaiRetrieval, VariantsOfDataset2WithTheirOwnTakeHidden) {
   ASSERT_TRUE(Database::Open(dir.path() / "db", {.create_if_missing = true}, &db).ok());
   ingest::LabelTable labels;
   labels.columns = {"file", "content", "style", "take"};
-  synth::VariantOptions variants;
-  variants.per_take = kPerTake;
   for (const auto& path : testing::FilesUnder(testing::DataDir() / "bandai" / "dataset-2", {".bvh"})) {
     const std::string take = "dataset-2/" + path.filename().string();
     const Tags* tags = source_labels.find(take);
     ASSERT_NE(tags, nullptr) << take;
     Motion source;
     ASSERT_TRUE(io::ImportFile(path, {}, &source).ok()) << path;
-    for (uint32_t v = 0; v < kPerTake; ++v) {
-      Motion variant;
-      const Status made = synth::MakeVariant(source, v, variants, &variant);
-      ASSERT_TRUE(made.ok()) << take << ": " << made.ToString();
-      IngestOptions o;
-      o.name = take + "_v" + std::to_string(v);
-      IngestResult r;
-      const Status s = db->Ingest(variant, o, &r);
-      ASSERT_TRUE(s.ok()) << o.name << ": " << s.ToString();
-      Tags row = *tags;
-      row.emplace_back("take", take);
-      labels.rows[o.name] = std::move(row);
-    }
+    ASSERT_NO_FATAL_FAILURE(IngestVariants(*db, source, take, *tags, kPerTake, &labels));
   }
   IndexBuildReport built;
   ASSERT_TRUE(db->BuildIndex({}, &built).ok());

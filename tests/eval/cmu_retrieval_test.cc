@@ -33,8 +33,8 @@
 #include "engine/io/import.h"
 #include "motiondb/database.h"
 #include "motiondb/ingest.h"
+#include "ingest_variants.h"
 #include "testing/test_env.h"
-#include "tools/synth/variants.h"
 
 namespace motiondb::eval {
 namespace {
@@ -94,8 +94,6 @@ TEST(CmuRetrieval, VariantsOfAnotherStudioWithTheirOwnTakeHidden) {
   ingest::LabelTable labels;
   labels.columns = source_labels.columns;
   labels.columns.push_back("take");
-  synth::VariantOptions variants;
-  variants.per_take = kPerTake;
   size_t takes = 0;
   for (const auto& path : testing::FilesUnder(CmuDir(), {".bvh"})) {
     const std::string take = std::filesystem::relative(path, CmuDir()).generic_string();
@@ -104,19 +102,7 @@ TEST(CmuRetrieval, VariantsOfAnotherStudioWithTheirOwnTakeHidden) {
     Motion source;
     ASSERT_TRUE(io::ImportFile(path, {}, &source).ok()) << path;
     ++takes;
-    for (uint32_t v = 0; v < kPerTake; ++v) {
-      Motion variant;
-      const Status made = synth::MakeVariant(source, v, variants, &variant);
-      ASSERT_TRUE(made.ok()) << take << ": " << made.ToString();
-      IngestOptions o;
-      o.name = take + "_v" + std::to_string(v);
-      IngestResult r;
-      const Status s = db->Ingest(variant, o, &r);
-      ASSERT_TRUE(s.ok()) << o.name << ": " << s.ToString();
-      Tags row = *tags;
-      row.emplace_back("take", take);
-      labels.rows[o.name] = std::move(row);
-    }
+    ASSERT_NO_FATAL_FAILURE(IngestVariants(*db, source, take, *tags, kPerTake, &labels));
   }
   ASSERT_EQ(takes, kTakes);
   IndexBuildReport built;
