@@ -214,17 +214,16 @@ Status Isomap(const Eigen::MatrixXf& frames, int neighbors, int dims, Eigen::Mat
   SegmentTimings local;
   SegmentTimings& t = timings ? *timings : local;
   StageClock clock(timings != nullptr);
-  NeighborGraph graph;
+  std::vector<NeighborEdge> edges;
   {
     ScratchLease<FrameColumns> points(static_cast<size_t>(frames.size()));
-    BuildNeighborGraph(FramesAsColumns(frames, &points), neighbors, &graph);
+    BuildNeighborEdges(FramesAsColumns(frames, &points), neighbors, &edges);
   }
   clock.Lap(&t.neighbour_graph);
   // Exactly symmetric, as the eigensolver wants (AllPairsShortestPaths).
   ScratchLease<SquaredGeodesics> squared_lease(static_cast<size_t>(n * n));
   Eigen::Map<Eigen::MatrixXd> squared(squared_lease.data(), n, n);
-  AllPairsShortestPaths(graph, squared.data());
-  squared = squared.cwiseAbs2();
+  AllPairsSquaredShortestPaths(static_cast<uint32_t>(n), edges, squared.data());
   clock.Lap(&t.geodesics);
   Eigen::MatrixXd coords = ClassicalMds(squared, dims);
   CanonicalizeSigns(&coords);

@@ -19,10 +19,7 @@ namespace {
 // Scratch arrays of this file (scratch.h), one per use.
 struct TransposedPoints;
 
-struct Edge {
-  uint32_t u, v;  // u < v
-  double weight;
-};
+using Edge = NeighborEdge;
 
 // Exact Euclidean distance between two columns, always in (lower, higher)
 // order so both directions of an edge get bit-identical weights.
@@ -121,6 +118,28 @@ void ForEachDistanceColumn(const Eigen::Ref<const Eigen::MatrixXd>& points, Visi
   }
 }
 
+// The first i in [begin, end) with column[i] <= limit, or end: eight
+// distances a step, compared as two vectors and passed over with one branch
+// when none is small enough (most are, once the k-th best is a near frame).
+MOTIONDB_AVX2_CLONE
+uint32_t FirstAtMost(const double* __restrict column, uint32_t begin, uint32_t end, double limit) {
+  const Double4 bound = {limit, limit, limit, limit};
+  uint32_t i = begin;
+  for (; i + 8 <= end; i += 8) {
+    Double4 a, b;
+    std::memcpy(&a, column + i, sizeof a);
+    std::memcpy(&b, column + i + 4, sizeof b);
+    const auto hit = (a <= bound) | (b <= bound);  // lanes of all ones where either is
+    uint64_t lanes[4];
+    std::memcpy(lanes, &hit, sizeof lanes);
+    if ((lanes[0] | lanes[1] | lanes[2] | lanes[3]) != 0) break;
+  }
+  for (; i < end; ++i) {
+    if (column[i] <= limit) return i;
+  }
+  return end;
+}
+
 // The k nearest neighbours of every point, as edges (u < v), ties to the lower index.
 std::vector<Edge> NearestNeighborEdges(const Eigen::Ref<const Eigen::MatrixXd>& points, int k) {
   const uint32_t n = static_cast<uint32_t>(points.cols());
@@ -146,19 +165,10 @@ std::vector<Edge> NearestNeighborEdges(const Eigen::Ref<const Eigen::MatrixXd>& 
       for (; at > 0 && before(best[at - 1]); --at) best[at] = best[at - 1];
       best[at] = {d, i};
     };
-    // The rest four at a time: a group with no distance at most the k-th
-    // best's (after the seeding below there always are k) is passed over
-    // with one branch.
+    // The rest: only distances at most the k-th best's (after the seeding
+    // below there always are k) can enter, and FirstAtMost skips to them.
     auto offer_range = [&](uint32_t begin, uint32_t end) {
-      uint32_t i = begin;
-      for (; i + 4 <= end; i += 4) {
-        const double limit = best[k - 1].first;
-        const bool any = (column[i] <= limit) | (column[i + 1] <= limit) | (column[i + 2] <= limit) |
-                         (column[i + 3] <= limit);
-        if (!any) continue;
-        for (uint32_t j = i; j < i + 4; ++j) offer(j);
-      }
-      for (; i < end; ++i) offer(i);
+      for (uint32_t i = begin; (i = FirstAtMost(column, i, end, best[k - 1].first)) < end; ++i) offer(i);
     };
     // Nearest in time first: distances then mostly grow, and each new entry
     // lands at the end of the list instead of shifting it.
@@ -208,27 +218,24 @@ void BuildCsr(uint32_t n, const std::vector<Edge>& edges, NeighborGraph* graph) 
   }
 }
 
-// Labels connected components 0, 1, ... in order of their lowest node.
-int LabelComponents(const NeighborGraph& graph, std::vector<int>* labels) {
-  const uint32_t n = graph.node_count();
+// Labels connected components 0, 1, ... in order of their lowest node, by
+// union-find over the edges (path halving; the root is the lower node).
+int LabelComponents(uint32_t n, const std::vector<Edge>& edges, std::vector<int>* labels) {
+  std::vector<uint32_t> parent(n);
+  for (uint32_t v = 0; v < n; ++v) parent[v] = v;
+  auto find = [&](uint32_t v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const Edge& e : edges) {
+    const uint32_t a = find(e.u), b = find(e.v);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
   labels->assign(n, -1);
   int count = 0;
-  std::vector<uint32_t> stack;
-  for (uint32_t start = 0; start < n; ++start) {
-    if ((*labels)[start] >= 0) continue;
-    (*labels)[start] = count;
-    stack.push_back(start);
-    while (!stack.empty()) {
-      const uint32_t v = stack.back();
-      stack.pop_back();
-      for (uint32_t e = graph.offsets[v]; e < graph.offsets[v + 1]; ++e) {
-        if ((*labels)[graph.targets[e]] < 0) {
-          (*labels)[graph.targets[e]] = count;
-          stack.push_back(graph.targets[e]);
-        }
-      }
-    }
-    ++count;
+  for (uint32_t v = 0; v < n; ++v) {
+    const uint32_t root = find(v);  // <= v: labelled already unless root == v
+    (*labels)[v] = root == v ? count++ : (*labels)[root];
   }
   return count;
 }
@@ -263,19 +270,25 @@ std::vector<Edge> BridgeEdges(const Eigen::Ref<const Eigen::MatrixXd>& points, c
 
 }  // namespace
 
-int BuildNeighborGraph(const Eigen::Ref<const Eigen::MatrixXd>& points, int neighbors, NeighborGraph* graph) {
+int BuildNeighborEdges(const Eigen::Ref<const Eigen::MatrixXd>& points, int neighbors,
+                       std::vector<NeighborEdge>* edges) {
   const uint32_t n = static_cast<uint32_t>(points.cols());
   const int k = static_cast<int>(std::min<int64_t>(neighbors, int64_t{n} - 1));
-  std::vector<Edge> edges;
-  if (k > 0) edges = NearestNeighborEdges(points, k);
-  BuildCsr(n, edges, graph);
+  edges->clear();
+  if (k > 0) *edges = NearestNeighborEdges(points, k);
   std::vector<int> labels;
-  const int components = LabelComponents(*graph, &labels);
+  const int components = LabelComponents(n, *edges, &labels);
   if (components > 1) {
-    std::vector<Edge> bridges = BridgeEdges(points, labels, components);
-    edges.insert(edges.end(), bridges.begin(), bridges.end());
-    BuildCsr(n, edges, graph);
+    const std::vector<Edge> bridges = BridgeEdges(points, labels, components);
+    edges->insert(edges->end(), bridges.begin(), bridges.end());
   }
+  return components;
+}
+
+int BuildNeighborGraph(const Eigen::Ref<const Eigen::MatrixXd>& points, int neighbors, NeighborGraph* graph) {
+  std::vector<Edge> edges;
+  const int components = BuildNeighborEdges(points, neighbors, &edges);
+  BuildCsr(static_cast<uint32_t>(points.cols()), edges, graph);
   return components;
 }
 
@@ -332,6 +345,39 @@ MOTIONDB_AVX512_CLONE void FloydWarshallRounds(Eigen::Map<Eigen::MatrixXd>* matr
   }
 }
 
+
+// Floyd-Warshall over the upper triangle of `d`, which holds the edge
+// weights (+inf elsewhere, 0 on the diagonal); the lower triangle is left as
+// it was.
+//
+// Round k: d(i, j) = min(d(i, j), d(i, k) + d(k, j)) for every pair. Row
+// and column k do not change in round k (d(k, k) = 0), so a round reads
+// only values of the round before. The edge weights are symmetric bit for
+// bit, and addition commutes, so d(i, k) + d(k, j) and d(j, k) + d(k, i)
+// are the same number and d stays exactly symmetric: only the upper
+// triangle is computed (half of the min-plus steps) and mirrored by the
+// callers. Steps through an infinite via leave d as it is, and d(k, k) = 0
+// makes row and column k's own steps leave them as they are, so the passes
+// need not skip them to give the textbook's numbers.
+void FloydWarshallUpper(Eigen::Map<Eigen::MatrixXd>* d) {
+  const Eigen::Index n = d->rows();
+  std::vector<double> scratch(static_cast<size_t>(kFusedRounds * n));
+  Eigen::Index k = 0;
+  for (; k + kFusedRounds <= n; k += kFusedRounds) FloydWarshallRounds<kFusedRounds>(d, k, &scratch);
+  for (; k < n; ++k) FloydWarshallRounds<1>(d, k, &scratch);
+}
+
+// The upper triangle of an n x n matrix: +inf, 0 on the diagonal.
+void ClearUpper(Eigen::Map<Eigen::MatrixXd>* d) {
+  const Eigen::Index n = d->rows();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double* column = d->col(j).data();
+    std::fill(column, column + j, inf);
+    column[j] = 0.0;
+  }
+}
+
 }  // namespace
 
 Eigen::MatrixXd AllPairsShortestPaths(const NeighborGraph& graph) {
@@ -343,26 +389,32 @@ Eigen::MatrixXd AllPairsShortestPaths(const NeighborGraph& graph) {
 void AllPairsShortestPaths(const NeighborGraph& graph, double* out) {
   const Eigen::Index n = graph.node_count();
   Eigen::Map<Eigen::MatrixXd> d(out, n, n);
-  d.setConstant(std::numeric_limits<double>::infinity());
+  ClearUpper(&d);
   for (Eigen::Index v = 0; v < n; ++v) {
-    d(v, v) = 0.0;
-    for (uint32_t e = graph.offsets[v]; e < graph.offsets[v + 1]; ++e) d(graph.targets[e], v) = graph.weights[e];
+    for (uint32_t e = graph.offsets[v]; e < graph.offsets[v + 1]; ++e) {
+      if (graph.targets[e] < v) d(graph.targets[e], v) = graph.weights[e];
+    }
   }
-  // Round k: d(i, j) = min(d(i, j), d(i, k) + d(k, j)) for every pair. Row
-  // and column k do not change in round k (d(k, k) = 0), so a round reads
-  // only values of the round before. The edge weights are symmetric bit for
-  // bit, and addition commutes, so d(i, k) + d(k, j) and d(j, k) + d(k, i)
-  // are the same number and d stays exactly symmetric: only the upper
-  // triangle is computed (half of the min-plus steps) and mirrored at the
-  // end. Steps through an infinite via leave d as it is, and d(k, k) = 0
-  // makes row and column k's own steps leave them as they are, so the passes
-  // need not skip them to give the textbook's numbers.
-  std::vector<double> scratch(static_cast<size_t>(kFusedRounds * n));
-  Eigen::Index k = 0;
-  for (; k + kFusedRounds <= n; k += kFusedRounds) FloydWarshallRounds<kFusedRounds>(&d, k, &scratch);
-  for (; k < n; ++k) FloydWarshallRounds<1>(&d, k, &scratch);
+  FloydWarshallUpper(&d);
   for (Eigen::Index j = 0; j < n; ++j)
     for (Eigen::Index i = j + 1; i < n; ++i) d(i, j) = d(j, i);
+}
+
+void AllPairsSquaredShortestPaths(uint32_t nodes, const std::vector<NeighborEdge>& edges, double* out) {
+  const Eigen::Index n = nodes;
+  Eigen::Map<Eigen::MatrixXd> d(out, n, n);
+  ClearUpper(&d);
+  for (const NeighborEdge& e : edges) d(e.u, e.v) = e.weight;  // an edge met twice has one weight
+  FloydWarshallUpper(&d);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double* column = d.col(j).data();
+    for (Eigen::Index i = 0; i < j; ++i) {
+      const double square = column[i] * column[i];
+      column[i] = square;
+      d(j, i) = square;
+    }
+    column[j] = 0.0;
+  }
 }
 
 void ShortestPaths(const NeighborGraph& graph, uint32_t source, std::vector<double>* distances) {

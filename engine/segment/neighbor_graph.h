@@ -43,11 +43,24 @@ struct NeighborGraph {
   }
 };
 
+// One edge of the graph, u < v. The edge lists below may hold an edge twice
+// (found from both of its ends), with the same weight bit for bit.
+struct NeighborEdge {
+  uint32_t u, v;
+  double weight;  // Euclidean length
+};
+
 // Builds the graph over the columns of `points` (dim x n: one frame per column).
 // The effective k is min(neighbors, n - 1). Returns the number of connected
 // components the k-NN graph had before they were joined (1 when connected).
 // REQUIRES: neighbors >= 1; every value finite.
 int BuildNeighborGraph(const Eigen::Ref<const Eigen::MatrixXd>& points, int neighbors, NeighborGraph* graph);
+// The same graph as an edge list (the k-NN edges, then the bridges), for
+// callers that need no adjacency lists: full ISOMAP's Floyd-Warshall starts
+// from the edges alone, and sorting them into lists cost as much as a tenth
+// of its segmentation (docs/experiments.md, "ISOMAP's CPU per node").
+int BuildNeighborEdges(const Eigen::Ref<const Eigen::MatrixXd>& points, int neighbors,
+                       std::vector<NeighborEdge>* edges);
 
 // Shortest-path lengths from `source` to every node, into *distances (resized
 // to node_count()). Unreachable nodes would get +infinity, but graphs from
@@ -66,5 +79,10 @@ void ShortestPaths(const NeighborGraph& graph, uint32_t source, std::vector<doub
 Eigen::MatrixXd AllPairsShortestPaths(const NeighborGraph& graph);
 // The same into `out`: n x n doubles, column-major, whatever they held before.
 void AllPairsShortestPaths(const NeighborGraph& graph, double* out);
+// The squares of those lengths (what classical MDS takes), from the edges of
+// a graph of `nodes` nodes (BuildNeighborEdges): the same numbers as squaring
+// AllPairsShortestPaths' of the same graph, bit for bit, with the mirroring
+// and the squaring in one pass.
+void AllPairsSquaredShortestPaths(uint32_t nodes, const std::vector<NeighborEdge>& edges, double* out);
 
 }  // namespace motiondb::segment

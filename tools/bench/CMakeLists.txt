@@ -54,3 +54,9 @@ target_link_libraries(scale_bench PRIVATE motiondb_eval motiondb_db motiondb_ing
 add_executable(query_bench query_bench.cc)
 target_include_directories(query_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(query_bench PRIVATE motiondb_eval motiondb_db CLI11::CLI11)
+
+# The index build's per-node analysis alone, over an indexed database's
+# captures: CPU per step, and whether the cuts are still the stored ones.
+add_executable(segment_corpus_bench segment_corpus_bench.cc)
+target_include_directories(segment_corpus_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(segment_corpus_bench PRIVATE motiondb_index)
