@@ -57,25 +57,27 @@ Status CheckArguments(const Eigen::MatrixXf& frames, int neighbors, int dims, in
 // -1/2 H S H for a symmetric matrix of squared distances S (H = I - 11^T/n):
 // the Gram matrix of the centred configuration (classical MDS).
 // One pass, each element computed as -0.5 * (((s - r_i) - r_j) + m), the
-// order the four whole-matrix steps of the textbook form take. *max_abs gets
-// the largest |element| (0: nothing moves).
-void DoubleCentre(const Eigen::Ref<const Eigen::MatrixXd>& squared, double* max_abs,
-                  Eigen::Map<Eigen::MatrixXd>* gram_out) {
-  const Eigen::VectorXd row_mean = squared.rowwise().mean();
-  const double total_mean = row_mean.mean();
-  const Eigen::Index n = squared.rows();
-  Eigen::Map<Eigen::MatrixXd>& gram = *gram_out;
-  double largest = 0;
-  for (Eigen::Index j = 0; j < gram.cols(); ++j) {
-    const double* in = squared.col(j).data();
-    double* out = gram.col(j).data();
-    const double r_j = row_mean(j);
+// order the four whole-matrix steps of the textbook form take. Returns false
+// when every element is 0 (nothing moves).
+MOTIONDB_AVX512_CLONE
+bool CentreColumns(const double* __restrict in, Eigen::Index in_stride, const double* __restrict row_mean,
+                   Eigen::Index n, double total_mean, double* __restrict out) {
+  int nonzero = 0;  // an integer OR, which the vector loop can reduce
+  for (Eigen::Index j = 0; j < n; ++j, in += in_stride, out += n) {
+    const double r_j = row_mean[j];
     for (Eigen::Index i = 0; i < n; ++i) {
-      out[i] = -0.5 * (((in[i] - row_mean(i)) - r_j) + total_mean);
-      largest = std::max(largest, std::abs(out[i]));
+      out[i] = -0.5 * (((in[i] - row_mean[i]) - r_j) + total_mean);
+      nonzero |= out[i] != 0.0;
     }
   }
-  *max_abs = largest;
+  return nonzero != 0;
+}
+
+bool DoubleCentre(const Eigen::Ref<const Eigen::MatrixXd>& squared, Eigen::Map<Eigen::MatrixXd>* gram) {
+  const Eigen::VectorXd row_mean = squared.rowwise().mean();
+  const double total_mean = row_mean.mean();
+  return CentreColumns(squared.data(), squared.outerStride(), row_mean.data(), squared.rows(), total_mean,
+                       gram->data());
 }
 
 void DenseTopEigenpairs(const Eigen::Ref<const Eigen::MatrixXd>& sym, int count, Eigen::VectorXd* values,
@@ -92,7 +94,7 @@ void DenseTopEigenpairs(const Eigen::Ref<const Eigen::MatrixXd>& sym, int count,
 // one. It reads the matrix once, contiguously, where Eigen's symmetric
 // product, reading one triangle, ran at a third of the speed on the Gram
 // matrices of MDS (callgrind, 3.2 against 1.1 instructions per element).
-MOTIONDB_AVX2_CLONE
+MOTIONDB_AVX512_CLONE
 void SymmetricProduct(const double* a, Eigen::Index n, const double* x, double* y) {
   for (Eigen::Index i = 0; i < n; ++i) y[i] = 0.0;
   Eigen::Index j = 0;
@@ -167,11 +169,10 @@ void CanonicalizeSigns(Eigen::MatrixXd* coords) {
 Eigen::MatrixXd ClassicalMds(const Eigen::Ref<const Eigen::MatrixXd>& squared, int dims) {
   const Eigen::Index n = squared.rows();
   Eigen::MatrixXd coords = Eigen::MatrixXd::Zero(n, dims);
-  double max_abs = 0;
   ScratchLease<GramMatrix> gram_lease(static_cast<size_t>(n * n));
   Eigen::Map<Eigen::MatrixXd> gram(gram_lease.data(), n, n);
-  DoubleCentre(squared, &max_abs, &gram);
-  if (n < 2 || max_abs == 0.0) return coords;  // nothing moves
+  const bool moves = DoubleCentre(squared, &gram);
+  if (n < 2 || !moves) return coords;
   const int count = static_cast<int>(std::min<Eigen::Index>(dims, n));
   Eigen::VectorXd values;
   Eigen::MatrixXd vectors;

@@ -10,10 +10,11 @@
 #pragma once
 
 //
-// MOTIONDB_AVX512_CLONE adds an AVX-512 clone (8 doubles a step), for loops
-// of additions and minima only: AVX-512F has fused multiply-add instructions
-// of its own, so a loop with products could be contracted differently in
-// that clone and give other bits.
+// MOTIONDB_AVX512_CLONE adds an AVX-512 clone (8 doubles a step). AVX-512F
+// brings fused multiply-add instructions, which would round a product and a
+// sum once instead of twice; the segment library is compiled with
+// -ffp-contract=off (engine/segment/CMakeLists.txt), so no clone fuses them
+// and loops with products give the same bits in this clone too.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define MOTIONDB_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
 #define MOTIONDB_AVX512_CLONE __attribute__((target_clones("avx512f", "avx2", "default")))
