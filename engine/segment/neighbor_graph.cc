@@ -6,10 +6,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cstring>
-#include <functional>
 #include <iterator>
 #include <limits>
-#include <queue>
 #include <utility>
 
 namespace motiondb::segment {
@@ -417,22 +415,96 @@ void AllPairsSquaredShortestPaths(uint32_t nodes, const std::vector<NeighborEdge
   }
 }
 
+namespace {
+
+// Dijkstra's queue: the frames reached but not settled, in a 4-ary heap
+// ordered by their tentative distance, each frame in it at most once (a
+// shorter path moves it up in place: no stale entries, a shallow heap).
+class FrameHeap {
+ public:
+  static constexpr uint32_t kAbsent = ~uint32_t{0};
+  FrameHeap(const std::vector<double>& key, std::vector<uint32_t>* heap, std::vector<uint32_t>* where)
+      : key_(key), heap_(*heap), where_(*where) {
+    heap_.clear();
+    where_.assign(key.size(), kAbsent);
+  }
+  bool empty() const { return heap_.empty(); }
+  // Queues v, or moves it up after its key fell.
+  void Decreased(uint32_t v) {
+    uint32_t at = where_[v];
+    if (at == kAbsent) {
+      at = static_cast<uint32_t>(heap_.size());
+      heap_.push_back(v);
+    }
+    SiftUp(at, v);
+  }
+  uint32_t Pop() {
+    const uint32_t top = heap_[0];
+    const uint32_t last = heap_.back();
+    heap_.pop_back();
+    if (!heap_.empty()) SiftDown(last);
+    return top;
+  }
+
+ private:
+  void SiftUp(uint32_t at, uint32_t v) {
+    const double k = key_[v];
+    while (at > 0) {
+      const uint32_t parent = (at - 1) / 4;
+      if (!(k < key_[heap_[parent]])) break;
+      Place(at, heap_[parent]);
+      at = parent;
+    }
+    Place(at, v);
+  }
+  // Puts v at the root, then down to where it belongs.
+  void SiftDown(uint32_t v) {
+    const double k = key_[v];
+    const uint32_t size = static_cast<uint32_t>(heap_.size());
+    uint32_t at = 0;
+    for (;;) {
+      const uint32_t first = 4 * at + 1;
+      if (first >= size) break;
+      uint32_t best = first;
+      for (uint32_t c = first + 1; c < std::min(first + 4, size); ++c) {
+        if (key_[heap_[c]] < key_[heap_[best]]) best = c;
+      }
+      if (!(key_[heap_[best]] < k)) break;
+      Place(at, heap_[best]);
+      at = best;
+    }
+    Place(at, v);
+  }
+  void Place(uint32_t at, uint32_t v) { heap_[at] = v, where_[v] = at; }
+
+  const std::vector<double>& key_;
+  std::vector<uint32_t>& heap_;
+  std::vector<uint32_t>& where_;
+};
+
+}  // namespace
+
+// Every settled distance is final and no settled frame's can fall again
+// (a + w >= a for w >= 0, rounding included), so each distance is the least
+// left-to-right float sum of the weights along any path, whatever order
+// frames of equal distance settle in: the heap's ties cannot change a bit.
 void ShortestPaths(const NeighborGraph& graph, uint32_t source, std::vector<double>* distances) {
   const uint32_t n = graph.node_count();
-  distances->assign(n, std::numeric_limits<double>::infinity());
-  using Entry = std::pair<double, uint32_t>;  // (distance, node): ties pop the lower node
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
-  (*distances)[source] = 0.0;
-  queue.push({0.0, source});
+  std::vector<double>& dist = *distances;
+  dist.assign(n, std::numeric_limits<double>::infinity());
+  thread_local std::vector<uint32_t> heap_storage, where_storage;
+  FrameHeap queue(dist, &heap_storage, &where_storage);
+  dist[source] = 0.0;
+  queue.Decreased(source);
   while (!queue.empty()) {
-    const auto [d, v] = queue.top();
-    queue.pop();
-    if (d > (*distances)[v]) continue;  // a stale entry: v was settled closer
+    const uint32_t v = queue.Pop();
+    const double d = dist[v];
     for (uint32_t e = graph.offsets[v]; e < graph.offsets[v + 1]; ++e) {
       const double candidate = d + graph.weights[e];
-      if (candidate < (*distances)[graph.targets[e]]) {
-        (*distances)[graph.targets[e]] = candidate;
-        queue.push({candidate, graph.targets[e]});
+      const uint32_t t = graph.targets[e];
+      if (candidate < dist[t]) {
+        dist[t] = candidate;
+        queue.Decreased(t);
       }
     }
   }
