@@ -142,6 +142,7 @@ void GlobalsOf(const SignatureSummary& s, Node node, NodeGlobals* out) {
     for (int c = 0; c < slice.width; ++c) to[c] = from[c] * scale;
   }
   g.log_seconds = std::log(static_cast<float>(std::max<uint32_t>(s.frames, 1)) / static_cast<float>(kCoarseFps));
+  g.log_amplitude = std::log(std::sqrt(total / static_cast<float>(leaves.size())) + kStillnessFloor);
   g.travels = node == Node::kBody;
   g.travel = s.travel;
 }

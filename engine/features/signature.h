@@ -91,6 +91,7 @@ struct NodeGlobals {
   std::vector<float> shares;   // per leaf of the node: sqrt(its share of the movement)
   std::vector<float> pyramid;  // the first aspect's part means / sqrt(parts)
   float log_seconds = 0;       // ln(duration in seconds)
+  float log_amplitude = 0;     // ln(the node's RMS movement + the stillness floor): what its aspects are divided by
   bool travels = false;        // whole body: travel is compared
   TravelSignature travel;
 };

@@ -43,13 +43,14 @@ float GlobalDistance(const NodeGlobals& q, const NodeGlobals& h, const DistanceW
   float d = w.shares * SquaredDistance(q.shares, h.shares) + w.tempo * Square(q.log_seconds - h.log_seconds) +
             w.pyramid * SquaredDistance(q.pyramid, h.pyramid);
   if (q.travels && h.travels) d += TravelDistance(q.travel, h.travel, w);
+  if (!q.travels && !h.travels) d += w.amplitude * Square(q.log_amplitude - h.log_amplitude);
   return std::isfinite(d) ? d : kNoAlignment;
 }
 
 int GlobalTermsWidth(Node node) {
   int width = 0, leaves = 0;
   for (Node l : NodeLeaves(node)) width += features::LeafDim(l), ++leaves;
-  return leaves + 1 + features::kPyramidParts * width + (node == Node::kBody ? 5 : 0);
+  return leaves + 1 + features::kPyramidParts * width + (node == Node::kBody ? 5 : 1);
 }
 
 void GlobalTerms(const NodeGlobals& g, Node node, float* out, const DistanceWeights& w) {
@@ -57,7 +58,10 @@ void GlobalTerms(const NodeGlobals& g, Node node, float* out, const DistanceWeig
   for (float x : g.shares) *out++ = shares * x;
   *out++ = std::sqrt(w.tempo) * g.log_seconds;
   for (float x : g.pyramid) *out++ = pyramid * x;
-  if (node != Node::kBody) return;
+  if (node != Node::kBody) {
+    *out++ = std::sqrt(w.amplitude) * g.log_amplitude;
+    return;
+  }
   const TravelSignature& t = g.travel;
   *out++ = std::sqrt(w.moving) * t.moving;
   *out++ = std::sqrt(w.gait) * 0.5f * t.stepping * t.gait;

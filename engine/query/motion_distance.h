@@ -9,9 +9,14 @@
 //           + w_shares    |shares_q - shares_h|^2    which parts carry the movement
 //           + w_tempo     (ln s_q - ln s_h)^2        duration in seconds
 //           + w_pyramid   |pyramid_q - pyramid_h|^2  the movement's course in four parts
+//           + w_amplitude (ln a_q - ln a_h)^2        how much a part moves (part views only)
 //           + tau (1 - exp(-A / tau))                 its alignment, saturated
 //   A = sum over the node's aspects of DTW(aspect_q, aspect_h) / (2 kSignatureFrames),
-//       DTW in a band of 10 % (4 frames) around the diagonal.
+//       DTW in a band of 10 % (4 frames) around the diagonal;
+//   a = the node's RMS movement + the stillness floor (signature.h), what its
+//       aspects are divided by.
+// A part query sums this distance over the node and its ancestors with the
+// weights FuseDownWeights(node, fusion_alpha) gives them.
 //
 // Every group but the last is a squared Euclidean distance of fixed-size
 // vectors (computed from SignatureSummary, kept in memory for every
@@ -56,7 +61,19 @@ struct DistanceWeights {
   float shares = 0.25f;     // one hand's wave against both hands'
   float tempo = 0.1f;       // ~0 for the +-20 % between takes, 0.05 at 2x
   float pyramid = 0.1f;     // raise-hold-lower against lower-hold-raise
+  // A still arm against a swinging or waving one, which the aspects (divided
+  // by the amplitude) see only as jitter against a shape. Part views only: a
+  // whole body's amplitude is its style's (a tired walk, an energetic one).
+  // 0.1: the middle of the plateau 0.05-0.2 of both bandai collections'
+  // part queries; 0.5 loses what it gains.
+  float amplitude = 0.1f;
   float alignment_tau = 0.5f;
+  // A part query's fusion: the node's own distance weighs 1/2, its parent's
+  // 1/4, ... (FuseDownWeights). 1/2 gives the node as much say as all of its
+  // context: the arm alone ranks a still arm with a walking one's, and its
+  // context alone (the whole body) cannot tell which arm waves. Measured
+  // from 1 to 0; 2/3, the index's fusion default, is 0.02 below on both.
+  float fusion_alpha = 0.5f;
 };
 inline constexpr DistanceWeights kDistanceWeights{};
 
@@ -70,7 +87,8 @@ float GlobalDistance(const NodeGlobals& q, const NodeGlobals& h, const DistanceW
 // roots, so that GlobalDistance is the squared Euclidean distance of two such
 // vectors (up to float rounding; the query stages use this form alone, so a
 // bound and the distance it bounds are the same sum). Width: the node's
-// leaves (shares) + 1 (tempo) + its pyramid + 5 for the whole body (travel).
+// leaves (shares) + 1 (tempo) + its pyramid + 5 for the whole body (travel),
+// 1 for any other node (amplitude).
 int GlobalTermsWidth(Node node);
 // *out gets GlobalTermsWidth(node) values for a view of `node`.
 void GlobalTerms(const NodeGlobals& g, Node node, float* out, const DistanceWeights& w = kDistanceWeights);

@@ -565,7 +565,7 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
     // The bound stage.
     t = Clock::now();
     std::vector<ChainNode> chain;
-    for (const auto& [n, w] : FuseDownWeights(node, options.alpha))
+    for (const auto& [n, w] : FuseDownWeights(node, kDistanceWeights.fusion_alpha))
       if (w > 0) chain.push_back({n, w, PrepareQuery(example.signature, n), hot->GlobalTable(n), GlobalTermsWidth(n)});
     const uint32_t example_frames = example.signature.frames;
     std::vector<Candidate> candidates(rows.size());

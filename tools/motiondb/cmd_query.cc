@@ -243,7 +243,7 @@ void AddQuery(CLI::App& app, Outcome& out) {
   cmd->add_option("--frames", a->frames, "Frames A:B of the example, A < B <= its frames (either may be left out)");
   cmd->add_option("--node", a->node, "Body node to match (body, left_arm_chain, ...)")->capture_default_str();
   cmd->add_option("--top", a->top, "Number of hits")->capture_default_str()->check(WholeIn(1, kMaxTop));
-  cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own score")
+  cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own index score (the index's ranking and --index-scores; the exact distance fuses with its own)")
       ->capture_default_str()
       ->check(RealIn(0, 1));
   AddIndexOnlyOption(cmd, &a->index_only);
@@ -273,7 +273,7 @@ void AddEval(CLI::App& app, Outcome& out) {
   cmd->add_option("--exclude-column", a->exclude_column,
                   "Leave out items sharing the query's value in this column (e.g. style)");
   cmd->add_option("--node", a->node, "Body node to match")->capture_default_str();
-  cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own score")
+  cmd->add_option("--alpha", a->alpha, "Fusion weight of a node's own index score (the index's ranking and --index-scores; the exact distance fuses with its own)")
       ->capture_default_str()
       ->check(RealIn(0, 1));
   AddIndexOnlyOption(cmd, &a->index_only);

@@ -40,7 +40,10 @@ inline constexpr float kDefaultFusionAlpha = 2.0f / 3.0f;
 struct QueryOptions {
   Node node = Node::kBody;        // the part to match ("left_arm_chain" for a left-hand wave)
   size_t top_k = 10;              // hits returned (at least 1)
-  float alpha = kDefaultFusionAlpha;  // fusion weight of a node's own score, in [0, 1]
+  // Fusion weight of a node's own index score (KMP and soft alignment), in
+  // [0, 1]; the exact stage's distance fuses a part query with its own weights
+  // (engine/query/motion_distance.h).
+  float alpha = kDefaultFusionAlpha;
   // Leave the query's own sequence out of the hits (for stored-sequence queries).
   bool exclude_self = false;
   // Only sequences whose tags hold every (key, value) pair here (AND; a key
