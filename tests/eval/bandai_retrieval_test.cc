@@ -40,6 +40,52 @@ bool InSlice(const std::string& file_name) {
   return false;
 }
 
+// What one arm does in a dataset-2 content: "wave" or "raise" when the
+// content waves or raises that hand (or both), "still" when the other hand
+// acts, else the content itself (walk, walk-turn-*, run: the arm swings).
+// tools/bandai_labels.sh makes the same labels for the CLI.
+std::string ArmAction(const std::string& content, const std::string& side) {
+  const std::string other = side == "left" ? "right" : "left";
+  if (content == "wave-" + side + "-hand" || content == "wave-both-hands") return "wave";
+  if (content == "raise-up-" + side + "-hand" || content == "raise-up-both-hands") return "raise";
+  if (content.ends_with(other + "-hand")) return "still";
+  return content.starts_with("walk") ? "walk" : content;
+}
+
+// `labels` with two more columns, left_arm and right_arm (ArmAction of each
+// row's content), for part queries on the arm's own action.
+ingest::LabelTable WithArmActions(const ingest::LabelTable& labels) {
+  ingest::LabelTable out = labels;
+  out.columns.push_back("left_arm");
+  out.columns.push_back("right_arm");
+  for (auto& [name, tags] : out.rows) {
+    std::string content;
+    for (const auto& [key, value] : tags)
+      if (key == "content") content = value;
+    tags.emplace_back("left_arm", ArmAction(content, "left"));
+    tags.emplace_back("right_arm", ArmAction(content, "right"));
+  }
+  return out;
+}
+
+// mAP of part queries at each arm chain on that arm's own action.
+struct ArmMaps {
+  double left = 0, right = 0;
+};
+ArmMaps EvaluateArms(const Database& db, const ingest::LabelTable& labels, EvalOptions options) {
+  ArmMaps maps;
+  const ingest::LabelTable arms = WithArmActions(labels);
+  for (const bool left : {true, false}) {
+    options.column = left ? "left_arm" : "right_arm";
+    options.query.node = left ? Node::kLeftArmChain : Node::kRightArmChain;
+    EvalReport report;
+    const Status s = Evaluate(db, arms, options, &report);
+    EXPECT_TRUE(s.ok()) << s.ToString();
+    (left ? maps.left : maps.right) = report.overall.map;
+  }
+  return maps;
+}
+
 // Ingests the dataset-2 takes that `keep` accepts (by file name) into a new
 // database at `dir`, named as labels.tsv names them, and builds the index.
 // Returns the number stored (0 and a test failure on any error).
@@ -125,6 +171,14 @@ TEST(BandaiRetrieval, WholeDataset2AcrossStyles) {
   std::printf("cross-style: mAP %.3f, P@10 %.3f\n", cross.overall.map, cross.overall.p_at_10);
   EXPECT_GE(cross.overall.p_at_10, 0.975);
   EXPECT_GE(cross.overall.map, 0.94);
+
+  // Part queries on the arm's own action: left 0.931, right 0.926 when
+  // written; with the index's fusion weight (2/3) and no amplitude term
+  // 0.905 / 0.898, the arm's distance alone 0.803 / 0.786.
+  const ArmMaps arms = EvaluateArms(*db, labels, {});
+  std::printf("part queries: left arm mAP %.3f, right arm %.3f\n", arms.left, arms.right);
+  EXPECT_GE(arms.left, 0.92);
+  EXPECT_GE(arms.right, 0.915);
 }
 
 // Every dataset-2 take as kPerTake variants (tools/synth/variants.h: tempo
@@ -136,7 +190,9 @@ TEST(BandaiRetrieval, WholeDataset2AcrossStyles) {
 // variants of 13 per take, and the default query gives 0.907 there).
 // Measured when written (1,050 captures, every 5th queried, Release, 48 s of
 // CPU): mAP 0.905, P@10 0.997; the mAP bound sits about halfway between the
-// old behaviour and it, so it catches a regression to that, not noise.
+// old behaviour and it, so it catches a regression to that, not noise. The
+// same queries at each arm chain, on the arm's own action, guard the part
+// queries.
 TEST(BandaiRetrieval, VariantsOfDataset2WithTheirOwnTakeHidden) {
   MOTIONDB_REQUIRE_DATA();
   constexpr uint32_t kPerTake = 5;
@@ -169,6 +225,15 @@ TEST(BandaiRetrieval, VariantsOfDataset2WithTheirOwnTakeHidden) {
   EXPECT_GE(report.overall.p_at_10, 0.98);
   EXPECT_GE(report.overall.map, 0.75);
   for (const auto& [content, m] : report.classes) EXPECT_GE(m.map, 0.6) << content;
+
+  // Part queries on the arm's own action, the same queries: left 0.889,
+  // right 0.885 when written (on 2,730 variants with every 10th queried the
+  // distance before its part fusion of 1/2 and amplitude term gave 0.863 /
+  // 0.854, and now 0.889 / 0.882); the bounds sit about halfway.
+  const ArmMaps arms = EvaluateArms(*db, labels, options);
+  std::printf("part queries, own take hidden: left arm mAP %.3f, right arm %.3f\n", arms.left, arms.right);
+  EXPECT_GE(arms.left, 0.875);
+  EXPECT_GE(arms.right, 0.87);
 }
 
 }  // namespace
