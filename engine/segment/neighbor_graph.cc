@@ -29,38 +29,34 @@ double ColumnDistance(const Eigen::Ref<const Eigen::MatrixXd>& points, uint32_t 
 // Four doubles: one AVX2 register in the AVX2 clone, two SSE2 ones in the
 // baseline (GCC's generic vectors).
 typedef double Double4 __attribute__((vector_size(32)));
+// Eight: one AVX-512 register, two AVX2 ones, four SSE2 ones.
+typedef double Double8 __attribute__((vector_size(64)));
 
 // x_i . y for every point i and W points y at once: out[w * n + i] for the
 // w-th of them (columns w of `y`, leading dimension ldy). `transposed` is
 // the points as n x dim, column-major. Each sum runs over the coordinates in
-// order from 0, with separate products and additions (the AVX2 clone has no
-// FMA), which are the sums Eigen's matrix product takes, bit for bit, for
+// order from 0, with separate products and additions (no clone fuses them:
+// simd.h), which are the sums Eigen's matrix product takes, bit for bit, for
 // every width tested (1-300; docs/experiments.md, "ISOMAP's CPU per
 // node"). Tiles of 8 points x W columns keep their sums in registers over
 // all coordinates; at the widths of body nodes (6-59) this is twice as fast
 // as Eigen's product, compiled for the x86-64 baseline.
 template <int W>
-MOTIONDB_AVX2_CLONE void DotColumns(const double* __restrict transposed, Eigen::Index n, Eigen::Index dim,
-                                    const double* __restrict y, Eigen::Index ldy, double* __restrict out) {
+MOTIONDB_AVX512_CLONE void DotColumns(const double* __restrict transposed, Eigen::Index n, Eigen::Index dim,
+                                      const double* __restrict y, Eigen::Index ldy, double* __restrict out) {
   Eigen::Index i = 0;
   for (; i + 8 <= n; i += 8) {
-    Double4 sum[W][2];
-    for (int w = 0; w < W; ++w) sum[w][0] = sum[w][1] = Double4{0, 0, 0, 0};
+    Double8 sum[W];
+    for (int w = 0; w < W; ++w) sum[w] = Double8{0, 0, 0, 0, 0, 0, 0, 0};
     for (Eigen::Index k = 0; k < dim; ++k) {
-      Double4 x0, x1;
-      std::memcpy(&x0, transposed + k * n + i, sizeof x0);
-      std::memcpy(&x1, transposed + k * n + i + 4, sizeof x1);
+      Double8 x;
+      std::memcpy(&x, transposed + k * n + i, sizeof x);
       for (int w = 0; w < W; ++w) {
         const double s = y[w * ldy + k];
-        const Double4 weight = {s, s, s, s};
-        sum[w][0] += x0 * weight;
-        sum[w][1] += x1 * weight;
+        sum[w] += x * Double8{s, s, s, s, s, s, s, s};
       }
     }
-    for (int w = 0; w < W; ++w) {
-      std::memcpy(out + w * n + i, &sum[w][0], sizeof sum[w][0]);
-      std::memcpy(out + w * n + i + 4, &sum[w][1], sizeof sum[w][1]);
-    }
+    for (int w = 0; w < W; ++w) std::memcpy(out + w * n + i, &sum[w], sizeof sum[w]);
   }
   for (; i < n; ++i) {
     for (int w = 0; w < W; ++w) {
