@@ -5,8 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <numbers>
+#include <tuple>
+#include <vector>
 
 #include "engine/segment/neighbor_graph.h"
 #include "segment/procrustes.h"
@@ -64,6 +69,73 @@ TEST(NeighborGraph, AllPairsShortestPathsEqualDijkstraFromEverySource) {
   for (uint32_t s = 0; s < 120; ++s) {
     ShortestPaths(graph, s, &d);
     for (uint32_t t = 0; t < 120; ++t) EXPECT_NEAR(all(t, s), d[t], 1e-12 * (1.0 + d[t])) << s << " -> " << t;
+  }
+}
+
+// Points on an integer grid, some repeated: many equal distances (ties in
+// every search) and zero-weight edges; three far-apart groups to bridge.
+Eigen::MatrixXd TiedPoints() {
+  Eigen::MatrixXd points(2, 90);
+  for (int i = 0; i < 90; ++i) {
+    const int group = i / 30, j = i % 30;
+    points.col(i) << (j % 7) + 100.0 * group, (j * 3) % 5;
+  }
+  points.col(17) = points.col(3);  // exact duplicates
+  points.col(48) = points.col(47);
+  return points;
+}
+
+// The undirected edges of a graph as sorted (u, v, weight) triples, u < v.
+std::vector<std::tuple<uint32_t, uint32_t, double>> Triples(const NeighborGraph& graph) {
+  std::vector<std::tuple<uint32_t, uint32_t, double>> out;
+  for (uint32_t v = 0; v < graph.node_count(); ++v)
+    for (uint32_t e = graph.offsets[v]; e < graph.offsets[v + 1]; ++e)
+      if (v < graph.targets[e]) out.emplace_back(v, graph.targets[e], graph.weights[e]);
+  return out;
+}
+
+TEST(NeighborGraph, EdgeListHoldsTheGraphsEdgesAndSquaredGeodesicsAreBitExact) {
+  const Eigen::MatrixXd points = TiedPoints();
+  NeighborGraph graph;
+  std::vector<NeighborEdge> edges;
+  ASSERT_EQ(BuildNeighborGraph(points, 3, &graph), 3);
+  ASSERT_EQ(BuildNeighborEdges(points, 3, &edges), 3);
+  std::vector<std::tuple<uint32_t, uint32_t, double>> listed;
+  for (const NeighborEdge& e : edges) {
+    ASSERT_LT(e.u, e.v);
+    listed.emplace_back(e.u, e.v, e.weight);
+  }
+  std::sort(listed.begin(), listed.end());
+  listed.erase(std::unique(listed.begin(), listed.end()), listed.end());
+  EXPECT_EQ(listed, Triples(graph));
+  // Full ISOMAP's path: the squares of AllPairsShortestPaths, bit for bit.
+  const Eigen::MatrixXd squared = AllPairsShortestPaths(graph).cwiseAbs2();
+  Eigen::MatrixXd from_edges(90, 90);
+  AllPairsSquaredShortestPaths(90, edges, from_edges.data());
+  EXPECT_EQ(std::memcmp(squared.data(), from_edges.data(), sizeof(double) * 90 * 90), 0);
+}
+
+TEST(NeighborGraph, DijkstraGivesTheSameBitsWhateverOrderTiesSettleIn) {
+  const Eigen::MatrixXd points = TiedPoints();
+  NeighborGraph graph;
+  BuildNeighborGraph(points, 3, &graph);
+  const uint32_t n = graph.node_count();
+  std::vector<double> d;
+  for (uint32_t s = 0; s < n; ++s) {
+    // The textbook O(n^2) Dijkstra, ties settled highest frame first.
+    std::vector<double> want(n, std::numeric_limits<double>::infinity());
+    std::vector<bool> settled(n, false);
+    want[s] = 0.0;
+    for (uint32_t round = 0; round < n; ++round) {
+      uint32_t v = n;
+      for (uint32_t u = 0; u < n; ++u)
+        if (!settled[u] && (v == n || want[u] <= want[v])) v = u;
+      settled[v] = true;
+      for (uint32_t e = graph.offsets[v]; e < graph.offsets[v + 1]; ++e)
+        want[graph.targets[e]] = std::min(want[graph.targets[e]], want[v] + graph.weights[e]);
+    }
+    ShortestPaths(graph, s, &d);
+    for (uint32_t t = 0; t < n; ++t) ASSERT_EQ(d[t], want[t]) << s << " -> " << t;
   }
 }
 
