@@ -2,13 +2,17 @@
 
 #include <flatbuffers/flatbuffers.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <memory>
 
 #include "format/keys.h"
 #include "format/record.h"
 #include "format/varint.h"
 #include "engine/core/halves.h"
+#include "engine/core/huge_pages.h"
 #include "engine/store/flatbuffer_record.h"
 #include "engine/store/tags_record.h"
 #include "index_generated.h"
@@ -85,18 +89,23 @@ void HalvesOf(const flatbuffers::Vector<uint16_t>& v, float* out) {
 }
 
 // Whether every half of a flatbuffer vector is finite (its exponent bits
-// not all set), in one pass over the bits the compiler vectorises. (Eigen's
-// allFinite of the floats computes x - x twice: a tenth of a 10,000-capture
-// query benchmark's instructions went there, reading signatures.)
+// not all set). The largest magnitude is a reduction the compiler vectorises
+// (a `bool &=` per value it did not; nor this loop when inlined into its
+// caller, hence noinline). (Eigen's allFinite of the floats computes x - x
+// twice: a tenth of a 10,000-capture query benchmark's instructions went
+// there, reading signatures.)
+[[gnu::noinline]] bool AllHalvesFinite(const uint16_t* bits, size_t n) {
+  uint16_t largest = 0;  // magnitude bits: a half is finite below infinity's 0x7C00
+  for (size_t i = 0; i < n; ++i) largest = std::max<uint16_t>(largest, bits[i] & 0x7FFFu);
+  return largest < 0x7C00u;
+}
 bool AllHalvesFinite(const flatbuffers::Vector<uint16_t>& v) {
-  bool finite = true;
 #if FLATBUFFERS_LITTLEENDIAN
-  const uint16_t* bits = v.data();
-  for (flatbuffers::uoffset_t i = 0; i < v.size(); ++i) finite &= (bits[i] & 0x7C00u) != 0x7C00u;
+  return AllHalvesFinite(v.data(), v.size());
 #else
-  for (flatbuffers::uoffset_t i = 0; i < v.size(); ++i) finite &= (v.Get(i) & 0x7C00u) != 0x7C00u;
+  std::vector<uint16_t> bits(v.begin(), v.end());
+  return AllHalvesFinite(bits.data(), bits.size());
 #endif
-  return finite;
 }
 
 // The coarse features' frame count and rates (the leaf matrices empty),
@@ -289,7 +298,27 @@ std::string EncodeSummaryBlock(const SummaryBlock& block, std::string_view key) 
   return store::SealBuilder(b, RecordType::kSummaryBlock, key);
 }
 
-Status DecodeSummaryBlock(std::string_view key, std::string_view value, SummaryBlock* out) {
+namespace {
+
+// Copies a flatbuffer vector's n floats from `at` into `out`; false when one
+// is not finite. One copy and one vectorised pass over the bits (exponent all
+// ones: not finite): decoding the summaries value by value was a fifth of a
+// CLI query's instructions at 2,730 captures.
+bool CopyFiniteFloats(const flatbuffers::Vector<float>& v, size_t at, size_t n, float* out) {
+#if FLATBUFFERS_LITTLEENDIAN
+  std::memcpy(out, v.data() + at, n * sizeof(float));
+#else
+  for (size_t i = 0; i < n; ++i) out[i] = v.Get(static_cast<flatbuffers::uoffset_t>(at + i));
+#endif
+  uint32_t infinite = 0;  // as AllHalvesFinite's
+  for (size_t i = 0; i < n; ++i) infinite |= uint32_t{(std::bit_cast<uint32_t>(out[i]) & 0x7F800000u) == 0x7F800000u};
+  return infinite == 0;
+}
+
+}  // namespace
+
+template <typename Allocator>
+Status AppendSummaryRows(std::string_view key, std::string_view value, std::vector<SummaryRow, Allocator>* rows) {
   auto bad = [](const std::string& what) { return store::BadRecord(RecordType::kSummaryBlock, what); };
   std::string scratch;
   const fb::SummaryBlockRecord* r = nullptr;
@@ -302,38 +331,43 @@ Status DecodeSummaryBlock(std::string_view key, std::string_view value, SummaryB
   if (!sized(r->source_frames(), 1) || !sized(r->frames(), 1) || !sized(r->leaf_pyramid(), kPyramidValues) ||
       !sized(r->leaf_ms(), kLeafCount) || !sized(r->travel(), kTravelValues))
     return bad("value count");
-  SummaryBlock block;
-  block.block = r->block();
-  block.rows.resize(n);
+  const size_t first = rows->size();
+  rows->resize(first + n);
+  auto fail = [&](const std::string& what) {
+    rows->resize(first);
+    return bad(what);
+  };
   for (size_t i = 0; i < n; ++i) {
     const auto k = static_cast<flatbuffers::uoffset_t>(i);
-    SummaryRow& row = block.rows[i];
+    SummaryRow& row = (*rows)[first + i];
     row.sequence_id = r->ids()->Get(k);
-    if (SummaryBlockOf(row.sequence_id) != block.block) return bad("a sequence id outside the block");
-    if (i > 0 && row.sequence_id <= block.rows[i - 1].sequence_id) return bad("sequence ids not ascending");
+    if (SummaryBlockOf(row.sequence_id) != r->block()) return fail("a sequence id outside the block");
+    if (i > 0 && row.sequence_id <= (*rows)[first + i - 1].sequence_id) return fail("sequence ids not ascending");
     row.source_frames = r->source_frames()->Get(k);
     features::SignatureSummary& s = row.summary;
     s.frames = r->frames()->Get(k);
-    if (s.frames == 0) return bad("no frames");
-    const float* pyramid = r->leaf_pyramid()->data() + i * kPyramidValues;
-    const float* leaf_ms = r->leaf_ms()->data() + i * kLeafCount;
-    const float* travel = r->travel()->data() + i * kTravelValues;
-    for (size_t v = 0; v < kPyramidValues; ++v) {
-      s.leaf_pyramid[v] = flatbuffers::ReadScalar<float>(pyramid + v);
-      if (!std::isfinite(s.leaf_pyramid[v])) return bad("non-finite shape mean");
-    }
-    for (int l = 0; l < kLeafCount; ++l) {
-      const float ms = flatbuffers::ReadScalar<float>(leaf_ms + l);
-      if (!(ms >= 0) || !std::isfinite(ms)) return bad("leaf movement not a finite value >= 0");
-      s.leaf_ms[static_cast<size_t>(l)] = ms;
-    }
+    if (s.frames == 0) return fail("no frames");
+    if (!CopyFiniteFloats(*r->leaf_pyramid(), i * kPyramidValues, kPyramidValues, s.leaf_pyramid.data()))
+      return fail("non-finite shape mean");
+    if (!CopyFiniteFloats(*r->leaf_ms(), i * kLeafCount, kLeafCount, s.leaf_ms.data()))
+      return fail("leaf movement not a finite value >= 0");
+    for (float ms : s.leaf_ms)
+      if (!(ms >= 0)) return fail("leaf movement not a finite value >= 0");
     float t[kTravelValues];
-    for (size_t v = 0; v < kTravelValues; ++v) {
-      t[v] = flatbuffers::ReadScalar<float>(travel + v);
-      if (!std::isfinite(t[v])) return bad("non-finite travel value");
-    }
+    if (!CopyFiniteFloats(*r->travel(), i * kTravelValues, kTravelValues, t)) return fail("non-finite travel value");
     s.travel = {t[0], t[1], t[2], t[3], t[4], t[5]};
   }
+  return Status::OK();
+}
+
+template Status AppendSummaryRows(std::string_view, std::string_view, std::vector<SummaryRow>*);
+template Status AppendSummaryRows(std::string_view, std::string_view,
+                                  std::vector<SummaryRow, HugePageAllocator<SummaryRow>>*);
+
+Status DecodeSummaryBlock(std::string_view key, std::string_view value, SummaryBlock* out) {
+  SummaryBlock block;
+  MOTIONDB_RETURN_IF_ERROR(AppendSummaryRows(key, value, &block.rows));
+  block.block = SummaryBlockOf(block.rows.front().sequence_id);  // the key's (checked there)
   *out = std::move(block);
   return Status::OK();
 }

@@ -120,6 +120,11 @@ struct SummaryBlock {
 };
 std::string EncodeSummaryBlock(const SummaryBlock& b, std::string_view key);
 Status DecodeSummaryBlock(std::string_view key, std::string_view value, SummaryBlock* out);
+// The rows of the block stored under `key`, appended to *rows (left as they
+// were when the record is damaged): the hot index decodes into its own rows,
+// which live in huge pages. Defined for these two vectors.
+template <typename Allocator>
+Status AppendSummaryRows(std::string_view key, std::string_view value, std::vector<SummaryRow, Allocator>* rows);
 
 std::string EncodePattern(const PatternRow& p, std::string_view key);
 Status DecodePattern(std::string_view key, std::string_view value, PatternRow* out);

@@ -2,6 +2,8 @@
 
 #include <lmdb.h>
 
+#include <algorithm>
+
 #include "engine/index/index_records.h"
 #include "engine/index/index_store.h"
 #include "engine/query/motion_distance.h"
@@ -49,12 +51,17 @@ Status CheckCounts(const store::Txn& txn, size_t rows) {
 
 uint64_t HotIndex::SnapshotId(const store::Txn& txn) { return mdb_txn_id(txn.raw()); }
 
-Status HotIndex::AppendBlock(const index::SummaryBlock& block, uint64_t after) {
-  for (const index::SummaryRow& r : block.rows) {
-    if (r.sequence_id <= after) continue;
-    if (!rows_.empty() && r.sequence_id <= rows_.back().id)
-      return Status::Corruption("summary blocks: sequence " + std::to_string(r.sequence_id) + " out of order");
-    rows_.push_back({r.sequence_id, r.source_frames, r.summary});
+Status HotIndex::AppendBlock(std::string_view key, std::string_view value, uint64_t after) {
+  const size_t first = rows_.size();
+  const uint64_t last = rows_.empty() ? 0 : rows_.back().sequence_id;
+  MOTIONDB_RETURN_IF_ERROR(index::AppendSummaryRows(key, value, &rows_));
+  const auto kept = std::find_if(rows_.begin() + static_cast<std::ptrdiff_t>(first), rows_.end(),
+                                 [after](const Row& r) { return r.sequence_id > after; });
+  rows_.erase(rows_.begin() + static_cast<std::ptrdiff_t>(first), kept);
+  if (first > 0 && rows_.size() > first && rows_[first].sequence_id <= last) {
+    const uint64_t id = rows_[first].sequence_id;
+    rows_.resize(first);
+    return Status::Corruption("summary blocks: sequence " + std::to_string(id) + " out of order");
   }
   return Status::OK();
 }
@@ -80,7 +87,7 @@ Status HotIndex::ReadShape(const store::Txn& txn, size_t i, uint32_t* slot) cons
   *slot = slot_of_[i].load(std::memory_order_acquire);
   if (*slot != 0) return Status::OK();
   features::SequenceSignature signature;
-  MOTIONDB_RETURN_IF_ERROR(index::LoadSignature(txn, rows_[i].id, &signature));
+  MOTIONDB_RETURN_IF_ERROR(index::LoadSignature(txn, rows_[i].sequence_id, &signature));
   std::lock_guard<std::mutex> lock(shapes_mutex_);
   *slot = slot_of_[i].load(std::memory_order_relaxed);
   if (*slot != 0) return Status::OK();  // another thread read it meanwhile
@@ -121,7 +128,7 @@ Status HotIndex::RowTags(const store::Txn& txn, std::span<const Tags>* out) cons
     tags->reserve(rows_.size());
     for (const Row& row : rows_) {
       store::SequenceRow sequence;
-      MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, row.id, &sequence));
+      MOTIONDB_RETURN_IF_ERROR(store::LoadSequence(txn, row.sequence_id, &sequence));
       tags->push_back(std::move(sequence.info.tags));
     }
     tags_ = std::move(tags);
@@ -141,9 +148,7 @@ Status HotIndex::Load(const store::Txn& txn, uint64_t generation, std::shared_pt
   hot->rows_.reserve(kHugePageBytes / sizeof(Row));
   Status appended;
   MOTIONDB_RETURN_IF_ERROR(txn.Scan(store::Table::kSummaries, "", [&](std::string_view key, std::string_view value) {
-    index::SummaryBlock block;
-    appended = index::DecodeSummaryBlock(key, value, &block);
-    if (appended.ok()) appended = hot->AppendBlock(block, 0);
+    appended = hot->AppendBlock(key, value, 0);
     return appended.ok();
   }));
   MOTIONDB_RETURN_IF_ERROR(appended);
@@ -162,12 +167,15 @@ Status HotIndex::Advance(const store::Txn& txn, uint64_t generation, std::shared
   // in its block and the blocks after it.
   store::Meta meta;
   MOTIONDB_RETURN_IF_ERROR(store::LoadMeta(txn, &meta));
-  const uint64_t last = rows_.empty() ? 0 : rows_.back().id;
+  const uint64_t last = rows_.empty() ? 0 : rows_.back().sequence_id;
   if (meta.next_sequence_id > last + 1) {
     for (uint64_t b = index::SummaryBlockOf(last + 1); b <= index::SummaryBlockOf(meta.next_sequence_id - 1); ++b) {
-      index::SummaryBlock block;
-      MOTIONDB_RETURN_IF_ERROR(index::LoadSummaryBlock(txn, b, &block));
-      MOTIONDB_RETURN_IF_ERROR(hot->AppendBlock(block, last));
+      const std::string key = format::IdKey(b);
+      std::string_view value;
+      Status s = txn.Get(store::Table::kSummaries, key, &value);
+      if (s.IsNotFound()) continue;  // no sequence of the block is indexed
+      MOTIONDB_RETURN_IF_ERROR(s);
+      MOTIONDB_RETURN_IF_ERROR(hot->AppendBlock(key, value, last));
     }
   }
   // Anything else (a removal) shows in the counts: read it all again.

@@ -59,11 +59,8 @@ namespace motiondb::query {
 
 class HotIndex {
  public:
-  struct Row {
-    uint64_t id = 0;
-    uint32_t source_frames = 0;  // the capture's frames
-    features::SignatureSummary summary;
-  };
+  // A sequence's id, frame count and summary, as its summary block holds it.
+  using Row = index::SummaryRow;
 
   HotIndex() = default;
   ~HotIndex();
@@ -104,8 +101,9 @@ class HotIndex {
 
  private:
   static constexpr size_t kShapeValues = size_t{features::kSignatureFrames} * features::kSignatureDims;
-  // Appends the rows of summary block `block` with ids above `after`.
-  Status AppendBlock(const index::SummaryBlock& block, uint64_t after);
+  // Decodes the summary block stored under `key` into rows_, keeping the rows
+  // with ids above `after` (rows_ is left as it was on an error).
+  Status AppendBlock(std::string_view key, std::string_view value, uint64_t after);
   // Reads row i's shape into the next slot unless it is there; *slot gets
   // its slot + 1. The record is read outside shapes_mutex_, which is held
   // only to claim a slot and copy (a read takes tens of microseconds, and

@@ -241,7 +241,7 @@ Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeM
   std::span<const Tags> tags;
   if (!options.where.empty()) MOTIONDB_RETURN_IF_ERROR(hot.RowTags(txn, &tags));
   auto admitted = [&](size_t r) {
-    return hot.row(r).id != exclude && (options.where.empty() || TagsMatch(tags[r], options.where));
+    return hot.row(r).sequence_id != exclude && (options.where.empty() || TagsMatch(tags[r], options.where));
   };
   if (options.exact) {
     for (size_t r = 0; r < hot.size(); ++r)
@@ -249,7 +249,7 @@ Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeM
     if (options.max_candidates == 0 || out->size() <= options.max_candidates) {
       stats->index.considered = stats->index.passed = out->size();
       if (options.trace)
-        for (size_t r : *out) stats->index_ids.push_back(hot.row(r).id);
+        for (size_t r : *out) stats->index_ids.push_back(hot.row(r).sequence_id);
       return Status::OK();
     }
     out->clear();
@@ -276,7 +276,7 @@ Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeM
   std::vector<std::pair<double, size_t>> ranked;  // (-weight, row)
   for (size_t r = 0; r < hot.size(); ++r) {
     if (!admitted(r)) continue;
-    const double w = weight.Of(hot.row(r).id);
+    const double w = weight.Of(hot.row(r).sequence_id);
     if (w > 0 || all) ranked.push_back({-w, r});
   }
   const size_t limit = all ? ranked.size() : std::min(options.max_candidates, ranked.size());
@@ -284,7 +284,7 @@ Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeM
   for (size_t i = 0; i < limit; ++i) out->push_back(ranked[i].second);
   stats->index.passed = out->size();
   if (options.trace)
-    for (size_t r : *out) stats->index_ids.push_back(hot.row(r).id);
+    for (size_t r : *out) stats->index_ids.push_back(hot.row(r).sequence_id);
   return Status::OK();
 }
 
@@ -436,7 +436,7 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
     if (c.deferred) {
       NodeMatcher* matcher = nullptr;
       MOTIONDB_RETURN_IF_ERROR(matchers.Get(query_node, /*with_affinity=*/false, &matcher));
-      MOTIONDB_RETURN_IF_ERROR(OpenWindow(txn, hot.row(c.row).id, *matcher, example_frames, coarse, &c));
+      MOTIONDB_RETURN_IF_ERROR(OpenWindow(txn, hot.row(c.row).sequence_id, *matcher, example_frames, coarse, &c));
       ++stats->windows;
       const features::SignatureSummary summary = features::SummaryOf(*c.window);
       const std::vector<std::vector<float>> terms = ChainTerms(chain, summary);
@@ -451,7 +451,7 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
     }
     ++stats->bound.passed;
     const HotIndex::Row& row = hot.row(c.row);
-    if (trace) stats->bound_ids.push_back(row.id);
+    if (trace) stats->bound_ids.push_back(row.sequence_id);
     const float* shape = nullptr;
     if (c.window) shape = c.window->shape.data();
     else MOTIONDB_RETURN_IF_ERROR(hot.Shape(txn, c.row, &shape));
@@ -550,7 +550,7 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
       NodeMatcher* m = nullptr;
       MOTIONDB_RETURN_IF_ERROR(matchers.Get(n, /*with_affinity=*/true, &m));
       index::PatternList list;
-      MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, hot->row(row).id, static_cast<Node>(m->node), &list));
+      MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, hot->row(row).sequence_id, static_cast<Node>(m->node), &list));
       FrameRange range;
       raw[m->node] = m->Score(FromList(list, 0, UINT32_MAX).view(), &range);
       if (m->node == qn && !options.exact) h->begin = range.begin, h->end = range.end;
@@ -590,7 +590,7 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
 
   for (const Scored& s : best) {
     QueryHit h;
-    h.id = hot->row(s.row).id;
+    h.id = hot->row(s.row).sequence_id;
     if (!options.exact || options.index_scores) MOTIONDB_RETURN_IF_ERROR(index_scores(s.row, &h));
     if (options.exact) {
       h.distance = s.distance;

@@ -90,6 +90,22 @@ TEST(SummaryBlockRecord, RefusesRowsThatDoNotFitTheBlock) {
   EXPECT_TRUE(other.IsCorruption()) << other.ToString();
 }
 
+TEST(SummaryBlockRecord, AppendAddsTheRowsAfterOthersOrLeavesThemAsTheyWere) {
+  const uint64_t first = kBlock * kSummaryBlockIds;
+  std::vector<SummaryRow> rows = {RowOf(first - 7)};
+  const SummaryBlock stored = BlockOf({first, first + 3});
+  ASSERT_TRUE(AppendSummaryRows(format::IdKey(kBlock), Encode(stored), &rows).ok());
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].sequence_id, first - 7);
+  EXPECT_EQ(rows[2].sequence_id, first + 3);
+  EXPECT_EQ(rows[2].summary.leaf_pyramid, stored.rows[1].summary.leaf_pyramid);
+  // A damaged row past good ones: none of the block's rows stay.
+  SummaryBlock b = BlockOf({first + 4, first + 5, first + 6});
+  b.rows[2].summary.leaf_ms[0] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_TRUE(AppendSummaryRows(format::IdKey(kBlock), Encode(b), &rows).IsCorruption());
+  EXPECT_EQ(rows.size(), 3u);
+}
+
 TEST(SummaryBlockRecord, RefusesVectorsOfAnotherLength) {
   const uint64_t id = kBlock * kSummaryBlockIds;
   const SummaryRow row = RowOf(id);
