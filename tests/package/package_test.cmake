@@ -81,3 +81,6 @@ elseif(MODE STREQUAL "subproject")
 else()
   message(FATAL_ERROR "MODE must be install or subproject, not '${MODE}'")
 endif()
+# Passed: what it installed and built goes (in a sanitizer tree, 1.4 GB of
+# copies of the library and programs). A failure above leaves it to look at.
+file(REMOVE_RECURSE ${WORK})
