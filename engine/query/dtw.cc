@@ -160,6 +160,29 @@ float LbKeogh(FrameView upper, FrameView lower, FrameView candidate, float aband
   return sum;
 }
 
+float LbEnhancedEnds(FrameView candidate, FrameView query, size_t radius, size_t bands, float rest,
+                     float abandon_above) {
+  const size_t n = candidate.frames;
+  if (n == 0 || query.frames != n || 2 * bands > n || query.dims != candidate.dims) return kNoAlignment;
+  using Row = Eigen::Map<const Eigen::ArrayXf>;
+  const Eigen::Index d = static_cast<Eigen::Index>(candidate.dims);
+  auto cell = [&](size_t i, size_t j) {
+    return (Row(candidate.frame(i), d) * candidate.scale - Row(query.frame(j), d) * query.scale).square().sum();
+  };
+  float sum = 0.0f;
+  for (size_t b = 0; b < bands; ++b) {
+    const size_t e = n - 1 - b;  // the right band's corner
+    float left = cell(b, b), right = cell(e, e);
+    for (size_t k = b > radius ? b - radius : 0; k < b; ++k) {  // in the band only
+      left = std::min({left, cell(b, k), cell(k, b)});
+      right = std::min({right, cell(e, n - 1 - k), cell(n - 1 - k, e)});
+    }
+    sum += left + right;
+    if (sum + rest >= abandon_above) return sum;
+  }
+  return sum;
+}
+
 float LbKeogh(const KeoghEnvelope& envelope, const Eigen::MatrixXf& candidate, float abandon_above) {
   if (candidate.rows() == 0 || candidate.rows() != envelope.upper.rows() ||
       candidate.cols() != envelope.upper.cols()) {

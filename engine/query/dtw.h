@@ -112,5 +112,16 @@ float LbKeogh(const KeoghEnvelope& envelope, const Eigen::MatrixXf& candidate,
 // the `tail` of DtwDistance(candidate, query).
 float LbKeogh(FrameView upper, FrameView lower, FrameView candidate, float abandon_above = kNoAlignment,
               float* tail = nullptr);
+// The ends of LB_Enhanced (Tan et al. 2019) for two sequences of n frames
+// aligned in a band of `radius`: the exact minimum cell cost over each of the
+// first and last `bands` L-shaped bands of the alignment (the cells whose
+// larger index, or larger distance from the end, is b), summed. Every path
+// crosses each of these bands, and they share no cell with each other nor
+// with the rows in between, so this plus LB_Keogh of rows bands..n-bands-1
+// is <= DtwDistance(candidate, query). Stops (returns a value >= the limit)
+// once the bands so far and `rest` reach `abandon_above`. +inf unless
+// 2 * bands <= n and the shapes agree.
+float LbEnhancedEnds(FrameView candidate, FrameView query, size_t radius, size_t bands, float rest = 0,
+                     float abandon_above = kNoAlignment);
 
 }  // namespace motiondb::query

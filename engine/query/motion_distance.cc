@@ -16,6 +16,11 @@ float SquaredDistance(const std::vector<float>& a, const std::vector<float>& b) 
 float Square(float x) { return x * x; }
 
 const size_t kAlignmentRadius = BandRadius(features::kSignatureFrames, features::kSignatureFrames, kDefaultDtwBand);
+// AlignmentBound's LB_Enhanced bands at each end: 2 (8 cell costs; an
+// alignment computes 288) left the fewest instructions per query at 2,730
+// and 10,000 captures among 1-6; more bands save more alignments than they
+// cost only on the near-hits (docs/experiments.md, "LB_Enhanced").
+constexpr size_t kEnhancedBands = 2;
 
 Eigen::ArrayXf PartMeans(const FrameMatrix& m) {
   Eigen::ArrayXf out(features::kPyramidParts * m.cols());
@@ -182,10 +187,21 @@ float AlignmentBound(const QueryView& q, std::span<const FrameView> h, float aba
   if (h.size() != q.aspects.size()) return kNoAlignment;
   const float pairs = 2.0f * features::kSignatureFrames;
   if (tails) tails->bound.resize(h.size()), tails->tail.resize(h.size());
+  std::array<float, features::kSignatureFrames + 1> own_tail;
   float total = 0;
   for (size_t k = 0; k < h.size(); ++k) {
-    const float bound = LbKeogh(View(q.upper[k]), View(q.lower[k]), h[k], (abandon_above - total) * pairs,
-                                tails ? tails->tail[k].data() : nullptr) / pairs;
+    float* tail = tails ? tails->tail[k].data() : own_tail.data();
+    const float limit = (abandon_above - total) * pairs;
+    float bound = LbKeogh(View(q.upper[k]), View(q.lower[k]), h[k], limit, tail);
+    if (bound < limit) {
+      // LB_Enhanced: the ends' exact band minima in place of LB_Keogh's rows
+      // there (tail[i] sums LB_Keogh's rows i..).
+      constexpr size_t n = features::kSignatureFrames, v = kEnhancedBands;
+      const float middle = tail[v] - tail[n - v];
+      const float ends = LbEnhancedEnds(h[k], View(q.aspects[k]), kAlignmentRadius, v, middle, limit / kBoundShare);
+      bound = std::max(bound, kBoundShare * (ends + middle));
+    }
+    bound /= pairs;
     if (tails) tails->bound[k] = bound;
     total += bound;
     if (!(total < abandon_above)) return total;

@@ -122,6 +122,37 @@ TEST(DtwTest, LbKeoghNeverExceedsDtw) {
   }
 }
 
+// LB_Enhanced: the ends' band minima plus LB_Keogh of the rows between,
+// for every number of bands, band width and a scaled, strided candidate;
+// and stopping early never reports less than the limit it stopped at.
+TEST(DtwTest, LbEnhancedNeverExceedsDtw) {
+  std::mt19937 rng(27);
+  using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int n = 2 + trial % 33, d = 1 + trial % 6, wide = d + 3;
+    const float band = std::vector<float>{0.0f, 0.05f, 0.1f, 0.3f, 1.0f}[trial % 5];
+    const size_t radius = BandRadius(n, n, band);
+    const RowMajor q = RandomWalk(&rng, n, d), frames = RandomWalk(&rng, n, wide);
+    const RowMajor qt = q;
+    const KeoghEnvelope env = MakeKeoghEnvelope(q, radius);
+    const RowMajor upper = env.upper, lower = env.lower;
+    const FrameView qv{qt.data(), size_t(n), size_t(d)}, uv{upper.data(), size_t(n), size_t(d)},
+        lv{lower.data(), size_t(n), size_t(d)};
+    const FrameView c{frames.data() + 1, size_t(n), size_t(d), size_t(wide), 0.5f + 0.01f * float(trial % 50)};
+    std::vector<float> tail(size_t(n) + 1);
+    LbKeogh(uv, lv, c, kNoAlignment, tail.data());
+    const float dtw = DtwDistance(c, qv, radius);
+    for (size_t bands = 0; 2 * bands <= size_t(n); ++bands) {
+      const float middle = tail[bands] - tail[size_t(n) - bands];
+      const float ends = LbEnhancedEnds(c, qv, radius, bands);
+      EXPECT_LE(ends + middle, dtw * (1 + 1e-5f) + 1e-5f) << "trial " << trial << ", " << bands << " bands";
+      EXPECT_GE(LbEnhancedEnds(c, qv, radius, bands, middle, 0.5f * (ends + middle)),
+                std::min(ends, 0.5f * (ends + middle) - middle) - 1e-5f);
+    }
+    EXPECT_EQ(LbEnhancedEnds(c, qv, radius, size_t(n) / 2 + 1), kNoAlignment);
+  }
+}
+
 // A view with a stride and a scale reads what a scaled copy of those columns
 // holds: DTW and LB_Keogh give the same bits either way.
 TEST(DtwTest, StridedScaledViewsEqualScaledCopies) {

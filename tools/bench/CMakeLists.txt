@@ -36,6 +36,11 @@ add_executable(query_primitives_bench query_primitives_bench.cc)
 target_include_directories(query_primitives_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(query_primitives_bench PRIVATE motiondb_query)
 
+# How tight each lower bound of the exact stage's distance is on a database.
+add_executable(bound_bench bound_bench.cc)
+target_include_directories(bound_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(bound_bench PRIVATE motiondb_query)
+
 # Ingest throughput (frames/s, MB/s of BVH) and storage ratios of a folder.
 add_executable(ingest_bench ingest_bench.cc)
 target_include_directories(ingest_bench PRIVATE ${PROJECT_SOURCE_DIR})
