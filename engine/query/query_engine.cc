@@ -406,8 +406,10 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
   auto later = [&](const Entry& a, const Entry& b) {
     return a.first > b.first || (a.first == b.first && candidates[a.second].row > candidates[b.second].row);
   };
-  std::priority_queue<Entry, std::vector<Entry>, decltype(later)> visit(later);
-  for (size_t i = 0; i < candidates.size(); ++i) visit.push({candidates[i].bound, i});
+  std::vector<Entry> entries(candidates.size());
+  for (size_t i = 0; i < candidates.size(); ++i) entries[i] = {candidates[i].bound, i};
+  // Made a heap in one pass (linear), not pushed one by one.
+  std::priority_queue<Entry, std::vector<Entry>, decltype(later)> visit(later, std::move(entries));
   std::priority_queue<Scored> heap;  // the best so far, worst on top
   auto worst = [&] { return heap.size() < top_k ? kNoAlignment : heap.top().distance; };
   // Reused across visits: no allocation per candidate.
