@@ -75,9 +75,11 @@ TEST(BadInputIngest, RefusedFilesLeaveTheDatabaseByteForByteUnchanged) {
     SCOPED_TRACE(file.filename().string());
     ++refused;
     testing::CliResult r = RunMotiondb({"ingest", db_path.string(), file.string()});
-    EXPECT_EQ(r.exit_code, 1) << r.err;
-    EXPECT_NE(r.err.find(file.filename().string()), std::string::npos) << r.err;
-    ASSERT_FALSE(r.err.empty());
+    // All of what the CLI said, for a failure to be read from the log alone.
+    const std::string said = "exit " + std::to_string(r.exit_code) + ", stdout: " + r.out + ", stderr: " + r.err;
+    EXPECT_EQ(r.exit_code, 1) << said;
+    EXPECT_NE(r.err.find(file.filename().string()), std::string::npos) << said;
+    ASSERT_FALSE(r.err.empty()) << said;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "not one line: " << r.err;
     EXPECT_EQ(FileHash(db_path / "data.mdb"), before);
   }
