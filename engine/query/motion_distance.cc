@@ -18,9 +18,11 @@ float Square(float x) { return x * x; }
 const size_t kAlignmentRadius = BandRadius(features::kSignatureFrames, features::kSignatureFrames, kDefaultDtwBand);
 // AlignmentBound's LB_Enhanced bands at each end: 2 (8 cell costs; an
 // alignment computes 288) left the fewest instructions per query at 2,730
-// and 10,000 captures among 1-6; more bands save more alignments than they
-// cost only on the near-hits (docs/experiments.md, "LB_Enhanced").
+// and 10,000 captures among 1-6; more bands rule out more candidates, but
+// every visited candidate pays for their cells (docs/experiments.md,
+// "LB_Enhanced").
 constexpr size_t kEnhancedBands = 2;
+static_assert(2 * kEnhancedBands <= features::kSignatureFrames);
 
 Eigen::ArrayXf PartMeans(const FrameMatrix& m) {
   Eigen::ArrayXf out(features::kPyramidParts * m.cols());

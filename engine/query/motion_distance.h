@@ -22,8 +22,8 @@
 // vectors (computed from SignatureSummary, kept in memory for every
 // sequence); the alignment needs the signatures' shapes. Each term is >= 0,
 // so GlobalDistance (all but the alignment) is a lower bound of the distance,
-// and LB_Keogh of the aspects bounds A from below (the saturation is
-// monotone): the exact stage skips a candidate as soon as a bound shows it
+// and LB_Keogh or LB_Enhanced of the aspects bounds A from below (the
+// saturation is monotone): the exact stage skips a candidate as soon as a bound shows it
 // cannot enter the best k.
 //
 // Why the alignment saturates: two takes of one action align at A ~0.1-0.3;
@@ -140,8 +140,9 @@ struct AlignmentTails {
 // the aspects after it reach the limit.
 float AlignmentCost(const QueryView& q, std::span<const FrameView> h, float abandon_above = kNoAlignment,
                     const AlignmentTails* tails = nullptr);
-// LB_Keogh of A: <= AlignmentCost(q, h). *tails (optional) is filled when
-// the bound is below `abandon_above`.
+// A bound of A, <= AlignmentCost(q, h): per aspect the larger of LB_Keogh
+// and LB_Enhanced (dtw.h, LbEnhancedEnds). *tails (optional) is filled when
+// the bound is below `abandon_above`; its per-row tails are LB_Keogh's.
 float AlignmentBound(const QueryView& q, std::span<const FrameView> h, float abandon_above = kNoAlignment,
                      AlignmentTails* tails = nullptr);
 
