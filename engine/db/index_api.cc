@@ -33,6 +33,8 @@ Status BuildParams(const Database::Impl& impl, const IndexBuildOptions& options,
     params = index::WithPatternAngle(params, options.pattern_angle_degrees);
   }
   if (options.qt_exact_limit != 0) params.qt_exact_limit = options.qt_exact_limit;
+  params.segment.isomap_stride =
+      segment::SegmentOptions().isomap_stride;
   params.features_version = features::kFeaturesVersion;  // a build computes every feature anew
   params.layout_version = index::kIndexLayoutVersion;     // and writes every record anew
   *out = params;

@@ -66,6 +66,7 @@ Tags ParamsToTags(const IndexParams& p) {
             {"segment.max_clip_seconds", Num(p.segment.max_clip_seconds)},
             {"segment.landmark_threshold", Num(p.segment.landmark_threshold)},
             {"segment.landmarks", Num(p.segment.landmarks)},
+            {"segment.isomap_stride", Num(p.segment.isomap_stride)},
             {"qt.exact_limit", Num(p.qt_exact_limit)},
             {"features.version", Num(p.features_version)},
             {"layout.version", Num(p.layout_version)}};
@@ -83,6 +84,7 @@ Status ParamsFromTags(const Tags& tags, IndexParams* out) {
   p.qt_exact_limit = kUnrecordedQtExactLimit;  // unless the tags say otherwise
   p.features_version = kUnrecordedFeaturesVersion;
   p.layout_version = 0;  // unrecorded, decided below
+  p.segment.isomap_stride = 1;  // before the key existed, ISOMAP embedded every frame
   for (const auto& [key, text] : tags) {
     double v = 0;
     if (!ParseNum(text, &v)) return Status::Corruption("index parameter " + key + " = '" + text + "'");
@@ -93,6 +95,7 @@ Status ParamsFromTags(const Tags& tags, IndexParams* out) {
     else if (key == "segment.max_clip_seconds") p.segment.max_clip_seconds = v;
     else if (key == "segment.landmark_threshold") p.segment.landmark_threshold = static_cast<uint32_t>(v);
     else if (key == "segment.landmarks") p.segment.landmarks = static_cast<uint32_t>(v);
+    else if (key == "segment.isomap_stride") p.segment.isomap_stride = static_cast<uint32_t>(v);
     else if (key == "qt.exact_limit") MOTIONDB_RETURN_IF_ERROR(PositiveCount(key, text, v, &p.qt_exact_limit));
     else if (key == "features.version") MOTIONDB_RETURN_IF_ERROR(PositiveCount(key, text, v, &p.features_version));
     else if (key == "layout.version") MOTIONDB_RETURN_IF_ERROR(PositiveCount(key, text, v, &p.layout_version));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "engine/segment/curve_analysis.h"
 #include "engine/segment/cut_rule.h"
@@ -33,6 +34,8 @@ constexpr uint32_t kTransitionSeparationDivisor = 2;
 constexpr double kMaxClipSecondsLimit = 3600.0;
 constexpr double kMaxFps = 10000.0;
 constexpr int kMaxDims = 64;
+// A stride beyond 64 frames (2 s at 30 fps) would skip whole primitives.
+constexpr uint32_t kMaxIsomapStride = 64;
 
 struct FrameLimits {
   uint32_t min_frames;
@@ -70,13 +73,54 @@ uint32_t NyquistStrideFrames(const SegmentOptions& options) {
   return std::max<uint32_t>(1, static_cast<uint32_t>(options.fps * options.min_clip_seconds / 2));
 }
 
-Status Embed(const Eigen::MatrixXf& frames, const SegmentOptions& options,
-             Eigen::MatrixXf* embedding, SegmentTimings* timings) {
+Status EmbedEvery(const Eigen::MatrixXf& frames, const SegmentOptions& options,
+                  Eigen::MatrixXf* embedding, SegmentTimings* timings) {
   if (frames.rows() <= static_cast<Eigen::Index>(options.landmark_threshold)) {
     return Isomap(frames, options.neighbors, options.dims, embedding, timings);
   }
   return LandmarkIsomap(frames, options.neighbors, options.dims,
                         static_cast<int>(options.landmarks), embedding, timings);
+}
+
+// The frames ISOMAP embeds: every stride-th one and the last.
+std::vector<Eigen::Index> EmbeddedFrames(Eigen::Index n, Eigen::Index stride) {
+  std::vector<Eigen::Index> at;
+  for (Eigen::Index f = 0; f < n; f += stride) at.push_back(f);
+  if (at.back() != n - 1) at.push_back(n - 1);
+  return at;
+}
+
+// ISOMAP of every isomap_stride-th frame (SegmentOptions), interpolated
+// linearly back to every frame. REQUIRES: frames.rows() >= 1.
+Status Embed(const Eigen::MatrixXf& frames, const SegmentOptions& options,
+             Eigen::MatrixXf* embedding, SegmentTimings* timings) {
+  const Eigen::Index n = frames.rows();
+  const Eigen::Index stride = options.isomap_stride;
+  if (stride <= 1 || n <= 2) return EmbedEvery(frames, options, embedding, timings);
+  // The same span of time per pass as `neighbors` frames at the full rate:
+  // k = 10 at 15 fps reaches twice as far along each pass and links
+  // neighbouring regimes (Segment.FindsTransitionsBetweenMotionTypes found 21
+  // of its 24 transitions that way, all 24 with k = 5).
+  SegmentOptions strided = options;
+  strided.neighbors = std::max(1, options.neighbors / static_cast<int>(stride));
+  const std::vector<Eigen::Index> at = EmbeddedFrames(n, stride);
+  Eigen::MatrixXf sampled(static_cast<Eigen::Index>(at.size()), frames.cols());
+  for (size_t i = 0; i < at.size(); ++i) sampled.row(static_cast<Eigen::Index>(i)) = frames.row(at[i]);
+  Eigen::MatrixXf coarse;
+  MOTIONDB_RETURN_IF_ERROR(EmbedEvery(sampled, strided, &coarse, timings));
+  StageClock clock(timings != nullptr);
+  embedding->resize(n, coarse.cols());
+  for (size_t i = 0; i + 1 < at.size(); ++i) {
+    const Eigen::Index a = at[i], b = at[i + 1];
+    const auto from = coarse.row(static_cast<Eigen::Index>(i)), to = coarse.row(static_cast<Eigen::Index>(i + 1));
+    for (Eigen::Index f = a; f < b; ++f) {
+      const float w = static_cast<float>(f - a) / static_cast<float>(b - a);
+      embedding->row(f) = (1.0f - w) * from + w * to;
+    }
+  }
+  embedding->row(n - 1) = coarse.row(coarse.rows() - 1);
+  if (timings) clock.Lap(&timings->eigen_solve);
+  return Status::OK();
 }
 
 }  // namespace
@@ -93,6 +137,9 @@ Status ValidateOptions(const SegmentOptions& o) {
   if (!(o.max_clip_seconds >= 2 * o.min_clip_seconds && o.max_clip_seconds <= kMaxClipSecondsLimit)) {
     return Status::InvalidArgument(
         "segment: max_clip_seconds must be in [2 * min_clip_seconds, 3600]");
+  }
+  if (o.isomap_stride < 1 || o.isomap_stride > kMaxIsomapStride) {
+    return Status::InvalidArgument("segment: isomap_stride must be in [1, 64]");
   }
   if (o.landmarks <= static_cast<uint32_t>(o.dims)) {
     return Status::InvalidArgument("segment: landmarks must be > dims");

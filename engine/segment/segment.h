@@ -39,7 +39,9 @@ struct SegmentOptions {
   // k of the k-NN graph. At 20-30 fps the 10 nearest frames of a pass span about
   // +-0.2 s of it, shorter than the shortest primitive, so the graph also links
   // the same pose in other cycles (the loop ISOMAP needs); scikit-learn's default
-  // of 5 leaves slow passes as disconnected strands.
+  // of 5 leaves slow passes as disconnected strands. It counts frames at fps:
+  // a strided embedding (isomap_stride) links neighbors / isomap_stride of its
+  // frames, the same span of each pass.
   int neighbors = 10;
   // Embedding dimensions: a periodic motion is a loop (2), a change of motion
   // type another loop beside it; 6 holds a few such regimes without folding
@@ -50,7 +52,7 @@ struct SegmentOptions {
   // 2 s covers slow primitives (a bow, a stand-up, a walking cycle of ~1.1 s).
   double min_clip_seconds = 0.25;
   double max_clip_seconds = 2.0;
-  // Full ISOMAP up to this many frames, landmark ISOMAP above. All-pairs
+  // Full ISOMAP up to this many embedded frames, landmark ISOMAP above. All-pairs
   // geodesics cost O(n^3) (Floyd-Warshall), landmarks O(m n k log n):
   // measured (CPU time, tools/bench/segment_bench), full ISOMAP takes ~7 ms at
   // 200 frames, ~41 ms at 400 and ~123 ms at 600, while the landmark variant
@@ -61,6 +63,13 @@ struct SegmentOptions {
   // dims + 1 of them (de Silva & Tenenbaum); a few times dims makes it stable
   // against unlucky placements; each one costs a Dijkstra.
   uint32_t landmarks = 40;
+  // ISOMAP embeds every isomap_stride-th frame (and the last), and the curve
+  // between them is interpolated linearly. The cut rule smooths the curve to
+  // 1 / min_clip_seconds (4 Hz), so frames at fps / 2 (15 Hz, Nyquist 7.5 Hz)
+  // hold everything it sees, while the graph, geodesics and eigen-solve cost
+  // ~4x, ~8x and ~4x less (docs/experiments.md, "Index build wall time").
+  // 1 embeds every frame (indexes built before the option existed).
+  uint32_t isomap_stride = 2;
 };
 
 // The intermediate results, for tests, tools and tuning by eye.
@@ -76,7 +85,7 @@ struct SegmentAnalysis {
 // neighbors >= 1; dims in [1, 64] (beyond that the embedding is no longer
 // low-dimensional, and the curve analysis is O(frames * dims)); min_clip_seconds > 0; max_clip_seconds >=
 // 2 * min_clip_seconds (so a long clip can always be split into legal clips);
-// landmarks > dims; the clip lengths at most 1 hour.
+// landmarks > dims; isomap_stride in [1, 64]; the clip lengths at most 1 hour.
 Status ValidateOptions(const SegmentOptions& options);
 
 // Adds its CPU time per step to *timings when given (timings.h).

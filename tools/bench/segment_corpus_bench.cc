@@ -2,7 +2,7 @@
 // of every body node) over the captures of an indexed database, alone: CPU
 // seconds per step, and whether the cuts are still the ones the index stored.
 //
-//   segment_corpus_bench DB [--every N] [--repeats R]
+//   segment_corpus_bench DB [--every N] [--repeats R] [--isomap-stride S]
 //
 // Every N-th indexed sequence (default 5) is loaded and its features computed
 // once, with the landmarks the index recorded; then every node of every one
@@ -11,7 +11,9 @@
 // differ from the stored pattern lists' (0 when the analysis still computes
 // what the build stored), an FNV-1a hash of every embedding's bits and of
 // every cut (equal hashes from two binaries: the same bits, not only the same
-// cuts), and the median of the repeats. Not run by ctest.
+// cuts), and the median of the repeats. --isomap-stride replaces the stride
+// the index recorded (segment.h), to measure another against it. Not run by
+// ctest.
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -103,7 +105,7 @@ Status RunOnce(const std::vector<NodeInput>& inputs, const segment::SegmentOptio
 }
 
 int Usage() {
-  std::fprintf(stderr, "usage: segment_corpus_bench DB [--every N] [--repeats R]\n");
+  std::fprintf(stderr, "usage: segment_corpus_bench DB [--every N] [--repeats R] [--isomap-stride S]\n");
   return EXIT_FAILURE;
 }
 
@@ -111,18 +113,23 @@ int Usage() {
 
 int main(int argc, char** argv) {
   std::string db;
-  int every = 5, repeats = 3;
+  int every = 5, repeats = 3, stride = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--every" && i + 1 < argc) every = std::atoi(argv[++i]);
     else if (arg == "--repeats" && i + 1 < argc) repeats = std::atoi(argv[++i]);
+    else if (arg == "--isomap-stride" && i + 1 < argc) stride = std::atoi(argv[++i]);
     else if (arg.empty() || arg[0] == '-' || !db.empty()) return Usage();
     else db = arg;
   }
-  if (db.empty() || every < 1 || repeats < 1) return Usage();
+  if (db.empty() || every < 1 || repeats < 1 || stride < 0) return Usage();
   segment::SegmentOptions options;
   std::vector<NodeInput> inputs;
   Status s = Load(db, every, &options, &inputs);
+  if (s.ok() && stride != 0) {
+    options.isomap_stride = static_cast<uint32_t>(stride);
+    s = segment::ValidateOptions(options);
+  }
   if (!s.ok()) {
     std::fprintf(stderr, "segment_corpus_bench: %s\n", s.message().c_str());
     return EXIT_FAILURE;
