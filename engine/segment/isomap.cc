@@ -24,8 +24,11 @@ struct SquaredGeodesics;
 struct GramMatrix;
 
 // Up to this size a dense eigendecomposition (O(n^3), exact, no convergence
-// question) is cheaper than setting up Lanczos iterations.
-constexpr Eigen::Index kDenseEigenLimit = 64;
+// question) is cheaper than setting up Lanczos iterations: measured on
+// synthetic Gram matrices, the two cost the same at ~30 frames and the dense
+// solver 1.5x as much at 40, 3.7x at 64 (docs/experiments.md, "ISOMAP's CPU
+// per node"); with every second frame embedded many nodes have 33-64.
+constexpr Eigen::Index kDenseEigenLimit = 32;
 // Eigenvalues below this fraction of the largest are rounding noise of a
 // rank-deficient Gram matrix (double precision has ~1e-16 relative error, and
 // the matrix products here amplify it by at most ~1e4): their axes are zero.
