@@ -95,7 +95,7 @@ Status ParamsFromTags(const Tags& tags, IndexParams* out) {
     else if (key == "segment.max_clip_seconds") p.segment.max_clip_seconds = v;
     else if (key == "segment.landmark_threshold") p.segment.landmark_threshold = static_cast<uint32_t>(v);
     else if (key == "segment.landmarks") p.segment.landmarks = static_cast<uint32_t>(v);
-    else if (key == "segment.isomap_stride") p.segment.isomap_stride = static_cast<uint32_t>(v);
+    else if (key == "segment.isomap_stride") MOTIONDB_RETURN_IF_ERROR(PositiveCount(key, text, v, &p.segment.isomap_stride));
     else if (key == "qt.exact_limit") MOTIONDB_RETURN_IF_ERROR(PositiveCount(key, text, v, &p.qt_exact_limit));
     else if (key == "features.version") MOTIONDB_RETURN_IF_ERROR(PositiveCount(key, text, v, &p.features_version));
     else if (key == "layout.version") MOTIONDB_RETURN_IF_ERROR(PositiveCount(key, text, v, &p.layout_version));

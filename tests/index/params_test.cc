@@ -81,13 +81,23 @@ TEST(IndexParams, AnIndexWithoutTheLimitReadsAsFormatMdSays) {
   EXPECT_EQ(kUnrecordedQtExactLimit, 8192u);
 }
 
+TEST(IndexParams, NewBuildsRecordTheStrideAndAnIndexWithoutItEmbeddedEveryFrame) {
+  IndexParams back;
+  ASSERT_TRUE(ParamsFromTags(ParamsToTags(DefaultIndexParams()), &back).ok());
+  EXPECT_EQ(back.segment.isomap_stride, 2u);
+  ASSERT_TRUE(ParamsFromTags(Without(ParamsToTags(DefaultIndexParams()), "segment.isomap_stride"), &back).ok());
+  EXPECT_EQ(back.segment.isomap_stride, 1u);
+}
+
 TEST(IndexParams, BadValuesAndUnknownKeysAreRefused) {
   const Tags tags = ParamsToTags(DefaultIndexParams());
   IndexParams out;
   for (const char* bad : {"0", "-3", "1.5", "x", "4294967296"}) {
     EXPECT_TRUE(ParamsFromTags(With(tags, "qt.exact_limit", bad), &out).IsCorruption()) << bad;
     EXPECT_TRUE(ParamsFromTags(With(tags, "features.version", bad), &out).IsCorruption()) << bad;
+    EXPECT_TRUE(ParamsFromTags(With(tags, "segment.isomap_stride", bad), &out).IsCorruption()) << bad;
   }
+  EXPECT_TRUE(ParamsFromTags(With(tags, "segment.isomap_stride", "65"), &out).IsInvalidArgument());
   Tags unknown = tags;
   unknown.emplace_back("qt.future_knob", "1");
   EXPECT_TRUE(ParamsFromTags(unknown, &out).IsNotSupported());
