@@ -123,6 +123,34 @@ Status Embed(const Eigen::MatrixXf& frames, const SegmentOptions& options,
   return Status::OK();
 }
 
+// NoveltyScores of the curve's embedded frames (EmbeddedFrames) with windows
+// of window / stride of them, interpolated linearly back to every frame, and
+// 0 where the shorter side is below min_side frames, as NoveltyScores scores
+// it: the embedded frames are all the curve holds that the interpolation did
+// not make, and the novelty's 2 s window costs n w square roots.
+std::vector<double> StridedNovelty(const Eigen::MatrixXd& curve, uint32_t window, uint32_t min_side,
+                                   uint32_t stride) {
+  const Eigen::Index n = curve.rows();
+  if (stride <= 1 || n <= 2) return NoveltyScores(curve, window, min_side);
+  const std::vector<Eigen::Index> at = EmbeddedFrames(n, stride);
+  Eigen::MatrixXd sampled(static_cast<Eigen::Index>(at.size()), curve.cols());
+  for (size_t i = 0; i < at.size(); ++i) sampled.row(static_cast<Eigen::Index>(i)) = curve.row(at[i]);
+  const std::vector<double> coarse =
+      NoveltyScores(sampled, std::max<uint32_t>(1, window / stride), std::max<uint32_t>(1, min_side / stride));
+  std::vector<double> novelty(static_cast<size_t>(n), 0.0);
+  const Eigen::Index w = std::min<Eigen::Index>(window, n), side = std::max<uint32_t>(min_side, 1);
+  for (size_t i = 0; i + 1 < at.size(); ++i) {
+    const Eigen::Index a = at[i], b = at[i + 1];
+    for (Eigen::Index f = a; f < b; ++f) {
+      const Eigen::Index begin = std::max<Eigen::Index>(f - w, 0), end = std::min<Eigen::Index>(f + w, n);
+      if (std::min(f - begin, end - f) < side) continue;
+      const double t = static_cast<double>(f - a) / static_cast<double>(b - a);
+      novelty[static_cast<size_t>(f)] = (1.0 - t) * coarse[i] + t * coarse[i + 1];
+    }
+  }
+  return novelty;
+}
+
 }  // namespace
 
 Status ValidateOptions(const SegmentOptions& o) {
@@ -166,7 +194,7 @@ Status AnalyzeSequence(const Eigen::MatrixXf& frames, const SegmentOptions& opti
       SmoothAlongTime(result.embedding.cast<double>(), SmoothingSigmaFrames(options));
   result.speed = CurveSpeed(curve);
   const uint32_t window = limits.max_frames;
-  result.novelty = NoveltyScores(curve, window, window / 2);
+  result.novelty = StridedNovelty(curve, window, window / 2, options.isomap_stride);
   result.transitions = DetectTransitions(result.novelty, result.speed,
                                          window / kTransitionSeparationDivisor, kTransitionRatio);
   std::vector<KeyPoint> key_points = SpeedMinima(result.speed, limits.max_frames);
