@@ -11,3 +11,10 @@ motiondb_stage(motiondb_query
     hot_index.cc
     query_engine.cc
   DEPS motiondb_index motiondb_store motiondb_core Eigen3::Eigen)
+# The alignment kernels' clones (dtw.cc, simd.h): without trapping math GCC
+# may compute both sides of `a > 0 ? a : 0` and vectorise it as MAXPS; the
+# values are the same, only floating-point exception flags could differ,
+# and motiondb never reads them.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(dtw.cc PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
+endif()

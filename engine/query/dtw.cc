@@ -3,11 +3,76 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <vector>
+
+#include "engine/segment/simd.h"
 
 namespace motiondb::query {
 
 namespace {
+
+// Eight floats as one value: GCC and Clang lower its operations to one
+// AVX2 instruction in the AVX2 clones (simd.h) and to two SSE2 ones in the
+// baseline, lane by lane alike, so a sum over lanes has the same bits in
+// every clone.
+typedef float Lanes __attribute__((vector_size(kLaneWidth * sizeof(float))));
+// The helpers and the kernels' lambdas pass Lanes by value, whose calling
+// convention differs with and without AVX; they are internal and inlined
+// into the kernels, so no call of them crosses that boundary (the warning
+// stays off to the end of this file).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+#define MOTIONDB_LANES inline __attribute__((always_inline))
+
+MOTIONDB_LANES Lanes Load(const float* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+// The first `count` values of p (< kLaneWidth) and zeros: a frame's last
+// values where no padding follows them.
+MOTIONDB_LANES Lanes LoadFirst(const float* p, size_t count) {
+  Lanes v = {};
+  for (size_t l = 0; l < count; ++l) v[l] = p[l];
+  return v;
+}
+// Values [at, at + count) of frame i, zero-filled to kLaneWidth. A frame
+// before the last of a view at least kLaneWidth wide (or apart) is followed
+// by at least kLaneWidth - 1 values of the view's own, so its last values
+// are read whole and the rest cleared.
+MOTIONDB_LANES Lanes Read(const FrameView& v, size_t i, size_t at, size_t count) {
+  const float* p = v.frame(i) + at;
+  if (count == kLaneWidth || v.padded) return Load(p);
+  if (i + 1 < v.frames && std::max(v.stride, v.dims) >= kLaneWidth) {
+    typedef int32_t Mask __attribute__((vector_size(sizeof(Lanes))));
+    const Mask lane = {0, 1, 2, 3, 4, 5, 6, 7};
+    return reinterpret_cast<Lanes>(reinterpret_cast<Mask>(Load(p)) & (lane < static_cast<int32_t>(count)));
+  }
+  return LoadFirst(p, count);
+}
+MOTIONDB_LANES Lanes Positive(Lanes v) { return v > Lanes{} ? v : Lanes{}; }
+// The lanes summed in a fixed tree (as AVX2 halves them: 128-bit halves,
+// then 64-bit, then 32-bit).
+MOTIONDB_LANES float Sum(Lanes v) {
+  typedef float Half __attribute__((vector_size(sizeof(Lanes) / 2)));
+  typedef int32_t Order __attribute__((vector_size(sizeof(Half))));
+  const Half low = {v[0], v[1], v[2], v[3]}, high = {v[4], v[5], v[6], v[7]};
+  const Half quarters = low + high;  // lanes 0+4, 1+5, 2+6, 3+7
+  const Half pairs = quarters + __builtin_shuffle(quarters, Order{2, 3, 2, 3});
+  return pairs[0] + pairs[1];
+}
+// The sum over a frame's d values of term(at, count), chunk by chunk: the
+// chunk [at, at + count), count == kLaneWidth but for the last. One
+// accumulator, so value k always lands in lane k % kLaneWidth, in order.
+template <class Term>
+MOTIONDB_LANES float ChunkSum(size_t d, Term term) {
+  Lanes sum = {};
+  size_t at = 0;
+  for (; at + kLaneWidth <= d; at += kLaneWidth) sum += term(at, kLaneWidth);
+  if (at < d) sum += term(at, d - at);
+  return Sum(sum);
+}
 
 int64_t FloorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 int64_t CeilDiv(int64_t a, int64_t b) { return -FloorDiv(-a, b); }
@@ -34,6 +99,12 @@ bool Alignable(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b) {
 
 }  // namespace
 
+PaddedFrames::PaddedFrames(FrameView v) : values_(v.frames * PaddedWidth(v.dims), 0.0f), frames_(v.frames), dims_(v.dims) {
+  const size_t stride = PaddedWidth(v.dims);
+  for (size_t i = 0; i < v.frames; ++i)
+    for (size_t k = 0; k < v.dims; ++k) values_[i * stride + k] = v.frame(i)[k] * v.scale;
+}
+
 size_t BandRadius(size_t n, size_t m, float band) {
   const size_t longer = std::max(n, m);
   const size_t shorter = std::min(n, m);
@@ -51,12 +122,10 @@ bool InBand(size_t i, size_t j, size_t n, size_t m, size_t radius) {
   return j >= r.lo && j <= r.hi;
 }
 
-float DtwDistance(FrameView a, FrameView b, size_t radius, float abandon_above, const float* tail) {
+MOTIONDB_AVX2_CLONE float DtwDistance(FrameView a, FrameView b, size_t radius, float abandon_above,
+                                      const float* tail) {
   if (a.frames == 0 || b.frames == 0 || a.dims != b.dims) return kNoAlignment;
   const size_t n = a.frames, m = b.frames, d = a.dims;
-  // Eigen sums a frame's squared differences in vector lanes.
-  using Frame = Eigen::Map<const Eigen::VectorXf>;
-  const Eigen::Index dims = static_cast<Eigen::Index>(d);
   // prev[j + 1] / cur[j + 1] hold rows i-1 / i; index 0 is the virtual column -1.
   // Invariant: a buffer holds exactly one row's band cells, +inf elsewhere;
   // `*_cells` are the buffer indices that row wrote, so reuse clears only those.
@@ -73,12 +142,14 @@ float DtwDistance(FrameView a, FrameView b, size_t radius, float abandon_above, 
   // Row i's frame of `a`, scaled once for the row, and the row's frame
   // distances, computed before the recursion runs through them (they do not
   // depend on each other; the recursion is one chain of adds and mins).
+  // x holds the row's frame scaled and padded with zeros to whole lanes.
   constexpr size_t kStackDims = 256;
-  std::array<float, kStackDims> x_stack;
+  const size_t padded = PaddedWidth(d);
+  alignas(32) std::array<float, kStackDims> x_stack;
   std::vector<float> x_heap;
-  float* x_data = x_stack.data();
-  if (d > kStackDims) x_heap.resize(d), x_data = x_heap.data();
-  Eigen::Map<Eigen::VectorXf> x(x_data, dims);
+  float* x = x_stack.data();
+  if (padded > kStackDims) x_heap.resize(padded), x = x_heap.data();
+  std::fill(x + d, x + padded, 0.0f);
   std::array<float, kStackFrames> cost_stack;
   std::vector<float> cost_heap;
   float* cost = cost_stack.data();
@@ -86,11 +157,13 @@ float DtwDistance(FrameView a, FrameView b, size_t radius, float abandon_above, 
   for (size_t i = 0; i < n; ++i) {
     std::fill(cur + cur_cells.lo, cur + cur_cells.hi + 1, kNoAlignment);
     const ColumnRange cols = BandColumns(i, n, m, radius);
-    x = Frame(a.frame(i), dims) * a.scale;
-    if (b.scale == 1.0f) {
-      for (size_t j = cols.lo; j <= cols.hi; ++j) cost[j] = (x - Frame(b.frame(j), dims)).squaredNorm();
-    } else {
-      for (size_t j = cols.lo; j <= cols.hi; ++j) cost[j] = (x - Frame(b.frame(j), dims) * b.scale).squaredNorm();
+    const float* row = a.frame(i);
+    for (size_t k = 0; k < d; ++k) x[k] = row[k] * a.scale;
+    for (size_t j = cols.lo; j <= cols.hi; ++j) {
+      cost[j] = ChunkSum(d, [&](size_t at, size_t count) {
+        const Lanes e = Load(x + at) - Read(b, j, at, count) * b.scale;
+        return e * e;
+      });
     }
     float row_min = kNoAlignment;
     for (size_t j = cols.lo; j <= cols.hi; ++j) {
@@ -136,19 +209,21 @@ KeoghEnvelope MakeKeoghEnvelope(const Eigen::MatrixXf& query, size_t radius) {
   return env;
 }
 
-float LbKeogh(FrameView upper, FrameView lower, FrameView candidate, float abandon_above, float* tail) {
+MOTIONDB_AVX2_CLONE float LbKeogh(FrameView upper, FrameView lower, FrameView candidate, float abandon_above,
+                                  float* tail) {
   if (candidate.frames == 0 || candidate.frames != upper.frames || candidate.dims != upper.dims ||
       lower.frames != upper.frames || lower.dims != upper.dims) {
     return kNoAlignment;
   }
-  using Row = Eigen::Map<const Eigen::ArrayXf>;
-  const Eigen::Index d = static_cast<Eigen::Index>(candidate.dims);
+  const size_t d = candidate.dims;
   float sum = 0.0f;
   for (size_t i = 0; i < candidate.frames; ++i) {
-    // Eigen sums a row in vector lanes (a plain float loop must add in order).
-    const auto c = Row(candidate.frame(i), d) * candidate.scale;
-    const Row u(upper.frame(i), d), l(lower.frame(i), d);
-    const float term = ((c - u).max(0.0f).square() + (l - c).max(0.0f).square()).sum();
+    // Outside the envelope on either side (at most one of the two is > 0).
+    const float term = ChunkSum(d, [&](size_t at, size_t count) {
+      const Lanes c = Read(candidate, i, at, count) * candidate.scale;
+      const Lanes above = Positive(c - Read(upper, i, at, count)), below = Positive(Read(lower, i, at, count) - c);
+      return above * above + below * below;
+    });
     if (tail) tail[i] = term;
     sum += term;
     if (sum >= abandon_above) return sum;
@@ -160,14 +235,16 @@ float LbKeogh(FrameView upper, FrameView lower, FrameView candidate, float aband
   return sum;
 }
 
-float LbEnhancedEnds(FrameView candidate, FrameView query, size_t radius, size_t bands, float rest,
-                     float abandon_above) {
+MOTIONDB_AVX2_CLONE float LbEnhancedEnds(FrameView candidate, FrameView query, size_t radius, size_t bands,
+                                         float rest, float abandon_above) {
   const size_t n = candidate.frames;
   if (n == 0 || query.frames != n || 2 * bands > n || query.dims != candidate.dims) return kNoAlignment;
-  using Row = Eigen::Map<const Eigen::ArrayXf>;
-  const Eigen::Index d = static_cast<Eigen::Index>(candidate.dims);
+  const size_t d = candidate.dims;
   auto cell = [&](size_t i, size_t j) {
-    return (Row(candidate.frame(i), d) * candidate.scale - Row(query.frame(j), d) * query.scale).square().sum();
+    return ChunkSum(d, [&](size_t at, size_t count) {
+      const Lanes e = Read(candidate, i, at, count) * candidate.scale - Read(query, j, at, count) * query.scale;
+      return e * e;
+    });
   };
   float sum = 0.0f;
   for (size_t b = 0; b < bands; ++b) {

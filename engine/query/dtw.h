@@ -26,6 +26,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 namespace motiondb::query {
 
@@ -61,7 +62,30 @@ struct FrameView {
   size_t dims = 0;
   size_t stride = 0;
   float scale = 1;
+  // Each frame's values are followed by zeros up to PaddedWidth(dims), which
+  // the kernels then read whole (PaddedFrames).
+  bool padded = false;
   const float* frame(size_t i) const { return data + i * (stride ? stride : dims); }
+};
+
+// The kernels sum a frame's values in kLaneWidth fixed lanes (value k in
+// lane k % kLaneWidth), one vector instruction per step on AVX2.
+inline constexpr size_t kLaneWidth = 8;
+inline constexpr size_t PaddedWidth(size_t dims) { return (dims + kLaneWidth - 1) / kLaneWidth * kLaneWidth; }
+
+// A copy of a view's frames (times its scale), each frame followed by zeros
+// up to PaddedWidth: the kernels read a frame's last values in one step
+// instead of one by one, and give the same bits as on the view itself (the
+// zeros add nothing). For the query's side, copied once per query.
+class PaddedFrames {
+ public:
+  PaddedFrames() = default;
+  explicit PaddedFrames(FrameView v);
+  FrameView view() const { return {values_.data(), frames_, dims_, PaddedWidth(dims_), 1.0f, true}; }
+
+ private:
+  std::vector<float> values_;
+  size_t frames_ = 0, dims_ = 0;
 };
 
 struct DtwOptions {

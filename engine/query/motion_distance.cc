@@ -123,6 +123,9 @@ QueryView PrepareQuery(const SequenceSignature& s, Node node) {
     }
     v.upper_parts.push_back(PartMeans(up));
     v.lower_parts.push_back(PartMeans(lo));
+    v.padded_aspects.emplace_back(View(a));
+    v.padded_upper.emplace_back(View(up));
+    v.padded_lower.emplace_back(View(lo));
     v.upper.push_back(std::move(up));
     v.lower.push_back(std::move(lo));
   }
@@ -189,8 +192,9 @@ float AlignmentCost(const QueryView& q, std::span<const FrameView> h, float aban
     const float left = abandon_above - total - later;
     const float limit = std::isfinite(left) ? left * pairs : kNoAlignment;
     // The candidate's frames are the rows, so LB_Keogh's terms bound them.
-    const float cost = tails ? DtwDistance(h[k], View(q.aspects[k]), kAlignmentRadius, limit, tails->tail[k].data())
-                             : DtwDistance(View(q.aspects[k]), h[k], kAlignmentRadius, limit);
+    const FrameView query = q.padded_aspects[k].view();
+    const float cost = tails ? DtwDistance(h[k], query, kAlignmentRadius, limit, tails->tail[k].data())
+                             : DtwDistance(query, h[k], kAlignmentRadius, limit);
     total += cost / pairs;
     if (!(total < abandon_above)) return kNoAlignment;
   }
@@ -207,13 +211,14 @@ float AlignmentBound(const QueryView& q, std::span<const FrameView> h, float aba
   for (size_t k = 0; k < h.size(); ++k) {
     float* tail = tails ? tails->tail[k].data() : own_tail.data();
     const float limit = (abandon_above - total) * pairs;
-    float bound = LbKeogh(View(q.upper[k]), View(q.lower[k]), h[k], limit, tail);
+    float bound = LbKeogh(q.padded_upper[k].view(), q.padded_lower[k].view(), h[k], limit, tail);
     if (bound < limit) {
       // LB_Enhanced: the ends' exact band minima in place of LB_Keogh's rows
       // there (tail[i] sums LB_Keogh's rows i..).
       constexpr size_t n = features::kSignatureFrames, v = kEnhancedBands;
       const float middle = tail[v] - tail[n - v];
-      const float ends = LbEnhancedEnds(h[k], View(q.aspects[k]), kAlignmentRadius, v, middle, limit / kBoundShare);
+      const float ends =
+          LbEnhancedEnds(h[k], q.padded_aspects[k].view(), kAlignmentRadius, v, middle, limit / kBoundShare);
       bound = std::max(bound, kBoundShare * (ends + middle));
     }
     bound /= pairs;

@@ -107,6 +107,8 @@ struct QueryView {
   std::vector<float> terms;  // GlobalTerms of globals
   std::vector<FrameMatrix> aspects;
   std::vector<FrameMatrix> upper, lower;
+  // The same, padded for the kernels (dtw.h).
+  std::vector<PaddedFrames> padded_aspects, padded_upper, padded_lower;
   // Per aspect, the envelope's means over the kPyramidParts parts of the
   // frames, part after part (PartsBound).
   std::vector<Eigen::ArrayXf> upper_parts, lower_parts;
