@@ -32,8 +32,8 @@ Eigen::ArrayXf PartMeans(const FrameMatrix& m) {
   return out;
 }
 
-// Where GlobalTerms puts the pyramid: after the shares and the tempo.
-int PyramidOffset(Node node) { return static_cast<int>(NodeLeaves(node).size()) + 1; }
+// Where GlobalTerms puts the pyramid: after the key.
+int PyramidOffset(Node node) { return GlobalKeyWidth(node); }
 
 FrameView View(const FrameMatrix& m) {
   return {m.data(), static_cast<size_t>(m.rows()), static_cast<size_t>(m.cols())};
@@ -56,27 +56,31 @@ float GlobalDistance(const NodeGlobals& q, const NodeGlobals& h, const DistanceW
   return std::isfinite(d) ? d : kNoAlignment;
 }
 
+int GlobalKeyWidth(Node node) {
+  return static_cast<int>(NodeLeaves(node).size()) + 1 + (node == Node::kBody ? 5 : 1);
+}
+
 int GlobalTermsWidth(Node node) {
-  int width = 0, leaves = 0;
-  for (Node l : NodeLeaves(node)) width += features::LeafDim(l), ++leaves;
-  return leaves + 1 + features::kPyramidParts * width + (node == Node::kBody ? 5 : 1);
+  int width = 0;
+  for (Node l : NodeLeaves(node)) width += features::LeafDim(l);
+  return GlobalKeyWidth(node) + features::kPyramidParts * width;
 }
 
 void GlobalTerms(const NodeGlobals& g, Node node, float* out, const DistanceWeights& w) {
   const float shares = std::sqrt(w.shares), pyramid = std::sqrt(w.pyramid);
   for (float x : g.shares) *out++ = shares * x;
   *out++ = std::sqrt(w.tempo) * g.log_seconds;
-  for (float x : g.pyramid) *out++ = pyramid * x;
   if (node != Node::kBody) {
     *out++ = std::sqrt(w.amplitude) * g.log_amplitude;
-    return;
+  } else {
+    const TravelSignature& t = g.travel;
+    *out++ = std::sqrt(w.moving) * t.moving;
+    *out++ = std::sqrt(w.gait) * 0.5f * t.stepping * t.gait;
+    *out++ = std::sqrt(w.direction) * t.moving * t.forward;
+    *out++ = std::sqrt(w.direction) * t.moving * t.left;
+    *out++ = std::sqrt(w.turn) * t.turn;
   }
-  const TravelSignature& t = g.travel;
-  *out++ = std::sqrt(w.moving) * t.moving;
-  *out++ = std::sqrt(w.gait) * 0.5f * t.stepping * t.gait;
-  *out++ = std::sqrt(w.direction) * t.moving * t.forward;
-  *out++ = std::sqrt(w.direction) * t.moving * t.left;
-  *out++ = std::sqrt(w.turn) * t.turn;
+  for (float x : g.pyramid) *out++ = pyramid * x;
 }
 
 // Summed in kLanes fixed lanes, then the lanes in a fixed tree: every clone

@@ -87,9 +87,16 @@ float GlobalDistance(const NodeGlobals& q, const NodeGlobals& h, const DistanceW
 // roots, so that GlobalDistance is the squared Euclidean distance of two such
 // vectors (up to float rounding; the query stages use this form alone, so a
 // bound and the distance it bounds are the same sum). Width: the node's
-// leaves (shares) + 1 (tempo) + its pyramid + 5 for the whole body (travel),
-// 1 for any other node (amplitude).
+// leaves (shares) + 1 (tempo) + 5 for the whole body (travel), 1 for any
+// other node (amplitude), then its pyramid.
 int GlobalTermsWidth(Node node);
+// The values before the pyramid: the key (the squared distance of these
+// alone) is the bound stage's first bound of every candidate, read from a
+// row's first cache line; the pyramid (4 x the node's columns, 236 values of
+// the whole body's 252) is added when the visit reaches a candidate. On V2,
+// a whole-body top 10 leaves 239 of 2,729 candidates under the key, 213
+// under all the terms (bound_bench).
+int GlobalKeyWidth(Node node);
 // *out gets GlobalTermsWidth(node) values for a view of `node`.
 void GlobalTerms(const NodeGlobals& g, Node node, float* out, const DistanceWeights& w = kDistanceWeights);
 // Sum over `width` values of (q - h)^2; kNoAlignment when it is not finite.

@@ -296,13 +296,15 @@ struct ChainNode {
   QueryView query;
   std::span<const float> table;  // HotIndex::GlobalTable(node)
   int width = 0;                 // GlobalTermsWidth(node)
+  int key_width = 0;             // GlobalKeyWidth(node)
 };
 
 // A candidate on its way through the bound and exact stages.
 struct Candidate {
   size_t row = 0;
-  // The visit's key: a lower bound of the distance. First the global terms
-  // (`global`), then, once `refined`, also the alignment's PartsBound.
+  // The visit's key: a lower bound of the distance. First the global
+  // terms' key (GlobalKeyWidth), then, once `refined`, all of the global
+  // terms (`global`) and the alignment's PartsBound.
   float bound = 0;
   float global = 0;
   bool refined = false;
@@ -327,13 +329,24 @@ float WindowFloor(const std::vector<ChainNode>& chain) {
   return 0.999f * weights * kDistanceWeights.tempo * log_ratio * log_ratio;
 }
 
-// The global terms of the chain: a lower bound of the distance, and its part
-// that needs no alignment. Of hot index row `row`:
-float ChainBound(const std::vector<ChainNode>& chain, size_t row) {
-  float bound = 0;
-  for (const ChainNode& c : chain)
-    bound += c.weight * GlobalTermsDistance(c.query.terms.data(), c.table.data() + row * size_t(c.width), c.width);
-  return bound;
+// The weighted distance of the chain's global terms (for node k of the
+// chain, terms(k)): their keys, or their pyramids. A lower bound of the
+// distance, and with both its part that needs no alignment.
+enum class TermsPart { kKey, kPyramid };
+template <class Terms>
+float ChainDistance(const std::vector<ChainNode>& chain, TermsPart part, Terms terms) {
+  float sum = 0;
+  for (size_t k = 0; k < chain.size(); ++k) {
+    const ChainNode& c = chain[k];
+    const int begin = part == TermsPart::kKey ? 0 : c.key_width;
+    const int end = part == TermsPart::kKey ? c.key_width : c.width;
+    sum += c.weight * GlobalTermsDistance(c.query.terms.data() + begin, terms(k) + begin, end - begin);
+  }
+  return sum;
+}
+// Of hot index row `row`.
+float ChainDistance(const std::vector<ChainNode>& chain, TermsPart part, size_t row) {
+  return ChainDistance(chain, part, [&](size_t k) { return chain[k].table.data() + row * size_t(chain[k].width); });
 }
 // The global terms of a window's summary, for each node of the chain.
 std::vector<std::vector<float>> ChainTerms(const std::vector<ChainNode>& chain, const features::SignatureSummary& s) {
@@ -346,11 +359,10 @@ std::vector<std::vector<float>> ChainTerms(const std::vector<ChainNode>& chain, 
   }
   return terms;
 }
-float ChainBound(const std::vector<ChainNode>& chain, const std::vector<std::vector<float>>& terms) {
-  float bound = 0;
-  for (size_t k = 0; k < chain.size(); ++k)
-    bound += chain[k].weight * GlobalTermsDistance(chain[k].query.terms.data(), terms[k].data(), chain[k].width);
-  return bound;
+// All of a window's global terms.
+float ChainDistance(const std::vector<ChainNode>& chain, const std::vector<std::vector<float>>& terms) {
+  auto of = [&](size_t k) { return terms[k].data(); };
+  return ChainDistance(chain, TermsPart::kKey, of) + ChainDistance(chain, TermsPart::kPyramid, of);
 }
 
 // The window of a long hit compared with the example: KMP's best match at the
@@ -442,12 +454,13 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
       ++stats->windows;
       const features::SignatureSummary summary = features::SummaryOf(*c.window);
       const std::vector<std::vector<float>> terms = ChainTerms(chain, summary);
-      c.global = c.bound = std::max(c.bound, ChainBound(chain, terms));
+      c.global = c.bound = std::max(c.bound, ChainDistance(chain, terms));
       c.deferred = false;
       refine(summary, &terms);
       continue;
     }
     if (!c.refined) {
+      c.global = c.bound = c.global + ChainDistance(chain, TermsPart::kPyramid, c.row);
       refine(hot.row(c.row).summary, nullptr);
       continue;
     }
@@ -568,7 +581,9 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
     t = Clock::now();
     std::vector<ChainNode> chain;
     for (const auto& [n, w] : FuseDownWeights(node, kDistanceWeights.fusion_alpha))
-      if (w > 0) chain.push_back({n, w, PrepareQuery(example.signature, n), hot->GlobalTable(n), GlobalTermsWidth(n)});
+      if (w > 0)
+        chain.push_back({n, w, PrepareQuery(example.signature, n), hot->GlobalTable(n), GlobalTermsWidth(n),
+                         GlobalKeyWidth(n)});
     const uint32_t example_frames = example.signature.frames;
     std::vector<Candidate> candidates(rows.size());
     const float window_floor = WindowFloor(chain);
@@ -577,7 +592,7 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
       c.row = rows[i];
       const HotIndex::Row& row = hot->row(c.row);
       c.deferred = row.summary.frames > kWholeHitRatio * example_frames;
-      c.global = c.bound = c.deferred ? window_floor : ChainBound(chain, c.row);
+      c.global = c.bound = c.deferred ? window_floor : ChainDistance(chain, TermsPart::kKey, c.row);
     }
     stats->bound.considered = candidates.size();
     stats->bound.seconds = SecondsSince(t);

@@ -9,7 +9,9 @@
 // (exact), and each bound b of A. A candidate must be aligned when
 // g + Sat(b) < d_k, the k-th best distance (what a best-first visit cannot
 // rule out), so the count per bound is the alignments a perfect visit order
-// still pays. Bounds: none (b = 0), LB_Keogh, LB_Enhanced with --bands V
+// still pays. Before any alignment bound, the first row counts the
+// candidates under the global terms' key alone (GlobalKeyWidth: the bound
+// stage reaches these and reads their pyramids). Bounds: none (b = 0), LB_Keogh, LB_Enhanced with --bands V
 // at each end (dtw.h: exact minima over the first and last V bands of the
 // alignment, LB_Keogh between), and AlignmentBound (what the exact stage
 // uses: the larger of LB_Keogh and LB_Enhanced with its own bands).
@@ -63,7 +65,7 @@ void Bounds(const mq::QueryView& q, std::span<const mq::FrameView> h, size_t ban
 }
 
 struct Candidate {
-  float global = 0, alignment = 0, keogh = 0, enhanced = 0, stage = 0;
+  float key = 0, global = 0, alignment = 0, keogh = 0, enhanced = 0, stage = 0;
 };
 
 }  // namespace
@@ -100,9 +102,10 @@ int main(int argc, char** argv) {
   for (size_t r = 0; r < n; ++r) Check(motiondb::index::LoadSignature(*txn, hot->row(r).sequence_id, &signatures[r]));
   const std::span<const float> table = hot->GlobalTable(node);
   const size_t width = static_cast<size_t>(mq::GlobalTermsWidth(node));
+  const int key_width = mq::GlobalKeyWidth(node);
 
   double keogh_share = 0, enhanced_share = 0;
-  size_t near = 0, need_none = 0, need_keogh = 0, need_enhanced = 0, need_stage = 0;
+  size_t under_key = 0, near = 0, need_none = 0, need_keogh = 0, need_enhanced = 0, need_stage = 0;
   for (size_t qi = 0; qi < queries; ++qi) {
     const size_t qr = (qi * n) / queries;
     const mq::QueryView q = mq::PrepareQuery(signatures[qr], node);
@@ -112,6 +115,7 @@ int main(int argc, char** argv) {
       if (r == qr) continue;
       const mq::AspectViews views = mq::ViewAspects(signatures[r].shape.data(), signatures[r].leaf_ms, node);
       Candidate x;
+      x.key = mq::GlobalTermsDistance(q.terms.data(), table.data() + r * width, key_width);
       x.global = mq::GlobalTermsDistance(q.terms.data(), table.data() + r * width, static_cast<int>(width));
       x.alignment = mq::AlignmentCost(q, views.span());
       Bounds(q, views.span(), bands, &x.keogh, &x.enhanced);
@@ -123,6 +127,7 @@ int main(int argc, char** argv) {
     std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(top - 1), d.end());
     const float dk = d[top - 1];
     for (const Candidate& x : c) {
+      under_key += x.key < dk;
       need_none += x.global < dk;
       need_keogh += x.global + mq::SaturatedAlignment(x.keogh) < dk;
       need_enhanced += x.global + mq::SaturatedAlignment(x.enhanced) < dk;
@@ -138,6 +143,7 @@ int main(int argc, char** argv) {
   const double q = static_cast<double>(queries);
   std::printf("%s, node %s: %zu candidates, %zu queries, top %zu\n", path.c_str(),
               std::string(motiondb::NodeName(node)).c_str(), n - 1, queries, top);
+  std::printf("under the global terms' key: %.1f per query\n", under_key / q);
   std::printf("bound         share of A (candidates within 2 d_k)   alignments left per query\n");
   std::printf("none          %8.3f                                %10.1f\n", 0.0, need_none / q);
   std::printf("LB_Keogh      %8.3f                                %10.1f\n", keogh_share / near, need_keogh / q);
