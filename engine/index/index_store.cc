@@ -21,6 +21,24 @@ Status LoadIndexMeta(const store::Txn& txn, IndexMeta* meta, bool* exists) {
   return DecodeIndexMeta(value, meta);
 }
 
+Status IndexMetaCache::Load(const store::Txn& txn, IndexMeta* meta, bool* exists) {
+  std::string_view value;
+  Status s = txn.Get(Table::kMeta, format::kIndexMetaKey, &value);
+  *exists = s.ok();
+  if (s.IsNotFound()) return Status::OK();
+  MOTIONDB_RETURN_IF_ERROR(s);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!decoded_ || value != record_) {
+    IndexMeta decoded;
+    MOTIONDB_RETURN_IF_ERROR(DecodeIndexMeta(value, &decoded));
+    meta_ = decoded;
+    record_.assign(value);
+    decoded_ = true;
+  }
+  *meta = meta_;
+  return Status::OK();
+}
+
 namespace {
 
 // The segments record of `sequence_id`; Corruption when it is not indexed.

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <string>
 
 #include "engine/index/analysis.h"
 #include "engine/index/index_records.h"
@@ -17,6 +18,20 @@ namespace motiondb::index {
 
 // *exists = false (and OK) when the database has no index yet.
 Status LoadIndexMeta(const store::Txn& txn, IndexMeta* meta, bool* exists);
+// LoadIndexMeta for a reader that asks with every query: the record is
+// decoded again only when its bytes differ from the last ones (decoding
+// parses the parameters from text, ~160k instructions, a fifth of a
+// whole-body query at 210 captures). Thread-safe.
+class IndexMetaCache {
+ public:
+  Status Load(const store::Txn& txn, IndexMeta* meta, bool* exists);
+
+ private:
+  std::mutex mutex_;
+  bool decoded_ = false;
+  std::string record_;  // what meta_ was decoded from
+  IndexMeta meta_;
+};
 Status LoadSequenceIndex(const store::Txn& txn, uint64_t sequence_id, SequenceIndex* out);
 // The sequence's segments record, opened for reading stretches of its coarse
 // features (CoarseStretches).

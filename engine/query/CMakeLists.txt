@@ -11,10 +11,12 @@ motiondb_stage(motiondb_query
     hot_index.cc
     query_engine.cc
   DEPS motiondb_index motiondb_store motiondb_core Eigen3::Eigen)
-# The alignment kernels' clones (dtw.cc, simd.h): without trapping math GCC
+# The alignment kernels' clones (dtw.cc, simd.h). Without trapping math GCC
 # may compute both sides of `a > 0 ? a : 0` and vectorise it as MAXPS; the
 # values are the same, only floating-point exception flags could differ,
-# and motiondb never reads them.
+# and motiondb never reads them. -Wno-psabi: the kernels' internal helpers
+# pass 8-float vectors by value, whose calling convention differs with and
+# without AVX; they are inlined into each clone, so no call crosses it.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(dtw.cc PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
+  set_source_files_properties(dtw.cc PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-Wno-psabi")
 endif()

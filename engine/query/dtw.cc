@@ -12,17 +12,11 @@ namespace motiondb::query {
 
 namespace {
 
-// Eight floats as one value: GCC and Clang lower its operations to one
+// Eight floats as one value: GCC lowers its operations to one
 // AVX2 instruction in the AVX2 clones (simd.h) and to two SSE2 ones in the
 // baseline, lane by lane alike, so a sum over lanes has the same bits in
 // every clone.
 typedef float Lanes __attribute__((vector_size(kLaneWidth * sizeof(float))));
-// The helpers and the kernels' lambdas pass Lanes by value, whose calling
-// convention differs with and without AVX; they are internal and inlined
-// into the kernels, so no call of them crosses that boundary (the warning
-// stays off to the end of this file).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"
 #define MOTIONDB_LANES inline __attribute__((always_inline))
 
 MOTIONDB_LANES Lanes Load(const float* p) {
@@ -85,6 +79,9 @@ struct ColumnRange {
 };
 ColumnRange BandColumns(size_t i, size_t n, size_t m, size_t radius) {
   if (n == 1 || m == 1) return {0, m - 1};
+  // Equal lengths (every exact-stage alignment): |i - j| <= radius, without
+  // the two 64-bit divisions below.
+  if (n == m) return {i > radius ? i - radius : 0, std::min(m - 1, i + radius)};
   const int64_t slack = static_cast<int64_t>(radius) * static_cast<int64_t>(std::min(n, m) - 1);
   const int64_t centre = static_cast<int64_t>(i) * static_cast<int64_t>(m - 1);
   const int64_t den = static_cast<int64_t>(n - 1);

@@ -533,7 +533,7 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
   hits->clear();
   index::IndexMeta meta;
   bool exists = false;
-  MOTIONDB_RETURN_IF_ERROR(index::LoadIndexMeta(txn, &meta, &exists));
+  MOTIONDB_RETURN_IF_ERROR(caches.meta.Load(txn, &meta, &exists));
   if (!exists) return Status::NotFound("the database has no index (run `motiondb index build`)");
   MOTIONDB_RETURN_IF_ERROR(index::CheckIndexVersion(meta.params));
   const Node node = options.node;

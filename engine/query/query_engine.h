@@ -43,6 +43,7 @@ class NeighbourhoodCache {
 
 // The caches a database keeps for its queries.
 struct QueryCaches {
+  index::IndexMetaCache meta;
   index::LibraryCache libraries;
   NeighbourhoodCache neighbourhoods;
   HotIndexCache hot;

@@ -177,5 +177,33 @@ TEST(DtwTest, StridedScaledViewsEqualScaledCopies) {
   }
 }
 
+// Padded copies (zeros to whole lanes) give the same bits as the views they
+// copy, for every width around the lane width, strided and scaled or not.
+TEST(DtwTest, PaddedFramesGiveTheSameBitsAsTheirViews) {
+  std::mt19937 rng(47);
+  using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 8 + trial % 25, d = 1 + trial % 20, wide = d + trial % 3;
+    const float scale = trial % 2 ? 1.0f : 0.3f + 0.05f * static_cast<float>(trial);
+    const RowMajor frames = RandomWalk(&rng, n, wide), other = RandomWalk(&rng, n, d);
+    const FrameView candidate{frames.data() + (wide - d), size_t(n), size_t(d), size_t(wide), scale};
+    const FrameView query{other.data(), size_t(n), size_t(d)};
+    const PaddedFrames padded_candidate(candidate), padded_query(query);
+    ASSERT_TRUE(padded_query.view().padded);
+    const size_t radius = BandRadius(n, n, 0.1f);
+    const float dtw = DtwDistance(candidate, query, radius);
+    EXPECT_EQ(DtwDistance(candidate, padded_query.view(), radius), dtw) << trial;
+    EXPECT_EQ(DtwDistance(padded_candidate.view(), padded_query.view(), radius), dtw) << trial;
+    const KeoghEnvelope env = MakeKeoghEnvelope(other, radius);
+    const RowMajor up = env.upper, lo = env.lower;
+    const FrameView u{up.data(), size_t(n), size_t(d)}, l{lo.data(), size_t(n), size_t(d)};
+    const PaddedFrames pu(u), pl(l);
+    EXPECT_EQ(LbKeogh(pu.view(), pl.view(), candidate), LbKeogh(u, l, candidate)) << trial;
+    EXPECT_EQ(LbKeogh(pu.view(), pl.view(), padded_candidate.view()), LbKeogh(u, l, candidate)) << trial;
+    EXPECT_EQ(LbEnhancedEnds(candidate, padded_query.view(), radius, 2), LbEnhancedEnds(candidate, query, radius, 2))
+        << trial;
+  }
+}
+
 }  // namespace
 }  // namespace motiondb::query
