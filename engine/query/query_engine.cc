@@ -299,7 +299,17 @@ struct ChainNode {
   int key_width = 0;             // GlobalKeyWidth(node)
 };
 
-// A candidate on its way through the bound and exact stages.
+// A candidate in the exact stage's visit: its bound, its hot index row, and
+// its state once the visit has reached it (kUnreached before: the first
+// pass over every candidate writes these 12 bytes and nothing else).
+struct Entry {
+  float bound = 0;
+  uint32_t row = 0;
+  uint32_t state = 0;
+};
+constexpr uint32_t kUnreached = UINT32_MAX;
+
+// A candidate the visit has reached, on its way through the exact stage.
 struct Candidate {
   size_t row = 0;
   // The visit's key: a lower bound of the distance. First the global
@@ -410,16 +420,11 @@ struct Scored {
 // alignment bounded by LB_Keogh first, then aligned with early abandoning)
 // until the next bound cannot beat the k-th best distance.
 Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<ChainNode>& chain,
-                  Matchers& matchers, int query_node, uint32_t example_frames, std::vector<Candidate>& candidates,
+                  Matchers& matchers, int query_node, uint32_t example_frames, std::vector<Entry>&& entries,
                   size_t top_k, bool trace, std::vector<Scored>* best, QueryStats* stats) {
-  // The visit order: a min-heap of (bound, candidate), so that a deferred
-  // window, once opened, goes back in at its real bound.
-  using Entry = std::pair<float, size_t>;
-  auto later = [&](const Entry& a, const Entry& b) {
-    return a.first > b.first || (a.first == b.first && candidates[a.second].row > candidates[b.second].row);
-  };
-  std::vector<Entry> entries(candidates.size());
-  for (size_t i = 0; i < candidates.size(); ++i) entries[i] = {candidates[i].bound, i};
+  // The visit order: a min-heap of entries, so that a candidate whose bound
+  // grows (a deferred window opened, a bound refined) goes back in at it.
+  auto later = [](const Entry& a, const Entry& b) { return a.bound > b.bound || (a.bound == b.bound && a.row > b.row); };
   // Made a heap in one pass (linear), not pushed one by one.
   std::priority_queue<Entry, std::vector<Entry>, decltype(later)> visit(later, std::move(entries));
   std::priority_queue<Scored> heap;  // the best so far, worst on top
@@ -428,24 +433,36 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
   std::vector<AspectViews> aspects(chain.size());
   std::vector<AlignmentTails> tails(chain.size());
   std::vector<float> bounds(chain.size());  // each chain node's weighted, saturated alignment bound
-  // Each candidate's weighted, saturated PartsBound per chain node, once refined.
-  std::vector<float> part_bounds(candidates.size() * chain.size());
+  // The candidates reached so far, and each one's weighted, saturated
+  // PartsBound per chain node once refined.
+  std::vector<Candidate> candidates;
+  std::vector<float> part_bounds;
   index::CoarseStretches coarse;            // the windows' records
   while (!visit.empty()) {
-    Candidate& c = candidates[visit.top().second];
-    if (!(c.bound < worst())) break;
+    Entry entry = visit.top();
+    if (!(entry.bound < worst())) break;
     visit.pop();
+    if (entry.state == kUnreached) {
+      Candidate reached;
+      reached.row = entry.row;
+      reached.deferred = hot.row(entry.row).summary.frames > kWholeHitRatio * example_frames;
+      reached.bound = reached.global = entry.bound;
+      entry.state = static_cast<uint32_t>(candidates.size());
+      candidates.push_back(std::move(reached));
+      part_bounds.resize(candidates.size() * chain.size());
+    }
+    Candidate& c = candidates[entry.state];
     // The alignment's bounds that read no shape, before one is read (for a
     // window, from its global terms `terms`; a row's are in the hot table).
     auto refine = [&](const features::SignatureSummary& summary, const std::vector<std::vector<float>>* terms) {
-      float* pb = part_bounds.data() + size_t(&c - candidates.data()) * chain.size();
+      float* pb = part_bounds.data() + size_t(entry.state) * chain.size();
       for (size_t k = 0; k < chain.size(); ++k) {
         const float* h = terms ? (*terms)[k].data() : chain[k].table.data() + c.row * size_t(chain[k].width);
         pb[k] = chain[k].weight * SaturatedAlignment(PartsBound(chain[k].query, h, summary));
         c.bound += pb[k];
       }
       c.refined = true;
-      visit.push({c.bound, static_cast<size_t>(&c - candidates.data())});
+      visit.push({c.bound, entry.row, entry.state});
     };
     if (c.deferred) {
       NodeMatcher* matcher = nullptr;
@@ -474,7 +491,7 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
     // LB_Keogh node by node, the query's own node first (it weighs most),
     // the nodes after it counted at their PartsBound: a candidate is given
     // up at the first node whose bound shows it cannot enter.
-    const float* pb = part_bounds.data() + size_t(&c - candidates.data()) * chain.size();
+    const float* pb = part_bounds.data() + size_t(entry.state) * chain.size();
     float lower = c.global;
     for (size_t k = 0; k < chain.size(); ++k) lower += pb[k];
     bool cannot_enter = false;
@@ -585,21 +602,23 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
         chain.push_back({n, w, PrepareQuery(example.signature, n), hot->GlobalTable(n), GlobalTermsWidth(n),
                          GlobalKeyWidth(n)});
     const uint32_t example_frames = example.signature.frames;
-    std::vector<Candidate> candidates(rows.size());
+    // Every candidate keyed by its global terms' key, or, for a hit long
+    // enough to be compared on a window, by the least its window costs.
+    if (hot->size() > kUnreached) return Status::NotSupported("more than 2^32 - 1 indexed sequences");
+    std::vector<Entry> entries(rows.size());
     const float window_floor = WindowFloor(chain);
     for (size_t i = 0; i < rows.size(); ++i) {
-      Candidate& c = candidates[i];
-      c.row = rows[i];
-      const HotIndex::Row& row = hot->row(c.row);
-      c.deferred = row.summary.frames > kWholeHitRatio * example_frames;
-      c.global = c.bound = c.deferred ? window_floor : ChainDistance(chain, TermsPart::kKey, c.row);
+      const size_t r = rows[i];
+      const bool deferred = hot->row(r).summary.frames > kWholeHitRatio * example_frames;
+      entries[i] = {deferred ? window_floor : ChainDistance(chain, TermsPart::kKey, r), static_cast<uint32_t>(r),
+                    kUnreached};
     }
-    stats->bound.considered = candidates.size();
+    stats->bound.considered = entries.size();
     stats->bound.seconds = SecondsSince(t);
     // The exact stage.
     t = Clock::now();
-    MOTIONDB_RETURN_IF_ERROR(ExactStage(txn, *hot, chain, matchers, qn, example_frames, candidates, options.top_k,
-                                        options.trace, &best, stats));
+    MOTIONDB_RETURN_IF_ERROR(ExactStage(txn, *hot, chain, matchers, qn, example_frames, std::move(entries),
+                                        options.top_k, options.trace, &best, stats));
     stats->exact.seconds = SecondsSince(t);
   } else {
     for (size_t row : rows) best.push_back({row, 0, 0, 0});
