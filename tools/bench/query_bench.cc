@@ -3,6 +3,7 @@
 //
 //   query_bench DB [--queries N] [--top K] [--nodes body,left_arm_chain]
 //                  [--threads T] [--baseline-band B] [--no-baseline] [--cli PATH]
+//                  [--max-candidates M]
 //
 // For each node: N stored-sequence queries (the captures evenly spread over
 // the database, each its own example over all its frames, itself left out)
@@ -97,6 +98,7 @@ int main(int argc, char** argv) {
   int threads = 2;
   float band = 0.1f;
   bool no_baseline = false;
+  size_t max_candidates = QueryOptions().max_candidates;
   app.add_option("DB", db_path, "An indexed database")->required();
   app.add_option("--queries", queries, "Examples per node")->capture_default_str();
   app.add_option("--top", top, "k of every query")->capture_default_str();
@@ -105,6 +107,8 @@ int main(int argc, char** argv) {
   app.add_option("--baseline-band", band, "Sakoe-Chiba band of the brute force (>= 1: full DTW)")->capture_default_str();
   app.add_flag("--no-baseline", no_baseline, "Skip the brute force");
   app.add_option("--cli", cli, "The motiondb binary: also time whole CLI queries");
+  app.add_option("--max-candidates", max_candidates, "QueryOptions::max_candidates (0: every sequence)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   std::vector<Node> nodes;
@@ -130,6 +134,7 @@ int main(int argc, char** argv) {
     q.node = node;
     q.top_k = top;
     q.exclude_self = true;
+    q.max_candidates = max_candidates;
     std::vector<QueryHit> hits;
     QueryStats stats;
     const Clock::time_point warm = Clock::now();

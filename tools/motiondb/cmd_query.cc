@@ -14,7 +14,8 @@ namespace motiondb::cli {
 namespace {
 
 // A ranked list of more than this many hits is no query result; the
-// candidates scored are capped far below it by default (--max-candidates).
+// exact stage's bounds rule out all but the candidates that can still enter
+// it.
 constexpr uint64_t kMaxTop = 100000;
 constexpr uint64_t kMaxCandidates = 100000000;
 
@@ -255,7 +256,8 @@ void AddQuery(CLI::App& app, Outcome& out) {
                   "Only sequences tagged KEY=VALUE (repeatable; all must hold); applied before scoring");
   cmd->add_option("--max-candidates", a->max_candidates,
                   "Candidates the index stage passes on at most (those sharing the most rare patterns with the "
-                  "example); 0: every indexed sequence")
+                  "example, read from the postings); 0: every indexed sequence, each visited only if its lower "
+                  "bound can still enter the top")
       ->capture_default_str()
       ->check(WholeIn(0, kMaxCandidates));
   cmd->add_flag("--json", a->json, "Print JSON");

@@ -51,10 +51,14 @@ struct QueryOptions {
   // anything is scored: a filter makes a query cheaper.
   Tags where;
   // At most this many candidates leave the index stage: the sequences with
-  // the most (rare) patterns in common with the example. 0: every indexed
-  // sequence is a candidate (the index then only orders the visit), which
-  // `eval` uses to rank the whole database.
-  size_t max_candidates = 10000;
+  // the most (rare) patterns in common with the example, read from the
+  // postings. 0 (the default): every indexed sequence is a candidate, and
+  // the exact stage's bounds rule out all but those that can still enter
+  // the best top_k, so the hits are the exact top k. At 100,000 captures a
+  // cap of 10,000 cost 5x the CPU of that (reading the postings) and missed
+  // hits of the exact top 10 (docs/experiments.md, "Every candidate by its
+  // bound").
+  size_t max_candidates = 0;
   // false: skip the bound and exact stages and rank the candidates by the
   // index's own fused score (KMP + soft alignment), the paper's method alone;
   // for measuring the index.
