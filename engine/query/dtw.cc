@@ -68,6 +68,39 @@ MOTIONDB_LANES float ChunkSum(size_t d, Term term) {
   return Sum(sum);
 }
 
+// The chunks' terms of the kernels (functors, not lambdas: GCC 12's UBSan
+// reports a lambda's closure as a null pointer inside a target clone).
+// DTW's cell cost: row frame x (scaled, padded) against frame j of b.
+struct CellCost {
+  const float* x;
+  const FrameView& b;
+  size_t j;
+  MOTIONDB_LANES Lanes operator()(size_t at, size_t count) const {
+    const Lanes e = Load(x + at) - Read(b, j, at, count) * b.scale;
+    return e * e;
+  }
+};
+// LB_Keogh's row term: frame i of the candidate outside the envelope on
+// either side (at most one of the two is > 0).
+struct OutsideEnvelope {
+  const FrameView &candidate, &upper, &lower;
+  size_t i;
+  MOTIONDB_LANES Lanes operator()(size_t at, size_t count) const {
+    const Lanes c = Read(candidate, i, at, count) * candidate.scale;
+    const Lanes above = Positive(c - Read(upper, i, at, count)), below = Positive(Read(lower, i, at, count) - c);
+    return above * above + below * below;
+  }
+};
+// LB_Enhanced's cell cost: frame i of the candidate against frame j of the query.
+struct ScaledCellCost {
+  const FrameView &candidate, &query;
+  size_t i, j;
+  MOTIONDB_LANES Lanes operator()(size_t at, size_t count) const {
+    const Lanes e = Read(candidate, i, at, count) * candidate.scale - Read(query, j, at, count) * query.scale;
+    return e * e;
+  }
+};
+
 int64_t FloorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 int64_t CeilDiv(int64_t a, int64_t b) { return -FloorDiv(-a, b); }
 
@@ -157,10 +190,7 @@ MOTIONDB_AVX2_CLONE float DtwDistance(FrameView a, FrameView b, size_t radius, f
     const float* row = a.frame(i);
     for (size_t k = 0; k < d; ++k) x[k] = row[k] * a.scale;
     for (size_t j = cols.lo; j <= cols.hi; ++j) {
-      cost[j] = ChunkSum(d, [&](size_t at, size_t count) {
-        const Lanes e = Load(x + at) - Read(b, j, at, count) * b.scale;
-        return e * e;
-      });
+      cost[j] = ChunkSum(d, CellCost{x, b, j});
     }
     float row_min = kNoAlignment;
     for (size_t j = cols.lo; j <= cols.hi; ++j) {
@@ -215,12 +245,7 @@ MOTIONDB_AVX2_CLONE float LbKeogh(FrameView upper, FrameView lower, FrameView ca
   const size_t d = candidate.dims;
   float sum = 0.0f;
   for (size_t i = 0; i < candidate.frames; ++i) {
-    // Outside the envelope on either side (at most one of the two is > 0).
-    const float term = ChunkSum(d, [&](size_t at, size_t count) {
-      const Lanes c = Read(candidate, i, at, count) * candidate.scale;
-      const Lanes above = Positive(c - Read(upper, i, at, count)), below = Positive(Read(lower, i, at, count) - c);
-      return above * above + below * below;
-    });
+    const float term = ChunkSum(d, OutsideEnvelope{candidate, upper, lower, i});
     if (tail) tail[i] = term;
     sum += term;
     if (sum >= abandon_above) return sum;
@@ -237,12 +262,7 @@ MOTIONDB_AVX2_CLONE float LbEnhancedEnds(FrameView candidate, FrameView query, s
   const size_t n = candidate.frames;
   if (n == 0 || query.frames != n || 2 * bands > n || query.dims != candidate.dims) return kNoAlignment;
   const size_t d = candidate.dims;
-  auto cell = [&](size_t i, size_t j) {
-    return ChunkSum(d, [&](size_t at, size_t count) {
-      const Lanes e = Read(candidate, i, at, count) * candidate.scale - Read(query, j, at, count) * query.scale;
-      return e * e;
-    });
-  };
+  auto cell = [&](size_t i, size_t j) { return ChunkSum(d, ScaledCellCost{candidate, query, i, j}); };
   float sum = 0.0f;
   for (size_t b = 0; b < bands; ++b) {
     const size_t e = n - 1 - b;  // the right band's corner
