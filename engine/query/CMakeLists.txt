@@ -5,6 +5,7 @@ motiondb_stage(motiondb_query
     kmp.cc
     similarity.cc
     soft_alignment.cc
+    pattern_pyramid.cc
     fusion.cc
     dtw.cc
     motion_distance.cc

@@ -12,6 +12,7 @@
 #include "engine/index/analysis.h"
 #include "engine/query/fusion.h"
 #include "engine/query/motion_distance.h"
+#include "engine/query/pattern_pyramid.h"
 #include "engine/query/similarity.h"
 #include "engine/query/soft_alignment.h"
 #include "engine/store/catalog.h"
@@ -62,27 +63,78 @@ NodeString FromList(const index::PatternList& list, uint32_t begin, uint32_t end
   return s;
 }
 
-// Everything that gives one node of a candidate the index's own score. The
-// affinity of the soft alignment needs the node's pattern library and its
-// neighbourhoods, so it is made only when a score is asked for; KMP alone
-// (the window of a long hit) needs neither.
-struct NodeMatcher {
-  NodeMatcher(int n, const NodeString& query) : node(n), exact(query.view()), soft(query.view()) {}
+// The frames a pattern list spans, from its first symbol's to its last's.
+uint32_t SpanOf(PatternListView list) {
+  if (list.size() == 0) return 0;
+  uint32_t first = UINT32_MAX, last = 0;
+  for (size_t i = 0; i < list.size(); ++i)
+    first = std::min(first, list.ranges[i].begin), last = std::max(last, list.ranges[i].end);
+  return last > first ? last - first : 0;
+}
 
-  // The node's similarity (README.md, "Node score"): the mean of the exact
-  // (KMP) similarity and the soft alignment — the same evidence read at two
-  // resolutions, the pattern itself and its neighbourhood. *range gets KMP's
-  // best-matching frames. REQUIRES: affinity.
+// The weight of the pyramids' similarity in a node's index score, the pattern
+// evidence taking the rest: the middle of 1/3-2/3, over which dataset-2's
+// index-only mAP moved by 0.01 (docs/experiments.md, "The index's own
+// ranking").
+constexpr float kPyramidWeight = 0.5f;
+
+// Everything that gives one node of a candidate the index's own score. The
+// affinity of the soft alignment and the pyramid need the node's pattern
+// library and its neighbourhoods, so they are made only when a score is asked
+// for; KMP alone (the window of a long hit) needs neither.
+struct NodeMatcher {
+  NodeMatcher(int n, const NodeString& query)
+      : node(n), query(query.view()), query_span(SpanOf(query.view())), exact(query.view()), soft(query.view()) {}
+
+  // The node's score (README.md, "Node score"): the pattern evidence — KMP
+  // and the soft alignment, the patterns themselves and their neighbourhoods,
+  // each the lesser of its two directions — and the pyramids' similarity, the
+  // patterns' representatives, weighed alike. A stored list longer than
+  // kWholeHitRatio times the query's span is compared on a window of the
+  // query's span around KMP's best match, as the exact stage compares a long
+  // hit; a shorter one whole. *range gets KMP's best-matching frames.
+  // REQUIRES: affinity, library.
   float Score(PatternListView stored, FrameRange* range) {
     const SimilarityResult r = exact.Score(stored);
     *range = r.range;
-    return 0.5f * (r.score + soft.Score(stored, *affinity));
+    const bool windowed = SpanOf(stored) > kWholeHitRatio * query_span;
+    const FrameRange window = windowed ? WindowOf(r.range) : FrameRange{};
+    const PatternListView compared = Within(stored, window);
+    const float forward = 0.5f * (r.score + soft.Score(stored, *affinity));
+    const float backward = 0.5f * (PatternSimilarity(compared, query).score + soft.ScoreReverse(compared, *affinity));
+    PyramidOf(stored, *library, window, &stored_pyramid);
+    const float pyramids = PyramidSimilarity(pyramid, stored_pyramid, diameter);
+    return (1 - kPyramidWeight) * std::min(forward, backward) + kPyramidWeight * pyramids;
+  }
+
+  // KMP's best match `match` in a stored list, widened around its centre to
+  // the query's span (all of the list when KMP found nothing).
+  FrameRange WindowOf(FrameRange match) const {
+    if (match.empty()) return {};
+    if (match.size() >= query_span) return match;
+    const uint32_t centre = match.begin + match.size() / 2;
+    const uint32_t begin = centre > query_span / 2 ? centre - query_span / 2 : 0;
+    return {begin, begin + query_span};
+  }
+  // The symbols of `list` with a frame in `window` (all when it is empty).
+  static PatternListView Within(PatternListView list, FrameRange window) {
+    if (window.empty()) return list;
+    size_t b = 0, e = list.size();
+    while (b < e && list.ranges[b].end <= window.begin) ++b;
+    while (e > b && list.ranges[e - 1].begin >= window.end) --e;
+    return {list.symbols.subspan(b, e - b), list.ranges.subspan(b, e - b)};
   }
 
   int node;
+  PatternListView query;
+  uint32_t query_span;
   QueryScorer exact;
   SoftAligner soft;
   std::unique_ptr<PatternAffinity> affinity;
+  std::shared_ptr<const pattern::PatternLibrary> library;
+  std::vector<float> pyramid;  // the query's
+  std::vector<float> stored_pyramid;  // scratch
+  float diameter = 1;          // the node's QT diameter
 };
 
 // The example: its pattern strings (for the index stage, long hits' windows
@@ -179,6 +231,9 @@ class Matchers {
       std::shared_ptr<const Neighbourhoods> near;
       MOTIONDB_RETURN_IF_ERROR(caches_.neighbourhoods.Get(txn_, caches_.libraries, static_cast<Node>(node), meta_, &near));
       of_[node]->affinity = std::make_unique<PatternAffinity>(*near, example_.strings[node].symbols);
+      MOTIONDB_RETURN_IF_ERROR(caches_.libraries.Get(txn_, static_cast<Node>(node), meta_, &of_[node]->library));
+      of_[node]->pyramid = PyramidOf(of_[node]->query, *of_[node]->library);
+      of_[node]->diameter = meta_.params.max_diameter[node];
     }
     *out = of_[node].get();
     return Status::OK();

@@ -122,4 +122,24 @@ float SoftAligner::Score(PatternListView stored, const PatternAffinity& affinity
   return std::clamp(row_[n - 1] / total_weight_, 0.0f, 1.0f);
 }
 
+float SoftAligner::ScoreReverse(PatternListView stored, const PatternAffinity& affinity) {
+  const size_t m = stored.size(), n = weight_.size();
+  if (m == 0 || n == 0) return 0.0f;
+  // As Score with the strings' roles swapped: rows are stored symbols, the
+  // query's positions are assigned to them.
+  row_.assign(n, 0.0f);
+  float total = 0.0f;
+  for (size_t i = 0; i < m; ++i) {
+    const float w = static_cast<float>(std::max<uint32_t>(stored.ranges[i].size(), 1));
+    total += w;
+    float previous_best = 0.0f, running = 0.0f;
+    for (size_t j = 0; j < n; ++j) {
+      previous_best = std::max(previous_best, row_[j]);
+      running = std::max(running, previous_best + w * affinity.Of(j, stored.symbols[i]));
+      row_[j] = running;
+    }
+  }
+  return std::clamp(row_[n - 1] / total, 0.0f, 1.0f);
+}
+
 }  // namespace motiondb::query

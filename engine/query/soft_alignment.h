@@ -110,6 +110,10 @@ class SoftAligner {
 
   // Score in [0, 1] of `stored` (0 when either string is empty).
   float Score(PatternListView stored, const PatternAffinity& affinity);
+  // The same in the other direction: how well the stored symbols, in order
+  // and weighted by their frames, find the query's (the affinity is
+  // symmetric, so the query's table serves).
+  float ScoreReverse(PatternListView stored, const PatternAffinity& affinity);
 
  private:
   std::vector<float> weight_;  // frames of each query symbol

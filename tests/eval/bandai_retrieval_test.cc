@@ -179,6 +179,19 @@ TEST(BandaiRetrieval, WholeDataset2AcrossStyles) {
   std::printf("part queries: left arm mAP %.3f, right arm %.3f\n", arms.left, arms.right);
   EXPECT_GE(arms.left, 0.92);
   EXPECT_GE(arms.right, 0.915);
+
+  // The index's own ranking (`--index-only`: pattern evidence both ways and
+  // the pattern pyramids, fused over the tree), the ranking that candidates
+  // would be cut from: mAP 0.605, P@10 0.640 when written; KMP and the soft
+  // alignment one way, without the pyramids, gave 0.528 / 0.518. The bounds
+  // sit about halfway.
+  EvalOptions index_only;
+  index_only.query.exact = false;
+  EvalReport own;
+  ASSERT_TRUE(Evaluate(*db, labels, index_only, &own).ok());
+  std::printf("the index's own ranking: mAP %.3f, P@10 %.3f\n", own.overall.map, own.overall.p_at_10);
+  EXPECT_GE(own.overall.map, 0.565);
+  EXPECT_GE(own.overall.p_at_10, 0.58);
 }
 
 // Every dataset-2 take as kPerTake variants (tools/synth/variants.h: tempo

@@ -1,5 +1,6 @@
 motiondb_test(query_test
-  SOURCES kmp_test.cc similarity_test.cc soft_alignment_test.cc fusion_test.cc dtw_test.cc travel_test.cc
+  SOURCES kmp_test.cc similarity_test.cc soft_alignment_test.cc pattern_pyramid_test.cc fusion_test.cc dtw_test.cc
+    travel_test.cc
     motion_distance_test.cc
   DEPS motiondb_query)
 

@@ -80,6 +80,25 @@ TEST(SoftAligner, EmptyStringsScoreZero) {
   EXPECT_EQ(Score(List({0}), List({})), 0.0f);
 }
 
+// The reverse score is the forward score with the strings' roles swapped.
+float Reverse(const List& q, const List& s) {
+  const pattern::PatternLibrary lib = Library();
+  PatternAffinity affinity(lib, 1.0f, q.symbols);
+  return SoftAligner(q.view()).ScoreReverse(s.view(), affinity);
+}
+
+TEST(SoftAligner, ScoreReverseIsTheScoreOfTheStoredInTheQuery) {
+  List q({0, 2});
+  q.ranges = {{0, 30}, {30, 40}};
+  for (const List& s : {List({0}), List({2, 0, 2, 1}), List({1, 1}), List({2, 0}), List({2, 2})})
+    EXPECT_NEAR(Reverse(q, s), Score(s, q), 1e-5f);
+  // A stored take holding the query among much else: 1 forwards, not back.
+  EXPECT_FLOAT_EQ(Score(List({0}), List({2, 0, 2})), 1.0f);
+  EXPECT_NEAR(Reverse(List({0}), List({2, 0, 2})), 1.0f / 3, 1e-5f);
+  EXPECT_EQ(Reverse(List({}), List({0})), 0.0f);
+  EXPECT_EQ(Reverse(List({0}), List({})), 0.0f);
+}
+
 }  // namespace
 }  // namespace motiondb::query
 
