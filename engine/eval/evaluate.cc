@@ -207,6 +207,16 @@ Status Evaluate(const Database& db, const ingest::LabelTable& labels, const Eval
   dq.top_k = options.stage_top_k;
   dq.trace = true;
   StageTally tally;
+  // The index's own ranking is also cut at kIndexCuts against the default
+  // (exact) query's hits.
+  QueryOptions eq = dq;
+  eq.exact = true;
+  eq.trace = false;
+  const bool cuts = !options.query.exact;
+  std::vector<CutReport> index_cuts;  // summed over the queries (EvaluateRanker starts *report afresh)
+  if (cuts)
+    for (size_t n : kIndexCuts) index_cuts.push_back({.candidates = n});
+  size_t cut_queries = 0;
   auto probe = [&](uint64_t id, const std::vector<uint64_t>& ranked, const std::function<bool(uint64_t)>& relevant,
                    size_t relevant_count) {
     std::vector<QueryHit> hits;
@@ -216,10 +226,27 @@ Status Evaluate(const Database& db, const ingest::LabelTable& labels, const Eval
     for (const QueryHit& h : hits) ids.push_back(h.id);
     const std::vector<uint64_t> truth(ranked.begin(), ranked.begin() + std::min(ranked.size(), dq.top_k));
     tally.Add(stats, ids, truth, relevant, relevant_count);
+    if (!cuts) return Status::OK();
+    MOTIONDB_RETURN_IF_ERROR(db.QueryStored(id, 0, UINT32_MAX, eq, &hits, &stats));
+    std::unordered_set<uint64_t> exact;
+    for (const QueryHit& h : hits) exact.insert(h.id);
+    for (CutReport& c : index_cuts) {
+      size_t top = 0, rel = 0;
+      for (size_t r = 0; r < std::min(c.candidates, ranked.size()); ++r)
+        top += exact.count(ranked[r]), rel += relevant(ranked[r]);
+      c.recall_top += exact.empty() ? 1.0 : double(top) / double(exact.size());
+      c.recall_relevant += relevant_count ? double(rel) / double(relevant_count) : 1.0;
+    }
+    ++cut_queries;
     return Status::OK();
   };
   MOTIONDB_RETURN_IF_ERROR(EvaluateRanker(db, labels, options, rank, report, probe));
   tally.Report(report);
+  for (CutReport& c : index_cuts) {
+    c.recall_top /= double(std::max<size_t>(cut_queries, 1));
+    c.recall_relevant /= double(std::max<size_t>(cut_queries, 1));
+  }
+  report->index_cuts = std::move(index_cuts);
   return Status::OK();
 }
 

@@ -192,6 +192,11 @@ TEST(BandaiRetrieval, WholeDataset2AcrossStyles) {
   std::printf("the index's own ranking: mAP %.3f, P@10 %.3f\n", own.overall.map, own.overall.p_at_10);
   EXPECT_GE(own.overall.map, 0.565);
   EXPECT_GE(own.overall.p_at_10, 0.58);
+  // Its best 100 (of 209) held the default query's top 10 on 0.996 of them
+  // when written (0.997 before).
+  ASSERT_EQ(own.index_cuts.size(), std::size(kIndexCuts));
+  EXPECT_EQ(own.index_cuts[0].candidates, 100u);
+  EXPECT_GE(own.index_cuts[0].recall_top, 0.98);
 }
 
 // Every dataset-2 take as kPerTake variants (tools/synth/variants.h: tempo

@@ -130,5 +130,26 @@ TEST_F(EvaluateRankerTest, RankerErrorsAreReturned) {
   EXPECT_TRUE(s.IsIOError());
 }
 
+// The index's own ranking is cut at kIndexCuts against the default query's
+// hits: with 11 candidates a query, every cut holds all of them, so it keeps
+// every hit and every relevant item; the exact ranking reports no cuts.
+TEST_F(EvaluateRankerTest, TheIndexRankingReportsWhatItsCutsKeep) {
+  IndexBuildReport built;
+  ASSERT_TRUE(db_->BuildIndex({}, &built).ok());
+  EvalOptions o;
+  o.query.exact = false;
+  EvalReport r;
+  ASSERT_TRUE(Evaluate(*db_, labels_, o, &r).ok());
+  ASSERT_EQ(r.index_cuts.size(), std::size(kIndexCuts));
+  for (size_t i = 0; i < r.index_cuts.size(); ++i) {
+    EXPECT_EQ(r.index_cuts[i].candidates, kIndexCuts[i]);
+    EXPECT_DOUBLE_EQ(r.index_cuts[i].recall_top, 1.0);
+    EXPECT_DOUBLE_EQ(r.index_cuts[i].recall_relevant, 1.0);
+  }
+  o.query.exact = true;
+  ASSERT_TRUE(Evaluate(*db_, labels_, o, &r).ok());
+  EXPECT_TRUE(r.index_cuts.empty());
+}
+
 }  // namespace
 }  // namespace motiondb::eval

@@ -187,6 +187,13 @@ int RunEval(const EvalArgs& a) {
       j["default_query"] = {{"top_k", options.stage_top_k},
                             {"latency_ms", {{"median", r.default_latency_median_ms}, {"p99", r.default_latency_p99_ms}}},
                             {"stages", stages}};
+      if (!r.index_cuts.empty()) {
+        nlohmann::json cuts = nlohmann::json::array();
+        for (const eval::CutReport& c : r.index_cuts)
+          cuts.push_back({{"candidates", c.candidates}, {"recall_top", c.recall_top},
+                          {"recall_relevant", c.recall_relevant}});
+        j["index_ranking_cuts"] = cuts;
+      }
     }
     if (!a.baseline.empty())
       j["baseline"] = {{"method", a.baseline}, {"root_motion", a.root_motion}, {"fps", eval::kBaselineFps},
@@ -222,6 +229,13 @@ int RunEval(const EvalArgs& a) {
     for (const eval::StageReport& st : r.stages)
       std::printf("  %-6s %11.1f %9.1f %10.3f %11.3f %16.3f\n", st.name.c_str(), st.considered, st.passed,
                   st.median_ms, st.recall_top, st.recall_relevant);
+    if (!r.index_cuts.empty()) {
+      std::printf("the index's ranking cut at N candidates keeps, of the default query's top %zu and of all relevant:\n",
+                  options.stage_top_k);
+      std::printf("  %10s %11s %16s\n", "candidates", "recall@top", "recall relevant");
+      for (const eval::CutReport& c : r.index_cuts)
+        std::printf("  %10zu %11.3f %16.3f\n", c.candidates, c.recall_top, c.recall_relevant);
+    }
   }
   return kExitOk;
 }
@@ -229,8 +243,9 @@ int RunEval(const EvalArgs& a) {
 // --index-only, the same for query and eval.
 void AddIndexOnlyOption(CLI::App* cmd, bool* index_only) {
   cmd->add_flag("--index-only", *index_only,
-                "Rank by the index's own score (KMP and soft alignment of the pattern lists, fused over the "
-                "body tree) without the exact stage: the paper's method alone");
+                "Rank by the index's own score (KMP and soft alignment of the pattern lists both ways, and their "
+                "pattern pyramids, fused over the body tree) without the exact stage: the paper's method; eval also "
+                "reports what cuts of that ranking keep of the default query's hits");
 }
 
 }  // namespace

@@ -70,6 +70,20 @@ struct StageReport {
   double recall_relevant = 0;     // of all relevant items
 };
 
+// With QueryOptions::exact = false (the index's own ranking), what a
+// candidate stage cut at `candidates` from that ranking would keep, averaged
+// over the queries: the share of the exact stage's best stage_top_k (the
+// default query's hits) and of all relevant items within its first
+// `candidates`.
+struct CutReport {
+  size_t candidates = 0;
+  double recall_top = 0;
+  double recall_relevant = 0;
+};
+// The cuts reported: the few hundred candidates an exact stage could afford
+// to visit at 100,000 captures, and a thousand.
+inline constexpr size_t kIndexCuts[] = {100, 300, 1000};
+
 struct Measures {
   size_t queries = 0;
   double p_at_1 = 0, p_at_10 = 0, recall_at_10 = 0, r_precision = 0, map = 0;
@@ -89,6 +103,9 @@ struct EvalReport {
   // Evaluate only: the default query's stages and latency (see above).
   std::vector<StageReport> stages;
   double default_latency_median_ms = 0, default_latency_p99_ms = 0;
+  // Evaluate of the index's own ranking only (query.exact = false): one per
+  // kIndexCuts.
+  std::vector<CutReport> index_cuts;
 };
 
 // Evaluates motiondb's own retrieval (QueryStored with options.query).
