@@ -73,9 +73,9 @@ uint32_t SpanOf(PatternListView list) {
 }
 
 // The weight of the pyramids' similarity in a node's index score, the pattern
-// evidence taking the rest: the middle of 1/3-2/3, over which dataset-2's
-// index-only mAP moved by 0.01 (docs/experiments.md, "The index's own
-// ranking").
+// evidence taking the rest: the middle of 1/3-2/3, over which the index-only
+// mAP moved by 0.01 on dataset-2 and 0.025 on its variants
+// (docs/experiments.md, "The index's own ranking").
 constexpr float kPyramidWeight = 0.5f;
 
 // Everything that gives one node of a candidate the index's own score. The
@@ -132,9 +132,9 @@ struct NodeMatcher {
   SoftAligner soft;
   std::unique_ptr<PatternAffinity> affinity;
   std::shared_ptr<const pattern::PatternLibrary> library;
-  std::vector<float> pyramid;  // the query's
-  std::vector<float> stored_pyramid;  // scratch
-  float diameter = 1;          // the node's QT diameter
+  std::vector<float> pyramid;         // the query's
+  std::vector<float> stored_pyramid;  // scratch, reused from candidate to candidate
+  float diameter = 1;                 // the node's QT diameter
 };
 
 // The example: its pattern strings (for the index stage, long hits' windows

@@ -182,8 +182,8 @@ TEST(BandaiRetrieval, WholeDataset2AcrossStyles) {
 
   // The index's own ranking (`--index-only`: pattern evidence both ways and
   // the pattern pyramids, fused over the tree), the ranking that candidates
-  // would be cut from: mAP 0.605, P@10 0.640 when written; KMP and the soft
-  // alignment one way, without the pyramids, gave 0.528 / 0.518. The bounds
+  // would be cut from: mAP 0.597, P@10 0.630 when written; KMP and the soft
+  // alignment one way, without the pyramids, gave 0.528 / 0.524. The bounds
   // sit about halfway.
   EvalOptions index_only;
   index_only.query.exact = false;
@@ -192,8 +192,8 @@ TEST(BandaiRetrieval, WholeDataset2AcrossStyles) {
   std::printf("the index's own ranking: mAP %.3f, P@10 %.3f\n", own.overall.map, own.overall.p_at_10);
   EXPECT_GE(own.overall.map, 0.565);
   EXPECT_GE(own.overall.p_at_10, 0.58);
-  // Its best 100 (of 209) held the default query's top 10 on 0.996 of them
-  // when written (0.997 before).
+  // Its best 100 (of 209) held 0.998 of the default query's top 10 when
+  // written.
   ASSERT_EQ(own.index_cuts.size(), std::size(kIndexCuts));
   EXPECT_EQ(own.index_cuts[0].candidates, 100u);
   EXPECT_GE(own.index_cuts[0].recall_top, 0.98);
