@@ -6,19 +6,13 @@
 
 #include <cmath>
 
+#include "tests/query/pattern_library_util.h"
+
 namespace motiondb::query {
 namespace {
 
 // Patterns at (0, 0), (1, 0) and (0, 2).
-pattern::PatternLibrary Library() {
-  pattern::PatternLibrary lib(2);
-  for (const auto& [x, y] : {std::pair{0.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 2.0f}}) {
-    pattern::Pattern p;
-    p.representative = Eigen::Vector2f(x, y);
-    EXPECT_TRUE(lib.Add(p).ok());
-  }
-  return lib;
-}
+pattern::PatternLibrary Library() { return testing_util::LibraryOf({{0.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 2.0f}}); }
 
 struct List {
   std::vector<Symbol> symbols;

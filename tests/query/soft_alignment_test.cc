@@ -6,19 +6,13 @@
 
 #include <cmath>
 
+#include "tests/query/pattern_library_util.h"
+
 namespace motiondb::query {
 namespace {
 
 // Patterns 0 and 1 are near (0.1 apart), 2 is far from both; diameter 1.
-pattern::PatternLibrary Library() {
-  pattern::PatternLibrary lib(2);
-  for (const auto& [x, y] : {std::pair{0.0f, 0.0f}, {0.1f, 0.0f}, {5.0f, 5.0f}}) {
-    pattern::Pattern p;
-    p.representative = Eigen::Vector2f(x, y);
-    EXPECT_TRUE(lib.Add(p).ok());
-  }
-  return lib;
-}
+pattern::PatternLibrary Library() { return testing_util::LibraryOf({{0.0f, 0.0f}, {0.1f, 0.0f}, {5.0f, 5.0f}}); }
 
 struct List {
   std::vector<Symbol> symbols;
