@@ -140,6 +140,14 @@ void* operator new(size_t n) {
 void* operator new[](size_t n) { return operator new(n); }
 [[gnu::noinline]] void operator delete[](void* p) noexcept { std::free(p); }
 [[gnu::noinline]] void operator delete[](void* p, size_t) noexcept { std::free(p); }
+// The nothrow forms too (std::stable_sort's temporary buffer takes one), so
+// that every block the deletes above free came from malloc; ASan's own
+// nothrow new would otherwise meet free() (alloc-dealloc-mismatch). They do
+// not trip: a null from them is a caller's fallback, not an error path.
+void* operator new(size_t n, const std::nothrow_t&) noexcept { return std::malloc(n ? n : 1); }
+void* operator new[](size_t n, const std::nothrow_t&) noexcept { return std::malloc(n ? n : 1); }
+[[gnu::noinline]] void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 namespace motiondb {
 namespace {
