@@ -50,10 +50,9 @@ MOTIONDB_LANES Lanes Positive(Lanes v) { return v > Lanes{} ? v : Lanes{}; }
 // then 64-bit, then 32-bit).
 MOTIONDB_LANES float Sum(Lanes v) {
   typedef float Half __attribute__((vector_size(sizeof(Lanes) / 2)));
-  typedef int32_t Order __attribute__((vector_size(sizeof(Half))));
   const Half low = {v[0], v[1], v[2], v[3]}, high = {v[4], v[5], v[6], v[7]};
   const Half quarters = low + high;  // lanes 0+4, 1+5, 2+6, 3+7
-  const Half pairs = quarters + __builtin_shuffle(quarters, Order{2, 3, 2, 3});
+  const Half pairs = quarters + __builtin_shufflevector(quarters, quarters, 2, 3, 2, 3);
   return pairs[0] + pairs[1];
 }
 // The sum over a frame's d values of term(at, count), chunk by chunk: the
