@@ -12,21 +12,27 @@ namespace motiondb::index {
 
 using store::Table;
 
+namespace {
+
+// The index meta record's bytes; *exists = false (and OK) without one.
+Status GetIndexMetaRecord(const store::Txn& txn, std::string_view* value, bool* exists) {
+  Status s = txn.Get(Table::kMeta, format::kIndexMetaKey, value);
+  *exists = s.ok();
+  return s.IsNotFound() ? Status::OK() : s;
+}
+
+}  // namespace
+
 Status LoadIndexMeta(const store::Txn& txn, IndexMeta* meta, bool* exists) {
   std::string_view value;
-  Status s = txn.Get(Table::kMeta, format::kIndexMetaKey, &value);
-  *exists = s.ok();
-  if (s.IsNotFound()) return Status::OK();
-  MOTIONDB_RETURN_IF_ERROR(s);
-  return DecodeIndexMeta(value, meta);
+  MOTIONDB_RETURN_IF_ERROR(GetIndexMetaRecord(txn, &value, exists));
+  return *exists ? DecodeIndexMeta(value, meta) : Status::OK();
 }
 
 Status IndexMetaCache::Load(const store::Txn& txn, IndexMeta* meta, bool* exists) {
   std::string_view value;
-  Status s = txn.Get(Table::kMeta, format::kIndexMetaKey, &value);
-  *exists = s.ok();
-  if (s.IsNotFound()) return Status::OK();
-  MOTIONDB_RETURN_IF_ERROR(s);
+  MOTIONDB_RETURN_IF_ERROR(GetIndexMetaRecord(txn, &value, exists));
+  if (!*exists) return Status::OK();
   std::lock_guard<std::mutex> lock(mutex_);
   if (!decoded_ || value != record_) {
     IndexMeta decoded;

@@ -383,6 +383,11 @@ struct Candidate {
   bool deferred = false;
 };
 
+// A hit compared on a window rather than whole (kWholeHitRatio).
+bool IsLongHit(const HotIndex::Row& row, uint32_t example_frames) {
+  return row.summary.frames > kWholeHitRatio * example_frames;
+}
+
 // The least distance of any hit compared on a window: its tempo term alone,
 // for a hit kWholeHitRatio times the example's length, on every node of the
 // chain (the other terms are >= 0). Rounded down a little so that it stays
@@ -500,7 +505,7 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
     if (entry.state == kUnreached) {
       Candidate reached;
       reached.row = entry.row;
-      reached.deferred = hot.row(entry.row).summary.frames > kWholeHitRatio * example_frames;
+      reached.deferred = IsLongHit(hot.row(entry.row), example_frames);
       reached.bound = reached.global = entry.bound;
       entry.state = static_cast<uint32_t>(candidates.size());
       candidates.push_back(std::move(reached));
@@ -664,9 +669,8 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
     const float window_floor = WindowFloor(chain);
     for (size_t i = 0; i < rows.size(); ++i) {
       const size_t r = rows[i];
-      const bool deferred = hot->row(r).summary.frames > kWholeHitRatio * example_frames;
-      entries[i] = {deferred ? window_floor : ChainDistance(chain, TermsPart::kKey, r), static_cast<uint32_t>(r),
-                    kUnreached};
+      const float key = IsLongHit(hot->row(r), example_frames) ? window_floor : ChainDistance(chain, TermsPart::kKey, r);
+      entries[i] = {key, static_cast<uint32_t>(r), kUnreached};
     }
     stats->bound.considered = entries.size();
     stats->bound.seconds = SecondsSince(t);
