@@ -137,23 +137,27 @@ Status ReadCoarseFrames(const fb::CoarseFeaturesRecord& r, const features::Seque
   const size_t width = CoarseWidth(), count = size_t{end - begin} * width;
   auto values = std::make_unique_for_overwrite<float[]>(count);
 #if FLATBUFFERS_LITTLEENDIAN
-  HalvesToFloats(r.values()->data() + size_t{begin} * width, count, values.get());
+  const uint16_t* halves = r.values()->data() + size_t{begin} * width;
 #else
+  std::vector<uint16_t> copied(count);
   for (size_t k = 0; k < count; ++k)
-    values[k] = HalfToFloat(r.values()->Get(static_cast<flatbuffers::uoffset_t>(size_t{begin} * width + k)));
+    copied[k] = r.values()->Get(static_cast<flatbuffers::uoffset_t>(size_t{begin} * width + k));
+  const uint16_t* halves = copied.data();
 #endif
+  // Checked as halves in one pass, then converted and copied leaf by leaf
+  // as strided blocks: a long hit's window reads these with every query that
+  // opens it (a value at a time, this was a third of such a query).
+  if (!AllHalvesFinite(halves, count)) return store::BadRecord(RecordType::kSegments, "coarse features: non-finite value");
+  HalvesToFloats(halves, count, values.get());
   features::SequenceFeatures c = whole;
   c.frames = end - begin;
-  size_t k = 0;
-  for (size_t l = 0; l < c.leaf.size(); ++l) c.leaf[l].resize(c.frames, features::kLeafDims[l]);
-  for (uint32_t i = 0; i < c.frames; ++i) {
-    for (Eigen::MatrixXf& leaf : c.leaf) {
-      for (Eigen::Index j = 0; j < leaf.cols(); ++j) {
-        const float x = values[k++];
-        if (!std::isfinite(x)) return store::BadRecord(RecordType::kSegments, "coarse features: non-finite value");
-        leaf(i, j) = x;
-      }
-    }
+  using Frames = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>, 0,
+                            Eigen::OuterStride<>>;
+  Eigen::Index column = 0;
+  for (size_t l = 0; l < c.leaf.size(); ++l) {
+    const Eigen::Index dims = features::kLeafDims[l];
+    c.leaf[l] = Frames(values.get() + column, c.frames, dims, Eigen::OuterStride<>(static_cast<Eigen::Index>(width)));
+    column += dims;
   }
   *out = std::move(c);
   return Status::OK();

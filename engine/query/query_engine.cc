@@ -438,9 +438,13 @@ float ChainDistance(const std::vector<ChainNode>& chain, const std::vector<std::
 // The window of a long hit compared with the example: KMP's best match at the
 // query node, widened around its centre to the example's length. `coarse` is
 // reused from window to window, so that its copy of a long hit's record
-// keeps its memory.
+// keeps its memory. *whole is set, and no window made, when the window is
+// all of the hit: its signature is then the stored one (SignatureOf the same
+// coarse frames) and the hit is compared as a whole one is, from the hot
+// index (a short example's long hits are often a match all through: for
+// one V2 query, 656 of 656 windows were whole).
 Status OpenWindow(const store::Txn& txn, uint64_t id, NodeMatcher& matcher, uint32_t example_frames,
-                  index::CoarseStretches& coarse, Candidate* c) {
+                  index::CoarseStretches& coarse, Candidate* c, bool* whole) {
   index::PatternList list;
   MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, id, static_cast<Node>(matcher.node), &list));
   const FrameRange range = matcher.exact.Score(FromList(list, 0, UINT32_MAX).view()).range;
@@ -456,6 +460,8 @@ Status OpenWindow(const store::Txn& txn, uint64_t id, NodeMatcher& matcher, uint
     b = e > example_frames ? e - example_frames : 0;
   }
   e = std::min(e, f.frames);
+  *whole = b == 0 && e == f.frames;
+  if (*whole) return Status::OK();
   // The frames SignatureOf(f, b, e) would read, clamped alike.
   const uint32_t read_end = std::max<uint32_t>(e, 1), read_begin = std::min(b, read_end - 1);
   features::SequenceFeatures stretch;
@@ -527,12 +533,20 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
     if (c.deferred) {
       NodeMatcher* matcher = nullptr;
       MOTIONDB_RETURN_IF_ERROR(matchers.Get(query_node, /*with_affinity=*/false, &matcher));
-      MOTIONDB_RETURN_IF_ERROR(OpenWindow(txn, hot.row(c.row).sequence_id, *matcher, example_frames, coarse, &c));
+      bool whole = false;
+      MOTIONDB_RETURN_IF_ERROR(
+          OpenWindow(txn, hot.row(c.row).sequence_id, *matcher, example_frames, coarse, &c, &whole));
+      c.deferred = false;
+      if (whole) {  // compared as a hit of its length is: keyed by its global terms' key
+        c.global = ChainDistance(chain, TermsPart::kKey, c.row);
+        c.bound = std::max(c.bound, c.global);
+        visit.push({c.bound, entry.row, entry.state});
+        continue;
+      }
       ++stats->windows;
       const features::SignatureSummary summary = features::SummaryOf(*c.window);
       const std::vector<std::vector<float>> terms = ChainTerms(chain, summary);
       c.global = c.bound = std::max(c.bound, ChainDistance(chain, terms));
-      c.deferred = false;
       refine(summary, &terms);
       continue;
     }

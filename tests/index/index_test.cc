@@ -297,6 +297,26 @@ TEST(Index, RecordsKeepTheCoarseFeaturesOfTheirFrames) {
     EXPECT_EQ(stored.shape, want.shape) << id;
     EXPECT_EQ(stored.leaf_ms, want.leaf_ms) << id;
     EXPECT_EQ(stored.frames, want.frames) << id;
+    // A long hit's window is made from the record's stretches: all of them
+    // give the stored signature itself (so a window that is the whole hit
+    // is compared from the hot index, query_engine.cc), a middle stretch the
+    // signature of those frames.
+    index::CoarseStretches coarse;
+    ASSERT_TRUE(index::LoadCoarseStretches(*txn, id, &coarse).ok());
+    ASSERT_EQ(coarse.whole().frames, expected.frames) << id;
+    features::SequenceFeatures stretch;
+    ASSERT_TRUE(coarse.Stretch(0, expected.frames, &stretch).ok());
+    const features::SequenceSignature whole = features::SignatureOf(stretch, 0, stretch.frames);
+    EXPECT_EQ(whole.shape, stored.shape) << id;
+    EXPECT_EQ(whole.leaf_ms, stored.leaf_ms) << id;
+    EXPECT_EQ(whole.travel.turn, stored.travel.turn) << id;
+    EXPECT_EQ(whole.travel.moving, stored.travel.moving) << id;
+    EXPECT_EQ(whole.frames, stored.frames) << id;
+    const uint32_t b = expected.frames / 4, e = expected.frames - expected.frames / 4;
+    ASSERT_TRUE(coarse.Stretch(b, e, &stretch).ok());
+    for (size_t l = 0; l < expected.leaf.size(); ++l)
+      EXPECT_EQ(stretch.leaf[l], expected.leaf[l].middleRows(b, e - b)) << id;
+    EXPECT_EQ(features::SignatureOf(stretch, 0, e - b).shape, features::SignatureOf(expected, b, e).shape) << id;
   }
 }
 

@@ -99,6 +99,7 @@ int main(int argc, char** argv) {
   float band = 0.1f;
   bool no_baseline = false;
   size_t max_candidates = QueryOptions().max_candidates;
+  size_t slowest = 0;
   app.add_option("DB", db_path, "An indexed database")->required();
   app.add_option("--queries", queries, "Examples per node")->capture_default_str();
   app.add_option("--top", top, "k of every query")->capture_default_str();
@@ -109,6 +110,7 @@ int main(int argc, char** argv) {
   app.add_option("--cli", cli, "The motiondb binary: also time whole CLI queries");
   app.add_option("--max-candidates", max_candidates, "QueryOptions::max_candidates (0: every sequence)")
       ->capture_default_str();
+  app.add_option("--slowest", slowest, "Also list each node's N slowest queries (CPU) with their stages' counts");
   CLI11_PARSE(app, argc, argv);
 
   std::vector<Node> nodes;
@@ -142,6 +144,12 @@ int main(int argc, char** argv) {
     if (!s.ok()) return std::fprintf(stderr, "query_bench: %s\n", s.ToString().c_str()), 1;
     const double warm_ms = Ms(warm);
     std::vector<double> total, cpu, index, bound, exact, candidates, visited, aligned;
+    struct Slow {
+      double cpu_ms;
+      size_t example;
+      QueryStats stats;
+    };
+    std::vector<Slow> slow;
     for (size_t e : examples) {
       const Clock::time_point t = Clock::now();
       const double cpu_start = ThreadCpuMs();
@@ -154,6 +162,7 @@ int main(int argc, char** argv) {
       candidates.push_back(static_cast<double>(stats.index.passed));
       visited.push_back(static_cast<double>(stats.bound.passed));
       aligned.push_back(static_cast<double>(stats.exact.considered));
+      if (slowest > 0) slow.push_back({cpu.back(), e, stats});
     }
     const Latency ours = Percentiles(total);
     Latency brute;
@@ -182,8 +191,17 @@ int main(int argc, char** argv) {
     std::printf("%-44s %9.3f %9.3f %8s | %8.3f %8.3f %8.3f | %10.0f %8.0f %8.0f\n",
                 ("motiondb, " + std::string(NodeName(node))).c_str(), ours.median, ours.p99, ratio, Median(index),
                 Median(bound), Median(exact), Median(candidates), Median(visited), Median(aligned));
+    const Latency cpu_ms = Percentiles(cpu);
     std::printf("  (its first query, loading what the open database keeps: %.1f ms; the querying thread's CPU time: "
-                "median %.3f ms)\n", warm_ms, Median(cpu));
+                "median %.3f ms, p99 %.3f ms)\n", warm_ms, cpu_ms.median, cpu_ms.p99);
+    std::sort(slow.begin(), slow.end(), [](const Slow& a, const Slow& b) { return a.cpu_ms > b.cpu_ms; });
+    for (size_t i = 0; i < std::min(slowest, slow.size()); ++i) {
+      const SequenceInfo& info = infos[slow[i].example];
+      const QueryStats& st = slow[i].stats;
+      std::printf("  slow: %.3f ms CPU, sequence %llu (%s, %u frames): %zu windows, %zu visited, %zu aligned\n",
+                  slow[i].cpu_ms, static_cast<unsigned long long>(info.id), info.name.c_str(), info.frame_count,
+                  st.windows, st.bound.passed, st.exact.considered);
+    }
     if (!cli.empty()) {
       std::vector<double> wall;
       for (size_t i = 0; i < std::min<size_t>(10, examples.size()); ++i) {
