@@ -441,13 +441,16 @@ float ChainDistance(const std::vector<ChainNode>& chain, const std::vector<std::
 // keeps its memory. *whole is set, and no window made, when the window is
 // all of the hit: its signature is then the stored one (SignatureOf the same
 // coarse frames) and the hit is compared as a whole one is, from the hot
-// index (a short example's long hits are often a match all through: for
-// one V2 query, 656 of 656 windows were whole).
+// index. Where KMP matches nothing the window is all of the hit (a long
+// hit is over 4x the example's length), known before its record is read:
+// for one V2 query, so were all 656 of its long hits.
 Status OpenWindow(const store::Txn& txn, uint64_t id, NodeMatcher& matcher, uint32_t example_frames,
                   index::CoarseStretches& coarse, Candidate* c, bool* whole) {
   index::PatternList list;
   MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, id, static_cast<Node>(matcher.node), &list));
   const FrameRange range = matcher.exact.Score(FromList(list, 0, UINT32_MAX).view()).range;
+  *whole = range.empty();
+  if (*whole) return Status::OK();
   MOTIONDB_RETURN_IF_ERROR(index::LoadCoarseStretches(txn, id, &coarse));
   const features::SequenceFeatures& f = coarse.whole();
   if (f.frames == 0) return Status::Corruption("sequence " + std::to_string(id) + ": indexed without coarse frames");
