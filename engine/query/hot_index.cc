@@ -16,20 +16,35 @@ HotIndex::~HotIndex() {
   if (shapes_) HugePageAllocator<float>().deallocate(shapes_, rows_.size() * kShapeValues);
 }
 
+void HotIndex::MakeTables(int n) const {
+  if (tables_[n]) return;
+  const Node node = static_cast<Node>(n);
+  const size_t width = static_cast<size_t>(GlobalTermsWidth(node)), key = static_cast<size_t>(GlobalKeyWidth(node));
+  auto table = std::make_unique<HugeVector<float>>(rows_.size() * width);
+  auto keys = std::make_unique<HugeVector<float>>(rows_.size() * key);
+  features::NodeGlobals scratch;
+  for (size_t r = 0; r < rows_.size(); ++r) {
+    features::GlobalsOf(rows_[r].summary, node, &scratch);
+    float* terms = table->data() + r * width;
+    GlobalTerms(scratch, node, terms);
+    std::copy(terms, terms + key, keys->data() + r * key);
+  }
+  tables_[n] = std::move(table);
+  keys_[n] = std::move(keys);
+}
+
 std::span<const float> HotIndex::GlobalTable(Node node) const {
   const int n = static_cast<int>(node);
   std::lock_guard<std::mutex> lock(tables_mutex_);
-  if (!tables_[n]) {
-    const size_t width = static_cast<size_t>(GlobalTermsWidth(node));
-    auto table = std::make_unique<HugeVector<float>>(rows_.size() * width);
-    features::NodeGlobals scratch;
-    for (size_t r = 0; r < rows_.size(); ++r) {
-      features::GlobalsOf(rows_[r].summary, node, &scratch);
-      GlobalTerms(scratch, node, table->data() + r * width);
-    }
-    tables_[n] = std::move(table);
-  }
+  MakeTables(n);
   return *tables_[n];
+}
+
+std::span<const float> HotIndex::GlobalKeys(Node node) const {
+  const int n = static_cast<int>(node);
+  std::lock_guard<std::mutex> lock(tables_mutex_);
+  MakeTables(n);
+  return *keys_[n];
 }
 
 namespace {

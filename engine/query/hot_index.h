@@ -95,6 +95,10 @@ class HotIndex {
   // Every row's GlobalTerms for `node`, row after row (GlobalTermsWidth(node)
   // values each), made on the first call for the node.
   std::span<const float> GlobalTable(Node node) const;
+  // The same rows' first GlobalKeyWidth(node) values, row after row: what
+  // the bound stage reads of every row, in one stream (from GlobalTable it
+  // reads a cache line of each 1 KB row, a miss per row at 100,000 rows).
+  std::span<const float> GlobalKeys(Node node) const;
 
   // The transaction id of `txn`'s snapshot.
   static uint64_t SnapshotId(const store::Txn& txn);
@@ -121,7 +125,9 @@ class HotIndex {
   using HugeVector = std::vector<T, HugePageAllocator<T>>;
   HugeVector<Row> rows_;  // in id order
   mutable std::mutex tables_mutex_;
-  mutable std::array<std::unique_ptr<const HugeVector<float>>, kNodeCount> tables_;
+  mutable std::array<std::unique_ptr<const HugeVector<float>>, kNodeCount> tables_, keys_;
+  // Makes node n's table and keys unless made. REQUIRES: tables_mutex_ held.
+  void MakeTables(int n) const;
   // Room for every row's shape (size() x kShapeValues floats, uninitialised),
   // filled in the order they are read, so that a query's few hundred shapes
   // share a huge page or two rather than one each (each zeroed whole on first

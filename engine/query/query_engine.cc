@@ -350,6 +350,7 @@ struct ChainNode {
   float weight;
   QueryView query;
   std::span<const float> table;  // HotIndex::GlobalTable(node)
+  std::span<const float> keys;   // HotIndex::GlobalKeys(node)
   int width = 0;                 // GlobalTermsWidth(node)
   int key_width = 0;             // GlobalKeyWidth(node)
 };
@@ -416,6 +417,8 @@ float ChainDistance(const std::vector<ChainNode>& chain, TermsPart part, Terms t
 }
 // Of hot index row `row`.
 float ChainDistance(const std::vector<ChainNode>& chain, TermsPart part, size_t row) {
+  if (part == TermsPart::kKey)  // from the keys' own table: the bound stage reads every row's
+    return ChainDistance(chain, part, [&](size_t k) { return chain[k].keys.data() + row * size_t(chain[k].key_width); });
   return ChainDistance(chain, part, [&](size_t k) { return chain[k].table.data() + row * size_t(chain[k].width); });
 }
 // The global terms of a window's summary, for each node of the chain.
@@ -676,8 +679,8 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
     std::vector<ChainNode> chain;
     for (const auto& [n, w] : FuseDownWeights(node, kDistanceWeights.fusion_alpha))
       if (w > 0)
-        chain.push_back({n, w, PrepareQuery(example.signature, n), hot->GlobalTable(n), GlobalTermsWidth(n),
-                         GlobalKeyWidth(n)});
+        chain.push_back({n, w, PrepareQuery(example.signature, n), hot->GlobalTable(n), hot->GlobalKeys(n),
+                         GlobalTermsWidth(n), GlobalKeyWidth(n)});
     const uint32_t example_frames = example.signature.frames;
     // Every candidate keyed by its global terms' key, or, for a hit long
     // enough to be compared on a window, by the least its window costs.
