@@ -83,6 +83,9 @@ Status HotIndex::AppendBlock(std::string_view key, std::string_view value, uint6
 
 Status HotIndex::Finish(const store::Txn& txn, const HotIndex* previous) {
   MOTIONDB_RETURN_IF_ERROR(CheckCounts(txn, rows_.size()));
+  ids_.resize(rows_.size());
+  frames_.resize(rows_.size());
+  for (size_t i = 0; i < rows_.size(); ++i) ids_[i] = rows_[i].sequence_id, frames_[i] = rows_[i].summary.frames;
   if (rows_.empty()) return Status::OK();
   shapes_ = HugePageAllocator<float>().allocate(rows_.size() * kShapeValues);
   slot_of_ = std::make_unique<std::atomic<uint32_t>[]>(rows_.size());

@@ -76,6 +76,10 @@ class HotIndex {
   uint64_t generation() const { return generation_; }
   size_t size() const { return rows_.size(); }
   const Row& row(size_t i) const { return rows_[i]; }
+  // Row i's sequence id and coarse frames (row(i)'s), from arrays of their
+  // own: the passes over every row read these, and a Row is ~1 KB.
+  uint64_t sequence_id(size_t i) const { return ids_[i]; }
+  uint32_t frames(size_t i) const { return frames_[i]; }
   // Row i's signature shape: kSignatureFrames x kSignatureDims floats,
   // row-major, read through `txn` on first use (see above).
   Status Shape(const store::Txn& txn, size_t i, const float** out) const;
@@ -124,6 +128,8 @@ class HotIndex {
   template <typename T>
   using HugeVector = std::vector<T, HugePageAllocator<T>>;
   HugeVector<Row> rows_;  // in id order
+  std::vector<uint64_t> ids_;     // rows_[i].sequence_id
+  std::vector<uint32_t> frames_;  // rows_[i].summary.frames
   mutable std::mutex tables_mutex_;
   mutable std::array<std::unique_ptr<const HugeVector<float>>, kNodeCount> tables_, keys_;
   // Makes node n's table and keys unless made. REQUIRES: tables_mutex_ held.

@@ -296,7 +296,7 @@ Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeM
   std::span<const Tags> tags;
   if (!options.where.empty()) MOTIONDB_RETURN_IF_ERROR(hot.RowTags(txn, &tags));
   auto admitted = [&](size_t r) {
-    return hot.row(r).sequence_id != exclude && (options.where.empty() || TagsMatch(tags[r], options.where));
+    return hot.sequence_id(r) != exclude && (options.where.empty() || TagsMatch(tags[r], options.where));
   };
   if (options.exact) {
     for (size_t r = 0; r < hot.size(); ++r)
@@ -304,7 +304,7 @@ Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeM
     if (options.max_candidates == 0 || out->size() <= options.max_candidates) {
       stats->index.considered = stats->index.passed = out->size();
       if (options.trace)
-        for (size_t r : *out) stats->index_ids.push_back(hot.row(r).sequence_id);
+        for (size_t r : *out) stats->index_ids.push_back(hot.sequence_id(r));
       return Status::OK();
     }
     out->clear();
@@ -331,7 +331,7 @@ Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeM
   std::vector<std::pair<double, size_t>> ranked;  // (-weight, row)
   for (size_t r = 0; r < hot.size(); ++r) {
     if (!admitted(r)) continue;
-    const double w = weight.Of(hot.row(r).sequence_id);
+    const double w = weight.Of(hot.sequence_id(r));
     if (w > 0 || all) ranked.push_back({-w, r});
   }
   const size_t limit = all ? ranked.size() : std::min(options.max_candidates, ranked.size());
@@ -339,7 +339,7 @@ Status Candidates(const store::Txn& txn, const HotIndex& hot, const index::NodeM
   for (size_t i = 0; i < limit; ++i) out->push_back(ranked[i].second);
   stats->index.passed = out->size();
   if (options.trace)
-    for (size_t r : *out) stats->index_ids.push_back(hot.row(r).sequence_id);
+    for (size_t r : *out) stats->index_ids.push_back(hot.sequence_id(r));
   return Status::OK();
 }
 
@@ -384,10 +384,9 @@ struct Candidate {
   bool deferred = false;
 };
 
-// A hit compared on a window rather than whole (kWholeHitRatio).
-bool IsLongHit(const HotIndex::Row& row, uint32_t example_frames) {
-  return row.summary.frames > kWholeHitRatio * example_frames;
-}
+// A hit of `frames` coarse frames (HotIndex::frames), compared on a window
+// rather than whole (kWholeHitRatio).
+bool IsLongHit(uint32_t frames, uint32_t example_frames) { return frames > kWholeHitRatio * example_frames; }
 
 // The least distance of any hit compared on a window: its tempo term alone,
 // for a hit kWholeHitRatio times the example's length, on every node of the
@@ -517,7 +516,7 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
     if (entry.state == kUnreached) {
       Candidate reached;
       reached.row = entry.row;
-      reached.deferred = IsLongHit(hot.row(entry.row), example_frames);
+      reached.deferred = IsLongHit(hot.frames(entry.row), example_frames);
       reached.bound = reached.global = entry.bound;
       entry.state = static_cast<uint32_t>(candidates.size());
       candidates.push_back(std::move(reached));
@@ -689,7 +688,7 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
     const float window_floor = WindowFloor(chain);
     for (size_t i = 0; i < rows.size(); ++i) {
       const size_t r = rows[i];
-      const float key = IsLongHit(hot->row(r), example_frames) ? window_floor : ChainDistance(chain, TermsPart::kKey, r);
+      const float key = IsLongHit(hot->frames(r), example_frames) ? window_floor : ChainDistance(chain, TermsPart::kKey, r);
       entries[i] = {key, static_cast<uint32_t>(r), kUnreached};
     }
     stats->bound.considered = entries.size();
