@@ -92,6 +92,22 @@ float AspectScale(const std::array<float, kLeafCount>& leaf_ms, std::span<const 
 
 constexpr Node kTorsoAlone[] = {Node::kTorso};
 
+// NodeGlobals::uneven_turn. The turn column of a part's shape mean is its
+// turn rate less the stretch's mean rate (shapes are centred), so times the
+// part's steps it is how far the part turns beyond its even share.
+float UnevenTurn(const SignatureSummary& s) {
+  const float steps = static_cast<float>(std::max<uint32_t>(s.frames, 1)) /
+                      static_cast<float>(kCoarseFps * kStepSeconds * kPyramidParts);
+  const int column = LeafColumn(Node::kTorso) + kTorsoTurnCol;
+  float sum = 0;
+  for (int p = 0; p < kPyramidParts; ++p) {
+    const float beyond = s.leaf_pyramid[static_cast<size_t>(p * kSignatureDims + column)] / TermWeight(Node::kTorso) * steps;
+    sum += beyond * beyond;
+  }
+  const float uneven = kTurnSaturation * std::tanh(std::sqrt(sum) / kTurnSaturation) * s.travel.moving;
+  return std::isfinite(uneven) ? uneven : 0.0f;
+}
+
 }  // namespace
 
 int AspectCount(Node node) { return node == Node::kBody ? 2 : 1; }
@@ -145,6 +161,7 @@ void GlobalsOf(const SignatureSummary& s, Node node, NodeGlobals* out) {
   g.log_amplitude = std::log(std::sqrt(total / static_cast<float>(leaves.size())) + kStillnessFloor);
   g.travels = node == Node::kBody;
   g.travel = s.travel;
+  g.uneven_turn = g.travels ? UnevenTurn(s) : 0.0f;
 }
 
 std::vector<FrameMatrix> AspectsOf(const SequenceSignature& s, Node node) {

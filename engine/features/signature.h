@@ -94,7 +94,19 @@ struct NodeGlobals {
   float log_amplitude = 0;     // ln(the node's RMS movement + the stillness floor): what its aspects are divided by
   bool travels = false;        // whole body: travel is compared
   TravelSignature travel;
+  // Whole body: how unevenly the travel heading turns, in radians: the norm
+  // over the kPyramidParts parts of the stretch of how far each part turns
+  // beyond an even share of the whole turn (from the turn column's part
+  // means), saturated as S tanh(x / S), S = kTurnSaturation, times `moving`.
+  // A walk that goes straight, turns and goes on (bandai dataset-2's turning
+  // walks: 0.16-0.76, median 0.65) against a straight walk (0.03-0.20) or
+  // one along an even arc (the synthetic walks and runs: under 0.07).
+  float uneven_turn = 0;
 };
+// Radians of uneven turn past which more says nothing: a turn of a walk
+// stays on the linear part, a spin of 2-5 rad within a hop or a dance is
+// not told from a turn by its size.
+inline constexpr float kTurnSaturation = 1.0f;
 NodeGlobals GlobalsOf(const SignatureSummary& s, Node node);
 // The same into *out, reusing its vectors' memory (for loops over many).
 void GlobalsOf(const SignatureSummary& s, Node node, NodeGlobals* out);

@@ -32,8 +32,8 @@ Eigen::ArrayXf PartMeans(const FrameMatrix& m) {
   return out;
 }
 
-// Where GlobalTerms puts the pyramid: after the key.
-int PyramidOffset(Node node) { return GlobalKeyWidth(node); }
+// Where GlobalTerms puts the pyramid: after the key (and the whole body's uneven turn).
+int PyramidOffset(Node node) { return GlobalKeyWidth(node) + (node == Node::kBody ? 1 : 0); }
 
 FrameView View(const FrameMatrix& m) {
   return {m.data(), static_cast<size_t>(m.rows()), static_cast<size_t>(m.cols())};
@@ -51,7 +51,8 @@ float TravelDistance(const TravelSignature& q, const TravelSignature& h, const D
 float GlobalDistance(const NodeGlobals& q, const NodeGlobals& h, const DistanceWeights& w) {
   float d = w.shares * SquaredDistance(q.shares, h.shares) + w.tempo * Square(q.log_seconds - h.log_seconds) +
             w.pyramid * SquaredDistance(q.pyramid, h.pyramid);
-  if (q.travels && h.travels) d += TravelDistance(q.travel, h.travel, w);
+  if (q.travels && h.travels)
+    d += TravelDistance(q.travel, h.travel, w) + w.uneven_turn * Square(q.uneven_turn - h.uneven_turn);
   if (!q.travels && !h.travels) d += w.amplitude * Square(q.log_amplitude - h.log_amplitude);
   return std::isfinite(d) ? d : kNoAlignment;
 }
@@ -63,7 +64,7 @@ int GlobalKeyWidth(Node node) {
 int GlobalTermsWidth(Node node) {
   int width = 0;
   for (Node l : NodeLeaves(node)) width += features::LeafDim(l);
-  return GlobalKeyWidth(node) + features::kPyramidParts * width;
+  return PyramidOffset(node) + features::kPyramidParts * width;
 }
 
 void GlobalTerms(const NodeGlobals& g, Node node, float* out, const DistanceWeights& w) {
@@ -79,6 +80,7 @@ void GlobalTerms(const NodeGlobals& g, Node node, float* out, const DistanceWeig
     *out++ = std::sqrt(w.direction) * t.moving * t.forward;
     *out++ = std::sqrt(w.direction) * t.moving * t.left;
     *out++ = std::sqrt(w.turn) * t.turn;
+    *out++ = std::sqrt(w.uneven_turn) * g.uneven_turn;
   }
   for (float x : g.pyramid) *out++ = pyramid * x;
 }

@@ -6,6 +6,7 @@
 //           + w_gait      (gait'_q - gait'_h)^2      gait' = stepping * gait / 2
 //           + w_direction |v_q - v_h|^2              v = moving * (forward, left)
 //           + w_turn      (turn_q - turn_h)^2
+//           + w_uneven    (uneven_q - uneven_h)^2    a turn within the take (signature.h)
 //           + w_shares    |shares_q - shares_h|^2    which parts carry the movement
 //           + w_tempo     (ln s_q - ln s_h)^2        duration in seconds
 //           + w_pyramid   |pyramid_q - pyramid_h|^2  the movement's course in four parts
@@ -58,6 +59,11 @@ struct DistanceWeights {
   float gait = 0.5f;        // walk vs run, by when the pelvis is high against the stride
   float direction = 4.0f;   // forwards, backwards, sideways
   float turn = 5.0f;        // turn rate, radians per step
+  // A walk that turns within the take against a straight walk or an even
+  // arc, which the mean turn rate alone cannot tell (NodeGlobals::uneven_turn).
+  // 1: the best of 0.5, 1, 2 on V2 and dataset-2; S700 and CMU do not move
+  // (docs/experiments.md, "A turn within the take").
+  float uneven_turn = 1.0f;
   float shares = 0.25f;     // one hand's wave against both hands'
   float tempo = 0.1f;       // ~0 for the +-20 % between takes, 0.05 at 2x
   float pyramid = 0.1f;     // raise-hold-lower against lower-hold-raise
@@ -88,12 +94,14 @@ float GlobalDistance(const NodeGlobals& q, const NodeGlobals& h, const DistanceW
 // vectors (up to float rounding; the query stages use this form alone, so a
 // bound and the distance it bounds are the same sum). Width: the node's
 // leaves (shares) + 1 (tempo) + 5 for the whole body (travel), 1 for any
-// other node (amplitude), then its pyramid.
+// other node (amplitude), then for the whole body its uneven turn, then its
+// pyramid.
 int GlobalTermsWidth(Node node);
 // The values before the pyramid: the key (the squared distance of these
 // alone) is the bound stage's first bound of every candidate, read from a
-// row's first cache line; the pyramid (4 x the node's columns, 236 values of
-// the whole body's 252) is added when the visit reaches a candidate. On V2,
+// row's first cache line; the rest (the pyramid, 4 x the node's columns, 236
+// values of the whole body's 253) is added when the visit reaches a
+// candidate. On V2,
 // a whole-body top 10 leaves 239 of 2,729 candidates under the key, 213
 // under all the terms (bound_bench).
 int GlobalKeyWidth(Node node);

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace motiondb::query {
@@ -44,6 +45,39 @@ TEST(GlobalTerms, AreGlobalDistanceAsOneSquaredDistanceForEveryNode) {
       EXPECT_EQ(PrepareQuery(a, node).terms, ta) << NodeName(node);
     }
   }
+}
+
+// A walk that turns in its middle parts against one along an even arc (the
+// shape's turn column is centred: an even arc's part means are 0) and
+// against the same turn on the spot: the whole body's uneven turn tells the
+// first apart, saturates at kTurnSaturation, and reads nothing of a body
+// that does not travel.
+TEST(GlobalTerms, UnevenTurnTellsATurnWithinTheTakeFromAnArc) {
+  features::SignatureSummary arc;
+  arc.frames = 60;  // 6 s: 3 steps a part
+  arc.travel.moving = 1;
+  arc.travel.turn = 0.15f;
+  features::SignatureSummary turn = arc, spin = arc;
+  const int column = features::LeafColumn(Node::kTorso) + features::kTorsoTurnCol;
+  const float to_shape = features::TermWeight(Node::kTorso);
+  const float beyond[features::kPyramidParts] = {-0.1f, 0.1f, 0.1f, -0.1f};  // radians per step
+  for (int p = 0; p < features::kPyramidParts; ++p) {
+    turn.leaf_pyramid[static_cast<size_t>(p * features::kSignatureDims + column)] = beyond[p] * to_shape;
+    spin.leaf_pyramid[static_cast<size_t>(p * features::kSignatureDims + column)] = 10 * beyond[p] * to_shape;
+  }
+  spin.travel.moving = 0;
+  const auto body = [](const features::SignatureSummary& s) { return features::GlobalsOf(s, Node::kBody); };
+  EXPECT_EQ(body(arc).uneven_turn, 0.0f);
+  // |u| = sqrt(4 x (0.1 x 3)^2) = 0.6 rad, saturated: tanh(0.6).
+  EXPECT_NEAR(body(turn).uneven_turn, features::kTurnSaturation * std::tanh(0.6f / features::kTurnSaturation), 1e-5f);
+  EXPECT_EQ(body(spin).uneven_turn, 0.0f);
+  turn.travel.moving = 1;
+  for (int p = 0; p < features::kPyramidParts; ++p) turn.leaf_pyramid[static_cast<size_t>(p * features::kSignatureDims + column)] *= 100;
+  EXPECT_LE(body(turn).uneven_turn, features::kTurnSaturation);
+  EXPECT_GT(body(turn).uneven_turn, 0.99f * features::kTurnSaturation);
+  // Parts have none.
+  EXPECT_EQ(features::GlobalsOf(turn, Node::kLeftArmChain).uneven_turn, 0.0f);
+  EXPECT_GT(GlobalDistance(body(turn), body(arc)), GlobalDistance(body(arc), body(arc)));
 }
 
 TEST(GlobalTerms, NonFiniteTermsAreNoAlignment) {
