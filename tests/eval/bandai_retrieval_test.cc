@@ -143,11 +143,12 @@ TEST(BandaiRetrieval, DefaultQueryBeatsBruteForceDtwAcrossStyles) {
 // The whole of dataset-2 (10 contents x 7 styles x 3 takes), indexed with the
 // defaults: the figures the README reports, and the paper's precision of
 // 87-93 % (its Table 2). Measured with the one distance of the exact stage:
-// P@1 1.000, P@10 0.968, R-precision 0.884, mAP 0.941; cross-style P@10
-// 0.987, mAP 0.958. With the re-ranker it replaced (DTW of the index's best
+// P@1 1.000, P@10 0.970, R-precision 0.907, mAP 0.951; cross-style P@10
+// 0.988, mAP 0.968. With the re-ranker it replaced (DTW of the index's best
 // 100 plus tempo, travel and movement-share terms): P@10 0.959, mAP 0.906,
-// cross-style 0.971 / 0.925. The bounds sit about halfway, so they catch a
-// regression to that, not noise.
+// cross-style 0.971 / 0.925; before the uneven-turn term 0.941, cross-style
+// 0.958. The bounds sit about halfway to each, so they catch a regression
+// to either, not noise.
 TEST(BandaiRetrieval, WholeDataset2AcrossStyles) {
   MOTIONDB_REQUIRE_DATA();
   ingest::LabelTable labels;
@@ -162,7 +163,7 @@ TEST(BandaiRetrieval, WholeDataset2AcrossStyles) {
   std::printf("dataset-2: mAP %.3f, P@10 %.3f\n", all.overall.map, all.overall.p_at_10);
   ASSERT_EQ(all.overall.queries, 210u);
   EXPECT_GE(all.overall.p_at_10, 0.955);
-  EXPECT_GE(all.overall.map, 0.92);
+  EXPECT_GE(all.overall.map, 0.946);
   for (const auto& [content, m] : all.classes) EXPECT_GE(m.map, 0.75) << content;
 
   options.exclude_column = "style";
@@ -170,15 +171,16 @@ TEST(BandaiRetrieval, WholeDataset2AcrossStyles) {
   ASSERT_TRUE(Evaluate(*db, labels, options, &cross).ok());
   std::printf("cross-style: mAP %.3f, P@10 %.3f\n", cross.overall.map, cross.overall.p_at_10);
   EXPECT_GE(cross.overall.p_at_10, 0.975);
-  EXPECT_GE(cross.overall.map, 0.94);
+  EXPECT_GE(cross.overall.map, 0.963);
 
-  // Part queries on the arm's own action: left 0.931, right 0.926 when
-  // written; with the index's fusion weight (2/3) and no amplitude term
-  // 0.905 / 0.898, the arm's distance alone 0.803 / 0.786.
+  // Part queries on the arm's own action: left 0.936, right 0.932 when
+  // written; without the uneven-turn term 0.931 / 0.926, with the index's
+  // fusion weight (2/3) and no amplitude term 0.905 / 0.898, the arm's
+  // distance alone 0.803 / 0.786.
   const ArmMaps arms = EvaluateArms(*db, labels, {});
   std::printf("part queries: left arm mAP %.3f, right arm %.3f\n", arms.left, arms.right);
-  EXPECT_GE(arms.left, 0.92);
-  EXPECT_GE(arms.right, 0.915);
+  EXPECT_GE(arms.left, 0.925);
+  EXPECT_GE(arms.right, 0.92);
 
   // The index's own ranking (`--index-only`: pattern evidence both ways and
   // the pattern pyramids, fused over the tree), the ranking that candidates
@@ -205,12 +207,12 @@ TEST(BandaiRetrieval, WholeDataset2AcrossStyles) {
 // (`--exclude-column take`): each query has ~100 relevant captures, where a
 // ranking that is good only near the top loses its mAP (the index's ranking
 // the re-ranker could not reach past its best 100 gave 0.52 on the 2,730
-// variants of 13 per take, and the default query gives 0.907 there).
+// variants of 13 per take, and the default query gives 0.926 there).
 // Measured when written (1,050 captures, every 5th queried, Release, 48 s of
-// CPU): mAP 0.905, P@10 0.997; the mAP bound sits about halfway between the
-// old behaviour and it, so it catches a regression to that, not noise. The
-// same queries at each arm chain, on the arm's own action, guard the part
-// queries.
+// CPU): mAP 0.927, P@10 0.999 (before the uneven-turn term 0.905, 0.997);
+// the mAP bounds sit about halfway between each old behaviour and it, so
+// they catch a regression to either, not noise. The same queries at each
+// arm chain, on the arm's own action, guard the part queries.
 TEST(BandaiRetrieval, VariantsOfDataset2WithTheirOwnTakeHidden) {
   MOTIONDB_REQUIRE_DATA();
   constexpr uint32_t kPerTake = 5;
@@ -242,16 +244,18 @@ TEST(BandaiRetrieval, VariantsOfDataset2WithTheirOwnTakeHidden) {
   ASSERT_EQ(report.overall.queries, 210u * kPerTake / 5);
   EXPECT_GE(report.overall.p_at_10, 0.98);
   EXPECT_GE(report.overall.map, 0.75);
+  EXPECT_GE(report.overall.map, 0.916);
   for (const auto& [content, m] : report.classes) EXPECT_GE(m.map, 0.6) << content;
 
-  // Part queries on the arm's own action, the same queries: left 0.889,
-  // right 0.885 when written (on 2,730 variants with every 10th queried the
-  // distance before its part fusion of 1/2 and amplitude term gave 0.863 /
-  // 0.854, and now 0.889 / 0.882); the bounds sit about halfway.
+  // Part queries on the arm's own action, the same queries: left 0.901,
+  // right 0.898 when written, 0.889 / 0.885 before the uneven-turn term (on
+  // 2,730 variants with every 10th queried the distance before its part
+  // fusion of 1/2 and amplitude term gave 0.863 / 0.854, then 0.889 /
+  // 0.882, and now 0.900 / 0.894); the bounds sit about halfway.
   const ArmMaps arms = EvaluateArms(*db, labels, options);
   std::printf("part queries, own take hidden: left arm mAP %.3f, right arm %.3f\n", arms.left, arms.right);
-  EXPECT_GE(arms.left, 0.875);
-  EXPECT_GE(arms.right, 0.87);
+  EXPECT_GE(arms.left, 0.895);
+  EXPECT_GE(arms.right, 0.891);
 }
 
 }  // namespace

@@ -17,8 +17,9 @@
 //
 // Measured when written (Release, deterministic: variants, index build and
 // both rankings do not depend on threads or timing), 30 variants per take:
-// mAP 0.704 (jump 0.683, walk 0.725), P@1 0.667; DTW baseline 0.495, with
-// root motion 0.535. 50 per take give the same to the third decimal. The 7
+// mAP 0.703 (jump 0.684, walk 0.723; before the uneven-turn term 0.704,
+// 0.683, 0.725), P@1 0.667; DTW baseline 0.495, with root motion 0.535. 50
+// per take give 0.704, as before the uneven-turn term. The 7
 // real takes: mAP 0.763; DTW 0.581, with root motion 0.636. The bounds sit
 // below these by about a take's worth of AP (a take's queries are a sixth of
 // the mean), so one take falling to its nearest wrong class fails the test.
