@@ -58,11 +58,15 @@ double Median(std::vector<double> v) { return Percentiles(std::move(v)).median; 
 
 // The calling thread's CPU time: what a query costs whatever the machine's
 // load (a shared machine stretches wall time, not this).
-double ThreadCpuMs() {
+double CpuMs(clockid_t clock) {
   timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  clock_gettime(clock, &t);
   return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
 }
+double ThreadCpuMs() { return CpuMs(CLOCK_THREAD_CPUTIME_ID); }
+// The process's, all its threads': what the brute force's threads cost
+// together (nothing else of the process runs while it searches).
+double ProcessCpuMs() { return CpuMs(CLOCK_PROCESS_CPUTIME_ID); }
 
 // `count` indices spread evenly over [0, n).
 std::vector<size_t> Spread(size_t n, size_t count) {
@@ -172,19 +176,22 @@ int main(int argc, char** argv) {
       s = baseline.Build(*db);
       if (!s.ok()) return std::fprintf(stderr, "query_bench: %s\n", s.ToString().c_str()), 1;
       const double prep_ms = Ms(prep);
-      std::vector<double> times;
+      std::vector<double> times, brute_cpu;
       std::vector<eval::Neighbor> neighbors;
       for (size_t e : examples) {
         if (!baseline.Holds(infos[e].id)) continue;
         const Clock::time_point t = Clock::now();
+        const double cpu_start = ProcessCpuMs();
         s = baseline.KNearest(infos[e].id, top, threads, &neighbors);
+        brute_cpu.push_back(ProcessCpuMs() - cpu_start);
         times.push_back(Ms(t));
         if (!s.ok()) return std::fprintf(stderr, "query_bench: %s\n", s.ToString().c_str()), 1;
       }
       brute = Percentiles(times);
       std::printf("%-44s %9.3f %9.3f %8s |\n",
                   ("brute-force DTW k-NN, " + std::string(NodeName(node))).c_str(), brute.median, brute.p99, "1");
-      std::printf("  (its features of %zu captures: %.0f ms, beforehand)\n", baseline.size(), prep_ms);
+      std::printf("  (its features of %zu captures: %.0f ms, beforehand; its threads' CPU time: median %.3f ms)\n",
+                  baseline.size(), prep_ms, Median(brute_cpu));
     }
     char ratio[32] = "-";
     if (brute.median > 0) std::snprintf(ratio, sizeof ratio, "%.1fx", brute.median / ours.median);
