@@ -97,13 +97,13 @@ float GlobalDistance(const NodeGlobals& q, const NodeGlobals& h, const DistanceW
 // other node (amplitude), then for the whole body its uneven turn, then its
 // pyramid.
 int GlobalTermsWidth(Node node);
-// The values before the pyramid: the key (the squared distance of these
-// alone) is the bound stage's first bound of every candidate, read from a
-// row's first cache line; the rest (the pyramid, 4 x the node's columns, 236
-// values of the whole body's 253) is added when the visit reaches a
-// candidate. On V2,
-// a whole-body top 10 leaves 239 of 2,729 candidates under the key, 213
-// under all the terms (bound_bench).
+// The values before the rest: the key (the squared distance of these alone)
+// is the bound stage's first bound of every candidate, read from a table of
+// the keys alone (HotIndex::GlobalKeys); the rest (for the whole body its
+// uneven turn and its pyramid, 4 x the node's columns, 236 of its 253
+// values) is added when the visit reaches a candidate. On V2, a whole-body
+// top 10 leaves 239 of 2,729 candidates under the key, 213 under all the
+// terms (bound_bench).
 int GlobalKeyWidth(Node node);
 // *out gets GlobalTermsWidth(node) values for a view of `node`.
 void GlobalTerms(const NodeGlobals& g, Node node, float* out, const DistanceWeights& w = kDistanceWeights);
