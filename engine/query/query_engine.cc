@@ -400,9 +400,10 @@ float WindowFloor(const std::vector<ChainNode>& chain) {
 }
 
 // The weighted distance of the chain's global terms (for node k of the
-// chain, terms(k)): their keys, or their pyramids. A lower bound of the
-// distance, and with both its part that needs no alignment.
-enum class TermsPart { kKey, kPyramid };
+// chain, terms(k)): their keys, or the rest (the pyramid, and the whole
+// body's uneven turn before it). A lower bound of the distance, and with
+// both its part that needs no alignment.
+enum class TermsPart { kKey, kRest };
 template <class Terms>
 float ChainDistance(const std::vector<ChainNode>& chain, TermsPart part, Terms terms) {
   float sum = 0;
@@ -434,7 +435,7 @@ std::vector<std::vector<float>> ChainTerms(const std::vector<ChainNode>& chain, 
 // All of a window's global terms.
 float ChainDistance(const std::vector<ChainNode>& chain, const std::vector<std::vector<float>>& terms) {
   auto of = [&](size_t k) { return terms[k].data(); };
-  return ChainDistance(chain, TermsPart::kKey, of) + ChainDistance(chain, TermsPart::kPyramid, of);
+  return ChainDistance(chain, TermsPart::kKey, of) + ChainDistance(chain, TermsPart::kRest, of);
 }
 
 // The window of a long hit compared with the example: KMP's best match at the
@@ -540,7 +541,7 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
       MOTIONDB_RETURN_IF_ERROR(matchers.Get(query_node, /*with_affinity=*/false, &matcher));
       bool whole = false;
       MOTIONDB_RETURN_IF_ERROR(
-          OpenWindow(txn, hot.row(c.row).sequence_id, *matcher, example_frames, coarse, &c, &whole));
+          OpenWindow(txn, hot.sequence_id(c.row), *matcher, example_frames, coarse, &c, &whole));
       c.deferred = false;
       if (whole) {  // compared as a hit of its length is: keyed by its global terms' key
         c.global = ChainDistance(chain, TermsPart::kKey, c.row);
@@ -556,7 +557,7 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
       continue;
     }
     if (!c.refined) {
-      c.global = c.bound = c.global + ChainDistance(chain, TermsPart::kPyramid, c.row);
+      c.global = c.bound = c.global + ChainDistance(chain, TermsPart::kRest, c.row);
       refine(hot.row(c.row).summary, nullptr);
       continue;
     }
@@ -661,7 +662,7 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
       NodeMatcher* m = nullptr;
       MOTIONDB_RETURN_IF_ERROR(matchers.Get(n, /*with_affinity=*/true, &m));
       index::PatternList list;
-      MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, hot->row(row).sequence_id, static_cast<Node>(m->node), &list));
+      MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, hot->sequence_id(row), static_cast<Node>(m->node), &list));
       FrameRange range;
       raw[m->node] = m->Score(FromList(list, 0, UINT32_MAX).view(), &range);
       if (m->node == qn && !options.exact) h->begin = range.begin, h->end = range.end;
@@ -704,7 +705,7 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
 
   for (const Scored& s : best) {
     QueryHit h;
-    h.id = hot->row(s.row).sequence_id;
+    h.id = hot->sequence_id(s.row);
     if (!options.exact || options.index_scores) MOTIONDB_RETURN_IF_ERROR(index_scores(s.row, &h));
     if (options.exact) {
       h.distance = s.distance;
