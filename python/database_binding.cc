@@ -532,6 +532,14 @@ void RegisterDatabase(py::module_& m) {
           },
           "Counts and sizes per table.")
       .def(
+          "preload",
+          [](PyDatabase& self) {
+            std::shared_ptr<Database> db = self.Get();
+            Unlocked([&] { return db->Preload(); });
+          },
+          "Reads what queries keep in memory (every indexed sequence's summary and shape) now, so that "
+          "the queries after it do not: for a process about to answer many. NotFound without an index.")
+      .def(
           "index_stat",
           [](PyDatabase& self) {
             std::shared_ptr<Database> db = self.Get();

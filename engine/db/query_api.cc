@@ -60,6 +60,14 @@ Status Database::QueryStored(uint64_t id, uint32_t begin, uint32_t end, const Qu
   return impl_->Call([&] { return RunInOwnSnapshot(*impl_, StoredExample(id, begin, end), options, hits, stats); });
 }
 
+Status Database::Preload() const {
+  return impl_->Call([&] {
+    std::unique_ptr<store::ReadTxn> txn;
+    MOTIONDB_RETURN_IF_ERROR(impl_->env->BeginRead(&txn));
+    return query::PreloadQueries(*txn, impl_->query_caches);
+  });
+}
+
 Status Snapshot::Query(const Motion& example, const QueryOptions& options, std::vector<QueryHit>* hits,
                        QueryStats* stats) const {
   Database::Impl& impl = internal::Access::Of(database());

@@ -10,6 +10,7 @@ motiondb_stage(motiondb_query
     dtw.cc
     motion_distance.cc
     hot_index.cc
+    visit_queue.cc
     query_engine.cc
   DEPS motiondb_index motiondb_store motiondb_core Eigen3::Eigen)
 # The alignment kernels' clones (dtw.cc, simd.h). Without trapping math GCC

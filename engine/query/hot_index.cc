@@ -22,15 +22,19 @@ void HotIndex::MakeTables(int n) const {
   const size_t width = static_cast<size_t>(GlobalTermsWidth(node)), key = static_cast<size_t>(GlobalKeyWidth(node));
   auto table = std::make_unique<HugeVector<float>>(rows_.size() * width);
   auto keys = std::make_unique<HugeVector<float>>(rows_.size() * key);
+  const size_t parts_width = static_cast<size_t>(AspectPartsWidth(node));
+  auto parts = std::make_unique<HugeVector<float>>(rows_.size() * parts_width);
   features::NodeGlobals scratch;
   for (size_t r = 0; r < rows_.size(); ++r) {
     features::GlobalsOf(rows_[r].summary, node, &scratch);
     float* terms = table->data() + r * width;
     GlobalTerms(scratch, node, terms);
     std::copy(terms, terms + key, keys->data() + r * key);
+    AspectParts(rows_[r].summary, node, parts->data() + r * parts_width);
   }
   tables_[n] = std::move(table);
   keys_[n] = std::move(keys);
+  parts_[n] = std::move(parts);
 }
 
 std::span<const float> HotIndex::GlobalTable(Node node) const {
@@ -45,6 +49,13 @@ std::span<const float> HotIndex::GlobalKeys(Node node) const {
   std::lock_guard<std::mutex> lock(tables_mutex_);
   MakeTables(n);
   return *keys_[n];
+}
+
+std::span<const float> HotIndex::AspectPartsTable(Node node) const {
+  const int n = static_cast<int>(node);
+  std::lock_guard<std::mutex> lock(tables_mutex_);
+  MakeTables(n);
+  return *parts_[n];
 }
 
 namespace {

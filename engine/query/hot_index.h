@@ -103,6 +103,10 @@ class HotIndex {
   // the bound stage reads of every row, in one stream (from GlobalTable it
   // reads a cache line of each 1 KB row, a miss per row at 100,000 rows).
   std::span<const float> GlobalKeys(Node node) const;
+  // Every row's AspectParts for `node` (AspectPartsWidth(node) values each;
+  // empty for a node of one aspect): with its GlobalTable row, all that
+  // PartsBound reads of a candidate.
+  std::span<const float> AspectPartsTable(Node node) const;
 
   // The transaction id of `txn`'s snapshot.
   static uint64_t SnapshotId(const store::Txn& txn);
@@ -131,8 +135,8 @@ class HotIndex {
   std::vector<uint64_t> ids_;     // rows_[i].sequence_id
   std::vector<uint32_t> frames_;  // rows_[i].summary.frames
   mutable std::mutex tables_mutex_;
-  mutable std::array<std::unique_ptr<const HugeVector<float>>, kNodeCount> tables_, keys_;
-  // Makes node n's table and keys unless made. REQUIRES: tables_mutex_ held.
+  mutable std::array<std::unique_ptr<const HugeVector<float>>, kNodeCount> tables_, keys_, parts_;
+  // Makes node n's table, keys and aspect parts unless made. REQUIRES: tables_mutex_ held.
   void MakeTables(int n) const;
   // Room for every row's shape (size() x kShapeValues floats, uninitialised),
   // filled in the order they are read, so that a query's few hundred shapes

@@ -138,8 +138,24 @@ QueryView PrepareQuery(const SequenceSignature& s, Node node) {
   return v;
 }
 
-float PartsBound(const QueryView& q, const float* h_terms, const features::SignatureSummary& h,
-                 const DistanceWeights& w) {
+int AspectPartsWidth(Node node) {
+  int width = 0;
+  for (int a = 1; a < features::AspectCount(node); ++a)
+    for (Node l : features::AspectLeaves(node, a)) width += features::kPyramidParts * features::LeafDim(l);
+  return width;
+}
+
+void AspectParts(const features::SignatureSummary& s, Node node, float* out) {
+  for (int a = 1; a < features::AspectCount(node); ++a) {
+    const features::AspectSlice slice = features::AspectSliceOf(s.leaf_ms, node, a);
+    for (int p = 0; p < features::kPyramidParts; ++p) {
+      const float* from = s.leaf_pyramid.data() + p * features::kSignatureDims + slice.column;
+      for (int c = 0; c < slice.width; ++c) *out++ = from[c] * slice.scale;
+    }
+  }
+}
+
+float PartsBound(const QueryView& q, const float* h_terms, const float* h_parts, const DistanceWeights& w) {
   using Row = Eigen::Map<const Eigen::ArrayXf>;
   auto lb_keogh = [](const auto& u, const auto& l, const auto& x) {
     return ((x - u).max(0.0f).square() + (l - x).max(0.0f).square()).sum();
@@ -153,15 +169,8 @@ float PartsBound(const QueryView& q, const float* h_terms, const features::Signa
       const float to_means = std::sqrt(static_cast<float>(features::kPyramidParts) / w.pyramid);
       sum += lb_keogh(up, q.lower_parts[a], Row(h_terms + PyramidOffset(q.node), width) * to_means);
     } else {
-      // Part after part, the aspect's columns of the summary's pyramid, scaled.
-      const features::AspectSlice slice = features::AspectSliceOf(h.leaf_ms, q.node, static_cast<int>(a));
-      if (slice.width * features::kPyramidParts != width) return 0.0f;  // not this node's aspect
-      for (int p = 0; p < features::kPyramidParts; ++p) {
-        const Eigen::Index at = p * slice.width;
-        sum += lb_keogh(up.segment(at, slice.width), q.lower_parts[a].segment(at, slice.width),
-                        Row(h.leaf_pyramid.data() + p * features::kSignatureDims + slice.column, slice.width) *
-                            slice.scale);
-      }
+      sum += lb_keogh(up, q.lower_parts[a], Row(h_parts, width));
+      h_parts += width;
     }
   }
   constexpr float kPartFrames = float(features::kSignatureFrames / features::kPyramidParts);

@@ -163,15 +163,24 @@ float AlignmentCost(const QueryView& q, std::span<const FrameView> h, float aban
 float AlignmentBound(const QueryView& q, std::span<const FrameView> h, float abandon_above = kNoAlignment,
                      AlignmentTails* tails = nullptr);
 
+// The part means of a view's aspects after the first, scaled as the aspects
+// are, part after part, aspect after aspect (the first aspect's are
+// GlobalTerms' pyramid): what PartsBound reads of a candidate besides its
+// terms, kept in a table of their own (HotIndex::AspectPartsTable) so that
+// bounding a candidate reads no summary. AspectPartsWidth(node) values, 0
+// for a node of one aspect.
+int AspectPartsWidth(Node node);
+void AspectParts(const features::SignatureSummary& s, Node node, float* out);
+
 // A lower bound of AlignmentBound(q, AspectsOf(h)) that reads no shape:
 // LB_Keogh of the envelope's part means against h's aspects' part means
-// (the first aspect's from h's GlobalTerms for q's node, `h_terms`, any
-// other from its summary's pyramid). For a part of m frames and any
+// (the first aspect's from h's GlobalTerms for q's node, `h_terms`, the
+// others' from its AspectParts, `h_parts`). For a part of m frames and any
 // values x_i, sum (x_i)+^2 >= m (mean x)+^2 (Cauchy-Schwarz, then
 // sum x+ >= (sum x)+), taken for x = h - upper and x = lower - h. Rounded
 // down a little, so that float rounding never lifts it above the LB_Keogh
 // it bounds.
-float PartsBound(const QueryView& q, const float* h_terms, const features::SignatureSummary& h,
+float PartsBound(const QueryView& q, const float* h_terms, const float* h_parts,
                  const DistanceWeights& w = kDistanceWeights);
 
 }  // namespace motiondb::query

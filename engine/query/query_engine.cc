@@ -15,6 +15,7 @@
 #include "engine/query/pattern_pyramid.h"
 #include "engine/query/similarity.h"
 #include "engine/query/soft_alignment.h"
+#include "engine/query/visit_queue.h"
 #include "engine/store/catalog.h"
 
 namespace motiondb::query {
@@ -351,19 +352,13 @@ struct ChainNode {
   QueryView query;
   std::span<const float> table;  // HotIndex::GlobalTable(node)
   std::span<const float> keys;   // HotIndex::GlobalKeys(node)
+  std::span<const float> parts;  // HotIndex::AspectPartsTable(node)
   int width = 0;                 // GlobalTermsWidth(node)
   int key_width = 0;             // GlobalKeyWidth(node)
+  int parts_width = 0;           // AspectPartsWidth(node)
 };
 
-// A candidate in the exact stage's visit: its bound, its hot index row, and
-// its state once the visit has reached it (kUnreached before: the first
-// pass over every candidate writes these 12 bytes and nothing else).
-struct Entry {
-  float bound = 0;
-  uint32_t row = 0;
-  uint32_t state = 0;
-};
-constexpr uint32_t kUnreached = UINT32_MAX;
+using Entry = VisitEntry;
 
 // A candidate the visit has reached, on its way through the exact stage.
 struct Candidate {
@@ -421,20 +416,28 @@ float ChainDistance(const std::vector<ChainNode>& chain, TermsPart part, size_t 
     return ChainDistance(chain, part, [&](size_t k) { return chain[k].keys.data() + row * size_t(chain[k].key_width); });
   return ChainDistance(chain, part, [&](size_t k) { return chain[k].table.data() + row * size_t(chain[k].width); });
 }
-// The global terms of a window's summary, for each node of the chain.
-std::vector<std::vector<float>> ChainTerms(const std::vector<ChainNode>& chain, const features::SignatureSummary& s) {
-  std::vector<std::vector<float>> terms(chain.size());
+// What the hot index's tables hold of a row, for a window's summary: for
+// each node of the chain its global terms and its aspect parts.
+struct WindowTerms {
+  std::vector<std::vector<float>> terms, parts;
+};
+WindowTerms ChainTerms(const std::vector<ChainNode>& chain, const features::SignatureSummary& s) {
+  WindowTerms out;
+  out.terms.resize(chain.size());
+  out.parts.resize(chain.size());
   features::NodeGlobals globals;
   for (size_t k = 0; k < chain.size(); ++k) {
     features::GlobalsOf(s, chain[k].node, &globals);
-    terms[k].resize(size_t(chain[k].width));
-    GlobalTerms(globals, chain[k].node, terms[k].data());
+    out.terms[k].resize(size_t(chain[k].width));
+    GlobalTerms(globals, chain[k].node, out.terms[k].data());
+    out.parts[k].resize(size_t(chain[k].parts_width));
+    AspectParts(s, chain[k].node, out.parts[k].data());
   }
-  return terms;
+  return out;
 }
 // All of a window's global terms.
-float ChainDistance(const std::vector<ChainNode>& chain, const std::vector<std::vector<float>>& terms) {
-  auto of = [&](size_t k) { return terms[k].data(); };
+float ChainDistance(const std::vector<ChainNode>& chain, const WindowTerms& window) {
+  auto of = [&](size_t k) { return window.terms[k].data(); };
   return ChainDistance(chain, TermsPart::kKey, of) + ChainDistance(chain, TermsPart::kRest, of);
 }
 
@@ -494,11 +497,9 @@ struct Scored {
 Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<ChainNode>& chain,
                   Matchers& matchers, int query_node, uint32_t example_frames, std::vector<Entry>&& entries,
                   size_t top_k, bool trace, std::vector<Scored>* best, QueryStats* stats) {
-  // The visit order: a min-heap of entries, so that a candidate whose bound
-  // grows (a deferred window opened, a bound refined) goes back in at it.
-  auto later = [](const Entry& a, const Entry& b) { return a.bound > b.bound || (a.bound == b.bound && a.row > b.row); };
-  // Made a heap in one pass (linear), not pushed one by one.
-  std::priority_queue<Entry, std::vector<Entry>, decltype(later)> visit(later, std::move(entries));
+  // The visit order: a candidate whose bound grows (a deferred window
+  // opened, a bound refined) goes back in at it.
+  VisitQueue visit(std::move(entries));
   std::priority_queue<Scored> heap;  // the best so far, worst on top
   auto worst = [&] { return heap.size() < top_k ? kNoAlignment : heap.top().distance; };
   // Reused across visits: no allocation per candidate.
@@ -525,12 +526,14 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
     }
     Candidate& c = candidates[entry.state];
     // The alignment's bounds that read no shape, before one is read (for a
-    // window, from its global terms `terms`; a row's are in the hot table).
-    auto refine = [&](const features::SignatureSummary& summary, const std::vector<std::vector<float>>* terms) {
+    // window, from its own terms; a row's are in the hot index's tables).
+    auto refine = [&](const WindowTerms* window) {
       float* pb = part_bounds.data() + size_t(entry.state) * chain.size();
       for (size_t k = 0; k < chain.size(); ++k) {
-        const float* h = terms ? (*terms)[k].data() : chain[k].table.data() + c.row * size_t(chain[k].width);
-        pb[k] = chain[k].weight * SaturatedAlignment(PartsBound(chain[k].query, h, summary));
+        const ChainNode& n = chain[k];
+        const float* terms = window ? window->terms[k].data() : n.table.data() + c.row * size_t(n.width);
+        const float* parts = window ? window->parts[k].data() : n.parts.data() + c.row * size_t(n.parts_width);
+        pb[k] = n.weight * SaturatedAlignment(PartsBound(n.query, terms, parts));
         c.bound += pb[k];
       }
       c.refined = true;
@@ -550,15 +553,14 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
         continue;
       }
       ++stats->windows;
-      const features::SignatureSummary summary = features::SummaryOf(*c.window);
-      const std::vector<std::vector<float>> terms = ChainTerms(chain, summary);
-      c.global = c.bound = std::max(c.bound, ChainDistance(chain, terms));
-      refine(summary, &terms);
+      const WindowTerms window = ChainTerms(chain, features::SummaryOf(*c.window));
+      c.global = c.bound = std::max(c.bound, ChainDistance(chain, window));
+      refine(&window);
       continue;
     }
     if (!c.refined) {
       c.global = c.bound = c.global + ChainDistance(chain, TermsPart::kRest, c.row);
-      refine(hot.row(c.row).summary, nullptr);
+      refine(nullptr);
       continue;
     }
     ++stats->bound.passed;
@@ -623,16 +625,34 @@ Status NeighbourhoodCache::Get(const store::Txn& txn, index::LibraryCache& libra
   return Status::OK();
 }
 
+namespace {
+
+// The index meta of `txn`'s snapshot, checked: NotFound without an index.
+Status QueryableIndex(const store::Txn& txn, QueryCaches& caches, index::IndexMeta* meta) {
+  bool exists = false;
+  MOTIONDB_RETURN_IF_ERROR(caches.meta.Load(txn, meta, &exists));
+  if (!exists) return Status::NotFound("the database has no index (run `motiondb index build`)");
+  return index::CheckIndexVersion(meta->params);
+}
+
+}  // namespace
+
+Status PreloadQueries(const store::Txn& txn, QueryCaches& caches) {
+  index::IndexMeta meta;
+  MOTIONDB_RETURN_IF_ERROR(QueryableIndex(txn, caches, &meta));
+  std::shared_ptr<const HotIndex> hot;
+  MOTIONDB_RETURN_IF_ERROR(caches.hot.Get(txn, meta.generation, &hot));
+  bool done = false;
+  return hot->ReadShapes(txn, SIZE_MAX, &done);
+}
+
 Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& ex, const QueryOptions& options,
                 std::vector<QueryHit>* hits, QueryStats* stats) {
   const Clock::time_point t0 = Clock::now();
   *stats = QueryStats();
   hits->clear();
   index::IndexMeta meta;
-  bool exists = false;
-  MOTIONDB_RETURN_IF_ERROR(caches.meta.Load(txn, &meta, &exists));
-  if (!exists) return Status::NotFound("the database has no index (run `motiondb index build`)");
-  MOTIONDB_RETURN_IF_ERROR(index::CheckIndexVersion(meta.params));
+  MOTIONDB_RETURN_IF_ERROR(QueryableIndex(txn, caches, &meta));
   const Node node = options.node;
   const int qn = static_cast<int>(node);
   const index::NodeMask mask = NeededNodes(node);
@@ -680,7 +700,7 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
     for (const auto& [n, w] : FuseDownWeights(node, kDistanceWeights.fusion_alpha))
       if (w > 0)
         chain.push_back({n, w, PrepareQuery(example.signature, n), hot->GlobalTable(n), hot->GlobalKeys(n),
-                         GlobalTermsWidth(n), GlobalKeyWidth(n)});
+                         hot->AspectPartsTable(n), GlobalTermsWidth(n), GlobalKeyWidth(n), AspectPartsWidth(n)});
     const uint32_t example_frames = example.signature.frames;
     // Every candidate keyed by its global terms' key, or, for a hit long
     // enough to be compared on a window, by the least its window costs.

@@ -55,4 +55,10 @@ struct QueryCaches {
 Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& example,
                 const QueryOptions& options, std::vector<QueryHit>* hits, QueryStats* stats);
 
+// Reads into `caches` what queries of `txn`'s snapshot keep in memory and
+// would otherwise read as they go: every indexed sequence's summary and
+// signature shape. NotFound without an index; NotSupported for an index to
+// rebuild first.
+Status PreloadQueries(const store::Txn& txn, QueryCaches& caches);
+
 }  // namespace motiondb::query

@@ -55,6 +55,13 @@ def test_query_by_stored_sequence(indexed):
     assert scores == sorted(scores, reverse=True)
 
 
+def test_preload_changes_no_result(indexed):
+    first = indexed.sequences()[0]
+    before = [(h.id, h.score) for h in indexed.query(seq=first.name, top=5)]
+    indexed.preload()
+    assert [(h.id, h.score) for h in indexed.query(seq=first.name, top=5)] == before
+
+
 def test_query_with_index_scores(indexed):
     first = indexed.sequences()[0]
     plain = indexed.query(seq=first.name, top=5)
@@ -102,3 +109,5 @@ def test_query_without_an_index(empty, captures):
     empty.ingest(captures)
     with pytest.raises(motiondb.NotFound):
         empty.query(seq=1)
+    with pytest.raises(motiondb.NotFound):
+        empty.preload()

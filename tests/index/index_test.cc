@@ -656,6 +656,18 @@ TEST(Query, QueriesSeeIngestsAndRemovalsSinceTheLastQuery) {
   EXPECT_EQ(b, seen);
 }
 
+// The best five hits of a default query by stored sequence `id`, (id, distance) each.
+std::vector<std::pair<uint64_t, float>> TopFive(const Database& db, uint64_t id) {
+  QueryOptions q;
+  q.top_k = 5;
+  std::vector<QueryHit> hits;
+  const Status s = db.QueryStored(id, 0, UINT32_MAX, q, &hits);
+  EXPECT_TRUE(s.ok()) << s.ToString();
+  std::vector<std::pair<uint64_t, float>> out;
+  for (const QueryHit& h : hits) out.push_back({h.id, h.distance});
+  return out;
+}
+
 // From a handle's second query on, the shapes its queries have not read are
 // read on a thread of the handle's own; queries racing it, and a handle
 // closed while it runs, see exactly what a handle that never warms sees.
@@ -663,36 +675,43 @@ TEST(Query, ABackgroundWarmUpChangesNoHit) {
   TempDir dir;
   const auto path = dir.path() / "db";
   MakeIndexedDatabase(path, 24);
-  QueryOptions q;
-  q.top_k = 5;
-  auto ranking = [&](const Database& db, uint64_t id) {
-    std::vector<QueryHit> hits;
-    const Status s = db.QueryStored(id, 0, UINT32_MAX, q, &hits);
-    EXPECT_TRUE(s.ok()) << s.ToString();
-    std::vector<std::pair<uint64_t, float>> out;
-    for (const QueryHit& h : hits) out.push_back({h.id, h.distance});
-    return out;
-  };
   std::vector<std::vector<std::pair<uint64_t, float>>> cold;  // each query a handle's first
-  for (uint64_t id = 1; id <= 24; ++id) cold.push_back(ranking(*Open(path), id));
+  for (uint64_t id = 1; id <= 24; ++id) cold.push_back(TopFive(*Open(path), id));
   auto warm = Open(path);
   std::vector<std::pair<uint64_t, float>> racing;
   for (uint64_t id = 1; id <= 24; ++id) {
     if (id == 3) {
-      std::thread other([&] { racing = ranking(*warm, 24); });
-      EXPECT_EQ(ranking(*warm, id), cold[id - 1]) << id;
+      std::thread other([&] { racing = TopFive(*warm, 24); });
+      EXPECT_EQ(TopFive(*warm, id), cold[id - 1]) << id;
       other.join();
       EXPECT_EQ(racing, cold[23]);
       continue;
     }
-    EXPECT_EQ(ranking(*warm, id), cold[id - 1]) << id;
+    EXPECT_EQ(TopFive(*warm, id), cold[id - 1]) << id;
   }
   // Closed right after the query that starts the warm-up.
   for (int round = 0; round < 5; ++round) {
     auto db = Open(path);
-    EXPECT_EQ(ranking(*db, 1), cold[0]);
-    EXPECT_EQ(ranking(*db, 2), cold[1]);
+    EXPECT_EQ(TopFive(*db, 1), cold[0]);
+    EXPECT_EQ(TopFive(*db, 2), cold[1]);
   }
+}
+
+// Preload reads every summary and shape before the first query; the queries
+// after it see what a handle that never read ahead sees, and it is NotFound
+// without an index.
+TEST(Query, APreloadChangesNoHit) {
+  TempDir dir;
+  const auto path = dir.path() / "db";
+  MakeIndexedDatabase(path, 12);
+  auto preloaded = Open(path);
+  const Status s = preloaded->Preload();
+  ASSERT_TRUE(s.ok()) << s.ToString();
+  for (uint64_t id = 1; id <= 12; ++id) EXPECT_EQ(TopFive(*preloaded, id), TopFive(*Open(path), id)) << id;
+  TempDir other;
+  auto unindexed = Open(other.path() / "db");
+  IngestRange(*unindexed, 0, 2);
+  EXPECT_TRUE(unindexed->Preload().IsNotFound());
 }
 
 // A hit more than 4x the query's length is compared on a window as long as

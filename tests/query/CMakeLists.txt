@@ -2,6 +2,7 @@ motiondb_test(query_test
   SOURCES kmp_test.cc similarity_test.cc soft_alignment_test.cc pattern_pyramid_test.cc fusion_test.cc dtw_test.cc
     travel_test.cc
     motion_distance_test.cc
+    visit_queue_test.cc
   DEPS motiondb_query)
 
 # Real captures (../shared/data/bandai): the travel signature of walks, runs,

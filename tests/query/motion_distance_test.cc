@@ -139,7 +139,9 @@ TEST(AlignmentBounds, PartsBoundIsBelowLbKeoghWhichIsBelowTheAlignment) {
       const features::SignatureSummary summary = features::SummaryOf(b);
       std::vector<float> terms(static_cast<size_t>(GlobalTermsWidth(node)));
       GlobalTerms(features::GlobalsOf(summary, node), node, terms.data());
-      const float parts = PartsBound(q, terms.data(), summary);
+      std::vector<float> aspect_parts(static_cast<size_t>(AspectPartsWidth(node)));
+      AspectParts(summary, node, aspect_parts.data());
+      const float parts = PartsBound(q, terms.data(), aspect_parts.data());
       const std::vector<features::FrameMatrix> copies = features::AspectsOf(b, node);
       const AspectViews in_place = ViewAspects(b.shape.data(), b.leaf_ms, node);
       const float lb = AlignmentBound(q, in_place.span());

@@ -3,13 +3,15 @@
 //
 //   query_bench DB [--queries N] [--top K] [--nodes body,left_arm_chain]
 //                  [--threads T] [--baseline-band B] [--no-baseline] [--cli PATH]
-//                  [--max-candidates M]
+//                  [--max-candidates M] [--preload] [--passes P] [--slowest S]
 //
 // For each node: N stored-sequence queries (the captures evenly spread over
 // the database, each its own example over all its frames, itself left out)
 // with QueryOptions' defaults but the node and top K, in process, after one
 // warm-up query (which loads what an open Database keeps in memory; its time
-// is printed apart). Then the same examples as brute-force k-NN by DTW on
+// is printed apart; with --preload, every summary and shape is read before
+// it, as a long-running process has them; with --passes P, the queries are
+// asked P times and the last time is measured). Then the same examples as brute-force k-NN by DTW on
 // heading-normalised joint positions at 10 fps (engine/eval/dtw_baseline.h:
 // the node's joints; band B, LB_Kim-ordered pruning and early abandoning, T
 // threads), its features computed beforehand like an index. Prints median and
@@ -101,9 +103,9 @@ int main(int argc, char** argv) {
   size_t queries = 100, top = 10;
   int threads = 2;
   float band = 0.1f;
-  bool no_baseline = false;
+  bool no_baseline = false, preload = false;
   size_t max_candidates = QueryOptions().max_candidates;
-  size_t slowest = 0;
+  size_t slowest = 0, passes = 1;
   app.add_option("DB", db_path, "An indexed database")->required();
   app.add_option("--queries", queries, "Examples per node")->capture_default_str();
   app.add_option("--top", top, "k of every query")->capture_default_str();
@@ -114,6 +116,11 @@ int main(int argc, char** argv) {
   app.add_option("--cli", cli, "The motiondb binary: also time whole CLI queries");
   app.add_option("--max-candidates", max_candidates, "QueryOptions::max_candidates (0: every sequence)")
       ->capture_default_str();
+  app.add_flag("--preload", preload,
+               "Read every sequence's summary and shape first (Database::Preload): a long-running process's state");
+  app.add_option("--passes", passes, "Ask each node's queries this many times; the last pass is reported")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--slowest", slowest, "Also list each node's N slowest queries (CPU) with their stages' counts");
   CLI11_PARSE(app, argc, argv);
 
@@ -130,8 +137,15 @@ int main(int argc, char** argv) {
   if (s.ok()) s = db->List(&infos);
   if (!s.ok()) return std::fprintf(stderr, "query_bench: %s\n", s.ToString().c_str()), 1;
   const std::vector<size_t> examples = Spread(infos.size(), queries);
-  std::printf("%s: %zu captures, %zu examples per node, top %zu\n\n", db_path.c_str(), infos.size(), examples.size(),
+  std::printf("%s: %zu captures, %zu examples per node, top %zu\n", db_path.c_str(), infos.size(), examples.size(),
               top);
+  if (preload) {
+    const Clock::time_point t = Clock::now();
+    s = db->Preload();
+    if (!s.ok()) return std::fprintf(stderr, "query_bench: %s\n", s.ToString().c_str()), 1;
+    std::printf("preloaded every summary and shape: %.1f ms\n", Ms(t));
+  }
+  std::printf("\n");
   std::printf("%-44s %9s %9s %8s | %8s %8s %8s | %10s %8s %8s\n", "method", "median ms", "p99 ms", "ratio",
               "index ms", "bound ms", "exact ms", "candidates", "visited", "aligned");
 
@@ -154,7 +168,13 @@ int main(int argc, char** argv) {
       QueryStats stats;
     };
     std::vector<Slow> slow;
+    for (size_t pass = 0; pass < passes; ++pass)
     for (size_t e : examples) {
+      if (pass + 1 < passes) {  // an earlier pass: its queries warm what the last one reads
+        s = db->QueryStored(infos[e].id, 0, UINT32_MAX, q, &hits, &stats);
+        if (!s.ok()) return std::fprintf(stderr, "query_bench: %s\n", s.ToString().c_str()), 1;
+        continue;
+      }
       const Clock::time_point t = Clock::now();
       const double cpu_start = ThreadCpuMs();
       s = db->QueryStored(infos[e].id, 0, UINT32_MAX, q, &hits, &stats);

@@ -288,6 +288,14 @@ class Database {
   Status QueryStored(uint64_t id, uint32_t begin, uint32_t end, const QueryOptions& options,
                      std::vector<QueryHit>* hits, QueryStats* stats = nullptr) const;
 
+  // Reads what queries keep in memory and would otherwise read as they go
+  // (every indexed sequence's summary and signature shape, ~8.5 KB each):
+  // for a process about to answer many queries (a server, a benchmark), so
+  // that none of them pays for those reads. Without it, a handle's second
+  // query starts a thread that reads them in the background. NotFound
+  // without an index.
+  Status Preload() const;
+
   // Writes a consistent, compacted copy of the database into directory `to`
   // (created; it must not hold a database) from one snapshot, while writers
   // go on (`motiondb backup`). The pages are checked first: a damaged
