@@ -15,6 +15,7 @@
 // at each end (dtw.h: exact minima over the first and last V bands of the
 // alignment, LB_Keogh between), and AlignmentBound (what the exact stage
 // uses: the larger of LB_Keogh and LB_Enhanced with its own bands).
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -65,8 +66,31 @@ void Bounds(const mq::QueryView& q, std::span<const mq::FrameView> h, size_t ban
 }
 
 struct Candidate {
-  float key = 0, global = 0, alignment = 0, keogh = 0, enhanced = 0, stage = 0;
+  float key = 0, global = 0, alignment = 0, keogh = 0, enhanced = 0, stage = 0, projected = 0;
 };
+
+// An aspect's frames (a view) as a matrix.
+mf::FrameMatrix Copy(const mq::FrameView& v) {
+  mf::FrameMatrix m(v.frames, v.dims);
+  for (size_t f = 0; f < v.frames; ++f)
+    for (size_t d = 0; d < v.dims; ++d) m(f, d) = v.frame(f)[d] * v.scale;
+  return m;
+}
+
+// The `axes` principal axes (rows) of the frames of every aspect `a` of the
+// sampled rows: the eigenvectors of the frames' second moment.
+Eigen::MatrixXf Axes(const std::vector<mf::SequenceSignature>& s, Node node, size_t aspect, int axes) {
+  Eigen::MatrixXd moment;
+  for (size_t r = 0; r < s.size(); r += std::max<size_t>(1, s.size() / 2000)) {
+    const mq::AspectViews v = mq::ViewAspects(s[r].shape.data(), s[r].leaf_ms, node);
+    const Eigen::MatrixXd m = Copy(v.view[aspect]).cast<double>();
+    if (moment.size() == 0) moment = Eigen::MatrixXd::Zero(m.cols(), m.cols());
+    moment += m.transpose() * m;
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(moment);
+  const int k = std::min<int>(axes, static_cast<int>(moment.cols()));
+  return eig.eigenvectors().rightCols(k).transpose().cast<float>();
+}
 
 }  // namespace
 
@@ -77,12 +101,14 @@ int main(int argc, char** argv) {
   }
   const std::string path = argv[1];
   size_t queries = 20, top = 10, bands = 2;
+  int axes = 8;
   Node node = Node::kBody;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
     if (flag == "--queries") queries = std::stoul(value);
     else if (flag == "--top") top = std::stoul(value);
     else if (flag == "--bands") bands = std::stoul(value);
+    else if (flag == "--axes") axes = std::stoi(value);
     else if (flag == "--node") {
       const auto parsed = motiondb::ParseNode(value);
       if (!parsed) return std::fprintf(stderr, "unknown node %s\n", value.c_str()), 2;
@@ -104,8 +130,21 @@ int main(int argc, char** argv) {
   const size_t width = static_cast<size_t>(mq::GlobalTermsWidth(node));
   const int key_width = mq::GlobalKeyWidth(node);
 
-  double keogh_share = 0, enhanced_share = 0;
-  size_t under_key = 0, near = 0, need_none = 0, need_keogh = 0, need_enhanced = 0, need_stage = 0;
+  std::vector<Eigen::MatrixXf> basis;
+  for (size_t a = 0; a < static_cast<size_t>(mf::AspectCount(node)); ++a) basis.push_back(Axes(signatures, node, a, axes));
+  // DTW of the aspects projected on the axes: a lower bound of A.
+  const size_t radius = mq::BandRadius(mf::kSignatureFrames, mf::kSignatureFrames, mq::kDefaultDtwBand);
+  auto projected = [&](const std::vector<mf::FrameMatrix>& q, std::span<const mq::FrameView> h) {
+    float sum = 0;
+    for (size_t a = 0; a < h.size(); ++a) {
+      const mf::FrameMatrix pq = q[a] * basis[a].transpose(), ph = Copy(h[a]) * basis[a].transpose();
+      sum += mq::DtwDistance(View(ph), View(pq), radius);
+    }
+    return sum / (2.0f * mf::kSignatureFrames);
+  };
+  double keogh_share = 0, enhanced_share = 0, projected_share = 0;
+  size_t under_key = 0, near = 0, need_none = 0, need_keogh = 0, need_enhanced = 0, need_stage = 0, need_projected = 0,
+         need_both = 0;
   for (size_t qi = 0; qi < queries; ++qi) {
     const size_t qr = (qi * n) / queries;
     const mq::QueryView q = mq::PrepareQuery(signatures[qr], node);
@@ -120,6 +159,7 @@ int main(int argc, char** argv) {
       x.alignment = mq::AlignmentCost(q, views.span());
       Bounds(q, views.span(), bands, &x.keogh, &x.enhanced);
       x.stage = mq::AlignmentBound(q, views.span());
+      x.projected = projected(q.aspects, views.span());
       c.push_back(x);
     }
     std::vector<float> d;
@@ -132,11 +172,15 @@ int main(int argc, char** argv) {
       need_keogh += x.global + mq::SaturatedAlignment(x.keogh) < dk;
       need_enhanced += x.global + mq::SaturatedAlignment(x.enhanced) < dk;
       need_stage += x.global + mq::SaturatedAlignment(x.stage) < dk;
+      need_projected += x.global + mq::SaturatedAlignment(x.projected) < dk;
+      need_both += x.global + mq::SaturatedAlignment(std::max(x.projected, x.stage)) < dk;
       if (x.stage > x.alignment) std::fprintf(stderr, "AlignmentBound above the alignment!\n");
+      if (x.projected > x.alignment * 1.0001f + 1e-6f) std::fprintf(stderr, "projected DTW above the alignment!\n");
       if (x.global + mq::SaturatedAlignment(x.alignment) < 2 * dk && x.alignment > 0) {
         ++near;
         keogh_share += x.keogh / x.alignment;
         enhanced_share += x.enhanced / x.alignment;
+        projected_share += x.projected / x.alignment;
       }
     }
   }
@@ -150,5 +194,7 @@ int main(int argc, char** argv) {
   std::printf("LB_Enhanced%zu  %8.3f                                %10.1f\n", bands, enhanced_share / near,
               need_enhanced / q);
   std::printf("AlignmentBound                                       %10.1f\n", need_stage / q);
+  std::printf("DTW on %d axes %8.3f                                %10.1f\n", axes, projected_share / near, need_projected / q);
+  std::printf("the larger of both                                   %10.1f\n", need_both / q);
   return 0;
 }
