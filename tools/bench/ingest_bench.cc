@@ -12,10 +12,13 @@
 // the folder into each copy as B consecutive ingests, a row each, so one run
 // shows the cost as the copy grows. The copies are made outside the timed
 // part and removed.
+#include <fcntl.h>
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -56,6 +59,16 @@ double LoadAverage() {
   return load;
 }
 
+// Writes `path`'s dirty pages to the disk (fsync).
+Status SyncFile(const fs::path& path) {
+  const int fd = open(path.c_str(), O_RDONLY);
+  if (fd < 0) return Status::IOError(path.string() + ": cannot open: " + std::strerror(errno));
+  const int rc = fsync(fd);
+  const int err = errno;
+  close(fd);
+  return rc == 0 ? Status::OK() : Status::IOError(path.string() + ": fsync: " + std::strerror(err));
+}
+
 // Rows of --into: DATA_DIR ingested into a fresh copy of `source`, in
 // `batches` consecutive slices, each its own open and ingest (as that many
 // ingest commands would be), one row per slice.
@@ -65,6 +78,10 @@ Status IngestInto(const fs::path& source, const std::vector<ingest::PlannedFile>
   std::error_code ec;
   fs::copy(source, copy, fs::copy_options::recursive, ec);
   if (ec) return Status::IOError(source.string() + ": cannot copy: " + ec.message());
+  // The copy's pages are still dirty in the page cache: without this, the
+  // first commit's fdatasync writes the whole copy back (5.9 s of a 2.9 GB
+  // copy at 100,050 captures), and a big database looked slow to ingest into.
+  MOTIONDB_RETURN_IF_ERROR(SyncFile(copy / "data.mdb"));
   for (size_t b = 0; b < batches; ++b) {
     const std::vector<ingest::PlannedFile> slice(files.begin() + files.size() * b / batches,
                                                  files.begin() + files.size() * (b + 1) / batches);
