@@ -62,9 +62,13 @@ inline std::optional<ChunkKeyParts> ParseChunkKey(std::string_view key) {
   return ChunkKeyParts{GetBigEndian(key, 0, 8), static_cast<uint32_t>(GetBigEndian(key, 8, 4))};
 }
 
-// The keys of meta/: the database record and the index record.
+// The keys of meta/: the database record, the index record, the slot of the
+// index tables the index is in, and the claim of a build writing the other
+// slot (FORMAT.md, "Index slots").
 inline constexpr std::string_view kMetaKey = "db";
 inline constexpr std::string_view kIndexMetaKey = "index";
+inline constexpr std::string_view kIndexSlotKey = "index_slot";
+inline constexpr std::string_view kIndexBuildKey = "index_build";
 
 // patterns/ and postings/: node (1 byte) then pattern id.
 inline std::string PatternKey(uint8_t node, uint32_t pattern) {

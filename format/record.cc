@@ -35,6 +35,8 @@ std::string_view RecordTypeName(RecordType type) {
     case RecordType::kIndexMeta: return "index meta";
     case RecordType::kSignature: return "signature";
     case RecordType::kSummaryBlock: return "summary block";
+    case RecordType::kIndexSlot: return "index slot";
+    case RecordType::kIndexBuild: return "index build claim";
   }
   return "unknown";
 }

@@ -33,6 +33,8 @@ enum class RecordType : uint8_t {
   kIndexMeta = 12,
   kSignature = 13,
   kSummaryBlock = 14,
+  kIndexSlot = 15,   // meta/index_slot: an IdRecord holding the slot
+  kIndexBuild = 16,  // meta/index_build: an IdRecord holding the build's claim
 };
 
 // Current version of each record's payload layout (all 1 in format version 1).

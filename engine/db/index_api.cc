@@ -78,7 +78,8 @@ Status Database::BuildIndex(const std::function<void(size_t, size_t, const char*
     report->estimate = estimate;
     return refused;
   }
-  Status s = index::BuildIndex(*impl_->env, params, progress, report, static_cast<int>(options.threads));
+  Status s = index::BuildIndex(*impl_->env, params, progress, report, static_cast<int>(options.threads),
+                                options.write_batch_sequences);
   report->estimate = estimate;
   {
     std::lock_guard<std::mutex> lock(impl_->writer_mutex);

@@ -14,6 +14,8 @@ Status Database::Stat(DatabaseStats* out) const try {
   store::Meta meta;
   MOTIONDB_RETURN_IF_ERROR(store::AsDamage(store::LoadMeta(*txn, &meta), impl_->data_file));
   out->format_version = meta.format_version;
+  // Every table by its own name: slot 0 resolves each table to itself.
+  txn->UseIndexSlot(0);
   for (int t = 0; t < store::kTableCount; ++t) {
     MDB_stat st;
     MOTIONDB_RETURN_IF_ERROR(txn->TableStat(static_cast<store::Table>(t), &st));

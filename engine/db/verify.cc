@@ -209,7 +209,14 @@ std::optional<RecordType> TableRecordType(std::string_view table, std::string_vi
       {"segments", RecordType::kSegments},    {"patterns", RecordType::kPattern},
       {"pattern_lists", RecordType::kPatternList}, {"postings", RecordType::kPosting},
       {"signatures", RecordType::kSignature}, {"summaries", RecordType::kSummaryBlock}};
-  if (table == "meta") return key == format::kIndexMetaKey ? RecordType::kIndexMeta : RecordType::kMeta;
+  if (table == "meta") {
+    if (key == format::kIndexMetaKey) return RecordType::kIndexMeta;
+    if (key == format::kIndexSlotKey) return RecordType::kIndexSlot;
+    if (key == format::kIndexBuildKey) return RecordType::kIndexBuild;
+    return RecordType::kMeta;
+  }
+  // An index table of slot 1 ("segments.1") holds the records of slot 0's.
+  if (table.size() > 2 && table.substr(table.size() - 2) == ".1") table.remove_suffix(2);
   for (const auto& [name, type] : kTypes)
     if (name == table) return type;
   return std::nullopt;

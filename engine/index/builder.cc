@@ -17,6 +17,7 @@
 #include "engine/pattern/qt_cluster.h"
 #include "engine/pattern/qt_internal.h"
 #include "engine/store/catalog.h"
+#include "engine/store/records.h"
 #include "format/keys.h"
 
 namespace motiondb::index {
@@ -103,6 +104,7 @@ struct Slot {
 // (descriptors only: a capture's frames and features are dropped once it is
 // analysed; builder_memory.cc counts the window).
 constexpr size_t kWindowPerThread = 8;
+
 
 // Loads capture rows[order[first + k]] into *slot and analyses it (features,
 // segmentation, descriptors); `txn_mutex` serialises the loads, which share
@@ -406,6 +408,7 @@ Status PlanAll(store::Env& env, const IndexParams& params, size_t workers, const
         bool added = false;
         Admit(slot, order[k], params, plan, report, &added);
         if (progress) progress(k + 1, rows.size(), "analyse");
+        if ((k + 1) % kDropMappedEvery == 0) env.DropMappedPages();
         if (!plan->exact_closed) return all_full() ? cluster_then_assign() : Status::OK();
         if (!added) return Status::OK();
         return Timed(&report->assign_seconds, &report->assign_cpu_seconds,
@@ -465,46 +468,65 @@ Status CatchUp(const store::Txn& txn, const IndexParams& params, size_t workers,
   return Status::OK();
 }
 
-Status ClearIndex(store::WriteTxn& txn) {
-  for (Table t : {Table::kSegments, Table::kPatterns, Table::kPatternLists, Table::kPostings, Table::kSignatures,
-                  Table::kSummaries})
-    MOTIONDB_RETURN_IF_ERROR(txn.Clear(t));
-  Status s = txn.Delete(Table::kMeta, format::kIndexMetaKey);
-  return s.IsNotFound() ? Status::OK() : s;
+// The write. The plan goes into the slot of the index tables that readers do
+// not use (store::InIndexSlot), in transactions of a bounded size, under a
+// claim (meta/index_build) that a later build takes over; the last
+// transaction catches up what was ingested or removed meanwhile and points
+// meta/index_slot and the index meta record at the slot, so readers, and a
+// build that dies anywhere before it, see the old index whole. The slot left
+// behind is emptied in a transaction of its own, or, after a crash, by the
+// next build's claim (FORMAT.md, "Index slots").
+
+// Where a build writes: the slot and the claim that make its transactions one
+// build's.
+struct Target {
+  int slot = 0;
+  uint64_t claim = 0;
+};
+
+// Opens `txn` on the build's slot; Aborted when another build has claimed the
+// slot since (its own claim replaced this one's and emptied the slot).
+Status Resume(store::WriteTxn& txn, const Target& target) {
+  std::string_view value;
+  Status s = txn.Get(Table::kMeta, format::kIndexBuildKey, &value);
+  uint64_t claim = 0;
+  if (s.ok()) s = store::DecodeIdRef(format::RecordType::kIndexBuild, format::kIndexBuildKey, value, &claim);
+  if (s.IsNotFound() || (s.ok() && claim != target.claim))
+    return Status::IOError("another index build started and took over; this one stopped, writing nothing more");
+  MOTIONDB_RETURN_IF_ERROR(s);
+  txn.UseIndexSlot(target.slot);
+  return Status::OK();
 }
 
-// Replaces every index record by the plan's. REQUIRES: the plan describes
-// the sequences stored as of `txn` (CatchUp).
-Status WriteAll(store::WriteTxn& txn, const IndexParams& params, const Plan& plan) {
-  IndexMeta old;
-  bool had_index = false;
-  MOTIONDB_RETURN_IF_ERROR(LoadIndexMeta(txn, &old, &had_index));
-  MOTIONDB_RETURN_IF_ERROR(ClearIndex(txn));
-  IndexMeta meta;
-  meta.generation = (had_index ? old.generation : 0) + 1;
-  meta.params = params;
-  std::map<std::pair<int, uint32_t>, std::vector<PostingEntry>> postings;
-  for (const Analysed& a : plan.sequences) {
-    // The features again, for the record's coarse copy: keeping every
-    // sequence's from the analysis would hold them all in memory at once.
-    features::SequenceFeatures f;
-    MOTIONDB_RETURN_IF_ERROR(ComputeStoredFeatures(txn, a.id, MapFromLandmarks(a.landmarks), 0, UINT32_MAX, &f));
-    MOTIONDB_RETURN_IF_ERROR(WriteSequenceIndex(txn, a.id, a.landmarks, f));
-    for (int n = 0; n < kNodeCount; ++n) {
-      const NodeSegments& segs = a.nodes[n];
-      PatternList list{a.id, static_cast<uint8_t>(n), {}, segs.begins, segs.ends, segs.cuts};
-      for (size_t i = 0; i < segs.size(); ++i) {
-        const uint32_t p = a.patterns[n][i];
-        list.patterns.push_back(p);
-        postings[{n, p}].push_back({a.id, static_cast<uint32_t>(i)});
-      }
-      const std::string list_key = format::PatternListKey(a.id, list.node);
-      MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kPatternLists, list_key, EncodePatternList(list, list_key)));
-    }
+// The slot not in use, emptied, and this build's claim on it.
+Status Claim(store::WriteTxn& txn, Target* target) {
+  target->slot = 1 - txn.index_slot();
+  target->claim = txn.id();
+  txn.UseIndexSlot(target->slot);
+  for (Table t : store::kIndexTables) MOTIONDB_RETURN_IF_ERROR(txn.Clear(t));
+  return txn.Put(Table::kMeta, format::kIndexBuildKey,
+                 store::EncodeIdRef(format::RecordType::kIndexBuild, target->claim, format::kIndexBuildKey));
+}
+
+// The records of one capture: its sequence index (features recomputed for the
+// coarse copy: keeping every capture's from the analysis would hold them all
+// in memory at once), signature, summary row and pattern lists.
+Status WriteSequence(store::WriteTxn& txn, const Analysed& a) {
+  features::SequenceFeatures f;
+  MOTIONDB_RETURN_IF_ERROR(ComputeStoredFeatures(txn, a.id, MapFromLandmarks(a.landmarks), 0, UINT32_MAX, &f));
+  MOTIONDB_RETURN_IF_ERROR(WriteSequenceIndex(txn, a.id, a.landmarks, f));
+  for (int n = 0; n < kNodeCount; ++n) {
+    const NodeSegments& segs = a.nodes[n];
+    PatternList list{a.id, static_cast<uint8_t>(n), a.patterns[n], segs.begins, segs.ends, segs.cuts};
+    const std::string list_key = format::PatternListKey(a.id, list.node);
+    MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kPatternLists, list_key, EncodePatternList(list, list_key)));
   }
+  return Status::OK();
+}
+
+Status WritePatterns(store::WriteTxn& txn, const Plan& plan) {
   for (int n = 0; n < kNodeCount; ++n) {
     const pattern::PatternLibrary& lib = plan.libraries[n];
-    meta.pattern_count[n] = lib.size();
     for (uint32_t id = 0; id < lib.size(); ++id) {
       PatternRow row{static_cast<uint8_t>(n), id, lib.pattern(id).count, lib.pattern(id).radius,
                      lib.pattern(id).representative};
@@ -512,15 +534,117 @@ Status WriteAll(store::WriteTxn& txn, const IndexParams& params, const Plan& pla
       MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kPatterns, key, EncodePattern(row, key)));
     }
   }
-  for (const auto& [np, entries] : postings)
-    MOTIONDB_RETURN_IF_ERROR(WritePosting(txn, static_cast<Node>(np.first), np.second, entries));
-  return txn.Put(Table::kMeta, format::kIndexMetaKey, EncodeIndexMeta(meta));
+  return Status::OK();
+}
+
+using Postings = std::map<std::pair<int, uint32_t>, std::vector<PostingEntry>>;
+
+// The plan into the target slot, batch after batch; `progress` after each.
+// Each transaction's function depends only on the plan, as Env::Write's
+// retries need. *written: the ids written.
+Status WriteBatches(store::Env& env, const Target& target, const Plan& plan, const BuildProgress& progress,
+                    size_t batch, std::vector<uint64_t>* written) {
+  Postings postings;
+  for (const Analysed& a : plan.sequences) {
+    written->push_back(a.id);
+    for (int n = 0; n < kNodeCount; ++n)
+      for (size_t i = 0; i < a.patterns[n].size(); ++i)
+        postings[{n, a.patterns[n][i]}].push_back({a.id, static_cast<uint32_t>(i)});
+  }
+  const size_t total = plan.sequences.size();
+  for (size_t begin = 0; begin < total; begin += batch) {
+    const size_t end = std::min(total, begin + batch);
+    MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) -> Status {
+      MOTIONDB_RETURN_IF_ERROR(Resume(txn, target));
+      for (size_t k = begin; k < end; ++k) MOTIONDB_RETURN_IF_ERROR(WriteSequence(txn, plan.sequences[k]));
+      return Status::OK();
+    }));
+    env.DropMappedPages();  // the frames read again for the coarse features
+    if (progress) progress(end, total, "write");
+  }
+  MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) -> Status {
+    MOTIONDB_RETURN_IF_ERROR(Resume(txn, target));
+    return WritePatterns(txn, plan);
+  }));
+  for (auto from = postings.begin(); from != postings.end();) {
+    auto to = from;
+    for (size_t entries = 0; to != postings.end() && entries < kWriteBatchPostings; ++to) entries += to->second.size();
+    MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) -> Status {
+      MOTIONDB_RETURN_IF_ERROR(Resume(txn, target));
+      for (auto it = from; it != to; ++it)
+        MOTIONDB_RETURN_IF_ERROR(WritePosting(txn, static_cast<Node>(it->first.first), it->first.second, it->second));
+      return Status::OK();
+    }));
+    from = to;
+  }
+  return Status::OK();
+}
+
+// The last transaction: brings the target slot up to the sequences stored as
+// of `txn` — the plan caught up (CatchUp), the captures removed since the
+// batches unindexed, those added written, every pattern rewritten if any
+// was — and makes it the index. REQUIRES: `plan` caught up as of `txn`;
+// `written` sorted.
+Status Publish(store::WriteTxn& txn, const Target& target, const IndexParams& params, const Plan& plan,
+               const std::vector<uint64_t>& written) {
+  MOTIONDB_RETURN_IF_ERROR(Resume(txn, target));
+  IndexMeta old;
+  bool had_index = false;
+  MOTIONDB_RETURN_IF_ERROR(LoadIndexMeta(txn, &old, &had_index));
+  std::vector<uint64_t> now;
+  for (const Analysed& a : plan.sequences) now.push_back(a.id);
+  std::vector<uint64_t> gone;
+  std::set_difference(written.begin(), written.end(), now.begin(), now.end(), std::back_inserter(gone));
+  for (uint64_t id : gone) MOTIONDB_RETURN_IF_ERROR(UnindexSequence(txn, id));
+  bool added = false;
+  for (const Analysed& a : plan.sequences) {
+    if (std::binary_search(written.begin(), written.end(), a.id)) continue;
+    added = true;
+    MOTIONDB_RETURN_IF_ERROR(WriteSequence(txn, a));
+    for (int n = 0; n < kNodeCount; ++n) {
+      std::map<uint32_t, std::vector<uint32_t>> positions;
+      for (uint32_t i = 0; i < a.patterns[n].size(); ++i) positions[a.patterns[n][i]].push_back(i);
+      for (const auto& [p, where] : positions)
+        MOTIONDB_RETURN_IF_ERROR(AddToPosting(txn, static_cast<Node>(n), p, a.id, where));
+    }
+  }
+  if (added) MOTIONDB_RETURN_IF_ERROR(WritePatterns(txn, plan));
+  IndexMeta meta;
+  // Above the old index's, which ingests since the claim may have raised.
+  meta.generation = (had_index ? old.generation : 0) + 1;
+  meta.params = params;
+  for (int n = 0; n < kNodeCount; ++n) meta.pattern_count[n] = plan.libraries[n].size();
+  MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kMeta, format::kIndexMetaKey, EncodeIndexMeta(meta)));
+  MOTIONDB_RETURN_IF_ERROR(
+      txn.Put(Table::kMeta, format::kIndexSlotKey,
+              store::EncodeIdRef(format::RecordType::kIndexSlot, static_cast<uint64_t>(target.slot),
+                                 format::kIndexSlotKey)));
+  return txn.Delete(Table::kMeta, format::kIndexBuildKey);
+}
+
+// Empties what a failed build wrote and withdraws its claim, unless another
+// build has taken the slot over.
+Status Abandon(store::WriteTxn& txn, const Target& target) {
+  if (!Resume(txn, target).ok()) return Status::OK();
+  for (Table t : store::kIndexTables) MOTIONDB_RETURN_IF_ERROR(txn.Clear(t));
+  return txn.Delete(Table::kMeta, format::kIndexBuildKey);
+}
+
+// Empties the slot the index left, unless a build has claimed it since.
+Status Reclaim(store::WriteTxn& txn, int slot) {
+  std::string_view claim;
+  Status s = txn.Get(Table::kMeta, format::kIndexBuildKey, &claim);
+  if (s.ok()) return Status::OK();
+  if (!s.IsNotFound()) return s;
+  txn.UseIndexSlot(slot);
+  for (Table t : store::kIndexTables) MOTIONDB_RETURN_IF_ERROR(txn.Clear(t));
+  return Status::OK();
 }
 
 }  // namespace
 
 Status BuildIndex(store::Env& env, const IndexParams& params, const BuildProgress& progress,
-                  BuildReport* report, int threads) {
+                  BuildReport* report, int threads, size_t write_batch) {
   const size_t workers = static_cast<size_t>(threads > 0 ? threads : pattern::internal::ThreadCount({}));
   const auto build_t0 = Clock::now();
   const double build_cpu0 = segment::ProcessCpuSeconds();
@@ -531,10 +655,10 @@ Status BuildIndex(store::Env& env, const IndexParams& params, const BuildProgres
   // Captures ingested or removed while the plan was made are caught up on a
   // fresh snapshot, round after round: each round has only what arrived
   // during the one before, so under a steady stream of ingests (slower than
-  // the analysis) the rounds shrink. Whatever arrives during the last one is
-  // caught up inside the write transaction, which holds the writer lock: the
-  // build always finishes, and the committed index describes exactly the
-  // sequences stored with it.
+  // the analysis) the rounds shrink. Whatever arrives during the last one, or
+  // during the write, is caught up inside the publishing transaction, which
+  // holds the writer lock: the build always finishes, and the published index
+  // describes exactly the sequences stored with it.
   constexpr int kCatchUpRounds = 8;
   for (int round = 0; round < kCatchUpRounds; ++round) {
     std::unique_ptr<store::ReadTxn> txn;
@@ -547,11 +671,24 @@ Status BuildIndex(store::Env& env, const IndexParams& params, const BuildProgres
   auto t0 = Clock::now();
   const double cpu0 = segment::ProcessCpuSeconds();
   const double catch_up0 = report->catch_up_seconds, catch_up_cpu0 = report->catch_up_cpu_seconds;
-  MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) {
-    size_t added = 0, removed = 0;
-    MOTIONDB_RETURN_IF_ERROR(CatchUp(txn, params, /*workers=*/0, &plan, report, &timings, &added, &removed));
-    return WriteAll(txn, params, plan);
-  }));
+  Target target;
+  MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) { return Claim(txn, &target); }));
+  std::vector<uint64_t> written;
+  Status s = WriteBatches(env, target, plan, progress, write_batch > 0 ? write_batch : kWriteBatchSequences,
+                          &written);
+  if (s.ok())
+    s = env.Write([&](store::WriteTxn& txn) {
+      size_t added = 0, removed = 0;
+      MOTIONDB_RETURN_IF_ERROR(CatchUp(txn, params, /*workers=*/0, &plan, report, &timings, &added, &removed));
+      return Publish(txn, target, params, plan, written);
+    });
+  if (!s.ok()) {
+    // What this build wrote goes now, not only at the next build's claim;
+    // best effort (the failure may be the store's), the error is the build's.
+    (void)env.Write([&](store::WriteTxn& txn) { return Abandon(txn, target); });
+    return s;
+  }
+  MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) { return Reclaim(txn, 1 - target.slot); }));
   // The write's own time, without a catch-up inside it (counted above).
   report->write_seconds = Since(t0) - (report->catch_up_seconds - catch_up0);
   report->write_cpu_seconds = segment::ProcessCpuSeconds() - cpu0 - (report->catch_up_cpu_seconds - catch_up_cpu0);

@@ -11,6 +11,7 @@
 
 #include "engine/features/features.h"
 #include "engine/index/analysis.h"
+#include "engine/index/builder.h"
 #include "engine/index/index_records.h"
 #include "engine/store/catalog.h"
 
@@ -92,11 +93,19 @@ Status EstimateBuildMemory(const store::Txn& txn, const IndexParams& params, int
   *out = IndexBuildEstimate();
   out->limit_bytes = limit;
   out->resident_bytes = ResidentBytes();
+  // The sequence and skeleton records are all read as the build starts; the
+  // frames a stretch of kDropMappedEvery captures at a time (builder.h), and
+  // twice over (the analysis, and the write's coarse features) at most.
+  uint64_t frame_pages = 0;
   for (store::Table t : {store::Table::kSequences, store::Table::kSkeletons, store::Table::kFrames}) {
     MDB_stat st;
     MOTIONDB_RETURN_IF_ERROR(txn.TableStat(t, &st));
-    out->mapped_bytes += uint64_t{st.ms_psize} * (st.ms_branch_pages + st.ms_leaf_pages + st.ms_overflow_pages);
+    const uint64_t bytes = uint64_t{st.ms_psize} * (st.ms_branch_pages + st.ms_leaf_pages + st.ms_overflow_pages);
+    if (t == store::Table::kFrames) frame_pages = bytes;
+    else out->mapped_bytes += bytes;
   }
+  if (!rows.empty())
+    out->mapped_bytes += std::min<uint64_t>(frame_pages, 2 * frame_pages * kDropMappedEvery / rows.size() + 1);
 
   std::vector<Capture> captures;
   captures.reserve(rows.size());
@@ -157,8 +166,14 @@ Status EstimateBuildMemory(const store::Txn& txn, const IndexParams& params, int
   const uint64_t patterns = kNodeCount * sample;  // of the exact samples, at most
   const uint64_t records = coarse + rows.size() * (kSignatureBytes + kNodeCount * 96) + out->segments * 20 +
                            patterns * (descriptor_floats / kNodeCount + 16) * kFloat;
+  // Its transactions hold a batch of captures' records each, or a batch of
+  // postings (builder.h), or every pattern: the largest of them.
+  const uint64_t captures_batch = records * kPageFill * std::min<uint64_t>(kWriteBatchSequences, rows.size()) /
+                                  std::max<uint64_t>(rows.size(), 1);
+  const uint64_t postings_batch = std::min<uint64_t>(kWriteBatchPostings, out->segments) * 20 * kPageFill;
+  const uint64_t patterns_txn = patterns * (descriptor_floats / kNodeCount + 16) * kFloat * kPageFill;
   out->write_bytes = out->segments * sizeof(PostingEntry) * kGrowth + patterns * 64 +
-                     std::min(kLmdbDirtyMaxBytes, records * kPageFill);
+                     std::min(kLmdbDirtyMaxBytes, std::max({captures_batch, postings_batch, patterns_txn}));
 
   out->heap_bytes = out->plan_bytes + std::max({out->analysis_bytes, out->clustering_bytes, out->write_bytes});
   return Status::OK();

@@ -13,12 +13,13 @@
 //     threshold graph is taken with every pair of its qt_exact_limit
 //     segments within the diameter (its worst case, a node that holds still);
 //   * every segment's cuts, ranges and pattern, held until the write;
-//   * the write: the postings and LMDB's dirty pages, which stay in memory
-//     until the commit up to LMDB's spill threshold;
-//   * the database file: the build reads every capture's frame, sequence and
-//     skeleton records through the map, so those tables' pages count in the
-//     resident set until the kernel reclaims them (they are page cache, not
-//     allocations).
+//   * the write: the postings, and LMDB's dirty pages of its largest
+//     transaction (a batch of captures' records, of postings, or every
+//     pattern; builder.h), which stay in memory until it commits;
+//   * the database file: the build reads every sequence and skeleton record
+//     through the map, and the frames of kDropMappedEvery captures at a time
+//     before it unmaps them (builder.h), so those pages count in the
+//     resident set (they are page cache, not allocations).
 // Each part is an upper bound of the same allocation in the build; the
 // limit applies to the allocations (heap_bytes), since the mapped pages are
 // reclaimable. docs/experiments.md compares the estimate with measured RSS.

@@ -120,7 +120,8 @@ Status ParamsFromTags(const Tags& tags, IndexParams* out) {
 }
 
 Status CheckIndexLayout(const IndexParams& params) {
-  if (params.layout_version == kIndexLayoutVersion) return Status::OK();
+  if (params.layout_version == kIndexLayoutVersion || params.layout_version == kIndexLayoutSlotZeroOnly)
+    return Status::OK();
   return Status::NotSupported("the index was written in layout " + std::to_string(params.layout_version) +
                               ", this motiondb reads layout " + std::to_string(kIndexLayoutVersion) + "; " +
                               std::string(kRebuildIndex));

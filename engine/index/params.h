@@ -34,9 +34,14 @@ struct IndexParams {
 // (FORMAT.md, "Index"): 1, a pattern's posting whole under its pattern key
 // and no re-ranking features in the sequence records; 2 (since the key
 // "layout.version" was recorded), chunked postings and every sequence record
-// holding its coarse features. Bump it with any change to how an index record
-// is laid out or what it must hold; CheckIndexLayout is where it is checked.
-inline constexpr uint32_t kIndexLayoutVersion = 2;
+// holding its coarse features; 3, the same records in either of two slots of
+// the index tables, the one meta/index_slot names (written by builds in
+// bounded transactions), so a motiondb that knows only slot 0 refuses it.
+// Layout 2 is layout 3 in slot 0 and is read as it is. Bump it with any
+// change to how an index record is laid out or what it must hold;
+// CheckIndexLayout is where it is checked.
+inline constexpr uint32_t kIndexLayoutVersion = 3;
+inline constexpr uint32_t kIndexLayoutSlotZeroOnly = 2;
 
 // How kDefaultQtExactLimit (motiondb/options.h) was chosen. Exact QT's
 // threshold graph holds every pair of a node's segments within one

@@ -1,5 +1,6 @@
 #include "engine/store/lmdb_env.h"
 
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <sys/sysmacros.h>
@@ -16,6 +17,8 @@
 
 #include "engine/store/data_file.h"
 #include "engine/store/lmdb_guard.h"
+#include "engine/store/records.h"
+#include "format/keys.h"
 
 namespace motiondb::store {
 
@@ -24,14 +27,15 @@ namespace {
 constexpr std::string_view kTableNames[kTableCount] = {
     "meta",    "skeletons", "skeleton_hashes", "sequences",     "names",   "hashes",
     "frames",  "segments",  "patterns",        "pattern_lists", "postings",      "signatures",
-    "summaries",
+    "summaries", "segments.1", "patterns.1", "pattern_lists.1", "postings.1", "signatures.1",
+    "summaries.1",
 };
 
 // Tables added after the first databases were made: a writable open creates
 // one that is missing, a read-only open reads it as empty (FORMAT.md, "Tables").
 bool AddedLater(int table) {
   const Table t = static_cast<Table>(table);
-  return t == Table::kSignatures || t == Table::kSummaries;
+  return t == Table::kSignatures || t == Table::kSummaries || InIndexSlot(Table::kSegments, 1) <= t;
 }
 
 // How long a writer that needs a bigger map waits for this process's readers to
@@ -150,7 +154,22 @@ Status Txn::CheckInFile(Table t, const MDB_val& key, const MDB_val& value) const
   return Status::OK();
 }
 
+Status Txn::LoadIndexSlot() {
+  if (!env_->tables_open()) return Status::OK();  // Open's own page walk
+  std::string_view value;
+  Status s = Get(Table::kMeta, format::kIndexSlotKey, &value);
+  if (s.IsNotFound()) return index_slot_ = 0, Status::OK();
+  MOTIONDB_RETURN_IF_ERROR(s);
+  uint64_t slot = 0;
+  MOTIONDB_RETURN_IF_ERROR(DecodeIdRef(format::RecordType::kIndexSlot, format::kIndexSlotKey, value, &slot));
+  if (slot >= kIndexSlots)
+    return env_->NoteDamage(Damaged(env_->data_path(), "meta/index_slot names slot " + std::to_string(slot)));
+  index_slot_ = static_cast<int>(slot);
+  return Status::OK();
+}
+
 Status Txn::Get(Table t, std::string_view key, std::string_view* value) const {
+  t = Resolve(t);
   if (!env_->has(t)) return Status::NotFound(std::string(TableName(t)) + ": no such key");
   MDB_val k = Val(key), v{0, nullptr};
   Status s = Run(TableName(t), [&] { return mdb_get(txn_, env_->dbi(t), &k, &v); });
@@ -162,6 +181,7 @@ Status Txn::Get(Table t, std::string_view key, std::string_view* value) const {
 
 Status Txn::Scan(Table t, std::string_view prefix,
                  const std::function<bool(std::string_view, std::string_view)>& fn) const {
+  t = Resolve(t);
   if (!env_->has(t)) return Status::OK();
   MDB_cursor* cursor = nullptr;
   CursorCloser closer{cursor};
@@ -183,6 +203,7 @@ Status Txn::Scan(Table t, std::string_view prefix,
 
 Status Txn::Floor(Table t, std::string_view prefix, std::string_view key, std::string_view* found_key,
                   std::string_view* value) const {
+  t = Resolve(t);
   if (!env_->has(t)) return Status::NotFound(std::string(TableName(t)) + ": no key at or below");
   MDB_cursor* cursor = nullptr;
   CursorCloser closer{cursor};
@@ -204,6 +225,7 @@ Status Txn::Floor(Table t, std::string_view prefix, std::string_view key, std::s
 }
 
 Status Txn::TableStat(Table t, MDB_stat* out) const {
+  t = Resolve(t);
   if (!env_->has(t)) return *out = MDB_stat{}, Status::OK();
   return Run(TableName(t), [&] { return mdb_stat(txn_, env_->dbi(t), out); });
 }
@@ -218,6 +240,7 @@ ReadTxn::~ReadTxn() { mdb_txn_abort(txn_); }
 WriteTxn::WriteTxn(Env* env, MDB_txn* txn) : Txn(env, txn) {}
 
 Status WriteTxn::Put(Table t, std::string_view key, std::string_view value) {
+  t = Resolve(t);
   MDB_val k = Val(key), v = Val(value);
   int rc = MDB_SUCCESS;
   Status s = Run(TableName(t), [&] { return rc = mdb_put(txn_, env_->dbi(t), &k, &v, 0); });
@@ -226,6 +249,7 @@ Status WriteTxn::Put(Table t, std::string_view key, std::string_view value) {
 }
 
 Status WriteTxn::Delete(Table t, std::string_view key) {
+  t = Resolve(t);
   MDB_val k = Val(key);
   Status s = Run(TableName(t), [&] { return mdb_del(txn_, env_->dbi(t), &k, nullptr); });
   if (s.IsNotFound()) return Status::NotFound(std::string(TableName(t)) + ": no such key");
@@ -233,6 +257,7 @@ Status WriteTxn::Delete(Table t, std::string_view key) {
 }
 
 Status WriteTxn::DeletePrefix(Table t, std::string_view prefix) {
+  t = Resolve(t);
   MDB_cursor* cursor = nullptr;
   CursorCloser closer{cursor};
   Status s = Run(TableName(t), [&] { return mdb_cursor_open(txn_, env_->dbi(t), &cursor); });
@@ -253,6 +278,7 @@ Status WriteTxn::DeletePrefix(Table t, std::string_view prefix) {
 }
 
 Status WriteTxn::Clear(Table t) {
+  t = Resolve(t);
   return Run(TableName(t), [&] { return mdb_drop(txn_, env_->dbi(t), 0); });
 }
 
@@ -391,11 +417,24 @@ Status Env::OpenTables(bool create) {
   // Committing keeps the handles open for the life of the environment.
   rc = Guarded(map_begin(), map_end() ? map_end() + kFaultSlack : 0, &trip, [&] { return mdb_txn_commit(txn); });
   if (rc != kTripped) txn = nullptr;  // a commit frees it, also when it fails
-  return rc == MDB_SUCCESS ? Status::OK() : Failure(rc, "open tables", trip);
+  if (rc != MDB_SUCCESS) return Failure(rc, "open tables", trip);
+  tables_open_ = true;
+  return Status::OK();
 }
 
 Env::~Env() {
   if (env_) mdb_env_close(env_);
+}
+
+void Env::DropMappedPages() {
+  // Not while the map is being moved (Grow); skipped rather than waited for.
+  std::shared_lock<std::shared_timed_mutex> lock(resize_mutex_, std::try_to_lock);
+  if (!lock.owns_lock()) return;
+  const uintptr_t begin = map_begin();
+  const uintptr_t end = reinterpret_cast<uintptr_t>(file_end());
+  if (begin == 0 || end <= begin) return;
+  // Advice only: a failure leaves the pages mapped, which is no error.
+  (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_DONTNEED);
 }
 
 Status Env::damage() const {
@@ -448,7 +487,7 @@ Status Env::BeginRead(std::unique_ptr<ReadTxn>* out) {
       mdb_txn_abort(txn);
       throw;
     }
-    return Status::OK();
+    return (*out)->LoadIndexSlot();
   }
   return Status::IOError(path_ + ": the map keeps being resized by another process");
 }
@@ -495,7 +534,8 @@ Status Env::Write(const std::function<Status(WriteTxn&)>& fn) {
           }
         } aborter{txn};
         WriteTxn w(this, txn);
-        result = fn(w);
+        result = w.LoadIndexSlot();
+        if (result.ok()) result = fn(w);
         if (!result.ok()) {
           if (!w.map_full_) return result;
           rc = MDB_MAP_FULL;  // fn failed only because the map is full: grow, rerun

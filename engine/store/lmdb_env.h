@@ -65,9 +65,33 @@ enum class Table : int {
   kPostings,
   kSignatures,
   kSummaries,
+  // The second set of the six index tables, in the order of the first
+  // (kSegments ...): a build writes the set the index is not in, in bounded
+  // transactions, and then points meta/index_slot at it (FORMAT.md, "Index
+  // slots").
+  kSegments1,
+  kPatterns1,
+  kPatternLists1,
+  kPostings1,
+  kSignatures1,
+  kSummaries1,
 };
-inline constexpr int kTableCount = 13;
+inline constexpr int kTableCount = 19;
 std::string_view TableName(Table t);
+
+// The index tables come in two slots. Code names the slot-0 table (kSegments
+// ...); a transaction reads and writes the one of its slot (Txn::index_slot).
+inline constexpr int kIndexSlots = 2;
+inline constexpr int kIndexTableCount = 6;
+inline constexpr std::array<Table, kIndexTableCount> kIndexTables = {
+    Table::kSegments, Table::kPatterns, Table::kPatternLists, Table::kPostings, Table::kSignatures, Table::kSummaries};
+// The table `t` (a slot-0 index table, or any other) stands for in `slot`.
+inline Table InIndexSlot(Table t, int slot) {
+  const int i = static_cast<int>(t);
+  const int first = static_cast<int>(Table::kSegments);
+  if (slot == 0 || i < first || i >= first + kIndexTableCount) return t;
+  return static_cast<Table>(static_cast<int>(Table::kSegments1) + (i - first));
+}
 
 class Env;
 
@@ -91,6 +115,12 @@ class Txn {
   // The id of the snapshot this transaction reads (mdb_txn_id).
   uint64_t id() const;
   MDB_txn* raw() const { return txn_; }
+  // The slot of the index tables this transaction reads and writes: the one
+  // meta/index_slot names as of its snapshot (0 when absent), unless set.
+  int index_slot() const { return index_slot_; }
+  // Reads and writes the index tables of `slot` from now on: the build
+  // writing the slot readers do not use, verify looking at it.
+  void UseIndexSlot(int slot) { index_slot_ = slot; }
 
  protected:
   Txn(Env* env, MDB_txn* txn);
@@ -101,11 +131,16 @@ class Txn {
   Status Run(std::string_view what, Call&& call) const;
   // Corruption when a view LMDB returned reaches past the end of the file.
   Status CheckInFile(Table t, const MDB_val& key, const MDB_val& value) const;
+  // The table `t` names in this transaction's index slot.
+  Table Resolve(Table t) const { return InIndexSlot(t, index_slot_); }
+  // Sets index_slot from meta/index_slot (Env, as the transaction begins).
+  Status LoadIndexSlot();
 
   Env* env_;
   MDB_txn* txn_;
   const char* file_end_;  // the map address past the snapshot's last page
   mutable Status first_error_;
+  int index_slot_ = 0;
 };
 
 class ReadTxn : public Txn {
@@ -176,6 +211,14 @@ class Env {
   // *cleared (may be null) gets their number.
   Status ClearStaleReaders(int* cleared = nullptr);
 
+  // Unmaps from this process the file's pages it has read (madvise
+  // MADV_DONTNEED on the map): they stay in the page cache, and the next
+  // read of one maps it again. A pass over the whole database (index build)
+  // calls it as it goes, so its resident set holds the pages of the last
+  // stretch it read, not the file's. Safe while transactions read: the map
+  // is shared and read-only, so no data lives only in it.
+  void DropMappedPages();
+
   // Damage met by this environment (see the file comment), or OK.
   Status damage() const;
   bool damaged() const { return damaged_.load(std::memory_order_acquire); }
@@ -190,6 +233,7 @@ class Env {
   // read-only, does not have yet: reads see it empty.
   bool has(Table t) const { return dbis_[static_cast<int>(t)] != kAbsentTable; }
   static constexpr MDB_dbi kAbsentTable = ~MDB_dbi{0};
+  bool tables_open() const { return tables_open_; }
   const std::string& path() const { return path_; }
   const std::string& data_path() const { return data_path_; }
   uint64_t map_bytes() const { return map_bytes_; }
@@ -212,6 +256,7 @@ class Env {
   std::string path_, data_path_;
   bool read_only_ = false;
   bool lockless_ = false;
+  bool tables_open_ = false;  // OpenTables done: transactions before it read no table
   uint64_t map_bytes_ = 0;
   uint32_t page_size_ = 4096;
   std::atomic<uintptr_t> map_begin_{0}, map_end_{0};

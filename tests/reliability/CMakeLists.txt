@@ -9,3 +9,6 @@ motiondb_test(bad_input_ingest_test
   DEPS motiondb_cli_runner motiondb_db motiondb_synth motiondb_io motiondb_core)
 # Runs the motiondb binary: build it first.
 add_dependencies(bad_input_ingest_test motiondb)
+motiondb_test(index_build_crash_test
+  SOURCES index_build_crash_test.cc
+  DEPS motiondb_db motiondb_synth motiondb_core)

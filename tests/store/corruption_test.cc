@@ -24,6 +24,7 @@ std::vector<RawRecord> AllRecords(store::Env& env) {
   std::vector<RawRecord> out;
   std::unique_ptr<store::ReadTxn> txn;
   EXPECT_TRUE(env.BeginRead(&txn).ok());
+  txn->UseIndexSlot(0);  // every table by its own name, whichever slot the index is in
   for (int t = 0; t < store::kTableCount; ++t)
     EXPECT_TRUE(txn->Scan(static_cast<Table>(t), "", [&](std::string_view k, std::string_view v) {
                      out.push_back({static_cast<Table>(t), std::string(k), std::string(v)});
@@ -33,7 +34,10 @@ std::vector<RawRecord> AllRecords(store::Env& env) {
 }
 
 void Put(store::Env& env, const RawRecord& r) {
-  ASSERT_TRUE(env.Write([&](store::WriteTxn& txn) { return txn.Put(r.table, r.key, r.value); }).ok());
+  ASSERT_TRUE(env.Write([&](store::WriteTxn& txn) {
+                   txn.UseIndexSlot(0);  // r.table is the table itself (AllRecords)
+                   return txn.Put(r.table, r.key, r.value);
+                 }).ok());
 }
 
 class CorruptionTest : public ::testing::Test {

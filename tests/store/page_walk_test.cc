@@ -113,6 +113,7 @@ TEST_F(PageWalkTest, DeliversEveryRecordLmdbHolds) {
   ASSERT_TRUE(Env::Open((dir_->path() / "db").string(), read_only, &env).ok());
   std::unique_ptr<ReadTxn> txn;
   ASSERT_TRUE(env->BeginRead(&txn).ok());
+  txn->UseIndexSlot(0);  // every table by its own name, whichever slot the index is in
   for (int t = 0; t < kTableCount; ++t) {
     MDB_stat st;
     ASSERT_TRUE(txn->TableStat(static_cast<Table>(t), &st).ok());

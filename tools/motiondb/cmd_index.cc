@@ -89,7 +89,7 @@ void PrintMemory(const IndexBuildEstimate& e) {
 }
 
 void AddIndexBuild(CLI::App& parent, Outcome& out) {
-  auto* cmd = parent.add_subcommand("build", "Build or rebuild the whole index in one transaction");
+  auto* cmd = parent.add_subcommand("build", "Build or rebuild the whole index (readers see the old one until it is complete)");
   auto db_path = std::make_shared<std::string>();
   auto options = std::make_shared<IndexBuildOptions>();
   auto verbose = std::make_shared<bool>(false);

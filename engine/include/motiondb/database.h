@@ -246,8 +246,12 @@ class Database {
   // "error"} and the dump goes on; a failed read of the store is the error.
   Status Dump(const std::function<void(const std::string&)>& line) const;
 
-  // Builds (or rebuilds) the whole index in one transaction. Once an index
-  // exists, Ingest indexes every new capture in its own transaction.
+  // Builds (or rebuilds) the whole index: written beside the old one in
+  // transactions of options.write_batch_sequences captures, then published
+  // by one last transaction, so readers see the old index whole until then
+  // and a build that dies midway leaves it as it was (the next build reclaims
+  // what it wrote). Once an index exists, Ingest indexes every new capture in
+  // its own transaction.
   // `progress` (may be empty) gets (done, total, stage). Captures that cannot
   // be analysed are listed in report->skipped, not an error; InvalidArgument
   // for an option out of range (a pattern angle outside (0, 180]);

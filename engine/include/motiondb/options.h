@@ -78,6 +78,12 @@ struct IndexBuildOptions {
   // it writes anything, when the memory it would allocate is above this many
   // bytes. 0: kDefaultMemoryLimitFraction of the memory this process may use.
   uint64_t memory_limit_bytes = 0;
+  // Captures whose index records one write transaction of the build holds
+  // (0: the default, 1,024). The index is written beside the old one and
+  // published by a last transaction, so readers, and a build that dies
+  // midway, see the old index whole whatever the count; it bounds the
+  // memory of LMDB's dirty pages. The index built is the same for every count.
+  uint32_t write_batch_sequences = 0;
 };
 
 }  // namespace motiondb
