@@ -154,7 +154,16 @@ Status WalkSnapshot(const std::string& data_path, uint64_t txnid, const PageWalk
     const DataFile::Meta m = file->meta(i);
     if (m.problem || m.page.txnid != txnid) continue;
     *found = true;
-    WalkPages(file->bytes(), m.page, options, report);
+    // The walk reads every page once: those read are unmapped as it goes
+    // (they stay in the page cache), so a writable open of a 2.9 GB file
+    // does not make the process's resident set 2.9 GB.
+    PageWalkOptions walk = options;
+    const auto bytes = file->bytes();
+    walk.release = [&] {
+      if (options.release) options.release();
+      (void)madvise(const_cast<uint8_t*>(bytes.data()), bytes.size(), MADV_DONTNEED);
+    };
+    WalkPages(bytes, m.page, walk, report);
     return Status::OK();
   }
   return Status::OK();

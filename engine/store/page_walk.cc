@@ -133,11 +133,17 @@ class Walker {
     if (auto p = HeaderProblem(ReadPageHeader(page), db.root, db.depth > 1)) Problem(Where(db.root, owner) + ": " + *p);
   }
 
+  void CountPage() {
+    ++report_->pages_walked;
+    if (options_.release && options_.release_every > 0 && report_->pages_walked % options_.release_every == 0)
+      options_.release();
+  }
+
   void WalkPage(Tree& tree, uint64_t pgno, int depth, std::optional<std::string_view> lo,
                 std::optional<std::string_view> hi) {
     auto page = PageBytes(pgno, 1, tree.owner, depth == 1 ? "root page" : "child page");
     if (page.empty() || !Claim(pgno, 1, tree.owner)) return;
-    ++report_->pages_walked;
+    CountPage();
     checked_[pgno] = true;
     const bool branch = depth < tree.db->depth;
     const PageHeader h = ReadPageHeader(page);
@@ -177,7 +183,7 @@ class Walker {
       const uint64_t run = OverflowPages(node.data_size, page_size_);
       auto bytes = PageBytes(node.overflow_page, run, tree.owner, "overflow page");
       if (bytes.empty() || !Claim(node.overflow_page, run, tree.owner)) return;
-      ++report_->pages_walked;
+      CountPage();
       checked_[node.overflow_page] = true;
       tree.counts.overflow += run;
       const PageHeader h = ReadPageHeader(bytes);

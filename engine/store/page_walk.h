@@ -36,6 +36,11 @@ struct PageWalkOptions {
   bool free_pages = true;
   // Called with (table, key, value) for every record the walk can read.
   std::function<void(std::string_view, std::string_view, std::string_view)> on_record;
+  // Called after every `release_every` pages walked: the owner of the
+  // bytes may unmap those read so far (WalkSnapshot does), so a walk of a
+  // big file does not hold all of it in the resident set.
+  std::function<void()> release;
+  uint64_t release_every = 4096;
 };
 
 struct PageWalkReport {
