@@ -8,6 +8,7 @@
 #include <iterator>
 #include <map>
 #include <mutex>
+#include <thread>
 
 #include "engine/body/body_map.h"
 #include "engine/core/parallel.h"
@@ -498,12 +499,55 @@ Status Resume(store::WriteTxn& txn, const Target& target) {
   return Status::OK();
 }
 
+// How often the pages a slot's drop read are unmapped (ClearSlot): the drop
+// mapped ~2.7 GB/s of the file at 100,000 synthetic captures, so 10 ms would
+// hold ~30 MB of it (under load the thread runs late: 773 MB were mapped at
+// once at load ~12), and an madvise of a map little of which is mapped costs
+// microseconds.
+constexpr auto kDropInterval = std::chrono::milliseconds(10);
+
+// Empties the index tables of the slot `txn` uses. LMDB's drop reads every
+// leaf and the first page of every overflow record through the map, and the
+// kernel maps the 64 KB around each page it faults in (fault-around): one
+// table's drop mapped 1.9 GB of the 4.4 GB file at 100,000 synthetic
+// captures, a peak of 2.5 GB (docs/experiments.md). So a helper thread
+// unmaps the pages read every kDropInterval until the drops are done; they
+// stay in the page cache. (madvise beside LMDB's reads is safe: a page
+// unmapped is faulted in again from the cache.)
+Status ClearSlot(store::Env& env, store::WriteTxn& txn) {
+  std::mutex mutex;
+  std::condition_variable changed;
+  bool done = false;
+  std::thread dropper([&] {
+    std::unique_lock<std::mutex> lock(mutex);
+    while (!changed.wait_for(lock, kDropInterval, [&] { return done; })) env.DropMappedPages();
+  });
+  struct Stop {  // however the drops end
+    std::mutex& mutex;
+    std::condition_variable& changed;
+    bool& done;
+    std::thread& dropper;
+    ~Stop() {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        done = true;
+      }
+      changed.notify_all();
+      dropper.join();
+    }
+  } stop{mutex, changed, done, dropper};
+  env.DropMappedPages();
+  for (Table t : store::kIndexTables) MOTIONDB_RETURN_IF_ERROR(txn.Clear(t));
+  env.DropMappedPages();
+  return Status::OK();
+}
+
 // The slot not in use, emptied, and this build's claim on it.
-Status Claim(store::WriteTxn& txn, Target* target) {
+Status Claim(store::Env& env, store::WriteTxn& txn, Target* target) {
   target->slot = 1 - txn.index_slot();
   target->claim = txn.id();
   txn.UseIndexSlot(target->slot);
-  for (Table t : store::kIndexTables) MOTIONDB_RETURN_IF_ERROR(txn.Clear(t));
+  MOTIONDB_RETURN_IF_ERROR(ClearSlot(env, txn));
   return txn.Put(Table::kMeta, format::kIndexBuildKey,
                  store::EncodeIdRef(format::RecordType::kIndexBuild, target->claim, format::kIndexBuildKey));
 }
@@ -537,20 +581,27 @@ Status WritePatterns(store::WriteTxn& txn, const Plan& plan) {
   return Status::OK();
 }
 
-using Postings = std::map<std::pair<int, uint32_t>, std::vector<PostingEntry>>;
+// One node's postings: each pattern's entries (sequence id, segment), in id
+// order as plan.sequences is; empty for a pattern no segment took. Built a
+// node at a time, so the write holds 1/18 of the index's entries at once.
+std::vector<std::vector<PostingEntry>> NodePostings(const Plan& plan, int n) {
+  std::vector<std::vector<PostingEntry>> postings(plan.libraries[n].size());
+  for (const Analysed& a : plan.sequences)
+    for (size_t i = 0; i < a.patterns[n].size(); ++i) {
+      const uint32_t p = a.patterns[n][i];
+      if (p >= postings.size()) postings.resize(size_t{p} + 1);
+      postings[p].push_back({a.id, static_cast<uint32_t>(i)});
+    }
+  return postings;
+}
 
-// The plan into the target slot, batch after batch; `progress` after each.
-// Each transaction's function depends only on the plan, as Env::Write's
-// retries need. *written: the ids written.
+// The plan into the target slot, batch after batch; `progress` after each
+// batch of captures ("write"), after the patterns and after each node's
+// postings ("postings"). Each transaction's function depends only on the
+// plan, as Env::Write's retries need. *written: the ids written.
 Status WriteBatches(store::Env& env, const Target& target, const Plan& plan, const BuildProgress& progress,
                     size_t batch, std::vector<uint64_t>* written) {
-  Postings postings;
-  for (const Analysed& a : plan.sequences) {
-    written->push_back(a.id);
-    for (int n = 0; n < kNodeCount; ++n)
-      for (size_t i = 0; i < a.patterns[n].size(); ++i)
-        postings[{n, a.patterns[n][i]}].push_back({a.id, static_cast<uint32_t>(i)});
-  }
+  for (const Analysed& a : plan.sequences) written->push_back(a.id);
   const size_t total = plan.sequences.size();
   for (size_t begin = 0; begin < total; begin += batch) {
     const size_t end = std::min(total, begin + batch);
@@ -566,16 +617,22 @@ Status WriteBatches(store::Env& env, const Target& target, const Plan& plan, con
     MOTIONDB_RETURN_IF_ERROR(Resume(txn, target));
     return WritePatterns(txn, plan);
   }));
-  for (auto from = postings.begin(); from != postings.end();) {
-    auto to = from;
-    for (size_t entries = 0; to != postings.end() && entries < kWriteBatchPostings; ++to) entries += to->second.size();
-    MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) -> Status {
-      MOTIONDB_RETURN_IF_ERROR(Resume(txn, target));
-      for (auto it = from; it != to; ++it)
-        MOTIONDB_RETURN_IF_ERROR(WritePosting(txn, static_cast<Node>(it->first.first), it->first.second, it->second));
-      return Status::OK();
-    }));
-    from = to;
+  if (progress) progress(0, kNodeCount, "postings");
+  for (int n = 0; n < kNodeCount; ++n) {
+    const std::vector<std::vector<PostingEntry>> postings = NodePostings(plan, n);
+    for (uint32_t from = 0; from < postings.size();) {
+      uint32_t to = from;
+      for (size_t entries = 0; to < postings.size() && entries < kWriteBatchPostings; ++to)
+        entries += postings[to].size();
+      MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) -> Status {
+        MOTIONDB_RETURN_IF_ERROR(Resume(txn, target));
+        for (uint32_t p = from; p < to; ++p)
+          if (!postings[p].empty()) MOTIONDB_RETURN_IF_ERROR(WritePosting(txn, static_cast<Node>(n), p, postings[p]));
+        return Status::OK();
+      }));
+      from = to;
+    }
+    if (progress) progress(static_cast<size_t>(n + 1), kNodeCount, "postings");
   }
   return Status::OK();
 }
@@ -624,21 +681,20 @@ Status Publish(store::WriteTxn& txn, const Target& target, const IndexParams& pa
 
 // Empties what a failed build wrote and withdraws its claim, unless another
 // build has taken the slot over.
-Status Abandon(store::WriteTxn& txn, const Target& target) {
+Status Abandon(store::Env& env, store::WriteTxn& txn, const Target& target) {
   if (!Resume(txn, target).ok()) return Status::OK();
-  for (Table t : store::kIndexTables) MOTIONDB_RETURN_IF_ERROR(txn.Clear(t));
+  MOTIONDB_RETURN_IF_ERROR(ClearSlot(env, txn));
   return txn.Delete(Table::kMeta, format::kIndexBuildKey);
 }
 
 // Empties the slot the index left, unless a build has claimed it since.
-Status Reclaim(store::WriteTxn& txn, int slot) {
+Status Reclaim(store::Env& env, store::WriteTxn& txn, int slot) {
   std::string_view claim;
   Status s = txn.Get(Table::kMeta, format::kIndexBuildKey, &claim);
   if (s.ok()) return Status::OK();
   if (!s.IsNotFound()) return s;
   txn.UseIndexSlot(slot);
-  for (Table t : store::kIndexTables) MOTIONDB_RETURN_IF_ERROR(txn.Clear(t));
-  return Status::OK();
+  return ClearSlot(env, txn);
 }
 
 }  // namespace
@@ -672,7 +728,7 @@ Status BuildIndex(store::Env& env, const IndexParams& params, const BuildProgres
   const double cpu0 = segment::ProcessCpuSeconds();
   const double catch_up0 = report->catch_up_seconds, catch_up_cpu0 = report->catch_up_cpu_seconds;
   Target target;
-  MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) { return Claim(txn, &target); }));
+  MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) { return Claim(env, txn, &target); }));
   std::vector<uint64_t> written;
   Status s = WriteBatches(env, target, plan, progress, write_batch > 0 ? write_batch : kWriteBatchSequences,
                           &written);
@@ -685,10 +741,10 @@ Status BuildIndex(store::Env& env, const IndexParams& params, const BuildProgres
   if (!s.ok()) {
     // What this build wrote goes now, not only at the next build's claim;
     // best effort (the failure may be the store's), the error is the build's.
-    (void)env.Write([&](store::WriteTxn& txn) { return Abandon(txn, target); });
+    (void)env.Write([&](store::WriteTxn& txn) { return Abandon(env, txn, target); });
     return s;
   }
-  MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) { return Reclaim(txn, 1 - target.slot); }));
+  MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) { return Reclaim(env, txn, 1 - target.slot); }));
   // The write's own time, without a catch-up inside it (counted above).
   report->write_seconds = Since(t0) - (report->catch_up_seconds - catch_up0);
   report->write_cpu_seconds = segment::ProcessCpuSeconds() - cpu0 - (report->catch_up_cpu_seconds - catch_up_cpu0);

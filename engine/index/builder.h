@@ -50,8 +50,10 @@ inline constexpr size_t kDropMappedEvery = 1024;
 // What a build did: the public report (motiondb/database.h), filled here.
 using BuildReport = IndexBuildReport;
 
-// (done, total, stage) where stage is "analyse", "cluster", "catch up" or "write"
-// (called after each write transaction of the captures' records).
+// (done, total, stage) where stage is "analyse", "cluster", "catch up",
+// "write" (called after each write transaction of the captures' records) or
+// "postings" (0 after the patterns' transaction, then n after node n's
+// postings).
 using BuildProgress = std::function<void(size_t, size_t, const char*)>;
 
 // `threads`: the analysis workers (0: one per core); the result does not

@@ -106,6 +106,18 @@ Status EstimateBuildMemory(const store::Txn& txn, const IndexParams& params, int
   }
   if (!rows.empty())
     out->mapped_bytes += std::min<uint64_t>(frame_pages, 2 * frame_pages * kDropMappedEvery / rows.size() + 1);
+  // Emptying a slot (the build's claim, and the old index's once the new one
+  // is published) reads its tables through the map one at a time
+  // (builder.cc, ClearSlot): the largest of either slot, at another time.
+  uint64_t largest_table = 0;
+  for (int slot = 0; slot < store::kIndexSlots; ++slot)
+    for (store::Table t : store::kIndexTables) {
+      MDB_stat st;
+      MOTIONDB_RETURN_IF_ERROR(txn.TableStatIn(t, slot, &st));
+      largest_table = std::max<uint64_t>(
+          largest_table, uint64_t{st.ms_psize} * (st.ms_branch_pages + st.ms_leaf_pages + st.ms_overflow_pages));
+    }
+  out->mapped_bytes = std::max(out->mapped_bytes, largest_table);
 
   std::vector<Capture> captures;
   captures.reserve(rows.size());
@@ -158,8 +170,8 @@ Status EstimateBuildMemory(const store::Txn& txn, const IndexParams& params, int
   const uint64_t per_capture = kNodeCount * (sizeof(NodeSegments) + sizeof(std::vector<uint32_t>)) + 128;
   out->plan_bytes = rows.size() * per_capture + out->segments * 4 * sizeof(uint32_t) * kGrowth;
 
-  // The write: every segment's posting entry (appended) and, in LMDB's dirty
-  // pages, the index records: a coarse copy of the features and a signature
+  // The write: one node's posting entries and, in LMDB's dirty pages, the
+  // index records: a coarse copy of the features and a signature
   // per capture, a pattern list per capture and node, a posting entry per
   // segment and a representative per pattern.
   const uint64_t coarse = (analysis_frames / features::kCoarseStep + rows.size()) * leaf_dims * 2;
@@ -172,7 +184,9 @@ Status EstimateBuildMemory(const store::Txn& txn, const IndexParams& params, int
                                   std::max<uint64_t>(rows.size(), 1);
   const uint64_t postings_batch = std::min<uint64_t>(kWriteBatchPostings, out->segments) * 20 * kPageFill;
   const uint64_t patterns_txn = patterns * (descriptor_floats / kNodeCount + 16) * kFloat * kPageFill;
-  out->write_bytes = out->segments * sizeof(PostingEntry) * kGrowth + patterns * 64 +
+  // The postings are gathered a node at a time (builder.cc, NodePostings):
+  // one entry per segment of the node (appended), a list per pattern.
+  out->write_bytes = per_node * sizeof(PostingEntry) * kGrowth + sample * sizeof(std::vector<PostingEntry>) +
                      std::min(kLmdbDirtyMaxBytes, std::max({captures_batch, postings_batch, patterns_txn}));
 
   out->heap_bytes = out->plan_bytes + std::max({out->analysis_bytes, out->clustering_bytes, out->write_bytes});

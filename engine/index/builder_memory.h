@@ -13,13 +13,14 @@
 //     threshold graph is taken with every pair of its qt_exact_limit
 //     segments within the diameter (its worst case, a node that holds still);
 //   * every segment's cuts, ranges and pattern, held until the write;
-//   * the write: the postings, and LMDB's dirty pages of its largest
-//     transaction (a batch of captures' records, of postings, or every
-//     pattern; builder.h), which stay in memory until it commits;
+//   * the write: one node's postings at a time, and LMDB's dirty pages of
+//     its largest transaction (a batch of captures' records, of postings, or
+//     every pattern; builder.h), which stay in memory until it commits;
 //   * the database file: the build reads every sequence and skeleton record
 //     through the map, and the frames of kDropMappedEvery captures at a time
 //     before it unmaps them (builder.h), so those pages count in the
-//     resident set (they are page cache, not allocations).
+//     resident set (they are page cache, not allocations); or, emptying a
+//     slot, one index table at a time (the largest counts).
 // Each part is an upper bound of the same allocation in the build; the
 // limit applies to the allocations (heap_bytes), since the mapped pages are
 // reclaimable. docs/experiments.md compares the estimate with measured RSS.

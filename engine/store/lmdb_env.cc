@@ -224,8 +224,8 @@ Status Txn::Floor(Table t, std::string_view prefix, std::string_view key, std::s
   return Status::OK();
 }
 
-Status Txn::TableStat(Table t, MDB_stat* out) const {
-  t = Resolve(t);
+Status Txn::TableStatIn(Table t, int slot, MDB_stat* out) const {
+  t = InIndexSlot(t, slot);
   if (!env_->has(t)) return *out = MDB_stat{}, Status::OK();
   return Run(TableName(t), [&] { return mdb_stat(txn_, env_->dbi(t), out); });
 }

@@ -110,8 +110,10 @@ class Txn {
   // The views are valid as for Get.
   Status Floor(Table t, std::string_view prefix, std::string_view key, std::string_view* found_key,
                std::string_view* value) const;
-  // Records and bytes of a table (mdb_stat).
-  Status TableStat(Table t, MDB_stat* out) const;
+  // Records and bytes of a table (mdb_stat), in this transaction's index slot
+  // or, for TableStatIn, in `slot`.
+  Status TableStat(Table t, MDB_stat* out) const { return TableStatIn(t, index_slot_, out); }
+  Status TableStatIn(Table t, int slot, MDB_stat* out) const;
   // The id of the snapshot this transaction reads (mdb_txn_id).
   uint64_t id() const;
   MDB_txn* raw() const { return txn_; }

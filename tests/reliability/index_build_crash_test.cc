@@ -105,8 +105,17 @@ TEST(IndexBuildCrash, AKillAfterAnyWriteTransactionLeavesTheOldIndex) {
     before = Look(*db);
   }
   ASSERT_EQ(before.sequences, static_cast<uint64_t>(kCaptures + 2));
-  // One capture per transaction: a kill after the k-th of them, k = 1 .. all.
-  for (size_t k = 1; k <= before.sequences; ++k) {
+  // One capture per transaction: a kill after the k-th of them, k = 1 .. all;
+  // then after the patterns' transaction and after the postings of the
+  // first, a middle and the last of the 18 nodes (each node's postings go in
+  // transactions of their own).
+  std::vector<std::pair<std::string, size_t>> kills;
+  for (size_t k = 1; k <= before.sequences; ++k) kills.emplace_back("write", k);
+  for (size_t k : {0, 1, 9, 18}) kills.emplace_back("postings", k);
+  for (const auto& kill : kills) {
+    const std::string at = kill.first;
+    const size_t k = kill.second;
+    const std::string when = "killed after " + at + " transaction " + std::to_string(k);
     const pid_t pid = fork();
     ASSERT_GE(pid, 0);
     if (pid == 0) {
@@ -117,18 +126,18 @@ TEST(IndexBuildCrash, AKillAfterAnyWriteTransactionLeavesTheOldIndex) {
       IndexBuildReport report;
       (void)db->BuildIndex(
           [&](size_t done, size_t, const char* stage) {
-            if (std::string(stage) == "write" && done == k) raise(SIGKILL);
+            if (stage == at && done == k) raise(SIGKILL);
           },
           &report, options);
       _exit(3);  // the build finished: the kill never came
     }
     int status = 0;
     ASSERT_EQ(waitpid(pid, &status, 0), pid);
-    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "after transaction " << k;
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << when << ": the kill never came";
     auto db = OpenDb(path);
-    ASSERT_NO_FATAL_FAILURE(ExpectClean(*db, "killed after transaction " + std::to_string(k)));
-    EXPECT_EQ(Look(*db), before) << "killed after transaction " << k;
-    EXPECT_GT(EntriesOutsideTheIndex(*db), 0u) << "the killed build wrote beside the index";
+    ASSERT_NO_FATAL_FAILURE(ExpectClean(*db, when));
+    EXPECT_EQ(Look(*db), before) << when;
+    EXPECT_GT(EntriesOutsideTheIndex(*db), 0u) << when << ": the killed build wrote beside the index";
   }
   auto db = OpenDb(path);
   IndexBuildReport report;
