@@ -36,4 +36,11 @@ if(MOTIONDB_TESTS)
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python PROPERTIES
     ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:motiondb_python>;MOTIONDB_CLI=$<TARGET_FILE:motiondb>")
+  # A 1.5 s stretch of a multi-action take as the example, on 700 synthetic
+  # captures (tests/eval/containment_test.py): a measurement of quality
+  # through the module, ~1 min for the index build (this tree is never a
+  # sanitizer one).
+  add_test(NAME containment_test
+    COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/eval/containment_test.py $<TARGET_FILE:motiondb>
+            ${PROJECT_SOURCE_DIR} $<TARGET_FILE_DIR:motiondb_python>)
 endif()

@@ -133,6 +133,10 @@ SignatureSummary SummaryOf(const SequenceSignature& s) {
   return out;
 }
 
+float LogSeconds(uint32_t frames) {
+  return std::log(static_cast<float>(std::max<uint32_t>(frames, 1)) / static_cast<float>(kCoarseFps));
+}
+
 NodeGlobals GlobalsOf(const SignatureSummary& s, Node node) {
   NodeGlobals g;
   GlobalsOf(s, node, &g);
@@ -157,7 +161,7 @@ void GlobalsOf(const SignatureSummary& s, Node node, NodeGlobals* out) {
     float* to = g.pyramid.data() + p * slice.width;
     for (int c = 0; c < slice.width; ++c) to[c] = from[c] * scale;
   }
-  g.log_seconds = std::log(static_cast<float>(std::max<uint32_t>(s.frames, 1)) / static_cast<float>(kCoarseFps));
+  g.log_seconds = LogSeconds(s.frames);
   g.log_amplitude = std::log(std::sqrt(total / static_cast<float>(leaves.size())) + kStillnessFloor);
   g.travels = node == Node::kBody;
   g.travel = s.travel;

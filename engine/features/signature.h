@@ -107,6 +107,9 @@ struct NodeGlobals {
 // stays on the linear part, a spin of 2-5 rad within a hop or a dance is
 // not told from a turn by its size.
 inline constexpr float kTurnSaturation = 1.0f;
+// ln(the duration in seconds) of `frames` coarse frames (at least one): a
+// view's log_seconds.
+float LogSeconds(uint32_t frames);
 NodeGlobals GlobalsOf(const SignatureSummary& s, Node node);
 // The same into *out, reusing its vectors' memory (for loops over many).
 void GlobalsOf(const SignatureSummary& s, Node node, NodeGlobals* out);

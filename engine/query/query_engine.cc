@@ -369,13 +369,10 @@ struct Candidate {
   float bound = 0;
   float global = 0;
   bool refined = false;
-  // Set for a candidate compared on a window: the window's signature and its
-  // frames [begin, end) in the hit; otherwise the whole sequence is compared.
-  std::unique_ptr<features::SequenceSignature> window;
-  uint32_t begin = 0, end = 0;
-  // A long hit whose window is not read yet: `bound` is then only the tempo
-  // it pays at least (WindowFloor), and the exact stage opens the window when
-  // the visit reaches it (most never are: a window costs a read and a decode).
+  // A long hit whose windows are not read yet: `bound` is then only the
+  // tempo it pays at least (WindowFloor), and the exact stage compares its
+  // windows when the visit reaches it (most never are: they cost a read and
+  // a decode).
   bool deferred = false;
 };
 
@@ -417,23 +414,26 @@ float ChainDistance(const std::vector<ChainNode>& chain, TermsPart part, size_t 
   return ChainDistance(chain, part, [&](size_t k) { return chain[k].table.data() + row * size_t(chain[k].width); });
 }
 // What the hot index's tables hold of a row, for a window's summary: for
-// each node of the chain its global terms and its aspect parts.
+// each node of the chain its global terms and its aspect parts, into *out
+// (its vectors' memory reused). Every term is the window's own but the
+// tempo, which is that of a hit kWholeHitRatio times the example's length
+// at least, so that being longer never makes a hit cheaper.
 struct WindowTerms {
   std::vector<std::vector<float>> terms, parts;
 };
-WindowTerms ChainTerms(const std::vector<ChainNode>& chain, const features::SignatureSummary& s) {
-  WindowTerms out;
-  out.terms.resize(chain.size());
-  out.parts.resize(chain.size());
-  features::NodeGlobals globals;
+void ChainTerms(const std::vector<ChainNode>& chain, const features::SignatureSummary& s, uint32_t example_frames,
+                WindowTerms* out, features::NodeGlobals* globals) {
+  out->terms.resize(chain.size());
+  out->parts.resize(chain.size());
+  const float least_log_seconds = features::LogSeconds(kWholeHitRatio * example_frames);
   for (size_t k = 0; k < chain.size(); ++k) {
-    features::GlobalsOf(s, chain[k].node, &globals);
-    out.terms[k].resize(size_t(chain[k].width));
-    GlobalTerms(globals, chain[k].node, out.terms[k].data());
-    out.parts[k].resize(size_t(chain[k].parts_width));
-    AspectParts(s, chain[k].node, out.parts[k].data());
+    features::GlobalsOf(s, chain[k].node, globals);
+    globals->log_seconds = std::max(globals->log_seconds, least_log_seconds);
+    out->terms[k].resize(size_t(chain[k].width));
+    GlobalTerms(*globals, chain[k].node, out->terms[k].data());
+    out->parts[k].resize(size_t(chain[k].parts_width));
+    AspectParts(s, chain[k].node, out->parts[k].data());
   }
-  return out;
 }
 // All of a window's global terms.
 float ChainDistance(const std::vector<ChainNode>& chain, const WindowTerms& window) {
@@ -441,46 +441,52 @@ float ChainDistance(const std::vector<ChainNode>& chain, const WindowTerms& wind
   return ChainDistance(chain, TermsPart::kKey, of) + ChainDistance(chain, TermsPart::kRest, of);
 }
 
-// The window of a long hit compared with the example: KMP's best match at the
-// query node, widened around its centre to the example's length. `coarse` is
-// reused from window to window, so that its copy of a long hit's record
-// keeps its memory. *whole is set, and no window made, when the window is
-// all of the hit: its signature is then the stored one (SignatureOf the same
-// coarse frames) and the hit is compared as a whole one is, from the hot
-// index. Where KMP matches nothing the window is all of the hit (a long
-// hit is over 4x the example's length), known before its record is read:
-// for one V2 query, so were all 656 of its long hits.
-Status OpenWindow(const store::Txn& txn, uint64_t id, NodeMatcher& matcher, uint32_t example_frames,
-                  index::CoarseStretches& coarse, Candidate* c, bool* whole) {
+// How far apart the windows of a long hit start: half the example's length,
+// so that any stretch of its length overlaps a compared window by three
+// quarters at least, which the alignment's warping bridges. Steps of 1/8 to
+// 1 of the example gave containment the same P@10 at 10x to 1.9x main's CPU;
+// 1/2 is the largest that covers every stretch by more than half
+// (docs/experiments.md, "Long hits by their best window", which also says
+// why the window is no longer the one around KMP's best match).
+constexpr uint32_t kWindowStepsPerExample = 2;
+
+// One window of a long hit: its signature and its frames [begin, end) in the hit.
+struct Window {
+  features::SequenceSignature signature;
+  uint32_t begin = 0, end = 0;
+};
+
+// The windows of a long hit compared with the example: stretches of the
+// example's length, 1 / kWindowStepsPerExample of it apart, from the
+// hit's first frame to its last. `coarse` is reused from hit to hit, so that
+// its copy of a long hit's record keeps its memory. *whole is set, and no
+// window made, where KMP matches none of the example's patterns at the
+// query node: the hit is then compared whole, as a shorter one is, from the
+// hot index, known before its record is read (for one V2 query, so were all
+// 656 of its long hits).
+Status OpenWindows(const store::Txn& txn, uint64_t id, NodeMatcher& matcher, uint32_t example_frames,
+                   index::CoarseStretches& coarse, std::vector<Window>* windows, bool* whole) {
+  windows->clear();
   index::PatternList list;
   MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, id, static_cast<Node>(matcher.node), &list));
-  const FrameRange range = matcher.exact.Score(FromList(list, 0, UINT32_MAX).view()).range;
-  *whole = range.empty();
+  *whole = matcher.exact.Score(FromList(list, 0, UINT32_MAX).view()).range.empty();
   if (*whole) return Status::OK();
   MOTIONDB_RETURN_IF_ERROR(index::LoadCoarseStretches(txn, id, &coarse));
   const features::SequenceFeatures& f = coarse.whole();
   if (f.frames == 0) return Status::Corruption("sequence " + std::to_string(id) + ": indexed without coarse frames");
-  uint32_t b = 0, e = f.frames;
-  if (range.end > range.begin) b = f.AnalysisFrame(range.begin), e = std::max(b + 1, f.AnalysisFrame(range.end));
-  if (e - b < example_frames) {
-    const uint32_t grow = example_frames - (e - b);
-    b = b > grow / 2 ? b - grow / 2 : 0;
-    e = std::min(f.frames, b + example_frames);
-    b = e > example_frames ? e - example_frames : 0;
-  }
-  e = std::min(e, f.frames);
-  *whole = b == 0 && e == f.frames;
+  const uint32_t length = std::max<uint32_t>(example_frames, 1);
+  *whole = f.frames <= length;
   if (*whole) return Status::OK();
-  // The frames SignatureOf(f, b, e) would read, clamped alike.
-  const uint32_t read_end = std::max<uint32_t>(e, 1), read_begin = std::min(b, read_end - 1);
-  features::SequenceFeatures stretch;
-  MOTIONDB_RETURN_IF_ERROR(coarse.Stretch(read_begin, read_end, &stretch));
-  c->window = std::make_unique<features::SequenceSignature>(
-      features::SignatureOf(stretch, 0, read_end - read_begin));
-  // Being longer never makes a hit cheaper (kWholeHitRatio).
-  c->window->frames = std::max(c->window->frames, kWholeHitRatio * example_frames);
-  c->begin = f.SourceFrame(b);
-  c->end = e >= f.frames ? f.source_frames : f.SourceFrame(e);
+  features::SequenceFeatures all;
+  MOTIONDB_RETURN_IF_ERROR(coarse.Stretch(0, f.frames, &all));
+  const uint32_t step = std::max<uint32_t>(length / kWindowStepsPerExample, 1);
+  const uint32_t last = f.frames - length;
+  for (uint32_t b = 0;; b = std::min(b + step, last)) {
+    const uint32_t e = b + length;
+    windows->push_back({features::SignatureOf(all, b, e), f.SourceFrame(b),
+                        e >= f.frames ? f.source_frames : f.SourceFrame(e)});
+    if (b == last) break;
+  }
   return Status::OK();
 }
 
@@ -491,26 +497,78 @@ struct Scored {
   bool operator<(const Scored& o) const { return distance < o.distance || (distance == o.distance && row < o.row); }
 };
 
+// What aligning one candidate reuses from candidate to candidate: no
+// allocation per candidate.
+struct AlignScratch {
+  explicit AlignScratch(size_t nodes) : aspects(nodes), tails(nodes), bounds(nodes) {}
+  std::vector<AspectViews> aspects;
+  std::vector<AlignmentTails> tails;
+  std::vector<float> bounds;  // each chain node's weighted, saturated alignment bound
+};
+
+// The distance of a shape (and its leaf_ms) whose global terms cost `global`
+// and whose alignment's weighted, saturated PartsBound per chain node is
+// pb[k], when it can be below `limit`. LB_Keogh node by node, the query's
+// own node first (it weighs most), the nodes after it counted at their
+// PartsBound: false at the first node whose bound shows it cannot. Else
+// each node's alignment may spend what `limit` leaves after the bounds of
+// the nodes after it, and *distance is >= limit when one gave up.
+bool AlignedDistance(const std::vector<ChainNode>& chain, const float* shape,
+                     const std::array<float, kLeafCount>& leaf_ms, float global, const float* pb, float limit,
+                     AlignScratch& scratch, float* distance) {
+  float lower = global;
+  for (size_t k = 0; k < chain.size(); ++k) lower += pb[k];
+  if (!(lower < limit)) return false;
+  for (size_t k = 0; k < chain.size(); ++k) {
+    scratch.aspects[k] = ViewAspects(shape, leaf_ms, chain[k].node);
+    const float others = lower - pb[k];
+    const float budget = AlignmentBudget((limit - others) / chain[k].weight);
+    const float keogh = AlignmentBound(chain[k].query, scratch.aspects[k].span(), budget, &scratch.tails[k]);
+    scratch.bounds[k] = chain[k].weight * SaturatedAlignment(keogh);
+    lower = others + scratch.bounds[k];
+    // A bound that reached its budget stopped early, its tails unfilled:
+    // the candidate is given up even where rounding left `lower` a hair
+    // below the limit.
+    if (!(keogh < budget) || !(lower < limit)) return false;
+  }
+  float d = global;
+  for (size_t k = 0; k < chain.size() && d < limit; ++k) {
+    const float later = BoundAfter(scratch.bounds.data(), scratch.bounds.size(), k);
+    const float budget = AlignmentBudget((limit - d - later) / chain[k].weight);
+    d += chain[k].weight *
+         SaturatedAlignment(AlignmentCost(chain[k].query, scratch.aspects[k].span(), budget, &scratch.tails[k]));
+  }
+  *distance = d;
+  return true;
+}
+
 // The exact stage: candidates by increasing bound, each compared whole (its
 // alignment bounded by LB_Keogh first, then aligned with early abandoning)
-// until the next bound cannot beat the k-th best distance.
+// or, a long hit, by its best window, until the next bound cannot beat the
+// k-th best distance.
 Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<ChainNode>& chain,
                   Matchers& matchers, int query_node, uint32_t example_frames, std::vector<Entry>&& entries,
                   size_t top_k, bool trace, std::vector<Scored>* best, QueryStats* stats) {
-  // The visit order: a candidate whose bound grows (a deferred window
-  // opened, a bound refined) goes back in at it.
+  // The visit order: a candidate whose bound grows (a deferred hit compared
+  // whole, a bound refined) goes back in at it.
   VisitQueue visit(std::move(entries));
   std::priority_queue<Scored> heap;  // the best so far, worst on top
   auto worst = [&] { return heap.size() < top_k ? kNoAlignment : heap.top().distance; };
-  // Reused across visits: no allocation per candidate.
-  std::vector<AspectViews> aspects(chain.size());
-  std::vector<AlignmentTails> tails(chain.size());
-  std::vector<float> bounds(chain.size());  // each chain node's weighted, saturated alignment bound
+  auto enter = [&](const Scored& s) {
+    heap.push(s);
+    if (heap.size() > top_k) heap.pop();
+  };
+  AlignScratch scratch(chain.size());
   // The candidates reached so far, and each one's weighted, saturated
   // PartsBound per chain node once refined.
   std::vector<Candidate> candidates;
   std::vector<float> part_bounds;
-  index::CoarseStretches coarse;            // the windows' records
+  // The long hits' records and windows, reused from hit to hit.
+  index::CoarseStretches coarse;
+  std::vector<Window> windows;
+  WindowTerms window_terms;
+  std::vector<float> window_bounds(chain.size());
+  features::NodeGlobals globals;
   while (!visit.empty()) {
     Entry entry = visit.top();
     if (!(entry.bound < worst())) break;
@@ -525,26 +583,12 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
       part_bounds.resize(candidates.size() * chain.size());
     }
     Candidate& c = candidates[entry.state];
-    // The alignment's bounds that read no shape, before one is read (for a
-    // window, from its own terms; a row's are in the hot index's tables).
-    auto refine = [&](const WindowTerms* window) {
-      float* pb = part_bounds.data() + size_t(entry.state) * chain.size();
-      for (size_t k = 0; k < chain.size(); ++k) {
-        const ChainNode& n = chain[k];
-        const float* terms = window ? window->terms[k].data() : n.table.data() + c.row * size_t(n.width);
-        const float* parts = window ? window->parts[k].data() : n.parts.data() + c.row * size_t(n.parts_width);
-        pb[k] = n.weight * SaturatedAlignment(PartsBound(n.query, terms, parts));
-        c.bound += pb[k];
-      }
-      c.refined = true;
-      visit.push({c.bound, entry.row, entry.state});
-    };
     if (c.deferred) {
       NodeMatcher* matcher = nullptr;
       MOTIONDB_RETURN_IF_ERROR(matchers.Get(query_node, /*with_affinity=*/false, &matcher));
       bool whole = false;
       MOTIONDB_RETURN_IF_ERROR(
-          OpenWindow(txn, hot.sequence_id(c.row), *matcher, example_frames, coarse, &c, &whole));
+          OpenWindows(txn, hot.sequence_id(c.row), *matcher, example_frames, coarse, &windows, &whole));
       c.deferred = false;
       if (whole) {  // compared as a hit of its length is: keyed by its global terms' key
         c.global = ChainDistance(chain, TermsPart::kKey, c.row);
@@ -553,56 +597,56 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
         continue;
       }
       ++stats->windows;
-      const WindowTerms window = ChainTerms(chain, features::SummaryOf(*c.window));
-      c.global = c.bound = std::max(c.bound, ChainDistance(chain, window));
-      refine(&window);
+      // The hit's distance is its best window's: each window bounded and
+      // aligned as a whole candidate is, against the lesser of the k-th best
+      // and the best window so far (the first of equals).
+      const Window* chosen = nullptr;
+      float chosen_distance = kNoAlignment;
+      for (const Window& w : windows) {
+        const features::SignatureSummary summary = features::SummaryOf(w.signature);
+        ChainTerms(chain, summary, example_frames, &window_terms, &globals);
+        const float global = ChainDistance(chain, window_terms);
+        for (size_t k = 0; k < chain.size(); ++k)
+          window_bounds[k] = chain[k].weight * SaturatedAlignment(PartsBound(
+                                                   chain[k].query, window_terms.terms[k].data(), window_terms.parts[k].data()));
+        const bool listed_anyway = chosen == nullptr && heap.size() < top_k;
+        float distance = 0;
+        if (!AlignedDistance(chain, w.signature.shape.data(), w.signature.leaf_ms, global, window_bounds.data(),
+                             std::min(worst(), chosen_distance), scratch, &distance))
+          continue;
+        if (distance < std::min(worst(), chosen_distance) || listed_anyway) chosen = &w, chosen_distance = distance;
+      }
+      if (chosen == nullptr) continue;  // no window can enter: nor can the hit, ever
+      ++stats->bound.passed;
+      ++stats->exact.considered;
+      if (trace) stats->bound_ids.push_back(hot.sequence_id(c.row));
+      enter({c.row, chosen_distance, chosen->begin, chosen->end});
       continue;
     }
-    if (!c.refined) {
+    float* pb = part_bounds.data() + size_t(entry.state) * chain.size();
+    if (!c.refined) {  // the alignment's bounds that read no shape, before one is read
       c.global = c.bound = c.global + ChainDistance(chain, TermsPart::kRest, c.row);
-      refine(nullptr);
+      for (size_t k = 0; k < chain.size(); ++k) {
+        const ChainNode& n = chain[k];
+        const float* terms = n.table.data() + c.row * size_t(n.width);
+        const float* parts = n.parts.data() + c.row * size_t(n.parts_width);
+        pb[k] = n.weight * SaturatedAlignment(PartsBound(n.query, terms, parts));
+        c.bound += pb[k];
+      }
+      c.refined = true;
+      visit.push({c.bound, entry.row, entry.state});
       continue;
     }
     ++stats->bound.passed;
     const HotIndex::Row& row = hot.row(c.row);
     if (trace) stats->bound_ids.push_back(row.sequence_id);
     const float* shape = nullptr;
-    if (c.window) shape = c.window->shape.data();
-    else MOTIONDB_RETURN_IF_ERROR(hot.Shape(txn, c.row, &shape));
-    const auto& leaf_ms = c.window ? c.window->leaf_ms : row.summary.leaf_ms;
-    // LB_Keogh node by node, the query's own node first (it weighs most),
-    // the nodes after it counted at their PartsBound: a candidate is given
-    // up at the first node whose bound shows it cannot enter.
-    const float* pb = part_bounds.data() + size_t(entry.state) * chain.size();
-    float lower = c.global;
-    for (size_t k = 0; k < chain.size(); ++k) lower += pb[k];
-    bool cannot_enter = false;
-    for (size_t k = 0; k < chain.size() && !cannot_enter; ++k) {
-      aspects[k] = ViewAspects(shape, leaf_ms, chain[k].node);
-      const float others = lower - pb[k];
-      const float budget = AlignmentBudget((worst() - others) / chain[k].weight);
-      const float keogh = AlignmentBound(chain[k].query, aspects[k].span(), budget, &tails[k]);
-      bounds[k] = chain[k].weight * SaturatedAlignment(keogh);
-      lower = others + bounds[k];
-      // A bound that reached its budget stopped early, its tails unfilled:
-      // the candidate is given up even where rounding left `lower` a hair
-      // below the k-th best.
-      cannot_enter = !(keogh < budget) || !(lower < worst());
-    }
-    if (cannot_enter) continue;
+    MOTIONDB_RETURN_IF_ERROR(hot.Shape(txn, c.row, &shape));
+    float distance = 0;
+    if (!AlignedDistance(chain, shape, row.summary.leaf_ms, c.global, pb, worst(), scratch, &distance)) continue;
     ++stats->exact.considered;
-    // Each node's alignment may spend what the k-th best leaves after the
-    // bounds of the nodes after it.
-    float distance = c.global;
-    for (size_t k = 0; k < chain.size() && distance < worst(); ++k) {
-      const float later = BoundAfter(bounds.data(), bounds.size(), k);
-      const float budget = AlignmentBudget((worst() - distance - later) / chain[k].weight);
-      distance += chain[k].weight * SaturatedAlignment(AlignmentCost(chain[k].query, aspects[k].span(), budget, &tails[k]));
-    }
     if (!(distance < worst()) && heap.size() >= top_k) continue;
-    const bool windowed = c.window != nullptr;
-    heap.push({c.row, distance, windowed ? c.begin : 0, windowed ? c.end : row.source_frames});
-    if (heap.size() > top_k) heap.pop();
+    enter({c.row, distance, 0, row.source_frames});
   }
   best->clear();
   for (; !heap.empty(); heap.pop()) best->push_back(heap.top());
