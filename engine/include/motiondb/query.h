@@ -110,8 +110,8 @@ struct QueryStage {
 struct QueryStats {
   size_t query_segments = 0;  // the example's segments at the query node
   size_t postings_read = 0;   // posting entries the index stage read
-  // Candidates over 4x the example's length whose window (the stretch the
-  // index matches best) the exact stage read and compared.
+  // Candidates over 4x the example's length whose windows (stretches of the
+  // example's length over all of the hit) the exact stage read and compared.
   size_t windows = 0;
   // index: sequences with evidence -> candidates (after the cap and filters);
   // bound: candidates bounded -> those visited by the exact stage;
