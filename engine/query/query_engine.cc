@@ -358,8 +358,6 @@ struct ChainNode {
   int parts_width = 0;           // AspectPartsWidth(node)
 };
 
-using Entry = VisitEntry;
-
 // A candidate the visit has reached, on its way through the exact stage.
 struct Candidate {
   size_t row = 0;
@@ -439,6 +437,19 @@ void ChainTerms(const std::vector<ChainNode>& chain, const features::SignatureSu
 float ChainDistance(const std::vector<ChainNode>& chain, const WindowTerms& window) {
   auto of = [&](size_t k) { return window.terms[k].data(); };
   return ChainDistance(chain, TermsPart::kKey, of) + ChainDistance(chain, TermsPart::kRest, of);
+}
+
+// The alignment's bounds that read no shape: node k's weighted, saturated
+// PartsBound from its global terms terms(k) and aspect parts parts(k), into
+// out[k]; returns their sum.
+template <class Terms, class Parts>
+float ChainPartsBounds(const std::vector<ChainNode>& chain, Terms terms, Parts parts, float* out) {
+  float sum = 0;
+  for (size_t k = 0; k < chain.size(); ++k) {
+    out[k] = chain[k].weight * SaturatedAlignment(PartsBound(chain[k].query, terms(k), parts(k)));
+    sum += out[k];
+  }
+  return sum;
 }
 
 // How far apart the windows of a long hit start: half the example's length,
@@ -547,7 +558,7 @@ bool AlignedDistance(const std::vector<ChainNode>& chain, const float* shape,
 // or, a long hit, by its best window, until the next bound cannot beat the
 // k-th best distance.
 Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<ChainNode>& chain,
-                  Matchers& matchers, int query_node, uint32_t example_frames, std::vector<Entry>&& entries,
+                  Matchers& matchers, int query_node, uint32_t example_frames, std::vector<VisitEntry>&& entries,
                   size_t top_k, bool trace, std::vector<Scored>* best, QueryStats* stats) {
   // The visit order: a candidate whose bound grows (a deferred hit compared
   // whole, a bound refined) goes back in at it.
@@ -570,7 +581,7 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
   std::vector<float> window_bounds(chain.size());
   features::NodeGlobals globals;
   while (!visit.empty()) {
-    Entry entry = visit.top();
+    VisitEntry entry = visit.top();
     if (!(entry.bound < worst())) break;
     visit.pop();
     if (entry.state == kUnreached) {
@@ -606,9 +617,9 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
         const features::SignatureSummary summary = features::SummaryOf(w.signature);
         ChainTerms(chain, summary, example_frames, &window_terms, &globals);
         const float global = ChainDistance(chain, window_terms);
-        for (size_t k = 0; k < chain.size(); ++k)
-          window_bounds[k] = chain[k].weight * SaturatedAlignment(PartsBound(
-                                                   chain[k].query, window_terms.terms[k].data(), window_terms.parts[k].data()));
+        ChainPartsBounds(
+            chain, [&](size_t k) { return window_terms.terms[k].data(); },
+            [&](size_t k) { return window_terms.parts[k].data(); }, window_bounds.data());
         const bool listed_anyway = chosen == nullptr && heap.size() < top_k;
         float distance = 0;
         if (!AlignedDistance(chain, w.signature.shape.data(), w.signature.leaf_ms, global, window_bounds.data(),
@@ -626,13 +637,9 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
     float* pb = part_bounds.data() + size_t(entry.state) * chain.size();
     if (!c.refined) {  // the alignment's bounds that read no shape, before one is read
       c.global = c.bound = c.global + ChainDistance(chain, TermsPart::kRest, c.row);
-      for (size_t k = 0; k < chain.size(); ++k) {
-        const ChainNode& n = chain[k];
-        const float* terms = n.table.data() + c.row * size_t(n.width);
-        const float* parts = n.parts.data() + c.row * size_t(n.parts_width);
-        pb[k] = n.weight * SaturatedAlignment(PartsBound(n.query, terms, parts));
-        c.bound += pb[k];
-      }
+      c.bound += ChainPartsBounds(
+          chain, [&](size_t k) { return chain[k].table.data() + c.row * size_t(chain[k].width); },
+          [&](size_t k) { return chain[k].parts.data() + c.row * size_t(chain[k].parts_width); }, pb);
       c.refined = true;
       visit.push({c.bound, entry.row, entry.state});
       continue;
@@ -749,7 +756,7 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
     // Every candidate keyed by its global terms' key, or, for a hit long
     // enough to be compared on a window, by the least its window costs.
     if (hot->size() > kUnreached) return Status::NotSupported("more than 2^32 - 1 indexed sequences");
-    std::vector<Entry> entries(rows.size());
+    std::vector<VisitEntry> entries(rows.size());
     const float window_floor = WindowFloor(chain);
     for (size_t i = 0; i < rows.size(); ++i) {
       const size_t r = rows[i];
