@@ -40,23 +40,39 @@ typedef double Double8 __attribute__((vector_size(64)));
 // every width tested (1-300; docs/experiments.md, "ISOMAP's CPU per
 // node"). Tiles of 8 points x W columns keep their sums in registers over
 // all coordinates; at the widths of body nodes (6-59) this is twice as fast
-// as Eigen's product, compiled for the x86-64 baseline.
-template <int W>
-MOTIONDB_AVX512_CLONE void DotColumns(const double* __restrict transposed, Eigen::Index n, Eigen::Index dim,
-                                      const double* __restrict y, Eigen::Index ldy, double* __restrict out) {
+// as Eigen's product, compiled for the x86-64 baseline. `V` is the vector
+// the tile's 8 points are held in: one Double8 where AVX-512 has 8-double
+// registers, two Double4 elsewhere. (GCC lowers a Double8 for AVX2 through
+// the stack and general registers: with the one-Double8 loop in the AVX2
+// clone the neighbour graph took twice the CPU, docs/experiments.md, "Index
+// build on a core without AVX-512".) Every lane computes its own sum either
+// way, so both give the same bits.
+template <class V, int W>
+inline __attribute__((always_inline)) void DotTiles(const double* __restrict transposed, Eigen::Index n,
+                                                    Eigen::Index dim, const double* __restrict y, Eigen::Index ldy,
+                                                    double* __restrict out) {
+  constexpr int kPer = static_cast<int>(sizeof(V) / sizeof(double));  // doubles of one V
+  constexpr int kParts = 8 / kPer;                                     // V of a tile's 8 points
   Eigen::Index i = 0;
   for (; i + 8 <= n; i += 8) {
-    Double8 sum[W];
-    for (int w = 0; w < W; ++w) sum[w] = Double8{0, 0, 0, 0, 0, 0, 0, 0};
-    for (Eigen::Index k = 0; k < dim; ++k) {
-      Double8 x;
-      std::memcpy(&x, transposed + k * n + i, sizeof x);
+    V sum[W * kParts];
+    for (int j = 0; j < W * kParts; ++j) sum[j] = V{};
+    const double* x = transposed + i;
+    for (Eigen::Index k = 0; k < dim; ++k, x += n) {
+      V part[kParts];
+      for (int p = 0; p < kParts; ++p) std::memcpy(&part[p], x + p * kPer, sizeof(V));
       for (int w = 0; w < W; ++w) {
         const double s = y[w * ldy + k];
-        sum[w] += x * Double8{s, s, s, s, s, s, s, s};
+        V broadcast;
+        for (int l = 0; l < kPer; ++l) broadcast[l] = s;
+        for (int p = 0; p < kParts; ++p) sum[w * kParts + p] += part[p] * broadcast;
       }
     }
-    for (int w = 0; w < W; ++w) std::memcpy(out + w * n + i, &sum[w], sizeof sum[w]);
+    for (int w = 0; w < W; ++w)
+      for (int p = 0; p < kParts; ++p) {
+        const V v = sum[w * kParts + p];
+        std::memcpy(out + w * n + i + p * kPer, &v, sizeof v);
+      }
   }
   for (; i < n; ++i) {
     for (int w = 0; w < W; ++w) {
@@ -65,6 +81,31 @@ MOTIONDB_AVX512_CLONE void DotColumns(const double* __restrict transposed, Eigen
       out[w * n + i] = sum;
     }
   }
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+template <int W>
+__attribute__((target("avx512f"))) void DotColumnsAvx512(const double* __restrict transposed, Eigen::Index n,
+                                                        Eigen::Index dim, const double* __restrict y,
+                                                        Eigen::Index ldy, double* __restrict out) {
+  DotTiles<Double8, W>(transposed, n, dim, y, ldy, out);
+}
+#endif
+
+template <int W>
+MOTIONDB_AVX2_CLONE void DotColumnsAvx2(const double* __restrict transposed, Eigen::Index n, Eigen::Index dim,
+                                        const double* __restrict y, Eigen::Index ldy, double* __restrict out) {
+  DotTiles<Double4, W>(transposed, n, dim, y, ldy, out);
+}
+
+template <int W>
+void DotColumns(const double* __restrict transposed, Eigen::Index n, Eigen::Index dim, const double* __restrict y,
+                Eigen::Index ldy, double* __restrict out) {
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512) return DotColumnsAvx512<W>(transposed, n, dim, y, ldy, out);
+#endif
+  DotColumnsAvx2<W>(transposed, n, dim, y, ldy, out);
 }
 
 // |x_i|^2 + |y|^2 - 2 x_i.y for one column of dot products: (-2 dot +
