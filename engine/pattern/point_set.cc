@@ -9,51 +9,54 @@ namespace {
 
 int PaddedDim(int dim) { return std::max(kLanes, (dim + kLanes - 1) / kLanes * kLanes); }
 
-// The kLanes lane sums as two 4-float vectors (GCC/Clang vector extensions), so
-// that every block is a handful of SSE instructions: lane l is still the sum of
-// the squared differences of coordinates l, l + kLanes, ... in that order,
-// whatever the compiler makes of it.
-typedef float Lanes4 __attribute__((vector_size(16)));
-struct Accumulator {
-  Lanes4 low = {0, 0, 0, 0};   // lanes 0-3
-  Lanes4 high = {0, 0, 0, 0};  // lanes 4-7
-};
-
-inline Lanes4 Load4(const float* p) {
-  Lanes4 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
+// The kLanes lane sums as one 8-float vector (GCC/Clang vector extensions):
+// one AVX register in the AVX2 clone, two SSE ones in the baseline, so that
+// every block is a handful of instructions either way: lane l is still the
+// sum of the squared differences of coordinates l, l + kLanes, ... in that
+// order, whatever the compiler makes of it. (Held as two 4-float vectors,
+// the AVX2 clone would not pair them into one register.)
+typedef float Lanes8 __attribute__((vector_size(32)));
+static_assert(kLanes == 8);
 
 // The fixed fold of the lanes; monotone in every argument.
-inline float Fold(const Accumulator& acc) {
-  static_assert(kLanes == 8);
-  const Lanes4& l = acc.low;
-  const Lanes4& h = acc.high;
-  return ((l[0] + l[1]) + (l[2] + l[3])) + ((h[0] + h[1]) + (h[2] + h[3]));
+inline float Fold(const Lanes8& l) {
+  return ((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7]));
 }
 
-inline void AccumulateBlock(const float* a, const float* b, Accumulator* acc) {
-  const Lanes4 low = Load4(a) - Load4(b);
-  const Lanes4 high = Load4(a + 4) - Load4(b + 4);
-  acc->low += low * low;
-  acc->high += high * high;
+inline void AccumulateBlock(const float* a, const float* b, Lanes8* acc) {
+  Lanes8 x, y;
+  std::memcpy(&x, a, sizeof x);
+  std::memcpy(&y, b, sizeof y);
+  const Lanes8 d = x - y;
+  *acc += d * d;
 }
 
 }  // namespace
 
+// Both are called for every point a search or a clustering visits (the
+// joins of an index build are most of the calls: docs/experiments.md, "Index
+// build on a core without AVX-512"), hence the AVX2 clones (simd.h's kind;
+// no FMA is enabled, so a product and a sum round as in the baseline).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define MOTIONDB_POINT_CLONE __attribute__((target_clones("avx2", "default")))
+#else
+#define MOTIONDB_POINT_CLONE
+#endif
+
+MOTIONDB_POINT_CLONE
 float SquaredDistance(const float* a, const float* b, int padded_dim) {
-  Accumulator acc;
+  Lanes8 acc = {0, 0, 0, 0, 0, 0, 0, 0};
   for (int i = 0; i < padded_dim; i += kLanes) AccumulateBlock(a + i, b + i, &acc);
   return Fold(acc);
 }
 
+MOTIONDB_POINT_CLONE
 bool SquaredDistanceWithin(const float* a, const float* b, int padded_dim, float limit,
                            float* d2) {
   // Checking after every second block keeps the horizontal fold (7 adds) cheap
   // next to the 16 multiply-adds it guards.
   constexpr int kCheckEvery = 2 * kLanes;
-  Accumulator acc;
+  Lanes8 acc = {0, 0, 0, 0, 0, 0, 0, 0};
   int i = 0;
   for (; i + kCheckEvery <= padded_dim; i += kCheckEvery) {
     AccumulateBlock(a + i, b + i, &acc);
