@@ -186,8 +186,12 @@ Status EstimateBuildMemory(const store::Txn& txn, const IndexParams& params, int
   const uint64_t patterns_txn = patterns * (descriptor_floats / kNodeCount + 16) * kFloat * kPageFill;
   // The postings are gathered a node at a time (builder.cc, NodePostings):
   // one entry per segment of the node (appended), a list per pattern.
+  // A batch's records are encoded before its transaction (builder.cc,
+  // PrepareBatch) and held beside its dirty pages.
+  const uint64_t prepared = captures_batch / kPageFill;
   out->write_bytes = per_node * sizeof(PostingEntry) * kGrowth + sample * sizeof(std::vector<PostingEntry>) +
-                     std::min(kLmdbDirtyMaxBytes, std::max({captures_batch, postings_batch, patterns_txn}));
+                     std::min(kLmdbDirtyMaxBytes, std::max({captures_batch, postings_batch, patterns_txn})) +
+                     prepared;
 
   out->heap_bytes = out->plan_bytes + std::max({out->analysis_bytes, out->clustering_bytes, out->write_bytes});
   return Status::OK();

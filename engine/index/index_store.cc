@@ -293,22 +293,36 @@ Status AppendPostings(store::WriteTxn& txn, Node node, uint64_t sequence_id,
 
 }  // namespace
 
-Status WriteSequenceIndex(store::WriteTxn& txn, uint64_t sequence_id,
-                          const std::array<int, body::kLandmarkCount>& landmarks,
-                          const features::SequenceFeatures& features) {
+Status PrepareSequenceIndex(uint64_t sequence_id, const std::array<int, body::kLandmarkCount>& landmarks,
+                            const features::SequenceFeatures& features, SequenceIndexRecords* out) {
   SequenceIndex si;
   si.sequence_id = sequence_id;
   si.landmarks = landmarks;
   si.analysis_frames = features.frames;
   si.has_coarse = true;
   si.coarse = features::Coarsen(features);
-  const std::string key = format::IdKey(sequence_id);
-  MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kSegments, key, EncodeSequenceIndex(si, key)));
   if (si.coarse.frames == 0)
     return Status::InvalidArgument("sequence " + std::to_string(sequence_id) + " has no frames to index");
+  out->key = format::IdKey(sequence_id);
+  out->index = EncodeSequenceIndex(si, out->key);
   const features::SequenceSignature signature = features::SignatureOf(si.coarse, 0, si.coarse.frames);
-  MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kSignatures, key, EncodeSignature(sequence_id, signature, key)));
-  return PutSummary(txn, {sequence_id, si.coarse.source_frames, features::SummaryOf(signature)});
+  out->signature = EncodeSignature(sequence_id, signature, out->key);
+  out->summary = {sequence_id, si.coarse.source_frames, features::SummaryOf(signature)};
+  return Status::OK();
+}
+
+Status PutSequenceIndex(store::WriteTxn& txn, const SequenceIndexRecords& records) {
+  MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kSegments, records.key, records.index));
+  MOTIONDB_RETURN_IF_ERROR(txn.Put(Table::kSignatures, records.key, records.signature));
+  return PutSummary(txn, records.summary);
+}
+
+Status WriteSequenceIndex(store::WriteTxn& txn, uint64_t sequence_id,
+                          const std::array<int, body::kLandmarkCount>& landmarks,
+                          const features::SequenceFeatures& features) {
+  SequenceIndexRecords records;
+  MOTIONDB_RETURN_IF_ERROR(PrepareSequenceIndex(sequence_id, landmarks, features, &records));
+  return PutSequenceIndex(txn, records);
 }
 
 Status LoadSummaryBlock(const store::Txn& txn, uint64_t block, SummaryBlock* out) {

@@ -80,6 +80,18 @@ Status WriteSequenceIndex(store::WriteTxn& txn, uint64_t sequence_id,
                           const std::array<int, body::kLandmarkCount>& landmarks,
                           const features::SequenceFeatures& features);
 
+// WriteSequenceIndex in two steps: the records encoded, which needs no
+// transaction (an index build prepares them on several threads), then put.
+struct SequenceIndexRecords {
+  std::string key;        // the sequence's id key
+  std::string index;      // its SequenceIndexRecord (segments table)
+  std::string signature;  // its signature record
+  SummaryRow summary;     // its row of the summary blocks
+};
+Status PrepareSequenceIndex(uint64_t sequence_id, const std::array<int, body::kLandmarkCount>& landmarks,
+                            const features::SequenceFeatures& features, SequenceIndexRecords* out);
+Status PutSequenceIndex(store::WriteTxn& txn, const SequenceIndexRecords& records);
+
 // The features of frames [begin, end) (clamped) of stored sequence `id`,
 // analysed with `map`.
 Status ComputeStoredFeatures(const store::Txn& txn, uint64_t id, const body::BodyMap& map,
