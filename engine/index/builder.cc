@@ -36,6 +36,9 @@ struct Analysed {
   std::array<int, body::kLandmarkCount> landmarks;
   std::array<NodeSegments, kNodeCount> nodes;  // descriptors dropped once assigned
   std::array<std::vector<uint32_t>, kNodeCount> patterns;  // per segment
+  // Its sequence index records from the analysis, within kHeldRecordsBytes
+  // (null: the write recomputes them).
+  std::unique_ptr<SequenceIndexRecords> records;
 };
 
 // Everything the write transaction needs, computed on a snapshot.
@@ -50,6 +53,7 @@ struct Plan {
   bool exact_closed = false;
   std::array<size_t, kNodeCount> exact_segments{};
   std::array<bool, kNodeCount> exact_full{};  // the prefix has ended
+  size_t held_bytes = 0;  // of the records held (Analysed::records)
 };
 
 // One stored capture, loaded and mapped, waiting for its analysis.
@@ -96,6 +100,7 @@ std::vector<size_t> SampleOrder(const std::vector<store::SequenceRow>& rows) {
 struct Slot {
   Loaded loaded;
   std::array<NodeSegments, kNodeCount> nodes;
+  std::unique_ptr<SequenceIndexRecords> records;  // null if they could not be made
   bool done = false;
 };
 
@@ -126,6 +131,15 @@ Status LoadAndAnalyse(const store::Txn& txn, std::mutex* txn_mutex, const store:
     slot->loaded.status =
         AnalyzeMotion(slot->loaded.motion, slot->loaded.map, params, AllNodes(), &a, timings, node_threads);
     slot->nodes = std::move(a.nodes);
+    // The write's records from these features (the write's own
+    // ComputeStoredFeatures gives the same); a failure is the write's to
+    // report, when it computes them again.
+    segment::StageClock records_clock(timings != nullptr);
+    auto records = std::make_unique<SequenceIndexRecords>();
+    if (slot->loaded.status.ok() &&
+        PrepareSequenceIndex(slot->loaded.id, slot->loaded.map.landmarks, a.features, records.get()).ok())
+      slot->records = std::move(records);
+    if (timings) records_clock.Lap(&timings->features);  // the coarse copy and the signature
   }
   slot->loaded.motion = Motion();  // its frames are not needed past the analysis
   return Status::OK();
@@ -234,6 +248,11 @@ Status AnalyseInOrder(const store::Txn& txn, const std::vector<store::SequenceRo
   return result;
 }
 
+// What a capture's held records take in memory.
+size_t RecordsBytes(const SequenceIndexRecords& r) {
+  return sizeof(r) + r.key.capacity() + r.index.capacity() + r.signature.capacity();
+}
+
 // Adds an analysed capture to the plan (or, when it could not be analysed, to
 // the report's skipped list; *added = false) and, until the exact sets are
 // clustered, to the exact set of every node whose prefix it still fits.
@@ -243,7 +262,14 @@ void Admit(Slot& slot, size_t stored, const IndexParams& params, Plan* plan, Bui
     report->skipped.push_back(slot.loaded.name + ": " + slot.loaded.status.message());
     return;
   }
-  Analysed a{slot.loaded.id, stored, slot.loaded.map.landmarks, std::move(slot.nodes), {}};
+  Analysed a{slot.loaded.id, stored, slot.loaded.map.landmarks, std::move(slot.nodes), {}, nullptr};
+  if (slot.records) {
+    const size_t bytes = RecordsBytes(*slot.records);
+    if (plan->held_bytes + bytes <= kHeldRecordsBytes) {
+      plan->held_bytes += bytes;
+      a.records = std::move(slot.records);
+    }
+  }
   const size_t position = plan->sequences.size();
   for (int n = 0; n < kNodeCount && !plan->exact_closed; ++n) {
     // A node's exact set is a prefix of the sample order: the first capture
@@ -563,9 +589,9 @@ Status WritePatternLists(store::WriteTxn& txn, const Analysed& a) {
   return Status::OK();
 }
 
-// The records of one capture: its sequence index (features recomputed for the
-// coarse copy: keeping every capture's from the analysis would hold them all
-// in memory at once), signature, summary row and pattern lists.
+// The records of one capture caught up inside the publishing transaction:
+// its sequence index (features recomputed for the coarse copy), signature,
+// summary row and pattern lists.
 Status WriteSequence(store::WriteTxn& txn, const Analysed& a) {
   features::SequenceFeatures f;
   MOTIONDB_RETURN_IF_ERROR(ComputeStoredFeatures(txn, a.id, MapFromLandmarks(a.landmarks), 0, UINT32_MAX, &f));
@@ -597,6 +623,7 @@ Status PrepareBatch(store::Env& env, const Plan& plan, size_t begin, size_t end,
     }
     for (size_t k; (k = next++) < end;) {
       const Analysed& a = plan.sequences[k];
+      if (a.records) continue;  // held from the analysis
       features::SequenceFeatures f;
       Status s = ComputeStoredFeatures(*txn, a.id, MapFromLandmarks(a.landmarks), 0, UINT32_MAX, &f);
       if (s.ok()) s = PrepareSequenceIndex(a.id, a.landmarks, f, &(*out)[k - begin]);
@@ -652,8 +679,9 @@ Status WriteBatches(store::Env& env, const Target& target, const Plan& plan, con
     MOTIONDB_RETURN_IF_ERROR(env.Write([&](store::WriteTxn& txn) -> Status {
       MOTIONDB_RETURN_IF_ERROR(Resume(txn, target));
       for (size_t k = begin; k < end; ++k) {
-        MOTIONDB_RETURN_IF_ERROR(PutSequenceIndex(txn, records[k - begin]));
-        MOTIONDB_RETURN_IF_ERROR(WritePatternLists(txn, plan.sequences[k]));
+        const Analysed& a = plan.sequences[k];
+        MOTIONDB_RETURN_IF_ERROR(PutSequenceIndex(txn, a.records ? *a.records : records[k - begin]));
+        MOTIONDB_RETURN_IF_ERROR(WritePatternLists(txn, a));
       }
       return Status::OK();
     }));

@@ -47,6 +47,16 @@ inline constexpr size_t kWriteBatchPostings = size_t{1} << 20;
 // frame pages) instead of the whole file; the pages stay in the page cache.
 inline constexpr size_t kDropMappedEvery = 1024;
 
+// The analysis keeps the sequence index records of the captures it analyses
+// first (in sample order) up to this many bytes, so the write need not
+// decode their frames and compute their features again (that was 90 % of the
+// write's CPU at 10,000 synthetic captures); the rest are recomputed before
+// their write transaction, on every core. 192 MB holds ~12,800 captures of
+// `motiondb synth`'s ~220 frames (~15 KB of records each: 10.8 KB of coarse
+// features, a 4 KB signature) and keeps a build of 100,000 of them (1.67 GB
+// estimated before) below 2 GB.
+inline constexpr size_t kHeldRecordsBytes = size_t{192} << 20;
+
 // What a build did: the public report (motiondb/database.h), filled here.
 using BuildReport = IndexBuildReport;
 

@@ -175,6 +175,8 @@ Status EstimateBuildMemory(const store::Txn& txn, const IndexParams& params, int
   // per capture, a pattern list per capture and node, a posting entry per
   // segment and a representative per pattern.
   const uint64_t coarse = (analysis_frames / features::kCoarseStep + rows.size()) * leaf_dims * 2;
+  // The sequence index records the analysis keeps for the write, up to a bound.
+  out->plan_bytes += std::min<uint64_t>(kHeldRecordsBytes, coarse + rows.size() * kSignatureBytes);
   const uint64_t patterns = kNodeCount * sample;  // of the exact samples, at most
   const uint64_t records = coarse + rows.size() * (kSignatureBytes + kNodeCount * 96) + out->segments * 20 +
                            patterns * (descriptor_floats / kNodeCount + 16) * kFloat;
