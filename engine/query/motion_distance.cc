@@ -1,5 +1,6 @@
 #include "engine/query/motion_distance.h"
 
+#include <cassert>
 #include <cmath>
 
 #include "engine/segment/simd.h"
@@ -57,6 +58,11 @@ float GlobalDistance(const NodeGlobals& q, const NodeGlobals& h, const DistanceW
   return std::isfinite(d) ? d : kNoAlignment;
 }
 
+float PartTravelWeight(const std::vector<std::pair<Node, float>>& fused) {
+  if (fused.empty() || fused.front().first == Node::kBody) return 0;
+  return fused.front().second;
+}
+
 int GlobalKeyWidth(Node node) {
   return static_cast<int>(NodeLeaves(node).size()) + 1 + (node == Node::kBody ? 5 : 1);
 }
@@ -75,6 +81,7 @@ void GlobalTerms(const NodeGlobals& g, Node node, float* out, const DistanceWeig
     *out++ = std::sqrt(w.amplitude) * g.log_amplitude;
   } else {
     const TravelSignature& t = g.travel;
+    assert(g.shares.size() + 1 == kTravelKeyColumn);
     *out++ = std::sqrt(w.moving) * t.moving;
     *out++ = std::sqrt(w.gait) * 0.5f * t.stepping * t.gait;
     *out++ = std::sqrt(w.direction) * t.moving * t.forward;

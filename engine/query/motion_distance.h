@@ -17,7 +17,9 @@
 //   a = the node's RMS movement + the stillness floor (signature.h), what its
 //       aspects are divided by.
 // A part query sums this distance over the node and its ancestors with the
-// weights FuseDownWeights(node, fusion_alpha) gives them.
+// weights FuseDownWeights(node, fusion_alpha) gives them, and weighs the
+// whole body's moving and gait terms as much as the node itself
+// (PartTravelWeight).
 //
 // Every group but the last is a squared Euclidean distance of fixed-size
 // vectors (computed from SignatureSummary, kept in memory for every
@@ -82,6 +84,23 @@ struct DistanceWeights {
   float fusion_alpha = 0.5f;
 };
 inline constexpr DistanceWeights kDistanceWeights{};
+
+// How the whole body travels (its `moving` and `gait` terms: standing or
+// going, walking or running) names the action a part takes part in, a
+// walking arm or a running one, which the part's own view, centred and
+// divided by its amplitude, barely tells apart; where the body goes
+// (direction, turn) does not. So a part query weighs those two terms at the
+// weight of its own node (FuseDownWeights' first, fusion_alpha), not at the
+// body's share of the fusion (1/4 for an arm chain): the body's view in the
+// chain has them PartTravelWeight - its fused weight more. Not a tuned
+// value: the node's weight; docs/experiments.md ("How the body travels, in
+// a part query") has the body's full weight too.
+// The two terms are GlobalTerms' values [kTravelKeyColumn, + kTravelKeyWidth)
+// of the whole body's view (after its shares, one per leaf, and its tempo),
+// inside its key.
+float PartTravelWeight(const std::vector<std::pair<Node, float>>& fused);
+inline constexpr int kTravelKeyColumn = kLeafCount + 1;
+inline constexpr int kTravelKeyWidth = 2;
 
 // The travel group (whole body only), >= 0.
 float TravelDistance(const TravelSignature& q, const TravelSignature& h, const DistanceWeights& w = kDistanceWeights);

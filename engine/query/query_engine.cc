@@ -356,6 +356,9 @@ struct ChainNode {
   int width = 0;                 // GlobalTermsWidth(node)
   int key_width = 0;             // GlobalKeyWidth(node)
   int parts_width = 0;           // AspectPartsWidth(node)
+  // The whole body's view in a part query: the weight its moving and gait
+  // terms have beyond `weight` (PartTravelWeight), part of its key.
+  float travel_extra = 0;
 };
 
 // A candidate the visit has reached, on its way through the exact stage.
@@ -389,13 +392,25 @@ float WindowFloor(const std::vector<ChainNode>& chain) {
   return 0.999f * weights * kDistanceWeights.tempo * log_ratio * log_ratio;
 }
 
+// What a part query adds to the whole body's key (ChainNode::travel_extra),
+// of global terms `h`. Two values, so not a kernel's call.
+float PartTravelDistance(const ChainNode& c, const float* h) {
+  const float* q = c.query.terms.data() + kTravelKeyColumn;
+  h += kTravelKeyColumn;
+  float travel = 0;
+  for (int i = 0; i < kTravelKeyWidth; ++i) travel += (q[i] - h[i]) * (q[i] - h[i]);
+  return c.travel_extra * (std::isfinite(travel) ? travel : kNoAlignment);
+}
+
 // The weighted distance of the chain's global terms (for node k of the
 // chain, terms(k)): their keys, or the rest (the pyramid, and the whole
 // body's uneven turn before it). A lower bound of the distance, and with
 // both its part that needs no alignment.
 enum class TermsPart { kKey, kRest };
+// Inlined where it is called (with `part` known there): the bound stage
+// runs it on every row, and as a call it cost a whole-body query 1.8 %.
 template <class Terms>
-float ChainDistance(const std::vector<ChainNode>& chain, TermsPart part, Terms terms) {
+[[gnu::always_inline]] inline float ChainDistance(const std::vector<ChainNode>& chain, TermsPart part, Terms terms) {
   float sum = 0;
   for (size_t k = 0; k < chain.size(); ++k) {
     const ChainNode& c = chain[k];
@@ -403,10 +418,13 @@ float ChainDistance(const std::vector<ChainNode>& chain, TermsPart part, Terms t
     const int end = part == TermsPart::kKey ? c.key_width : c.width;
     sum += c.weight * GlobalTermsDistance(c.query.terms.data() + begin, terms(k) + begin, end - begin);
   }
+  // The whole body is the chain's last node (FuseDownWeights).
+  if (part == TermsPart::kKey && chain.back().travel_extra > 0)
+    sum += PartTravelDistance(chain.back(), terms(chain.size() - 1));
   return sum;
 }
 // Of hot index row `row`.
-float ChainDistance(const std::vector<ChainNode>& chain, TermsPart part, size_t row) {
+[[gnu::always_inline]] inline float ChainDistance(const std::vector<ChainNode>& chain, TermsPart part, size_t row) {
   if (part == TermsPart::kKey)  // from the keys' own table: the bound stage reads every row's
     return ChainDistance(chain, part, [&](size_t k) { return chain[k].keys.data() + row * size_t(chain[k].key_width); });
   return ChainDistance(chain, part, [&](size_t k) { return chain[k].table.data() + row * size_t(chain[k].width); });
@@ -748,10 +766,12 @@ Status RunQuery(const store::Txn& txn, QueryCaches& caches, const QueryExample& 
     // The bound stage.
     t = Clock::now();
     std::vector<ChainNode> chain;
-    for (const auto& [n, w] : FuseDownWeights(node, kDistanceWeights.fusion_alpha))
+    const auto fused = FuseDownWeights(node, kDistanceWeights.fusion_alpha);
+    for (const auto& [n, w] : fused)
       if (w > 0)
         chain.push_back({n, w, PrepareQuery(example.signature, n), hot->GlobalTable(n), hot->GlobalKeys(n),
-                         hot->AspectPartsTable(n), GlobalTermsWidth(n), GlobalKeyWidth(n), AspectPartsWidth(n)});
+                         hot->AspectPartsTable(n), GlobalTermsWidth(n), GlobalKeyWidth(n), AspectPartsWidth(n),
+                         n == Node::kBody ? std::max(0.0f, PartTravelWeight(fused) - w) : 0.0f});
     const uint32_t example_frames = example.signature.frames;
     // Every candidate keyed by its global terms' key, or, for a hit long
     // enough to be compared on a window, by the least its window costs.

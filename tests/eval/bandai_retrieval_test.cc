@@ -173,14 +173,16 @@ TEST(BandaiRetrieval, WholeDataset2AcrossStyles) {
   EXPECT_GE(cross.overall.p_at_10, 0.975);
   EXPECT_GE(cross.overall.map, 0.963);
 
-  // Part queries on the arm's own action: left 0.936, right 0.932 when
-  // written; without the uneven-turn term 0.931 / 0.926, with the index's
-  // fusion weight (2/3) and no amplitude term 0.905 / 0.898, the arm's
-  // distance alone 0.803 / 0.786.
+  // Part queries on the arm's own action: left 0.953, right 0.950 when
+  // written; with the body's moving and gait at the body's share of the
+  // fusion (PartTravelWeight) 0.936 / 0.932, without the uneven-turn term
+  // 0.931 / 0.926, with the index's fusion weight (2/3) and no amplitude
+  // term 0.905 / 0.898, the arm's distance alone 0.803 / 0.786. The bounds
+  // sit about halfway to the step before.
   const ArmMaps arms = EvaluateArms(*db, labels, {});
   std::printf("part queries: left arm mAP %.3f, right arm %.3f\n", arms.left, arms.right);
-  EXPECT_GE(arms.left, 0.925);
-  EXPECT_GE(arms.right, 0.92);
+  EXPECT_GE(arms.left, 0.944);
+  EXPECT_GE(arms.right, 0.941);
 
   // The index's own ranking (`--index-only`: pattern evidence both ways and
   // the pattern pyramids, fused over the tree), the ranking that candidates
@@ -247,15 +249,17 @@ TEST(BandaiRetrieval, VariantsOfDataset2WithTheirOwnTakeHidden) {
   EXPECT_GE(report.overall.map, 0.916);
   for (const auto& [content, m] : report.classes) EXPECT_GE(m.map, 0.6) << content;
 
-  // Part queries on the arm's own action, the same queries: left 0.901,
-  // right 0.898 when written, 0.889 / 0.885 before the uneven-turn term (on
-  // 2,730 variants with every 10th queried the distance before its part
-  // fusion of 1/2 and amplitude term gave 0.863 / 0.854, then 0.889 /
-  // 0.882, and now 0.900 / 0.894); the bounds sit about halfway.
+  // Part queries on the arm's own action, the same queries: left 0.918,
+  // right 0.915 when written, 0.901 / 0.898 with the body's moving and gait
+  // at the body's share of the fusion, 0.889 / 0.885 before the uneven-turn
+  // term (on 2,730 variants with every 10th queried the distance before its
+  // part fusion of 1/2 and amplitude term gave 0.863 / 0.854, then 0.889 /
+  // 0.882, 0.901 / 0.895, and now 0.916 / 0.911); the bounds sit about
+  // halfway.
   const ArmMaps arms = EvaluateArms(*db, labels, options);
   std::printf("part queries, own take hidden: left arm mAP %.3f, right arm %.3f\n", arms.left, arms.right);
-  EXPECT_GE(arms.left, 0.895);
-  EXPECT_GE(arms.right, 0.891);
+  EXPECT_GE(arms.left, 0.909);
+  EXPECT_GE(arms.right, 0.906);
 }
 
 }  // namespace
