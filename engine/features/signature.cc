@@ -20,9 +20,10 @@ constexpr float kStillnessFloor = 0.1f;
 // `x` (n frames) at `frames` frames: the mean of each of `frames` equal parts
 // of its time span when n >= frames (frame i covers [i, i + 1)), else linear
 // interpolation at the parts' centres.
-FrameMatrix Resample(const FrameMatrix& x, int frames) {
+void Resample(const FrameMatrix& x, int frames, FrameMatrix* resampled) {
   const Eigen::Index n = x.rows();
-  FrameMatrix out = FrameMatrix::Zero(frames, x.cols());
+  FrameMatrix& out = *resampled;
+  out.setZero(frames, x.cols());
   if (n >= frames) {
     const double step = static_cast<double>(n) / frames;
     for (int k = 0; k < frames; ++k) {
@@ -33,7 +34,7 @@ FrameMatrix Resample(const FrameMatrix& x, int frames) {
       }
       out.row(k) /= static_cast<float>(step);
     }
-    return out;
+    return;
   }
   for (int k = 0; k < frames; ++k) {
     const double t = std::clamp((k + 0.5) * n / frames - 0.5, 0.0, static_cast<double>(n - 1));
@@ -42,7 +43,6 @@ FrameMatrix Resample(const FrameMatrix& x, int frames) {
     const float f = static_cast<float>(t - static_cast<double>(i));
     out.row(k) = (1 - f) * x.row(i) + f * x.row(j);
   }
-  return out;
 }
 
 }  // namespace
@@ -56,24 +56,70 @@ int LeafColumn(Node leaf) {
   return kColumns[static_cast<size_t>(static_cast<int>(leaf) - kFirstLeaf)];
 }
 
-SequenceSignature SignatureOf(const SequenceFeatures& coarse, uint32_t begin, uint32_t end) {
-  end = std::clamp<uint32_t>(end, 1, coarse.frames);
-  begin = std::min(begin, end - 1);
-  const Eigen::Index n = end - begin;
-  SequenceSignature s;
-  s.frames = static_cast<uint32_t>(n);
-  FrameMatrix centred(n, kSignatureDims);
-  for (int l = 0; l < kLeafCount; ++l) {
-    const Node leaf = static_cast<Node>(kFirstLeaf + l);
-    const Eigen::MatrixXf stretch = coarse.Leaf(leaf).middleRows(begin, n);
-    const Eigen::MatrixXf moved = stretch.rowwise() - stretch.colwise().mean();
-    s.leaf_ms[static_cast<size_t>(l)] = moved.squaredNorm() / static_cast<float>(n);
-    centred.middleCols(LeafColumn(leaf), moved.cols()) = moved;
+namespace {
+
+// [begin, end) clamped as SignatureOf says.
+void ClampStretch(const SequenceFeatures& coarse, uint32_t* begin, uint32_t* end) {
+  *end = std::clamp<uint32_t>(*end, 1, coarse.frames);
+  *begin = std::min(*begin, *end - 1);
+}
+
+// Each leaf's frames [begin, begin + n) less their mean, and their mean
+// squared deviation (a signature's leaf_ms) into *leaf_ms; with
+// `keep_centred`, the centred leaves side by side in scratch->centred (a
+// copy that cost the 255 containment queries 1.3 G instructions where only
+// the leaf_ms were wanted).
+void CentredLeaves(const SequenceFeatures& coarse, uint32_t begin, Eigen::Index n, SignatureScratch* scratch,
+                   std::array<float, kLeafCount>* leaf_ms, bool keep_centred) {
+  FrameMatrix& centred = scratch->centred;
+  if (keep_centred) centred.resize(n, kSignatureDims);
+  for (size_t l = 0; l < kLeafCount; ++l) {
+    const Node leaf = static_cast<Node>(kFirstLeaf + static_cast<int>(l));
+    Eigen::MatrixXf& stretch = scratch->stretch[l];
+    Eigen::MatrixXf& moved = scratch->moved[l];
+    stretch = coarse.Leaf(leaf).middleRows(begin, n);
+    scratch->mean[l] = stretch.colwise().mean();
+    moved = stretch.rowwise() - scratch->mean[l];
+    (*leaf_ms)[l] = moved.squaredNorm() / static_cast<float>(n);
+    if (keep_centred) centred.middleCols(LeafColumn(leaf), moved.cols()) = moved;
   }
-  s.shape = Resample(centred, kSignatureFrames);
-  RoundToHalves(s.shape.data(), static_cast<size_t>(s.shape.size()));
+}
+
+// The shape of the leaves CentredLeaves left in *scratch.
+void ShapeOfCentred(SignatureScratch* scratch, FrameMatrix* shape) {
+  Resample(scratch->centred, kSignatureFrames, shape);
+  RoundToHalves(shape->data(), static_cast<size_t>(shape->size()));
+}
+
+}  // namespace
+
+SequenceSignature SignatureOf(const SequenceFeatures& coarse, uint32_t begin, uint32_t end) {
+  ClampStretch(coarse, &begin, &end);
+  SignatureScratch scratch;
+  SequenceSignature s;
+  s.frames = end - begin;
+  CentredLeaves(coarse, begin, s.frames, &scratch, &s.leaf_ms, /*keep_centred=*/true);
+  ShapeOfCentred(&scratch, &s.shape);
   s.travel = TravelOf(coarse, begin, end);
   return s;
+}
+
+SignatureSummary ShapelessSummaryOf(const SequenceFeatures& coarse, uint32_t begin, uint32_t end,
+                                    SignatureScratch* scratch) {
+  ClampStretch(coarse, &begin, &end);
+  SignatureSummary s;
+  s.frames = end - begin;
+  CentredLeaves(coarse, begin, s.frames, scratch, &s.leaf_ms, /*keep_centred=*/false);
+  s.travel = TravelOf(coarse, begin, end);
+  return s;
+}
+
+void ShapeOf(const SequenceFeatures& coarse, uint32_t begin, uint32_t end, SignatureScratch* scratch,
+             FrameMatrix* shape) {
+  ClampStretch(coarse, &begin, &end);
+  std::array<float, kLeafCount> leaf_ms;
+  CentredLeaves(coarse, begin, end - begin, scratch, &leaf_ms, /*keep_centred=*/true);
+  ShapeOfCentred(scratch, shape);
 }
 
 namespace {

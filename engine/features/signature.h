@@ -80,6 +80,26 @@ struct SignatureSummary {
   uint32_t frames = 0;
 };
 SignatureSummary SummaryOf(const SequenceSignature& s);
+
+// SignatureOf in two parts, the same values, for a caller that makes many
+// stretches of one sequence and needs the shapes of few (a long hit's
+// windows, each bounded by the distance's terms that read no shape,
+// GlobalKeyWidth, before its shape is made):
+//   ShapelessSummaryOf  SummaryOf(SignatureOf(...)) but its leaf_pyramid
+//                       (left zero): its leaf_ms, travel and frames;
+//   ShapeOf             its shape.
+// `scratch` holds their work, reused from stretch to stretch (no
+// allocation once its sizes were seen); one per thread.
+struct SignatureScratch {
+  std::array<Eigen::MatrixXf, kLeafCount> stretch, moved;  // per leaf, so their sizes stay
+  std::array<Eigen::RowVectorXf, kLeafCount> mean;
+  FrameMatrix centred;
+};
+SignatureSummary ShapelessSummaryOf(const SequenceFeatures& coarse, uint32_t begin, uint32_t end,
+                                    SignatureScratch* scratch);
+void ShapeOf(const SequenceFeatures& coarse, uint32_t begin, uint32_t end, SignatureScratch* scratch,
+             FrameMatrix* shape);
+
 // The means of `m`'s rows over kPyramidParts equal parts, part after part:
 // kPyramidParts * m.cols() values into `out` (a summary's leaf_pyramid is
 // this of its shape). REQUIRES: m.rows() a multiple of kPyramidParts.

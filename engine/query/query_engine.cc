@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <numeric>
 #include <queue>
 #include <unordered_map>
 
@@ -479,22 +480,28 @@ float ChainPartsBounds(const std::vector<ChainNode>& chain, Terms terms, Parts p
 // why the window is no longer the one around KMP's best match).
 constexpr uint32_t kWindowStepsPerExample = 2;
 
-// One window of a long hit: its signature and its frames [begin, end) in the hit.
+// One window of a long hit: its summary but the part that needs its shape
+// (features::ShapelessSummaryOf: its signature is made only if the key terms
+// this gives leave it a chance), its coarse frames [first, first + the
+// example's length) and its source frames [begin, end) in the hit.
 struct Window {
-  features::SequenceSignature signature;
+  features::SignatureSummary shapeless;
+  uint32_t first = 0;
   uint32_t begin = 0, end = 0;
 };
 
 // The windows of a long hit compared with the example: stretches of the
 // example's length, 1 / kWindowStepsPerExample of it apart, from the
-// hit's first frame to its last. `coarse` is reused from hit to hit, so that
-// its copy of a long hit's record keeps its memory. *whole is set, and no
-// window made, where KMP matches none of the example's patterns at the
-// query node: the hit is then compared whole, as a shorter one is, from the
-// hot index, known before its record is read (for one V2 query, so were all
-// 656 of its long hits).
+// hit's first frame to its last; *all gets the hit's coarse features, which
+// their shapes are made from. `coarse`, *all and *scratch are reused from
+// hit to hit, so that their copies of a long hit's record keep their memory.
+// *whole is set, and no window made, where KMP matches none of the
+// example's patterns at the query node: the hit is then compared whole, as
+// a shorter one is, from the hot index, known before its record is read
+// (for one V2 query, so were all 656 of its long hits).
 Status OpenWindows(const store::Txn& txn, uint64_t id, NodeMatcher& matcher, uint32_t example_frames,
-                   index::CoarseStretches& coarse, std::vector<Window>* windows, bool* whole) {
+                   index::CoarseStretches& coarse, features::SequenceFeatures* all,
+                   features::SignatureScratch* scratch, std::vector<Window>* windows, bool* whole) {
   windows->clear();
   index::PatternList list;
   MOTIONDB_RETURN_IF_ERROR(index::LoadPatternList(txn, id, static_cast<Node>(matcher.node), &list));
@@ -506,13 +513,12 @@ Status OpenWindows(const store::Txn& txn, uint64_t id, NodeMatcher& matcher, uin
   const uint32_t length = std::max<uint32_t>(example_frames, 1);
   *whole = f.frames <= length;
   if (*whole) return Status::OK();
-  features::SequenceFeatures all;
-  MOTIONDB_RETURN_IF_ERROR(coarse.Stretch(0, f.frames, &all));
+  MOTIONDB_RETURN_IF_ERROR(coarse.Stretch(0, f.frames, all));
   const uint32_t step = std::max<uint32_t>(length / kWindowStepsPerExample, 1);
   const uint32_t last = f.frames - length;
   for (uint32_t b = 0;; b = std::min(b + step, last)) {
     const uint32_t e = b + length;
-    windows->push_back({features::SignatureOf(all, b, e), f.SourceFrame(b),
+    windows->push_back({features::ShapelessSummaryOf(*all, b, e, scratch), b, f.SourceFrame(b),
                         e >= f.frames ? f.source_frames : f.SourceFrame(e)});
     if (b == last) break;
   }
@@ -594,7 +600,12 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
   std::vector<float> part_bounds;
   // The long hits' records and windows, reused from hit to hit.
   index::CoarseStretches coarse;
+  features::SequenceFeatures hit_features;
+  features::SignatureScratch signature_scratch;
+  features::SequenceSignature window_signature;
   std::vector<Window> windows;
+  std::vector<float> window_keys;
+  std::vector<size_t> window_order;
   WindowTerms window_terms;
   std::vector<float> window_bounds(chain.size());
   features::NodeGlobals globals;
@@ -617,7 +628,8 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
       MOTIONDB_RETURN_IF_ERROR(matchers.Get(query_node, /*with_affinity=*/false, &matcher));
       bool whole = false;
       MOTIONDB_RETURN_IF_ERROR(
-          OpenWindows(txn, hot.sequence_id(c.row), *matcher, example_frames, coarse, &windows, &whole));
+          OpenWindows(txn, hot.sequence_id(c.row), *matcher, example_frames, coarse, &hit_features,
+                      &signature_scratch, &windows, &whole));
       c.deferred = false;
       if (whole) {  // compared as a hit of its length is: keyed by its global terms' key
         c.global = ChainDistance(chain, TermsPart::kKey, c.row);
@@ -626,30 +638,54 @@ Status ExactStage(const store::Txn& txn, const HotIndex& hot, const std::vector<
         continue;
       }
       ++stats->windows;
-      // The hit's distance is its best window's: each window bounded and
-      // aligned as a whole candidate is, against the lesser of the k-th best
-      // and the best window so far (the first of equals).
-      const Window* chosen = nullptr;
-      float chosen_distance = kNoAlignment;
+      // The hit's distance is its best window's, the first of equals: each
+      // window bounded and aligned as a whole candidate is, against the
+      // lesser of the k-th best and the best window so far. Windows are
+      // tried by increasing key (their global terms' key, which needs no
+      // shape and is the same value as their full summary's), so that the
+      // best is found early and the rest stop at the first whose key
+      // reaches the limit, their shapes never made.
+      auto terms_of = [&](size_t k) { return window_terms.terms[k].data(); };
+      window_keys.clear();
       for (const Window& w : windows) {
-        const features::SignatureSummary summary = features::SummaryOf(w.signature);
-        ChainTerms(chain, summary, example_frames, &window_terms, &globals);
-        const float global = ChainDistance(chain, window_terms);
-        ChainPartsBounds(
-            chain, [&](size_t k) { return window_terms.terms[k].data(); },
-            [&](size_t k) { return window_terms.parts[k].data(); }, window_bounds.data());
-        const bool listed_anyway = chosen == nullptr && heap.size() < top_k;
-        float distance = 0;
-        if (!AlignedDistance(chain, w.signature.shape.data(), w.signature.leaf_ms, global, window_bounds.data(),
-                             std::min(worst(), chosen_distance), scratch, &distance))
-          continue;
-        if (distance < std::min(worst(), chosen_distance) || listed_anyway) chosen = &w, chosen_distance = distance;
+        ChainTerms(chain, w.shapeless, example_frames, &window_terms, &globals);
+        window_keys.push_back(ChainDistance(chain, TermsPart::kKey, terms_of));
       }
-      if (chosen == nullptr) continue;  // no window can enter: nor can the hit, ever
+      window_order.resize(windows.size());
+      std::iota(window_order.begin(), window_order.end(), size_t{0});
+      std::stable_sort(window_order.begin(), window_order.end(),
+                       [&](size_t a, size_t b) { return window_keys[a] < window_keys[b]; });
+      constexpr size_t kNone = SIZE_MAX;
+      size_t chosen = kNone;
+      float chosen_distance = kNoAlignment;
+      for (size_t i : window_order) {
+        // A window before the chosen one in the hit wins a tie.
+        const float tie = std::nextafter(chosen_distance, kNoAlignment);
+        if (!(window_keys[i] < std::min(worst(), tie))) break;  // nor can any after it
+        const float limit = std::min(worst(), chosen != kNone && i < chosen ? tie : chosen_distance);
+        if (!(window_keys[i] < limit)) continue;
+        const Window& w = windows[i];
+        features::SequenceSignature& signature = window_signature;  // SignatureOf the window's frames
+        signature.leaf_ms = w.shapeless.leaf_ms;
+        signature.travel = w.shapeless.travel;
+        signature.frames = w.shapeless.frames;
+        features::ShapeOf(hit_features, w.first, w.first + signature.frames, &signature_scratch, &signature.shape);
+        ChainTerms(chain, features::SummaryOf(signature), example_frames, &window_terms, &globals);
+        const float global = ChainDistance(chain, window_terms);
+        ChainPartsBounds(chain, terms_of, [&](size_t k) { return window_terms.parts[k].data(); },
+                         window_bounds.data());
+        const bool listed_anyway = chosen == kNone && heap.size() < top_k;
+        float distance = 0;
+        if (!AlignedDistance(chain, signature.shape.data(), signature.leaf_ms, global, window_bounds.data(), limit,
+                             scratch, &distance))
+          continue;
+        if (distance < limit || listed_anyway) chosen = i, chosen_distance = distance;
+      }
+      if (chosen == kNone) continue;  // no window can enter: nor can the hit, ever
       ++stats->bound.passed;
       ++stats->exact.considered;
       if (trace) stats->bound_ids.push_back(hot.sequence_id(c.row));
-      enter({c.row, chosen_distance, chosen->begin, chosen->end});
+      enter({c.row, chosen_distance, windows[chosen].begin, windows[chosen].end});
       continue;
     }
     float* pb = part_bounds.data() + size_t(entry.state) * chain.size();
